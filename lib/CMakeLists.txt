@@ -1,0 +1,17 @@
+# The pure core: deterministic code with no I/O, no clock and no DDS.
+add_library(swarmproof_core STATIC
+  crypto/digest.cc
+  crypto/hasher.cc
+  merkle/tree_hasher.cc
+  merkle/merkle_tree.cc
+  merkle/inclusion_proof.cc
+  mission/operation.cc
+  mission/mission.cc
+  mission/mission_tree.cc
+  mission/tree_file.cc
+  mission/proof_json.cc
+)
+target_include_directories(swarmproof_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarmproof_core
+  PUBLIC OpenSSL::Crypto Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)

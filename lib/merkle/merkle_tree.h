@@ -1,0 +1,72 @@
+// MerkleTree: a complete Merkle tree over n >= 1 leaf hashes, shaped as RFC
+// 9162 section 2.1.1 (the left subtree of any node holds the largest power of
+// two of leaves strictly below the node's count), able to produce the
+// inclusion path of any leaf.
+//
+// Storage is flat: one buffer holding each level in turn, leaves first. Built
+// bottom-up, RFC 9162's shape is the one where the last node of a level with
+// an odd count is promoted unchanged to the next level. A promoted node is not
+// stored again, so the buffer holds exactly 2n - 1 digests: each pairing of
+// two nodes into one removes one node from the count.
+//
+// Invariants: size() >= 1; every stored interior node equals
+// NodeHash(left child, right child) under the tree's scheme.
+//
+// Thread-safety: const methods may be called concurrently.
+#ifndef SWARMPROOF_MERKLE_MERKLE_TREE_H_
+#define SWARMPROOF_MERKLE_MERKLE_TREE_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "crypto/digest.h"
+#include "merkle/tree_hasher.h"
+
+namespace swarmproof {
+
+class MerkleTree {
+ public:
+  // Builds the tree over leaf_hashes, a concatenation of n digests of the
+  // algorithm's size. Uses up to `threads` threads for large levels (0 = one
+  // per hardware core).
+  // REQUIRES: leaf_hashes non-empty, its size a multiple of the digest size.
+  static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+                          unsigned threads = 1);
+
+  TreeScheme scheme() const { return scheme_; }
+  HashAlgorithm algorithm() const { return algorithm_; }
+  size_t digest_size() const { return digest_size_; }
+  uint64_t size() const { return level_size_[0]; }
+  // Number of levels above the leaves: ceil(log2 n); 0 for a single leaf.
+  size_t depth() const { return level_size_.size() - 1; }
+  Digest root() const { return Digest({Node(depth(), 0), digest_size_}); }
+
+  // REQUIRES: index < size()
+  Digest leaf(uint64_t index) const { return Digest({Node(0, index), digest_size_}); }
+  // The node at `index` in `level` (0 = leaves), resolving promoted nodes.
+  // REQUIRES: level <= depth(), index < level size
+  const uint8_t* Node(size_t level, uint64_t index) const;
+
+  // Sibling hashes from the leaf up to the root (RFC 9162's PATH(m, D[n])).
+  // REQUIRES: index < size()
+  void InclusionPath(uint64_t index, std::vector<Digest>* path) const;
+
+  // Bytes held by the tree's node storage.
+  size_t memory_bytes() const { return nodes_.capacity(); }
+
+ private:
+  MerkleTree(TreeScheme scheme, HashAlgorithm algorithm);
+
+  TreeScheme scheme_;
+  HashAlgorithm algorithm_;
+  size_t digest_size_;
+  std::vector<uint8_t> nodes_;          // all stored levels, leaves first
+  std::vector<uint64_t> level_size_;    // nodes per level, promoted included
+  std::vector<uint64_t> level_stored_;  // nodes per level actually stored
+  std::vector<uint64_t> level_offset_;  // first stored node of each level
+};
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_MERKLE_MERKLE_TREE_H_

@@ -1,0 +1,252 @@
+#include "mission/mission.h"
+
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+namespace swarmproof {
+namespace {
+
+using nlohmann::json;
+
+// nlohmann/json keeps the last of two equal keys; a mission file must not
+// mean something its author did not see, so repeated keys are found while
+// parsing.
+Result<json> ParseStrictJson(std::string_view text) {
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate;
+  auto callback = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: open_objects.emplace_back(); break;
+      case json::parse_event_t::object_end:
+        if (!open_objects.empty()) open_objects.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!open_objects.empty() && !open_objects.back().insert(parsed.get<std::string>()).second &&
+            duplicate.empty()) {
+          duplicate = parsed.get<std::string>();
+        }
+        break;
+      default: break;
+    }
+    return true;
+  };
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end(), callback);
+  } catch (const json::parse_error& e) {
+    // e.what() carries the byte position, which is what a reader needs.
+    std::string what = e.what();
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    return Error{"not valid JSON: " + what};
+  }
+  if (!duplicate.empty()) return Error{"field \"" + duplicate + "\" appears twice in one object"};
+  return doc;
+}
+
+Status CheckKnownFields(const json& obj, std::string_view where, std::initializer_list<std::string_view> known) {
+  for (const auto& [key, value] : obj.items()) {
+    bool found = false;
+    for (auto k : known) found = found || key == k;
+    if (!found) return Error{"unknown field \"" + key + "\" in " + std::string(where)};
+  }
+  return OkStatus();
+}
+
+Result<std::string> GetString(const json& obj, const std::string& key, std::string_view where) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) return Error{std::string(where) + " lacks \"" + key + "\""};
+  if (!it->is_string()) return Error{"\"" + key + "\" in " + std::string(where) + " must be a string"};
+  return it->get<std::string>();
+}
+
+Result<std::string> GetStringOr(const json& obj, const std::string& key, std::string_view where, std::string fallback) {
+  if (!obj.contains(key)) return fallback;
+  return GetString(obj, key, where);
+}
+
+Status ParseOperations(const json& ops, Mission* m) {
+  if (!ops.is_array()) return Error{"\"operations\" must be an array"};
+  for (size_t i = 0; i < ops.size(); ++i) {
+    const json& o = ops[i];
+    const std::string where = "operation " + std::to_string(i);
+    if (!o.is_object()) return Error{where + " must be an object"};
+    if (auto s = CheckKnownFields(o, where, {"sensor", "action", "location"}); !s.ok()) return s;
+    Operation op;
+    auto sensor = GetString(o, "sensor", where);
+    if (!sensor.ok()) return Error{sensor.error()};
+    auto action = GetString(o, "action", where);
+    if (!action.ok()) return Error{action.error()};
+    op.sensor = *sensor;
+    op.action = *action;
+    if (o.contains("location")) {
+      auto loc = GetString(o, "location", where);
+      if (!loc.ok()) return Error{loc.error()};
+      op.location = *loc;
+    }
+    m->operations.push_back(std::move(op));
+  }
+  return OkStatus();
+}
+
+Status ParseForaging(const json& f, Mission* m) {
+  if (!f.is_object()) return Error{"\"foraging\" must be an object"};
+  if (auto s = CheckKnownFields(f, "\"foraging\"", {"colours", "colors", "action"}); !s.ok()) return s;
+  if (f.contains("colours") && f.contains("colors")) return Error{"\"foraging\" has both \"colours\" and \"colors\""};
+  const std::string key = f.contains("colors") ? "colors" : "colours";
+  if (!f.contains(key)) return Error{"\"foraging\" lacks \"colours\""};
+  const json& colours = f[key];
+  if (!colours.is_array()) return Error{"\"" + key + "\" must be an array of strings"};
+  auto action = GetStringOr(f, "action", "\"foraging\"", "carry to target");
+  if (!action.ok()) return Error{action.error()};
+  for (const json& c : colours) {
+    if (!c.is_string()) return Error{"\"" + key + "\" must be an array of strings"};
+    m->colours.push_back(c.get<std::string>());
+    m->operations.push_back(Operation{c.get<std::string>(), *action, std::nullopt});
+  }
+  m->kind = MissionKind::kForaging;
+  return OkStatus();
+}
+
+Result<std::string> ParseMazeRow(const json& row, size_t r) {
+  std::string out;
+  const std::string where = "maze row " + std::to_string(r);
+  auto add = [&](char c) -> Status {
+    if (c == ' ' || c == '\t' || c == ',') return OkStatus();
+    if (c != '0' && c != '1' && c != '@' && c != '*') {
+      return Error{where + " has '" + std::string(1, c) + "': cells are 0 (empty), 1 (wall), @ (entrance), * (exit)"};
+    }
+    out.push_back(c);
+    return OkStatus();
+  };
+  if (row.is_string()) {
+    for (char c : row.get<std::string>()) {
+      if (auto s = add(c); !s.ok()) return Error{s.error()};
+    }
+  } else if (row.is_array()) {
+    for (const json& cell : row) {
+      std::string text;
+      if (cell.is_string()) text = cell.get<std::string>();
+      else if (cell.is_number_integer()) text = std::to_string(cell.get<long long>());
+      else return Error{where + " holds something that is not a cell"};
+      if (text.size() != 1) return Error{where + " has cell \"" + text + "\": cells are 0, 1, @ or *"};
+      if (auto s = add(text[0]); !s.ok()) return Error{s.error()};
+    }
+  } else {
+    return Error{where + " must be a string or an array"};
+  }
+  return out;
+}
+
+std::string FormatCell(const std::string& format, int x, int y) {
+  std::string out;
+  for (size_t i = 0; i < format.size(); ++i) {
+    if (format.compare(i, 3, "{x}") == 0) { out += std::to_string(x); i += 2; }
+    else if (format.compare(i, 3, "{y}") == 0) { out += std::to_string(y); i += 2; }
+    else out.push_back(format[i]);
+  }
+  return out;
+}
+
+Status ParseMaze(const json& mz, Mission* m) {
+  if (!mz.is_object()) return Error{"\"maze\" must be an object"};
+  if (auto s = CheckKnownFields(mz, "\"maze\"", {"matrix", "order", "action", "sensor"}); !s.ok()) return s;
+  if (!mz.contains("matrix") || !mz["matrix"].is_array() || mz["matrix"].empty()) {
+    return Error{"\"maze\" needs \"matrix\", a non-empty array of rows"};
+  }
+  for (size_t r = 0; r < mz["matrix"].size(); ++r) {
+    auto row = ParseMazeRow(mz["matrix"][r], r);
+    if (!row.ok()) return Error{row.error()};
+    if (row->empty()) return Error{"maze row " + std::to_string(r) + " is empty"};
+    if (!m->maze_rows.empty() && row->size() != m->maze_rows[0].size()) {
+      return Error{"maze row " + std::to_string(r) + " has " + std::to_string(row->size()) + " cells, row 0 has " +
+                   std::to_string(m->maze_rows[0].size())};
+    }
+    m->maze_rows.push_back(*row);
+  }
+  const int rows = static_cast<int>(m->maze_rows.size());
+  const int cols = static_cast<int>(m->maze_rows[0].size());
+  std::map<char, int> counts;
+  std::set<std::pair<int, int>> walls;
+  for (int r = 0; r < rows; ++r) {
+    for (int x = 0; x < cols; ++x) {
+      const char c = m->maze_rows[r][x];
+      ++counts[c];
+      if (c == '1') walls.insert({x, rows - 1 - r});
+    }
+  }
+  if (counts['@'] != 1) return Error{"maze needs exactly one entrance '@', it has " + std::to_string(counts['@'])};
+  if (counts['*'] != 1) return Error{"maze needs exactly one exit '*', it has " + std::to_string(counts['*'])};
+  if (walls.empty()) return Error{"maze has no wall cell '1': the mission would be empty"};
+
+  if (!mz.contains("order") || !mz["order"].is_array()) {
+    return Error{"\"maze\" needs \"order\", the wall cells [x, y] in building order"};
+  }
+  std::set<std::pair<int, int>> seen;
+  for (const json& cell : mz["order"]) {
+    if (!cell.is_array() || cell.size() != 2 || !cell[0].is_number_integer() || !cell[1].is_number_integer()) {
+      return Error{"each entry of \"order\" must be [x, y] with integer x and y"};
+    }
+    const int x = cell[0].get<int>(), y = cell[1].get<int>();
+    const std::string name = "(" + std::to_string(x) + "," + std::to_string(y) + ")";
+    if (!walls.count({x, y})) return Error{"\"order\" lists " + name + ", which is not a wall cell of the matrix"};
+    if (!seen.insert({x, y}).second) return Error{"\"order\" lists " + name + " twice"};
+    m->wall_order.push_back({x, y});
+  }
+  if (seen.size() != walls.size()) {
+    return Error{"\"order\" lists " + std::to_string(seen.size()) + " of the matrix's " + std::to_string(walls.size()) +
+                 " wall cells"};
+  }
+  auto action = GetStringOr(mz, "action", "\"maze\"", "stop");
+  if (!action.ok()) return Error{action.error()};
+  auto format = GetStringOr(mz, "sensor", "\"maze\"", "({x},{y})");
+  if (!format.ok()) return Error{format.error()};
+  for (const MazeCell& c : m->wall_order) m->operations.push_back({FormatCell(*format, c.x, c.y), *action, std::nullopt});
+  m->kind = MissionKind::kMaze;
+  return OkStatus();
+}
+
+}  // namespace
+
+const std::vector<std::string>& PaperColours() {
+  static const std::vector<std::string> colours = {"green", "magenta", "blue", "yellow",
+                                                   "red",   "cyan",    "lime", "orange"};
+  return colours;
+}
+
+Result<Mission> ParseMission(std::string_view json_text) {
+  auto doc = ParseStrictJson(json_text);
+  if (!doc.ok()) return Error{doc.error()};
+  const json& j = *doc;
+  if (!j.is_object()) return Error{"a mission must be a JSON object"};
+  if (auto s = CheckKnownFields(j, "the mission", {"name", "scheme", "hash", "operations", "foraging", "maze"});
+      !s.ok()) {
+    return Error{s.error()};
+  }
+  Mission m;
+  auto name = GetStringOr(j, "name", "the mission", "");
+  if (!name.ok()) return Error{name.error()};
+  m.name = *name;
+  auto scheme = GetStringOr(j, "scheme", "the mission", "rfc9162");
+  if (!scheme.ok()) return Error{scheme.error()};
+  auto parsed_scheme = ParseTreeScheme(*scheme);
+  if (!parsed_scheme) return Error{"unknown scheme \"" + *scheme + "\" (known: rfc9162, paper)"};
+  m.scheme = *parsed_scheme;
+  auto hash = GetStringOr(j, "hash", "the mission", "sha256");
+  if (!hash.ok()) return Error{hash.error()};
+  auto parsed_hash = ParseHashAlgorithm(*hash);
+  if (!parsed_hash) return Error{"unknown hash \"" + *hash + "\" (known: sha256, sha3-256, sha512)"};
+  m.hash = *parsed_hash;
+
+  const int forms = int(j.contains("operations")) + int(j.contains("foraging")) + int(j.contains("maze"));
+  if (forms != 1) return Error{"a mission needs exactly one of \"operations\", \"foraging\" or \"maze\""};
+  Status s = j.contains("operations") ? ParseOperations(j["operations"], &m)
+             : j.contains("foraging") ? ParseForaging(j["foraging"], &m)
+                                      : ParseMaze(j["maze"], &m);
+  if (!s.ok()) return Error{s.error()};
+  if (m.operations.empty()) return Error{"the mission has no operations"};
+  return m;
+}
+
+}  // namespace swarmproof

@@ -1,0 +1,63 @@
+// Mission: the operator's plain-text description of a sequential mission, and
+// its parser. Only the operator's tools read a Mission; robots receive the
+// encoded MissionTree, which holds hashes only.
+//
+// A mission file is a JSON object with optional "name", "scheme" ("rfc9162",
+// the default, or "paper"), "hash" ("sha256", the default, "sha3-256",
+// "sha512"), and exactly one of:
+//   "operations": [{"sensor": S, "action": A, "location": L (optional)}, ...]
+//   "foraging":   {"colours": [C, ...], "action": A (default "carry to target")}
+//   "maze":       {"matrix": [ROW, ...], "order": [[x, y], ...],
+//                  "action": A (default "stop"), "sensor": F (default "({x},{y})")}
+// A maze ROW is a string over 0 (empty), 1 (wall), @ (entrance), * (exit),
+// spaces ignored, top row first. Cell (x, y) has x the column from the left
+// and y the row from the bottom, both from 0, as arena coordinates. "order"
+// lists every wall cell exactly once, in the order the walls are to be built.
+// Unknown or repeated fields are errors, so a typo cannot silently change a
+// mission.
+#ifndef SWARMPROOF_MISSION_MISSION_H_
+#define SWARMPROOF_MISSION_MISSION_H_
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "crypto/hasher.h"
+#include "merkle/tree_hasher.h"
+#include "mission/operation.h"
+#include "util/result.h"
+
+namespace swarmproof {
+
+enum class MissionKind { kGeneric, kForaging, kMaze };
+
+struct MazeCell {
+  int x = 0;
+  int y = 0;
+  friend bool operator==(const MazeCell&, const MazeCell&) = default;
+};
+
+struct Mission {
+  std::string name;
+  TreeScheme scheme = TreeScheme::kRfc9162;
+  HashAlgorithm hash = HashAlgorithm::kSha256;
+  MissionKind kind = MissionKind::kGeneric;
+  std::vector<Operation> operations;
+
+  // Set for kForaging: the colours in mission order.
+  std::vector<std::string> colours;
+  // Set for kMaze: the matrix rows (top first, spaces removed) and wall order.
+  std::vector<std::string> maze_rows;
+  std::vector<MazeCell> wall_order;
+};
+
+// Parses a mission file's text. Errors are one line, without the file name
+// (the caller adds it).
+Result<Mission> ParseMission(std::string_view json_text);
+
+// The colours of the paper's foraging missions, in order (Supplementary S3).
+const std::vector<std::string>& PaperColours();
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_MISSION_MISSION_H_

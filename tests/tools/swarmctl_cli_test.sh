@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# End-to-end checks of `swarmctl mission ...` with the real binary: the exit
+# codes and outputs an operator (or a script) relies on, and one-line errors
+# naming the file for malformed input.
+# Usage: swarmctl_cli_test.sh SWARMCTL MISSIONS_DIR
+set -u
+swarmctl=$1
+missions=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME EXPECTED_RC COMMAND...
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$work/out" 2>"$work/err"
+  local rc=$?
+  if [ "$rc" -eq "$want" ]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name: exit $rc, expected $want"
+    sed 's/^/  stdout: /' "$work/out"
+    sed 's/^/  stderr: /' "$work/err"
+  fi
+}
+
+expect_grep() {  # expect_grep NAME PATTERN FILE
+  if grep -q -- "$2" "$3"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $1: no '$2' in $3:"; cat "$3"; fi
+}
+
+# Encode every shipped mission; the printed root is 64 hex characters.
+for m in "$missions"/*.json; do
+  check "encode $(basename "$m")" 0 "$swarmctl" mission encode "$m" -o "$work/$(basename "$m" .json).tree"
+  if ! grep -Eq '^[0-9a-f]{64}$' "$work/out"; then failed=$((failed + 1)); echo "FAIL: encode $m printed no root"; fi
+done
+root=$("$swarmctl" mission encode "$missions/maze.json" -o "$work/maze.tree" 2>/dev/null)
+
+# The tree file holds no raw strings.
+if grep -aq -e 'stop' -e '(0,0)' "$work/maze.tree"; then failed=$((failed + 1)); echo "FAIL: tree file leaks strings"; else passed=$((passed + 1)); fi
+
+check "show tree" 0 "$swarmctl" mission show "$work/maze.tree"
+expect_grep "show prints n" "n: *16 operations" "$work/out"
+expect_grep "show prints root" "$root" "$work/out"
+check "show json" 0 "$swarmctl" mission show "$work/maze.tree" --json
+expect_grep "show json depth" '"depth": 4' "$work/out"
+
+# Prove and verify every operation of the maze.
+for i in $(seq 0 15); do
+  "$swarmctl" mission prove "$missions/maze.json" --op "$i" --json >"$work/p$i.json" 2>/dev/null
+  check "verify op $i against --root" 0 "$swarmctl" mission verify --proof "$work/p$i.json" --root "$root"
+  check "verify op $i against --tree" 0 "$swarmctl" mission verify --proof "$work/p$i.json" --tree "$work/maze.tree"
+done
+check "verify from stdin" 0 bash -c "\"$swarmctl\" mission verify --proof - --root $root < \"$work/p3.json\""
+check "prove out of range" 1 "$swarmctl" mission prove "$missions/maze.json" --op 16
+
+# Forgeries: changed index, changed h_s, proof of another mission, wrong root.
+sed 's/"index": 3/"index": 5/' "$work/p3.json" >"$work/bad_index.json"
+check "verify changed index" 1 "$swarmctl" mission verify --proof "$work/bad_index.json" --root "$root"
+expect_grep "reason printed" "invalid:" "$work/err"
+sed -E 's/"h_s": "(.)/"h_s": "f/' "$work/p3.json" | sed -E 's/"h_s": "ff/"h_s": "fe/' >"$work/bad_hs.json"
+check "verify changed h_s" 1 "$swarmctl" mission verify --proof "$work/bad_hs.json" --root "$root"
+"$swarmctl" mission prove "$missions/foraging-8.json" --op 3 --json >"$work/other.json" 2>/dev/null
+sed -i 's/"size": 8/"size": 16/' "$work/other.json"
+check "verify proof of another mission" 1 "$swarmctl" mission verify --proof "$work/other.json" --tree "$work/maze.tree"
+check "verify wrong root" 1 "$swarmctl" mission verify --proof "$work/p3.json" --root "$(printf '%064d' 0)"
+check "verify json output" 1 "$swarmctl" mission verify --proof "$work/bad_index.json" --root "$root" --json
+expect_grep "json valid false" '"valid":false' "$work/out"
+
+# Malformed files: one line naming the file, non-zero exit.
+printf '{"operations": [' >"$work/broken.json"
+printf '{"scheme": "nope", "operations": [{"sensor": "s", "action": "a"}]}' >"$work/scheme.json"
+printf '{"operations": [{"sensor": "s", "sensor": "t", "action": "a"}]}' >"$work/dup.json"
+printf '{"maze": {"matrix": ["1@", "1"], "order": [[0,0]]}}' >"$work/matrix.json"
+printf '{"operations": []}' >"$work/empty.json"
+for f in broken scheme dup matrix empty; do
+  check "malformed $f" 1 "$swarmctl" mission encode "$work/$f.json" -o "$work/$f.tree"
+  expect_grep "malformed $f names file" "$work/$f.json: " "$work/err"
+  if [ "$(wc -l <"$work/err")" -ne 1 ]; then failed=$((failed + 1)); echo "FAIL: malformed $f: error is not one line"; fi
+done
+head -c 100 "$work/maze.tree" >"$work/truncated.tree"
+check "truncated tree" 1 "$swarmctl" mission show "$work/truncated.tree"
+expect_grep "truncated named" "truncated" "$work/err"
+check "missing file" 1 "$swarmctl" mission show "$work/none.tree"
+check "paper scheme warns" 0 "$swarmctl" mission encode "$missions/maze-paper.json" -o "$work/mp.tree"
+expect_grep "paper warning" "domain separation" "$work/err"
+check "help explains" 0 "$swarmctl" mission --help
+expect_grep "help lists verify" "verify" "$work/out"
+
+echo "swarmctl_cli_test: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,18 @@
+# Shell code shared by the programs: file I/O and the like. Never in lib/.
+add_library(swarmproof_shell STATIC common/file_io.cc)
+target_include_directories(swarmproof_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarmproof_shell PUBLIC swarmproof_core)
+
+add_executable(swarmctl
+  swarmctl/main.cc
+  swarmctl/mission_io.cc
+  swarmctl/mission_commands.cc
+  swarmctl/bench_table1.cc
+)
+target_link_libraries(swarmctl PRIVATE swarmproof_shell CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(SWARMPROOF_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(swarmproof_bench bench/merkle_bench.cc)
+  target_link_libraries(swarmproof_bench PRIVATE swarmproof_core benchmark::benchmark)
+endif()

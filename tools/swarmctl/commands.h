@@ -1,0 +1,19 @@
+// The subcommands of swarmctl, the operator's tool. Each Register* adds its
+// subcommands to the CLI11 app; each command's handler returns the process
+// exit code.
+#ifndef SWARMPROOF_TOOLS_SWARMCTL_COMMANDS_H_
+#define SWARMPROOF_TOOLS_SWARMCTL_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+
+namespace swarmproof::swarmctl {
+
+// Commands set their exit code here; main returns it.
+int& ExitCode();
+
+void RegisterMissionCommands(CLI::App& app);
+void RegisterBenchCommands(CLI::App& app);
+
+}  // namespace swarmproof::swarmctl
+
+#endif  // SWARMPROOF_TOOLS_SWARMCTL_COMMANDS_H_

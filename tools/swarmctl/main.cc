@@ -1,0 +1,25 @@
+// swarmctl: the operator's command-line tool for swarmproof missions.
+#include <CLI/CLI.hpp>
+
+#include "swarmctl/commands.h"
+
+namespace swarmproof::swarmctl {
+
+int& ExitCode() {
+  static int code = 0;
+  return code;
+}
+
+}  // namespace swarmproof::swarmctl
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "swarmctl: the operator's tool for swarmproof, where a robot swarm carries out a mission encoded as a Merkle "
+      "tree.\nEncode a mission, inspect it, prove and verify its operations, and measure the costs the paper reports."};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  swarmproof::swarmctl::RegisterMissionCommands(app);
+  swarmproof::swarmctl::RegisterBenchCommands(app);
+  CLI11_PARSE(app, argc, argv);
+  return swarmproof::swarmctl::ExitCode();
+}

@@ -1,0 +1,42 @@
+#include "swarmctl/mission_io.h"
+
+#include <cstring>
+#include <iostream>
+
+#include "common/file_io.h"
+#include "mission/tree_file.h"
+
+namespace swarmproof::swarmctl {
+
+void PrintError(const std::string& message) { std::cerr << "swarmctl: " << message << "\n"; }
+
+void WarnIfPaperScheme(TreeScheme scheme) {
+  if (scheme != TreeScheme::kPaper) return;
+  std::cerr << "swarmctl: warning: scheme \"paper\" has no leaf/node domain separation; an interior node can be "
+               "passed off as a leaf to a verifier that does not know the tree size. Use it only to check missions "
+               "encoded with the paper authors' tools.\n";
+}
+
+Result<Mission> LoadMission(const std::string& path) {
+  auto text = ReadFileText(path, size_t{256} << 20);
+  if (!text.ok()) return Error{path + ": " + text.error()};
+  auto mission = ParseMission(*text);
+  if (!mission.ok()) return Error{path + ": " + mission.error()};
+  return mission;
+}
+
+Result<LoadedMission> LoadTreeOrMission(const std::string& path) {
+  auto bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return Error{path + ": " + bytes.error()};
+  if (bytes->size() >= 8 && std::memcmp(bytes->data(), "SWPTREE\n", 8) == 0) {
+    auto tree = DecodeTreeFile(*bytes, 0);
+    if (!tree.ok()) return Error{path + ": " + tree.error()};
+    return LoadedMission{std::nullopt, std::move(tree).value()};
+  }
+  auto mission = ParseMission(std::string(bytes->begin(), bytes->end()));
+  if (!mission.ok()) return Error{path + ": " + mission.error()};
+  MissionTree tree = MissionTree::Encode(*mission, 0);
+  return LoadedMission{std::move(mission).value(), std::move(tree)};
+}
+
+}  // namespace swarmproof::swarmctl
