@@ -20,3 +20,5 @@ swarmproof_test(mission_proof_json_test mission/proof_json_test.cc)
 add_test(NAME swarmctl_cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarmctl_cli_test.sh $<TARGET_FILE:swarmctl>
                  ${CMAKE_SOURCE_DIR}/missions)
+swarmproof_test(sync_sync_engine_test sync/sync_engine_test.cc)
+swarmproof_test(robot_mission_state_test robot/mission_state_test.cc)

@@ -1,0 +1,84 @@
+// Robot: one robot's mind as a step function. Each step takes what happened
+// since the last (the time, the robot's pose, what its sensors reported, the
+// messages peers sent) and returns what to do (messages to send, events to
+// log, whether the mission state changed and must be persisted).
+//
+// The same Robot drives a swarmd process over DDS and a robot of the
+// in-process experiment runner, so results from one hold for the other.
+//
+// Sensing follows the paper's Check: for a sensor reading s, the robot hashes
+// h_s = H(s) and, for every action a it can perform, h_a = H(a), and tests
+// whether (h_s, h_a) is its working operation i. It never learns anything else
+// about the mission: the tree holds hashes only.
+//
+// Thread-safety: none.
+#ifndef SWARMPROOF_ROBOT_ROBOT_H_
+#define SWARMPROOF_ROBOT_ROBOT_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/mission_state.h"
+#include "sync/sync_engine.h"
+
+namespace swarmproof {
+
+struct RobotConfig {
+  RobotId id = 0;
+  std::vector<std::string> actions;  // what this robot can do
+  SyncConfig sync;
+};
+
+struct RobotInput {
+  uint64_t now_ms = 0;
+  Position position;
+  std::vector<std::string> sensed;  // sensor readings since the last step
+  std::vector<PeerMessage> received;
+};
+
+struct RobotOutput {
+  SyncOutput sync;                // messages to send, protocol events
+  std::vector<uint64_t> performed;  // operations this robot completed itself
+  bool state_changed = false;     // persist before sending
+};
+
+class Robot {
+ public:
+  explicit Robot(RobotConfig config);
+
+  RobotId id() const { return config_.id; }
+  const RobotConfig& config() const { return config_; }
+
+  // Starts (or replaces) the mission. With `restored`, resumes from a state
+  // loaded from disk. REQUIRES: tree != nullptr; restored, if given, is of tree.
+  void SetMission(std::shared_ptr<const MissionTree> tree, std::optional<MissionState> restored = std::nullopt);
+  bool has_mission() const { return state_.has_value(); }
+  // REQUIRES: has_mission()
+  const MissionState& state() const { return *state_; }
+  const SyncCounters& counters() const { return sync_.counters(); }
+
+  // The paper's Check: does sensing `reading` let this robot perform its
+  // working operation, and with which evidence? Does not change the state.
+  std::optional<OperationHashes> Check(const std::string& reading);
+
+  // Completes the working operation with evidence from Check.
+  Status Perform(const OperationHashes& evidence);
+
+  // One step. Without a mission, only drops the received messages.
+  void Step(const RobotInput& in, RobotOutput* out);
+
+ private:
+  void EnsureHasher();
+
+  RobotConfig config_;
+  SyncEngine sync_;
+  std::optional<MissionState> state_;
+  std::optional<TreeHasher> hasher_;
+  std::vector<Digest> action_hashes_;  // H(a) for each action, for the mission's hash
+};
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_ROBOT_ROBOT_H_
