@@ -15,3 +15,9 @@ target_include_directories(swarmproof_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmproof_core
   PUBLIC OpenSSL::Crypto Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
+target_sources(swarmproof_core PRIVATE
+  sync/messages.cc
+  sync/sync_engine.cc
+  robot/mission_state.cc
+  robot/robot.cc
+)
