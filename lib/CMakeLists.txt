@@ -20,4 +20,6 @@ target_sources(swarmproof_core PRIVATE
   sync/sync_engine.cc
   robot/mission_state.cc
   robot/robot.cc
+  crypto/ed25519.cc
+  mission/announcement.cc
 )

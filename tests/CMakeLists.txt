@@ -22,3 +22,4 @@ add_test(NAME swarmctl_cli_test
                  ${CMAKE_SOURCE_DIR}/missions)
 swarmproof_test(sync_sync_engine_test sync/sync_engine_test.cc)
 swarmproof_test(robot_mission_state_test robot/mission_state_test.cc)
+swarmproof_test(mission_announcement_test mission/announcement_test.cc)

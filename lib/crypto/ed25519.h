@@ -1,0 +1,31 @@
+// Ed25519 signatures (RFC 8032) through OpenSSL: how the operator's mission
+// announcements are signed and how robots check them. Signing and verifying
+// are deterministic computations; generating a key needs randomness and so
+// lives in the shells (tools/common/keys.h).
+#ifndef SWARMPROOF_CRYPTO_ED25519_H_
+#define SWARMPROOF_CRYPTO_ED25519_H_
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "util/result.h"
+
+namespace swarmproof {
+
+inline constexpr size_t kEd25519KeySize = 32;
+inline constexpr size_t kEd25519SignatureSize = 64;
+
+using Ed25519PublicKey = std::array<uint8_t, kEd25519KeySize>;
+using Ed25519PrivateKey = std::array<uint8_t, kEd25519KeySize>;  // the RFC 8032 seed
+
+Result<std::vector<uint8_t>> Ed25519Sign(const Ed25519PrivateKey& key, std::span<const uint8_t> message);
+Result<Ed25519PublicKey> Ed25519PublicKeyOf(const Ed25519PrivateKey& key);
+// False for a bad signature, a signature of the wrong length, or a key that
+// is not a curve point.
+bool Ed25519Verify(const Ed25519PublicKey& key, std::span<const uint8_t> message, std::span<const uint8_t> signature);
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_CRYPTO_ED25519_H_

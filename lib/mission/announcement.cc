@@ -1,0 +1,105 @@
+#include "mission/announcement.h"
+
+#include <cstring>
+#include <string>
+
+#include "mission/tree_file.h"
+
+namespace swarmproof {
+namespace {
+
+constexpr char kDomainTag[] = "swarmproof-mission-announcement-v1";  // sizeof includes the 0x00
+constexpr char kFileMagic[8] = {'S', 'W', 'P', 'A', 'N', 'N', 'C', '\n'};
+
+}  // namespace
+
+std::vector<uint8_t> AnnouncementSignedBytes(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file) {
+  std::vector<uint8_t> out(kDomainTag, kDomainTag + sizeof kDomainTag);
+  for (int i = 7; i >= 0; --i) out.push_back(static_cast<uint8_t>(version >> (8 * i)));
+  out.push_back(static_cast<uint8_t>(root.size()));
+  out.insert(out.end(), root.data(), root.data() + root.size());
+  uint8_t digest[32];
+  Hasher sha(HashAlgorithm::kSha256);
+  sha.Hash({tree_file}, digest);
+  out.insert(out.end(), digest, digest + sizeof digest);
+  return out;
+}
+
+Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key) {
+  MissionAnnouncement a;
+  a.version = version;
+  a.root = tree.root();
+  a.tree_file = EncodeTreeFile(tree);
+  auto sig = Ed25519Sign(key, AnnouncementSignedBytes(version, a.root, a.tree_file));
+  if (!sig.ok()) return Error{sig.error()};
+  a.signature = std::move(sig).value();
+  return a;
+}
+
+Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, const Ed25519PublicKey& operator_key,
+                                              const std::optional<HeldMission>& held) {
+  if (!Ed25519Verify(operator_key, AnnouncementSignedBytes(a.version, a.root, a.tree_file), a.signature)) {
+    return Error{"signature is not the operator's (unsigned, wrongly signed, or altered in transit)"};
+  }
+  if (held) {
+    if (a.version < held->version) {
+      return Error{"version " + std::to_string(a.version) + " is older than the held version " +
+                   std::to_string(held->version)};
+    }
+    if (a.version == held->version) {
+      if (a.root == held->root) return AnnouncementVerdict{AnnouncementVerdict::Kind::kAlreadyHeld, nullptr};
+      return Error{"version " + std::to_string(a.version) + " is held with another root; a new mission needs a new version"};
+    }
+  }
+  auto tree = DecodeTreeFile(a.tree_file);
+  if (!tree.ok()) return Error{"tree: " + tree.error()};
+  if (!(tree->root() == a.root)) return Error{"tree does not hash to the announced root"};
+  return AnnouncementVerdict{AnnouncementVerdict::Kind::kNew, std::make_shared<const MissionTree>(std::move(tree).value())};
+}
+
+std::vector<uint8_t> EncodeAnnouncement(const MissionAnnouncement& a) {
+  std::vector<uint8_t> out(kFileMagic, kFileMagic + sizeof kFileMagic);
+  auto put64 = [&](uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  put64(a.version);
+  out.push_back(static_cast<uint8_t>(a.root.size()));
+  out.insert(out.end(), a.root.data(), a.root.data() + a.root.size());
+  out.push_back(static_cast<uint8_t>(a.signature.size()));
+  out.insert(out.end(), a.signature.begin(), a.signature.end());
+  put64(a.tree_file.size());
+  out.insert(out.end(), a.tree_file.begin(), a.tree_file.end());
+  return out;
+}
+
+Result<MissionAnnouncement> DecodeAnnouncement(std::span<const uint8_t> b) {
+  // Integrity is the signature's job: a damaged file fails CheckAnnouncement.
+  size_t pos = 0;
+  auto need = [&](size_t n) { return b.size() - pos >= n; };
+  auto get64 = [&] {
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= uint64_t{b[pos++]} << (8 * i);
+    return v;
+  };
+  if (!need(sizeof kFileMagic) || std::memcmp(b.data(), kFileMagic, sizeof kFileMagic) != 0) {
+    return Error{"not a swarmproof announcement file"};
+  }
+  pos = sizeof kFileMagic;
+  MissionAnnouncement a;
+  if (!need(9)) return Error{"announcement file is truncated"};
+  a.version = get64();
+  const size_t root_len = b[pos++];
+  if (root_len > kMaxDigestSize || !need(root_len + 1)) return Error{"announcement file is truncated or malformed"};
+  a.root = Digest(b.subspan(pos, root_len));
+  pos += root_len;
+  const size_t sig_len = b[pos++];
+  if (!need(sig_len + 8)) return Error{"announcement file is truncated"};
+  a.signature.assign(b.begin() + pos, b.begin() + pos + sig_len);
+  pos += sig_len;
+  const uint64_t tree_len = get64();
+  if (tree_len != b.size() - pos) return Error{"announcement file is truncated or padded"};
+  a.tree_file.assign(b.begin() + pos, b.end());
+  return a;
+}
+
+}  // namespace swarmproof

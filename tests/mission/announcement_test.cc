@@ -1,0 +1,112 @@
+#include "mission/announcement.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "mission/tree_file.h"
+
+namespace swarmproof {
+namespace {
+
+Ed25519PrivateKey Key(uint8_t seed) {
+  Ed25519PrivateKey k{};
+  for (size_t i = 0; i < k.size(); ++i) k[i] = static_cast<uint8_t>(seed * 31 + i);
+  return k;
+}
+
+MissionTree Tree(size_t n, const std::string& salt = "") {
+  Mission m;
+  for (size_t i = 0; i < n; ++i) m.operations.push_back({salt + std::to_string(i), "stop", std::nullopt});
+  return MissionTree::Encode(m);
+}
+
+TEST(Ed25519Test, Rfc8032TestVector1) {
+  // RFC 8032 section 7.1, TEST 1: empty message.
+  auto seed = FromHexString("9d61b19deffd5a60ba844af492ec2cc44449c5697b326919703bac031cae7f60");
+  Ed25519PrivateKey key{};
+  std::memcpy(key.data(), seed->data(), 32);
+  auto pub = Ed25519PublicKeyOf(key);
+  ASSERT_TRUE(pub.ok());
+  EXPECT_EQ(ToHex(*pub), "d75a980182b10ab7d54bfed3c964073a0ee172f3daa62325af021a68f707511a");
+  auto sig = Ed25519Sign(key, {});
+  ASSERT_TRUE(sig.ok());
+  EXPECT_EQ(ToHex(*sig),
+            "e5564300c360ac729086e2cc806e828a84877f1eb8e5d974d873e065224901555fb8821590a33bacc61e39701cf9b46bd25bf5f0595bbe"
+            "24655141438e7a100b");
+  EXPECT_TRUE(Ed25519Verify(*pub, {}, *sig));
+  const uint8_t one = 1;
+  EXPECT_FALSE(Ed25519Verify(*pub, {&one, 1}, *sig));
+}
+
+struct Fixture {
+  Ed25519PrivateKey key = Key(1);
+  Ed25519PublicKey pub = *Ed25519PublicKeyOf(Key(1));
+  MissionTree tree = Tree(10);
+  MissionAnnouncement ann = *SignAnnouncement(3, tree, key);
+};
+
+TEST(AnnouncementTest, AcceptsTheOperatorsSignedMission) {
+  Fixture f;
+  auto v = CheckAnnouncement(f.ann, f.pub, std::nullopt);
+  ASSERT_TRUE(v.ok()) << v.error();
+  EXPECT_EQ(v->kind, AnnouncementVerdict::Kind::kNew);
+  EXPECT_EQ(v->tree->root(), f.tree.root());
+  auto again = CheckAnnouncement(f.ann, f.pub, HeldMission{3, f.tree.root()});
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->kind, AnnouncementVerdict::Kind::kAlreadyHeld);
+  auto newer = CheckAnnouncement(*SignAnnouncement(4, Tree(5, "x"), f.key), f.pub, HeldMission{3, f.tree.root()});
+  ASSERT_TRUE(newer.ok()) << newer.error();
+  EXPECT_EQ(newer->kind, AnnouncementVerdict::Kind::kNew);
+}
+
+TEST(AnnouncementTest, RefusesEveryForgery) {
+  Fixture f;
+  auto refused = [&](MissionAnnouncement a, std::optional<HeldMission> held, const char* why) {
+    auto v = CheckAnnouncement(a, f.pub, held);
+    ASSERT_FALSE(v.ok()) << why;
+    EXPECT_EQ(v.error().find('\n'), std::string::npos);
+  };
+  MissionAnnouncement a = f.ann;
+  a.signature.clear();
+  refused(a, std::nullopt, "unsigned");
+  refused(*SignAnnouncement(3, f.tree, Key(2)), std::nullopt, "signed by another key");
+  for (size_t bit = 0; bit < 512; bit += 7) {
+    a = f.ann;
+    a.signature[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
+    refused(a, std::nullopt, "signature bit flipped");
+  }
+  a = f.ann;
+  a.version = 4;
+  refused(a, std::nullopt, "version raised after signing");
+  a = f.ann;
+  a.root.mutable_data()[0] ^= 1;
+  refused(a, std::nullopt, "root changed");
+  a = f.ann;
+  a.tree_file = EncodeTreeFile(Tree(10, "evil"));
+  refused(a, std::nullopt, "tree swapped");
+  refused(f.ann, HeldMission{5, f.tree.root()}, "older than held");
+  refused(*SignAnnouncement(3, Tree(4, "y"), f.key), HeldMission{3, f.tree.root()}, "same version, other root");
+  // Signed by the operator, but root and tree disagree.
+  MissionAnnouncement inconsistent;
+  inconsistent.version = 9;
+  inconsistent.root = Tree(3, "z").root();
+  inconsistent.tree_file = EncodeTreeFile(f.tree);
+  inconsistent.signature = *Ed25519Sign(f.key, AnnouncementSignedBytes(9, inconsistent.root, inconsistent.tree_file));
+  refused(inconsistent, std::nullopt, "tree does not hash to root");
+}
+
+TEST(AnnouncementTest, FileRoundTripsAndTruncationsAreRefused) {
+  Fixture f;
+  const auto bytes = EncodeAnnouncement(f.ann);
+  auto back = DecodeAnnouncement(bytes);
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_TRUE(CheckAnnouncement(*back, f.pub, std::nullopt).ok());
+  for (size_t len = 0; len < bytes.size(); ++len) {
+    auto r = DecodeAnnouncement(std::span<const uint8_t>(bytes.data(), len));
+    EXPECT_TRUE(!r.ok() || !CheckAnnouncement(*r, f.pub, std::nullopt).ok()) << len;
+  }
+}
+
+}  // namespace
+}  // namespace swarmproof
