@@ -23,3 +23,9 @@ target_sources(swarmproof_core PRIVATE
   crypto/ed25519.cc
   mission/announcement.cc
 )
+# The kinematic world: robots, walls, cells and tasks, stepped by its caller.
+target_sources(swarmproof_core PRIVATE
+  world/world_config.cc
+  world/world.cc
+)
+target_link_libraries(swarmproof_core PUBLIC Eigen3::Eigen)

@@ -23,3 +23,39 @@ add_test(NAME swarmctl_cli_test
 swarmproof_test(sync_sync_engine_test sync/sync_engine_test.cc)
 swarmproof_test(robot_mission_state_test robot/mission_state_test.cc)
 swarmproof_test(mission_announcement_test mission/announcement_test.cc)
+
+# The daemon's DDS layer: the codec in memory, and real DDS on loopback (each
+# test on its own domain id in 100..140, so they run in parallel).
+swarmproof_test(dds_codec_test daemon/dds_codec_test.cc)
+target_link_libraries(dds_codec_test PRIVATE swarmproof_dds)
+add_executable(dds_loopback_peer daemon/dds_loopback_peer.cc)
+target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)
+swarmproof_test(dds_loopback_test daemon/dds_loopback_test.cc)
+target_link_libraries(dds_loopback_test PRIVATE swarmproof_dds)
+target_compile_definitions(dds_loopback_test PRIVATE SWARMPROOF_DDS_LOOPBACK_PEER="$<TARGET_FILE:dds_loopback_peer>")
+add_dependencies(dds_loopback_test dds_loopback_peer)
+swarmproof_test(world_rng_test world/rng_test.cc)
+swarmproof_test(world_fixed_vector_test world/fixed_vector_test.cc)
+swarmproof_test(world_arena_test world/arena_test.cc)
+swarmproof_test(world_kinematics_test world/kinematics_test.cc)
+swarmproof_test(world_world_config_test world/world_config_test.cc)
+swarmproof_test(world_world_test world/world_test.cc)
+
+# Multi-process swarm tests: real swarmd processes over real DDS on loopback.
+# One ctest entry per test case, each on its own DDS domain ids, so they run
+# in parallel.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(swarm_cases
+  five_daemons_reach_n_through_proofs_alone
+  daemons_beyond_range_never_exchange_anything
+  sigkill_and_restart_keeps_every_operation
+  corrupt_state_file_is_reported_and_rebuilt_from_peers
+  unsigned_or_wrongly_signed_push_changes_nothing)
+set(swarm_domain 150)
+foreach(case IN LISTS swarm_cases)
+  add_test(NAME swarm_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/swarm_test.py
+                   $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions ${swarm_domain} SwarmTest.test_${case})
+  set_tests_properties(swarm_${case} PROPERTIES TIMEOUT 180)
+  math(EXPR swarm_domain "${swarm_domain} + 4")
+endforeach()

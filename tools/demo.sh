@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
-swarmctl=build/tools/swarmctl
+swarmctl=build/bin/swarmctl
 out=$(mktemp -d)
 echo "== encode missions/maze.json (16 walls) into the tree file robots receive"
 root=$($swarmctl mission encode missions/maze.json -o "$out/maze.tree")

@@ -81,6 +81,7 @@ void SyncEngine::Receive(const PeerMessage& message, uint64_t now_ms, const Posi
                          TreeHasher& hasher, SyncOutput* out) {
   const RobotId from = SenderOf(message);
   if (from == self_) return;  // our own sample echoed back by the transport
+  ++counters_.messages_received;
   const Position& there = PositionOf(message);
   if (!(Distance(here, there) <= config_.comm_range_m)) {
     Reject(Rejection::kOutOfRange, from, 0, "", out);

@@ -60,6 +60,7 @@ inline constexpr size_t kRejectionKinds = 8;
 std::string_view RejectionName(Rejection r);
 
 struct SyncCounters {
+  uint64_t messages_received = 0;  // from other robots, before any check
   uint64_t beacons_sent = 0;
   uint64_t queries_sent = 0;
   uint64_t queries_answered = 0;

@@ -13,6 +13,8 @@ int& ExitCode();
 
 void RegisterMissionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
+void RegisterKeyCommands(CLI::App& app);
+void RegisterSwarmCommands(CLI::App& app);
 
 }  // namespace swarmproof::swarmctl
 

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   swarmproof::swarmctl::RegisterMissionCommands(app);
   swarmproof::swarmctl::RegisterBenchCommands(app);
+  swarmproof::swarmctl::RegisterKeyCommands(app);
+  swarmproof::swarmctl::RegisterSwarmCommands(app);
   CLI11_PARSE(app, argc, argv);
   return swarmproof::swarmctl::ExitCode();
 }

@@ -1,0 +1,320 @@
+#include "swarmd/daemon.h"
+
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+namespace swarmproof {
+namespace {
+
+template <typename T>
+Result<T> Check(Result<T> r, const std::string& what) {
+  if (!r.ok()) return Error{what + ": " + r.error()};
+  return r;
+}
+
+std::string Short(const Digest& d) { return d.empty() ? "-" : d.hex().substr(0, 12); }
+
+MissionAnnouncement FromWire(const dds::MissionAnnouncement& w) {
+  return MissionAnnouncement{w.version, w.root, w.tree, w.signature};
+}
+
+dds::MissionAnnouncement ToWire(const MissionAnnouncement& a) {
+  return dds::MissionAnnouncement{a.version, a.root, a.tree_file, a.signature};
+}
+
+}  // namespace
+
+Daemon::Daemon(DaemonOptions options, dds::Domain domain, StateStore store)
+    : options_(std::move(options)),
+      domain_(std::move(domain)),
+      store_(std::move(store)),
+      robot_(options_.robot),
+      position_(options_.start_position),
+      cell_(CellOf(position_, options_.cell_size_m)),
+      start_(std::chrono::steady_clock::now()) {}
+
+Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
+  if (options.cell_size_m < options.robot.sync.comm_range_m) {
+    return Error{"cell size " + std::to_string(options.cell_size_m) + " m is smaller than the communication range " +
+                 std::to_string(options.robot.sync.comm_range_m) + " m: robots in range could miss each other"};
+  }
+  auto domain = dds::Domain::Create(options.domain, options.network);
+  if (!domain.ok()) return Error{"DDS domain " + std::to_string(options.domain) + ": " + domain.error()};
+  auto store = StateStore::Open(options.state_dir);
+  if (!store.ok()) return Error{store.error()};
+  std::unique_ptr<Daemon> d(new Daemon(std::move(options), std::move(domain).value(), std::move(store).value()));
+  if (auto s = d->Init(); !s.ok()) return Error{s.error()};
+  return d;
+}
+
+Status Daemon::Init() {
+  const auto& p = domain_.participant();
+  auto mk = [&](auto& slot, auto&& result, const char* what) -> Status {
+    if (!result.ok()) return Error{std::string(what) + ": " + result.error()};
+    slot.emplace(std::move(result).value());
+    return OkStatus();
+  };
+  Status s = OkStatus();
+#define SWARMD_TRY(expr) \
+  if (s = (expr); !s.ok()) return s
+  SWARMD_TRY(mk(beacon_topic_, dds::Topic<swarmproof_wire_Beacon>::Create(p), "beacon topic"));
+  SWARMD_TRY(mk(query_topic_, dds::Topic<swarmproof_wire_ProofQuery>::Create(p), "query topic"));
+  SWARMD_TRY(mk(reply_topic_, dds::Topic<swarmproof_wire_ProofReply>::Create(p), "reply topic"));
+  SWARMD_TRY(mk(mission_topic_, dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(p), "mission topic"));
+  SWARMD_TRY(mk(pose_topic_, dds::Topic<swarmproof_wire_Pose>::Create(p), "pose topic"));
+  SWARMD_TRY(mk(sensor_topic_, dds::Topic<swarmproof_wire_SensorEvent>::Create(p), "sensor topic"));
+  SWARMD_TRY(mk(status_topic_, dds::Topic<swarmproof_wire_RobotStatus>::Create(p), "status topic"));
+
+  const std::vector<std::string> own = {dds::CellPartition(cell_.x, cell_.y)};
+  const std::vector<std::string> around = dds::NeighbourhoodPartitions(cell_.x, cell_.y);
+  const std::vector<std::string> mine = {dds::RobotPartition(options_.id)};
+  using dds::Qos;
+  SWARMD_TRY(mk(beacon_writer_, dds::Writer<swarmproof_wire_Beacon>::Create(*beacon_topic_, own, Qos::BestEffortLatest()), "beacon writer"));
+  SWARMD_TRY(mk(query_writer_, dds::Writer<swarmproof_wire_ProofQuery>::Create(*query_topic_, own, Qos::Reliable(64)), "query writer"));
+  SWARMD_TRY(mk(reply_writer_, dds::Writer<swarmproof_wire_ProofReply>::Create(*reply_topic_, own, Qos::Reliable(256)), "reply writer"));
+  SWARMD_TRY(mk(mission_writer_, dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(*mission_topic_, {dds::kMissionPartition}, Qos::ReliableTransientLocal()), "mission writer"));
+  SWARMD_TRY(mk(status_writer_, dds::Writer<swarmproof_wire_RobotStatus>::Create(*status_topic_, {dds::kStatusPartition}, Qos::BestEffortLatest()), "status writer"));
+  SWARMD_TRY(mk(beacon_reader_, dds::Reader<swarmproof_wire_Beacon>::Create(*beacon_topic_, around, Qos::BestEffortLatest()), "beacon reader"));
+  SWARMD_TRY(mk(query_reader_, dds::Reader<swarmproof_wire_ProofQuery>::Create(*query_topic_, around, Qos::Reliable(64)), "query reader"));
+  SWARMD_TRY(mk(reply_reader_, dds::Reader<swarmproof_wire_ProofReply>::Create(*reply_topic_, around, Qos::Reliable(256)), "reply reader"));
+  SWARMD_TRY(mk(mission_reader_, dds::Reader<swarmproof_wire_MissionAnnouncement>::Create(*mission_topic_, {dds::kMissionPartition}, Qos::ReliableTransientLocal()), "mission reader"));
+  SWARMD_TRY(mk(pose_reader_, dds::Reader<swarmproof_wire_Pose>::Create(*pose_topic_, mine, Qos::BestEffortLatest()), "pose reader"));
+  SWARMD_TRY(mk(sensor_reader_, dds::Reader<swarmproof_wire_SensorEvent>::Create(*sensor_topic_, mine, Qos::Reliable(256)), "sensor reader"));
+  SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
+  SWARMD_TRY(waitset_->Attach(*beacon_reader_));
+  SWARMD_TRY(waitset_->Attach(*query_reader_));
+  SWARMD_TRY(waitset_->Attach(*reply_reader_));
+  SWARMD_TRY(waitset_->Attach(*mission_reader_));
+  SWARMD_TRY(waitset_->Attach(*pose_reader_));
+  SWARMD_TRY(waitset_->Attach(*sensor_reader_));
+#undef SWARMD_TRY
+  Restore();
+  return OkStatus();
+}
+
+void Daemon::Restore() {
+  auto ann = store_.LoadAnnouncement();
+  if (!ann.ok()) {
+    spdlog::error("{}; starting without a mission", ann.error());
+    return;
+  }
+  if (!ann->has_value()) {
+    spdlog::info("no mission held yet; waiting for the operator's announcement");
+    return;
+  }
+  auto verdict = CheckAnnouncement(**ann, options_.operator_key, std::nullopt);
+  if (!verdict.ok()) {
+    spdlog::error("held announcement refused on restart: {}; starting without a mission", verdict.error());
+    store_.Quarantine("mission.ann");
+    return;
+  }
+  std::optional<MissionState> state;
+  auto loaded = store_.LoadState(verdict->tree);
+  if (!loaded.ok()) {
+    spdlog::error("{}; starting the mission clean, peers will prove what was lost", loaded.error());
+  } else if (loaded->has_value()) {
+    state = std::move(**loaded);
+  }
+  held_ = **ann;
+  robot_.SetMission(verdict->tree, std::move(state));
+  spdlog::info("resumed mission {} version {}: i = {}/{}", Short(held_->root), held_->version, robot_.state().index(),
+               robot_.state().size());
+  if (auto s = dds::EncodeAndWrite(*mission_writer_, ToWire(*held_)); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+}
+
+uint64_t Daemon::NowMs() const {
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start_).count());
+}
+
+void Daemon::Stop() {
+  stop_ = true;
+  if (waitset_) (void)waitset_->Wake();
+}
+
+int Daemon::Run() {
+  spdlog::info("swarmd robot {} on DDS domain {} ({}), at ({:.2f}, {:.2f}), C_range {} m", options_.id, options_.domain,
+               options_.network.interface, position_.x, position_.y, options_.robot.sync.comm_range_m);
+  uint64_t next_tick = 0;
+  while (!stop_) {
+    const uint64_t now = NowMs();
+    const uint64_t wait = next_tick > now ? next_tick - now : 0;
+    auto woke = waitset_->Wait(std::chrono::milliseconds(wait));
+    if (!woke.ok()) spdlog::warn("wait: {}", woke.error());
+    if (stop_) break;
+    const uint64_t t = NowMs();
+    Iterate(t);
+    if (t >= next_tick) next_tick = t + options_.tick_ms;
+  }
+  spdlog::info("stopping");
+  return 0;
+}
+
+void Daemon::AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree) {
+  if (auto s = store_.SaveAnnouncement(a); !s.ok()) spdlog::error("cannot persist the announcement: {}", s.error());
+  held_ = a;
+  robot_.SetMission(tree);
+  if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
+  spdlog::info("accepted mission {} version {} ({} operations, {})", Short(a.root), a.version, tree->size(),
+               TreeSchemeName(tree->scheme()));
+  // Every robot holding the mission republishes it, so late joiners get it
+  // while any robot lives, not only while the operator's tool does.
+  if (auto s = dds::EncodeAndWrite(*mission_writer_, ToWire(a)); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+}
+
+void Daemon::TakeAnnouncements() {
+  auto batch = dds::TakeDecoded(*mission_reader_, 4);
+  if (!batch.ok()) {
+    spdlog::warn("{}", batch.error());
+    return;
+  }
+  if (batch->refused > 0) {
+    garbled_ += batch->refused;
+    spdlog::warn("refused {} garbled mission announcement(s): {}", batch->refused, batch->last_refusal);
+  }
+  for (const auto& w : batch->messages) {
+    const MissionAnnouncement a = FromWire(w);
+    std::optional<HeldMission> held;
+    if (held_) held = HeldMission{held_->version, held_->root};
+    auto verdict = CheckAnnouncement(a, options_.operator_key, held);
+    if (!verdict.ok()) {
+      spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
+      continue;
+    }
+    if (verdict->kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
+    AcceptMission(a, verdict->tree);
+  }
+}
+
+void Daemon::TakeInputs(RobotInput* in) {
+  auto warn_refused = [this](size_t refused, const std::string& why, const char* what) {
+    if (refused == 0) return;
+    garbled_ += refused;
+    spdlog::warn("dropped {} garbled {} sample(s): {}", refused, what, why);
+  };
+  if (auto poses = dds::TakeDecoded(*pose_reader_, 16); poses.ok()) {
+    warn_refused(poses->refused, poses->last_refusal, "pose");
+    for (const auto& p : poses->messages) {
+      if (p.robot == options_.id) MoveTo(p.position);
+    }
+  }
+  in->position = position_;
+  if (auto events = dds::TakeDecoded(*sensor_reader_, 256); events.ok()) {
+    warn_refused(events->refused, events->last_refusal, "sensor event");
+    for (auto& e : events->messages) {
+      if (e.robot == options_.id) in->sensed.push_back(std::move(e.sensor));
+    }
+  }
+  if (auto b = dds::TakeDecoded(*beacon_reader_, 256); b.ok()) {
+    warn_refused(b->refused, b->last_refusal, "beacon");
+    for (auto& m : b->messages) in->received.emplace_back(std::move(m));
+  }
+  if (auto q = dds::TakeDecoded(*query_reader_, 256); q.ok()) {
+    warn_refused(q->refused, q->last_refusal, "query");
+    for (auto& m : q->messages) in->received.emplace_back(std::move(m));
+  }
+  if (auto r = dds::TakeDecoded(*reply_reader_, 1024); r.ok()) {
+    warn_refused(r->refused, r->last_refusal, "proof reply");
+    for (auto& m : r->messages) in->received.emplace_back(std::move(m));
+  }
+}
+
+void Daemon::MoveTo(const Position& p) {
+  position_ = p;
+  const Cell c = CellOf(p, options_.cell_size_m);
+  if (c == cell_) return;
+  cell_ = c;
+  // Cyclone 0.10 cannot change partitions in place: the wrappers recreate.
+  const std::vector<std::string> own = {dds::CellPartition(c.x, c.y)};
+  const std::vector<std::string> around = dds::NeighbourhoodPartitions(c.x, c.y);
+  for (Status s : {beacon_writer_->Repartition(own), query_writer_->Repartition(own), reply_writer_->Repartition(own),
+                   beacon_reader_->Repartition(around), query_reader_->Repartition(around),
+                   reply_reader_->Repartition(around)}) {
+    if (!s.ok()) spdlog::warn("moving to cell ({}, {}): {}", c.x, c.y, s.error());
+  }
+  spdlog::debug("moved to cell ({}, {})", c.x, c.y);
+}
+
+void Daemon::Iterate(uint64_t now_ms) {
+  TakeAnnouncements();
+  RobotInput in;
+  in.now_ms = now_ms;
+  TakeInputs(&in);
+  if (!robot_.has_mission()) {
+    if (now_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+    return;
+  }
+  RobotOutput out;
+  robot_.Step(in, &out);
+  if (out.state_changed) {
+    if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
+  }
+  LogEvents(out);
+  Publish(out);
+  if (out.state_changed || now_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+}
+
+void Daemon::LogEvents(const RobotOutput& out) {
+  const auto& st = robot_.state();
+  for (uint64_t k : out.performed) spdlog::info("performed operation {} (i = {}/{})", k, k + 1, st.size());
+  for (const SyncEvent& e : out.sync.events) {
+    switch (e.kind) {
+      case SyncEvent::Kind::kLearned:
+        spdlog::info("proof of operation {} from robot {} accepted (i = {}/{})", e.index, e.peer, e.index + 1, st.size());
+        break;
+      case SyncEvent::Kind::kRejected:
+        if (e.reason == Rejection::kOutOfRange || e.reason == Rejection::kForeignMission) {
+          spdlog::trace("message from robot {} dropped: {}", e.peer, RejectionName(e.reason));
+        } else {
+          spdlog::warn("message from robot {} rejected: {}{}{}", e.peer, RejectionName(e.reason),
+                       e.detail.empty() ? "" : ": ", e.detail);
+        }
+        break;
+      case SyncEvent::Kind::kQuerySent:
+        spdlog::debug("asked robot {} for {}", e.peer, e.detail);
+        break;
+      case SyncEvent::Kind::kQueryAnswered:
+        spdlog::debug("answered robot {} from operation {}: {}", e.peer, e.index, e.detail);
+        break;
+      case SyncEvent::Kind::kPeerSuspended:
+        spdlog::warn("ignoring robot {} for a while: {}", e.peer, e.detail);
+        break;
+    }
+  }
+}
+
+void Daemon::Publish(const RobotOutput& out) {
+  for (const PeerMessage& m : out.sync.messages) {
+    Status s = OkStatus();
+    if (const auto* b = std::get_if<Beacon>(&m)) s = dds::EncodeAndWrite(*beacon_writer_, *b);
+    else if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::EncodeAndWrite(*query_writer_, *q);
+    else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::EncodeAndWrite(*reply_writer_, *r);
+    if (!s.ok()) spdlog::warn("cannot send: {}", s.error());
+  }
+}
+
+void Daemon::PublishStatus() {
+  last_status_ms_ = NowMs();
+  dds::StatusReport r;
+  r.robot = options_.id;
+  r.position = position_;
+  if (robot_.has_mission()) {
+    const auto& st = robot_.state();
+    const auto& c = robot_.counters();
+    r.mission_version = held_ ? held_->version : 0;
+    r.root = st.tree().root();
+    r.index = st.index();
+    r.size = st.size();
+    r.proofs_sent = c.proofs_sent;
+    r.proofs_received = c.proofs_accepted;
+    r.proofs_rejected = c.proofs_rejected;
+    r.paper_bytes_sent = c.paper_bytes_sent;
+    r.bytes_sent = c.wire_bytes_sent;
+    r.operations_performed = st.performed();
+    r.messages_received = c.messages_received;
+  }
+  if (auto s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
+}
+
+}  // namespace swarmproof

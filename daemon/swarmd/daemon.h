@@ -1,0 +1,102 @@
+// Daemon: swarmd's shell around one Robot. It moves data between the core
+// (robot/robot.h) and the outside: DDS topics in, DDS topics out, the state
+// directory on disk, the log. It decides nothing about the mission itself.
+//
+// Each iteration: take the announcements, poses, sensor events and peer
+// messages that arrived; step the Robot; persist its state if it changed
+// (before anything is sent, so nothing the swarm heard of is lost in a
+// crash); log what happened; publish the Robot's messages in the partition
+// of the robot's current cell; now and then publish a RobotStatus.
+//
+// Thread-safety: one thread runs the daemon; Stop() may be called from a
+// signal handler's thread.
+#ifndef SWARMPROOF_DAEMON_SWARMD_DAEMON_H_
+#define SWARMPROOF_DAEMON_SWARMD_DAEMON_H_
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "crypto/ed25519.h"
+#include "daemon/dds/codec.h"
+#include "daemon/dds/dds.h"
+#include "robot/robot.h"
+#include "swarmd/state_store.h"
+#include "sync/cells.h"
+
+namespace swarmproof {
+
+struct DaemonOptions {
+  RobotId id = 0;
+  uint32_t domain = 0;
+  dds::NetworkConfig network;
+  Ed25519PublicKey operator_key{};
+  std::string state_dir;
+  Position start_position;
+  double cell_size_m = 1.0;  // REQUIRES: >= sync.comm_range_m
+  uint64_t tick_ms = 100;
+  uint64_t status_ms = 500;
+  RobotConfig robot;
+};
+
+class Daemon {
+ public:
+  static Result<std::unique_ptr<Daemon>> Create(DaemonOptions options);
+
+  // Runs until Stop(). Returns the process exit code.
+  int Run();
+  void Stop();
+
+ private:
+  explicit Daemon(DaemonOptions options, dds::Domain domain, StateStore store);
+  Status Init();
+  void Restore();
+  void Iterate(uint64_t now_ms);
+  void TakeAnnouncements();
+  void TakeInputs(RobotInput* in);
+  void MoveTo(const Position& p);
+  void Publish(const RobotOutput& out);
+  void LogEvents(const RobotOutput& out);
+  void PublishStatus();
+  void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
+  uint64_t NowMs() const;
+
+  DaemonOptions options_;
+  dds::Domain domain_;
+  StateStore store_;
+  Robot robot_;
+  std::optional<MissionAnnouncement> held_;
+  Position position_;
+  Cell cell_;
+  std::atomic<bool> stop_{false};
+  std::chrono::steady_clock::time_point start_;
+  uint64_t last_status_ms_ = 0;
+  uint64_t garbled_ = 0;
+
+  // Declared after domain_ so that they are destroyed before it.
+  std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;
+  std::optional<dds::Topic<swarmproof_wire_ProofQuery>> query_topic_;
+  std::optional<dds::Topic<swarmproof_wire_ProofReply>> reply_topic_;
+  std::optional<dds::Topic<swarmproof_wire_MissionAnnouncement>> mission_topic_;
+  std::optional<dds::Topic<swarmproof_wire_Pose>> pose_topic_;
+  std::optional<dds::Topic<swarmproof_wire_SensorEvent>> sensor_topic_;
+  std::optional<dds::Topic<swarmproof_wire_RobotStatus>> status_topic_;
+  std::optional<dds::Writer<swarmproof_wire_Beacon>> beacon_writer_;
+  std::optional<dds::Writer<swarmproof_wire_ProofQuery>> query_writer_;
+  std::optional<dds::Writer<swarmproof_wire_ProofReply>> reply_writer_;
+  std::optional<dds::Writer<swarmproof_wire_MissionAnnouncement>> mission_writer_;
+  std::optional<dds::Writer<swarmproof_wire_RobotStatus>> status_writer_;
+  std::optional<dds::Reader<swarmproof_wire_Beacon>> beacon_reader_;
+  std::optional<dds::Reader<swarmproof_wire_ProofQuery>> query_reader_;
+  std::optional<dds::Reader<swarmproof_wire_ProofReply>> reply_reader_;
+  std::optional<dds::Reader<swarmproof_wire_MissionAnnouncement>> mission_reader_;
+  std::optional<dds::Reader<swarmproof_wire_Pose>> pose_reader_;
+  std::optional<dds::Reader<swarmproof_wire_SensorEvent>> sensor_reader_;
+  std::optional<dds::WaitSet> waitset_;
+};
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_DAEMON_SWARMD_DAEMON_H_

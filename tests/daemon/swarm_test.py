@@ -1,0 +1,117 @@
+"""Multi-process tests of swarmd over real Cyclone DDS on loopback.
+
+Usage: swarm_test.py BIN_DIR MISSIONS_DIR BASE_DOMAIN
+"""
+import json
+import os
+import sys
+import time
+import unittest
+
+from swarm_harness import Swarm
+
+BIN_DIR, MISSIONS_DIR, BASE_DOMAIN = sys.argv[1], sys.argv[2], int(sys.argv[3])
+del sys.argv[1:4]
+
+with open(os.path.join(MISSIONS_DIR, "maze.json")) as f:
+    MAZE_READINGS = ["(%d,%d)" % (x, y) for x, y in json.load(f)["maze"]["order"]]
+N = len(MAZE_READINGS)
+
+
+class SwarmTest(unittest.TestCase):
+    domain_offset = 0
+
+    def setUp(self):
+        SwarmTest.domain_offset += 1
+        self.swarm = Swarm(BIN_DIR, MISSIONS_DIR, BASE_DOMAIN + SwarmTest.domain_offset)
+        self.tree = self.swarm.encode("maze.json")
+        self.root = self.swarm.swarmctl(["mission", "show", self.tree, "--json"]).stdout
+        self.root = json.loads(self.root)["root"]
+
+    def tearDown(self):
+        self.swarm.close()
+
+    def has_mission(self, robots):
+        return lambda st: all(r in st and st[r]["root"] == self.root for r in robots)
+
+    def test_five_daemons_reach_n_through_proofs_alone(self):
+        robots = [1, 2, 3, 4, 5]
+        for k, r in enumerate(robots):
+            self.swarm.start(r, 0.2 + 0.15 * k, 0.3)  # all within C_range of each other
+        self.assertEqual(self.swarm.push(self.tree).returncode, 0)
+        self.swarm.wait_until(self.has_mission(robots), what="all robots hold the mission")
+        for reading in MAZE_READINGS:
+            self.swarm.inject_sensor(1, reading)
+        st = self.swarm.wait_until(lambda s: all(s[r]["index"] == N for r in robots), what="all robots at i = n")
+        self.assertEqual(st[1]["operations_performed"], N)
+        for r in robots[1:]:
+            self.assertEqual(st[r]["operations_performed"], 0, "robot %d learned everything from proofs" % r)
+            self.assertGreaterEqual(st[r]["proofs_received"], N)
+            self.assertEqual(st[r]["proofs_rejected"], 0)
+
+    def test_daemons_beyond_range_never_exchange_anything(self):
+        self.swarm.start(1, 0.25, 0.25)
+        self.swarm.start(2, 2.25, 2.25)  # 2.8 m away, C_range = 1 m, cells of 1 m
+        self.swarm.push(self.tree)
+        self.swarm.wait_until(self.has_mission([1, 2]), what="both robots hold the mission")
+        for reading in MAZE_READINGS[:5]:
+            self.swarm.inject_sensor(1, reading)
+        self.swarm.wait_until(lambda s: s[1]["index"] == 5, what="robot 1 completes 5")
+        time.sleep(3)  # several beacon periods
+        st = self.swarm.status()
+        self.assertEqual(st[2]["index"], 0)
+        self.assertEqual(st[2]["messages_received"], 0, "robot 2 heard nothing of robot 1")
+        self.assertEqual(st[1]["messages_received"], 0, "robot 1 heard nothing of robot 2")
+
+    def test_sigkill_and_restart_keeps_every_operation(self):
+        self.swarm.start(1, 0.3, 0.3)
+        self.swarm.start(2, 0.5, 0.3)
+        self.swarm.push(self.tree)
+        self.swarm.wait_until(self.has_mission([1, 2]), what="both robots hold the mission")
+        for reading in MAZE_READINGS[:7]:
+            self.swarm.inject_sensor(1, reading)
+        self.swarm.wait_until(lambda s: s[2]["index"] == 7, what="robot 2 learns 7")
+        self.swarm.kill(2)
+        self.swarm.kill(1)  # nobody left who could resync robot 2
+        self.swarm.start(2, 0.5, 0.3)
+        st = self.swarm.wait_until(lambda s: 2 in s, what="robot 2 back")
+        self.assertEqual(st[2]["index"], 7)
+        self.assertEqual(st[2]["root"], self.root)
+
+    def test_corrupt_state_file_is_reported_and_rebuilt_from_peers(self):
+        self.swarm.start(1, 0.3, 0.3)
+        self.swarm.start(2, 0.5, 0.3)
+        self.swarm.push(self.tree)
+        self.swarm.wait_until(self.has_mission([1, 2]), what="both robots hold the mission")
+        for reading in MAZE_READINGS[:4]:
+            self.swarm.inject_sensor(1, reading)
+        self.swarm.wait_until(lambda s: s[2]["index"] == 4, what="robot 2 learns 4")
+        self.swarm.kill(2)
+        state = self.swarm.path("state-2", "state.bin")
+        with open(state, "r+b") as f:
+            f.truncate(os.path.getsize(state) - 10)
+        self.swarm.start(2, 0.5, 0.3)
+        self.swarm.wait_until(lambda s: 2 in s and s[2]["index"] == 4, what="robot 2 resynced from robot 1")
+        self.assertIn("checksum", self.swarm.log(2))
+
+    def test_unsigned_or_wrongly_signed_push_changes_nothing(self):
+        self.swarm.start(1, 0.3, 0.3)
+        self.swarm.push(self.tree, key="intruder")
+        self.swarm.push(self.tree, extra=["--unsigned"])
+        time.sleep(2)
+        st = self.swarm.wait_until(lambda s: 1 in s, what="robot 1 reports")
+        self.assertEqual(st[1]["size"], 0, "no mission accepted")
+        log = self.swarm.log(1)
+        self.assertIn("signature is not the operator's", log)
+        # The operator's own push still works afterwards, and an older version is refused.
+        self.swarm.push(self.tree, version=2)
+        self.swarm.wait_until(self.has_mission([1]), what="robot 1 accepts the signed mission")
+        other = self.swarm.encode("foraging-4.json", "other")
+        self.swarm.push(other, version=1)
+        time.sleep(2)
+        self.assertEqual(self.swarm.status()[1]["root"], self.root)
+        self.assertIn("older than the held version", self.swarm.log(1))
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)

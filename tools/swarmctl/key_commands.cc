@@ -1,0 +1,58 @@
+// swarmctl keygen: the operator's Ed25519 key pair, which signs mission
+// announcements; swarmd is started with the public half.
+#include <iostream>
+#include <fstream>
+#include <memory>
+
+#include "common/keys.h"
+#include "swarmctl/commands.h"
+#include "swarmctl/mission_io.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+struct KeygenOptions {
+  std::string out = "operator";
+  bool force = false;
+};
+
+int RunKeygen(const KeygenOptions& o) {
+  const std::string priv = o.out + ".key", pub = o.out + ".pub";
+  if (!o.force && (std::ifstream(priv).good() || std::ifstream(pub).good())) {
+    PrintError(priv + " or " + pub + " exists; pass --force to replace them");
+    return 1;
+  }
+  auto key = GenerateEd25519Key();
+  if (!key.ok()) {
+    PrintError(key.error());
+    return 1;
+  }
+  auto public_key = Ed25519PublicKeyOf(*key);
+  if (!public_key.ok()) {
+    PrintError(public_key.error());
+    return 1;
+  }
+  if (auto s = WritePrivateKeyPem(priv, *key); !s.ok()) {
+    PrintError(priv + ": " + s.error());
+    return 1;
+  }
+  if (auto s = WritePublicKeyPem(pub, *public_key); !s.ok()) {
+    PrintError(pub + ": " + s.error());
+    return 1;
+  }
+  std::cout << "wrote " << priv << " (private, keep it; signs announcements) and " << pub
+            << " (public, give it to every swarmd with --operator-key)\n";
+  return 0;
+}
+
+}  // namespace
+
+void RegisterKeyCommands(CLI::App& app) {
+  auto o = std::make_shared<KeygenOptions>();
+  CLI::App* keygen = app.add_subcommand("keygen", "Make the operator's Ed25519 key pair (NAME.key and NAME.pub)");
+  keygen->add_option("-o,--output", o->out, "Path prefix of the two files (default: operator)");
+  keygen->add_flag("--force", o->force, "Replace existing files");
+  keygen->callback([o] { ExitCode() = RunKeygen(*o); });
+}
+
+}  // namespace swarmproof::swarmctl

@@ -1,0 +1,334 @@
+// swarmctl push | status | inject: the operator's commands that talk to a
+// live swarm over DDS (pinned to loopback unless --interface says otherwise).
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/file_io.h"
+#include "common/keys.h"
+#include "daemon/dds/codec.h"
+#include "daemon/dds/dds.h"
+#include "mission/announcement.h"
+#include "mission/tree_file.h"
+#include "swarmctl/commands.h"
+#include "swarmctl/mission_io.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+struct NetworkOptions {
+  uint32_t domain = 0;
+  std::string interface = "lo";
+  bool multicast = false;
+  std::vector<std::string> peers;
+
+  void Add(CLI::App* cmd) {
+    cmd->add_option("--domain", domain, "DDS domain id of the swarm, 0..232")->required();
+    cmd->add_option("--interface", interface, "Network interface for DDS (default lo)");
+    cmd->add_flag("--multicast", multicast, "Multicast discovery on --interface (real LANs only)");
+    cmd->add_option("--peer", peers, "Unicast discovery address (repeat)");
+  }
+  Result<dds::Domain> Open() const {
+    dds::NetworkConfig c;
+    c.interface = interface;
+    c.multicast = multicast;
+    if (!peers.empty()) c.peers = peers;
+    else if (multicast) c.peers.clear();
+    auto d = dds::Domain::Create(domain, c);
+    if (!d.ok()) return Error{"DDS domain " + std::to_string(domain) + ": " + d.error()};
+    return d;
+  }
+};
+
+// ---- push ----
+
+struct PushOptions {
+  NetworkOptions net;
+  std::string tree_path;
+  std::string key_path;
+  uint64_t version = 1;
+  bool unsigned_push = false;
+  uint32_t wait_robots = 0;
+  int timeout_ms = 10000;
+  int linger_ms = 3000;
+};
+
+int RunPush(const PushOptions& o) {
+  auto loaded = LoadTreeOrMission(o.tree_path);
+  if (!loaded.ok()) {
+    PrintError(loaded.error());
+    return 1;
+  }
+  MissionAnnouncement a;
+  if (o.unsigned_push) {
+    std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
+    a.version = o.version;
+    a.root = loaded->tree.root();
+    a.tree_file = EncodeTreeFile(loaded->tree);
+  } else {
+    if (o.key_path.empty()) {
+      PrintError("--key is required (or --unsigned, to test that robots refuse unsigned pushes)");
+      return 1;
+    }
+    auto key = ReadPrivateKeyPem(o.key_path);
+    if (!key.ok()) {
+      PrintError(key.error());
+      return 1;
+    }
+    auto signed_a = SignAnnouncement(o.version, loaded->tree, *key);
+    if (!signed_a.ok()) {
+      PrintError(signed_a.error());
+      return 1;
+    }
+    a = std::move(signed_a).value();
+  }
+  auto domain = o.net.Open();
+  if (!domain.ok()) {
+    PrintError(domain.error());
+    return 1;
+  }
+  auto topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
+  if (!topic.ok()) {
+    PrintError(topic.error());
+    return 1;
+  }
+  auto writer = dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(*topic, {dds::kMissionPartition},
+                                                                          dds::Qos::ReliableTransientLocal());
+  if (!writer.ok()) {
+    PrintError(writer.error());
+    return 1;
+  }
+  if (o.wait_robots > 0 && !dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms))) {
+    PrintError("fewer than " + std::to_string(o.wait_robots) + " robots listened within " +
+               std::to_string(o.timeout_ms) + " ms");
+    return 1;
+  }
+  const dds::MissionAnnouncement wire{a.version, a.root, a.tree_file, a.signature};
+  if (auto s = dds::EncodeAndWrite(*writer, wire); !s.ok()) {
+    PrintError("cannot publish: " + s.error());
+    return 1;
+  }
+  // Transient-local: robots that join while we linger get it too; robots
+  // that accepted it republish it themselves.
+  std::this_thread::sleep_for(milliseconds(o.linger_ms));
+  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
+  const uint32_t matched = writer->MatchedCount().ok() ? *writer->MatchedCount() : 0;
+  std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
+            << " operations) to " << matched << " robot(s) listening\n";
+  return 0;
+}
+
+// ---- status ----
+
+struct StatusOptions {
+  NetworkOptions net;
+  bool once = false;
+  bool json = false;
+  int listen_ms = 1500;
+};
+
+struct Heard {
+  dds::StatusReport report;
+  Clock::time_point at;
+};
+
+nlohmann::json RowJson(const Heard& h, Clock::time_point now) {
+  const auto& r = h.report;
+  return {{"robot", r.robot},
+          {"root", r.root.empty() ? "" : r.root.hex()},
+          {"mission_version", r.mission_version},
+          {"index", r.index},
+          {"size", r.size},
+          {"x", r.position.x},
+          {"y", r.position.y},
+          {"proofs_sent", r.proofs_sent},
+          {"proofs_received", r.proofs_received},
+          {"proofs_rejected", r.proofs_rejected},
+          {"paper_bytes_sent", r.paper_bytes_sent},
+          {"bytes_sent", r.bytes_sent},
+          {"operations_performed", r.operations_performed},
+          {"messages_received", r.messages_received},
+          {"last_heard_ms", std::chrono::duration_cast<milliseconds>(now - h.at).count()}};
+}
+
+void PrintTable(const std::map<RobotId, Heard>& robots, Clock::time_point now) {
+  std::printf("%6s %-14s %9s %15s %6s %6s %6s %9s\n", "robot", "mission", "i/n", "position", "sent", "recv", "rej",
+              "heard");
+  for (const auto& [id, h] : robots) {
+    const auto& r = h.report;
+    char pos[32], progress[32];
+    std::snprintf(pos, sizeof pos, "(%.2f, %.2f)", r.position.x, r.position.y);
+    std::snprintf(progress, sizeof progress, "%llu/%llu", static_cast<unsigned long long>(r.index),
+                  static_cast<unsigned long long>(r.size));
+    std::printf("%6u %-14s %9s %15s %6llu %6llu %6llu %7.1fs\n", id,
+                r.root.empty() ? "(none)" : r.root.hex().substr(0, 12).c_str(), progress, pos,
+                static_cast<unsigned long long>(r.proofs_sent), static_cast<unsigned long long>(r.proofs_received),
+                static_cast<unsigned long long>(r.proofs_rejected),
+                std::chrono::duration<double>(now - h.at).count());
+  }
+  if (robots.empty()) std::printf("(no robot heard yet)\n");
+}
+
+int RunStatus(const StatusOptions& o) {
+  auto domain = o.net.Open();
+  if (!domain.ok()) {
+    PrintError(domain.error());
+    return 1;
+  }
+  auto topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
+  if (!topic.ok()) {
+    PrintError(topic.error());
+    return 1;
+  }
+  auto reader =
+      dds::Reader<swarmproof_wire_RobotStatus>::Create(*topic, {dds::kStatusPartition}, dds::Qos::BestEffortLatest());
+  if (!reader.ok()) {
+    PrintError(reader.error());
+    return 1;
+  }
+  std::map<RobotId, Heard> robots;
+  size_t garbled = 0;
+  auto poll_for = [&](milliseconds span) {
+    const auto end = Clock::now() + span;
+    while (Clock::now() < end) {
+      if (auto batch = dds::TakeDecoded(*reader, 256); batch.ok()) {
+        garbled += batch->refused;
+        for (const auto& r : batch->messages) robots[r.robot] = {r, Clock::now()};
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+  };
+  if (o.once) {
+    poll_for(milliseconds(o.listen_ms));
+    const auto now = Clock::now();
+    if (o.json) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
+      std::cout << nlohmann::json{{"robots", rows}, {"garbled", garbled}}.dump(2) << "\n";
+    } else {
+      PrintTable(robots, now);
+    }
+    return 0;
+  }
+  for (;;) {
+    poll_for(milliseconds(1000));
+    const auto now = Clock::now();
+    if (o.json) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
+      std::cout << nlohmann::json{{"robots", rows}}.dump() << std::endl;
+    } else {
+      std::printf("\033[H\033[2J");  // clear the terminal, then redraw
+      std::printf("swarm on DDS domain %u, %zu robot(s); Ctrl-C to quit\n", o.net.domain, robots.size());
+      PrintTable(robots, now);
+      std::fflush(stdout);
+    }
+  }
+}
+
+// ---- inject ----
+
+struct InjectOptions {
+  NetworkOptions net;
+  RobotId robot = 0;
+  std::vector<std::string> readings;
+  double x = 0, y = 0, theta = 0;
+  int timeout_ms = 10000;
+};
+
+template <typename Wire, typename Message>
+int InjectAll(const InjectOptions& o, const std::vector<Message>& messages, dds::Qos qos) {
+  auto domain = o.net.Open();
+  if (!domain.ok()) {
+    PrintError(domain.error());
+    return 1;
+  }
+  auto topic = dds::Topic<Wire>::Create(domain->participant());
+  if (!topic.ok()) {
+    PrintError(topic.error());
+    return 1;
+  }
+  auto writer = dds::Writer<Wire>::Create(*topic, {dds::RobotPartition(o.robot)}, qos);
+  if (!writer.ok()) {
+    PrintError(writer.error());
+    return 1;
+  }
+  // A sample written before the robot's reader matches may be lost.
+  if (!dds::WaitForMatched(*writer, 1, milliseconds(o.timeout_ms))) {
+    PrintError("robot " + std::to_string(o.robot) + " is not listening on domain " + std::to_string(o.net.domain));
+    return 1;
+  }
+  for (const Message& m : messages) {
+    if (auto s = dds::EncodeAndWrite(*writer, m); !s.ok()) {
+      PrintError(s.error());
+      return 1;
+    }
+  }
+  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSwarmCommands(CLI::App& app) {
+  auto po = std::make_shared<PushOptions>();
+  CLI::App* push = app.add_subcommand(
+      "push", "Sign a mission and announce it to the swarm (robots accept only the operator's signature)");
+  push->add_option("TREE", po->tree_path, "Tree file (or mission file) to push")->required();
+  push->add_option("--key", po->key_path, "The operator's private key (PEM, from `swarmctl keygen`)");
+  push->add_option("--version", po->version, "Announcement version; robots refuse versions older than they hold")
+      ->capture_default_str();
+  push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
+  push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending");
+  push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for robots and acknowledgements")
+      ->capture_default_str();
+  push->add_option("--linger-ms", po->linger_ms, "How long to stay for robots that join late")->capture_default_str();
+  po->net.Add(push);
+  push->callback([po] { ExitCode() = RunPush(*po); });
+
+  auto so = std::make_shared<StatusOptions>();
+  CLI::App* status = app.add_subcommand("status", "Show the live swarm: one row per robot, refreshing");
+  status->add_flag("--once", so->once, "Listen once, print, exit");
+  status->add_flag("--json", so->json, "JSON instead of a table");
+  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")->capture_default_str();
+  so->net.Add(status);
+  status->callback([so] { ExitCode() = RunStatus(*so); });
+
+  CLI::App* inject = app.add_subcommand("inject", "Feed a robot's daemon inputs by hand, in place of the bridge");
+  inject->require_subcommand(1);
+  auto io = std::make_shared<InjectOptions>();
+  CLI::App* sensor = inject->add_subcommand("sensor", "Send sensor readings (e.g. a colour, or \"(x,y)\") to a robot");
+  sensor->add_option("--robot", io->robot, "Robot id")->required();
+  sensor->add_option("READING", io->readings, "Readings, in order")->required();
+  sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  io->net.Add(sensor);
+  sensor->callback([io] {
+    std::vector<dds::SensorEvent> events;
+    for (const auto& r : io->readings) events.push_back({io->robot, 0, r});
+    ExitCode() = InjectAll<swarmproof_wire_SensorEvent>(*io, events, dds::Qos::Reliable(256));
+  });
+  auto ipo = std::make_shared<InjectOptions>();
+  CLI::App* pose = inject->add_subcommand("pose", "Send a robot its pose");
+  pose->add_option("--robot", ipo->robot, "Robot id")->required();
+  pose->add_option("--x", ipo->x, "x (m)")->required();
+  pose->add_option("--y", ipo->y, "y (m)")->required();
+  pose->add_option("--theta", ipo->theta, "heading (rad)");
+  pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  ipo->net.Add(pose);
+  pose->callback([ipo] {
+    const dds::Pose p{ipo->robot, 0, {ipo->x, ipo->y}, ipo->theta};
+    ExitCode() = InjectAll<swarmproof_wire_Pose>(*ipo, std::vector<dds::Pose>(3, p), dds::Qos::BestEffortLatest());
+  });
+}
+
+}  // namespace swarmproof::swarmctl
