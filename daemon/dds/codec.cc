@@ -269,7 +269,7 @@ Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& s)
   MissionAnnouncement m;
   m.version = s.version;
   m.root = ToDigest(s.root);
-  m.tree.assign(s.tree._buffer, s.tree._buffer + s.tree._length);
+  m.tree_file.assign(s.tree._buffer, s.tree._buffer + s.tree._length);
   if (s.signature._length != 0) m.signature.assign(s.signature._buffer, s.signature._buffer + s.signature._length);
   return m;
 }
@@ -365,8 +365,8 @@ Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& m) {
 
 Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnouncement& m) {
   // Checked here too: the wire lengths are 32 bits.
-  if (m.tree.size() > kMaxTreeFileBytes) {
-    return Error{"MissionAnnouncement: tree is " + Bytes(m.tree.size()) + ", above " + Bytes(kMaxTreeFileBytes)};
+  if (m.tree_file.size() > kMaxTreeFileBytes) {
+    return Error{"MissionAnnouncement: tree is " + Bytes(m.tree_file.size()) + ", above " + Bytes(kMaxTreeFileBytes)};
   }
   if (m.signature.size() > kSignatureLength) {
     return Error{"MissionAnnouncement: signature is " + Bytes(m.signature.size()) + ", above " +
@@ -376,7 +376,7 @@ Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnounc
   auto& s = EncodeAccess::sample(encoded);
   s.version = m.version;
   s.root = BorrowHash(m.root);
-  s.tree = BorrowBytes(m.tree);
+  s.tree = BorrowBytes(m.tree_file);
   s.signature = BorrowBytes(m.signature);
   return Checked(std::move(encoded));
 }

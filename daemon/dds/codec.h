@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "crypto/digest.h"
+#include "mission/announcement.h"
 #include "daemon/dds/dds.h"
 #include "daemon/dds/topics.h"
 #include "sync/messages.h"
@@ -84,15 +85,10 @@ struct MotionCommand {
   double omega = 0;  // turn rate, rad/s
 };
 
-// The operator's signed mission, as announced. `signature` is empty for an
-// unsigned announcement (whether to accept one is the daemon's policy) or
-// kSignatureLength bytes.
-struct MissionAnnouncement {
-  uint64_t version = 0;
-  Digest root;
-  std::vector<uint8_t> tree;  // a tree file (lib/mission/tree_file.h)
-  std::vector<uint8_t> signature;
-};
+// The operator's signed mission travels as the core's MissionAnnouncement
+// (lib/mission/announcement.h). `signature` is empty for an unsigned
+// announcement (robots refuse it) or kSignatureLength bytes.
+using swarmproof::MissionAnnouncement;
 
 // A wire sample ready for Writer<Wire>::Write, borrowing the bytes of the
 // message it was encoded from. Move-only: a ProofReply's path hashes live in

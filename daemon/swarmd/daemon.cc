@@ -15,14 +15,6 @@ Result<T> Check(Result<T> r, const std::string& what) {
 
 std::string Short(const Digest& d) { return d.empty() ? "-" : d.hex().substr(0, 12); }
 
-MissionAnnouncement FromWire(const dds::MissionAnnouncement& w) {
-  return MissionAnnouncement{w.version, w.root, w.tree, w.signature};
-}
-
-dds::MissionAnnouncement ToWire(const MissionAnnouncement& a) {
-  return dds::MissionAnnouncement{a.version, a.root, a.tree_file, a.signature};
-}
-
 }  // namespace
 
 Daemon::Daemon(DaemonOptions options, dds::Domain domain, StateStore store)
@@ -120,7 +112,7 @@ void Daemon::Restore() {
   robot_.SetMission(verdict->tree, std::move(state));
   spdlog::info("resumed mission {} version {}: i = {}/{}", Short(held_->root), held_->version, robot_.state().index(),
                robot_.state().size());
-  if (auto s = dds::EncodeAndWrite(*mission_writer_, ToWire(*held_)); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+  if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
 }
 
 uint64_t Daemon::NowMs() const {
@@ -160,7 +152,7 @@ void Daemon::AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const M
                TreeSchemeName(tree->scheme()));
   // Every robot holding the mission republishes it, so late joiners get it
   // while any robot lives, not only while the operator's tool does.
-  if (auto s = dds::EncodeAndWrite(*mission_writer_, ToWire(a)); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+  if (auto s = dds::EncodeAndWrite(*mission_writer_, a); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
 }
 
 void Daemon::TakeAnnouncements() {
@@ -174,7 +166,7 @@ void Daemon::TakeAnnouncements() {
     spdlog::warn("refused {} garbled mission announcement(s): {}", batch->refused, batch->last_refusal);
   }
   for (const auto& w : batch->messages) {
-    const MissionAnnouncement a = FromWire(w);
+    const MissionAnnouncement& a = w;
     std::optional<HeldMission> held;
     if (held_) held = HeldMission{held_->version, held_->root};
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);

@@ -1,15 +1,13 @@
 // Cells: how the arena is cut up so that DDS partitions approximate the
 // communication range. A robot publishes in its own cell's partition and
-// subscribes to the 3x3 block around it; with cells no smaller than C_range,
-// every robot within C_range is in that block. The exact distance check in
-// SyncEngine then drops what the block lets through from farther away.
+// subscribes to the 3x3 block around it (the partition names are in
+// daemon/dds/topics.h); with cells no smaller than C_range, every robot within
+// C_range is in that block. The exact distance check in SyncEngine then drops
+// what the block lets through from farther away.
 #ifndef SWARMPROOF_SYNC_CELLS_H_
 #define SWARMPROOF_SYNC_CELLS_H_
 
 #include <cmath>
-#include <string>
-#include <vector>
-
 #include "sync/messages.h"
 
 namespace swarmproof {
@@ -23,17 +21,6 @@ struct Cell {
 // REQUIRES: cell_size_m > 0
 inline Cell CellOf(const Position& p, double cell_size_m) {
   return Cell{static_cast<long>(std::floor(p.x / cell_size_m)), static_cast<long>(std::floor(p.y / cell_size_m))};
-}
-
-inline std::string CellPartition(const Cell& c) { return "cell." + std::to_string(c.x) + "." + std::to_string(c.y); }
-
-// The partitions of the 3x3 block of cells centred on c.
-inline std::vector<std::string> NeighbourhoodPartitions(const Cell& c) {
-  std::vector<std::string> out;
-  for (long dy = -1; dy <= 1; ++dy) {
-    for (long dx = -1; dx <= 1; ++dx) out.push_back(CellPartition({c.x + dx, c.y + dy}));
-  }
-  return out;
 }
 
 }  // namespace swarmproof

@@ -70,7 +70,7 @@ MissionAnnouncement MakeAnnouncement() {
   MissionAnnouncement a;
   a.version = 2;
   a.root = MakeDigest(32, 8);
-  a.tree = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  a.tree_file = {1, 2, 3, 4, 5, 6, 7, 8, 9};
   a.signature.assign(kSignatureLength, 0xab);
   return a;
 }
@@ -171,12 +171,12 @@ TEST(DdsCodecTest, AnnouncementRoundTrip) {
     if (!signed_announcement) a.signature.clear();
     auto encoded = Encode(a);
     ASSERT_TRUE(encoded.ok()) << encoded.error();
-    EXPECT_EQ(encoded->sample().tree._buffer, a.tree.data());  // borrowed, not copied
+    EXPECT_EQ(encoded->sample().tree._buffer, a.tree_file.data());  // borrowed, not copied
     auto decoded = Decode(encoded->sample());
     ASSERT_TRUE(decoded.ok()) << decoded.error();
     EXPECT_EQ(decoded->version, a.version);
     EXPECT_EQ(decoded->root, a.root);
-    EXPECT_EQ(decoded->tree, a.tree);
+    EXPECT_EQ(decoded->tree_file, a.tree_file);
     EXPECT_EQ(decoded->signature, a.signature);
   }
 }
@@ -289,7 +289,7 @@ TEST(DdsCodecTest, EncodeRefusesBadMessages) {
   bad_signature.signature.resize(17);
   EXPECT_FALSE(Encode(bad_signature).ok());
   MissionAnnouncement empty_tree = MakeAnnouncement();
-  empty_tree.tree.clear();
+  empty_tree.tree_file.clear();
   EXPECT_FALSE(Encode(empty_tree).ok());
 
   EXPECT_FALSE(Encode(Pose{1, 1, {0, 0}, kInf}).ok());
@@ -642,7 +642,7 @@ TEST(DdsCodecTest, RandomOtherMutationsNeverCrash) {
     const auto signature_length = static_cast<uint32_t>(pick(kSignatureLength + 8));
     announcement.signature = dds_sequence_octet{signature_length, signature_length, signature.data(), false};
     if (auto a = Decode(announcement); a.ok()) {
-      ASSERT_FALSE(a->tree.empty());
+      ASSERT_FALSE(a->tree_file.empty());
       ASSERT_TRUE(a->signature.empty() || a->signature.size() == kSignatureLength);
       ASSERT_TRUE(Encode(*a).ok());
     }

@@ -213,8 +213,8 @@ TEST(DdsLoopbackTest, TransientLocalAnnouncementReachesLateReader) {
   MissionAnnouncement announcement;
   announcement.version = 3;
   announcement.root = MakeDigest(32, 9);
-  announcement.tree.resize(200'000);  // several fragments
-  for (size_t i = 0; i < announcement.tree.size(); ++i) announcement.tree[i] = static_cast<uint8_t>(i * 13);
+  announcement.tree_file.resize(200'000);  // several fragments
+  for (size_t i = 0; i < announcement.tree_file.size(); ++i) announcement.tree_file[i] = static_cast<uint8_t>(i * 13);
   announcement.signature.assign(kSignatureLength, 0x42);
   ASSERT_TRUE(EncodeAndWrite(writer, announcement).ok());
 
@@ -239,7 +239,7 @@ TEST(DdsLoopbackTest, TransientLocalAnnouncementReachesLateReader) {
   ASSERT_TRUE(got.has_value()) << "the late reader did not get the announcement";
   EXPECT_EQ(got->version, 3u);
   EXPECT_EQ(got->root, announcement.root);
-  EXPECT_EQ(got->tree, announcement.tree);
+  EXPECT_EQ(got->tree_file, announcement.tree_file);
   EXPECT_EQ(got->signature, announcement.signature);
 }
 

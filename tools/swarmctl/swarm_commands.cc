@@ -113,8 +113,7 @@ int RunPush(const PushOptions& o) {
                std::to_string(o.timeout_ms) + " ms");
     return 1;
   }
-  const dds::MissionAnnouncement wire{a.version, a.root, a.tree_file, a.signature};
-  if (auto s = dds::EncodeAndWrite(*writer, wire); !s.ok()) {
+  if (auto s = dds::EncodeAndWrite(*writer, a); !s.ok()) {
     PrintError("cannot publish: " + s.error());
     return 1;
   }
