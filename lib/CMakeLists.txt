@@ -22,6 +22,8 @@ target_sources(swarmproof_core PRIVATE
   robot/robot.cc
   crypto/ed25519.cc
   mission/announcement.cc
+  robot/controller.cc
+  sim/swarm_sim.cc
 )
 # The kinematic world: robots, walls, cells and tasks, stepped by its caller.
 target_sources(swarmproof_core PRIVATE

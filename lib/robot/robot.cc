@@ -2,7 +2,9 @@
 
 namespace swarmproof {
 
-Robot::Robot(RobotConfig config) : config_(std::move(config)), sync_(config_.id, config_.sync) {}
+Robot::Robot(RobotConfig config) : config_(std::move(config)), sync_(config_.id, config_.sync) {
+  if (config_.controller) controller_.emplace(*config_.controller, config_.control, config_.seed);
+}
 
 void Robot::SetMission(std::shared_ptr<const MissionTree> tree, std::optional<MissionState> restored) {
   state_.reset();
@@ -30,7 +32,11 @@ Status Robot::Perform(const OperationHashes& evidence) {
 }
 
 void Robot::Step(const RobotInput& in, RobotOutput* out) {
-  if (!state_) return;
+  if (!state_) {
+    // Without a mission a robot still moves (and wanders), but proves nothing.
+    if (controller_ && in.sense != nullptr) out->control = controller_->Step(in.now_ms, *in.sense, *this);
+    return;
+  }
   const uint64_t before = state_->index();
   for (const PeerMessage& m : in.received) sync_.Receive(m, in.now_ms, in.position, *state_, *hasher_, &out->sync);
   for (const std::string& reading : in.sensed) {
@@ -38,6 +44,12 @@ void Robot::Step(const RobotInput& in, RobotOutput* out) {
       const uint64_t k = state_->index();
       if (Perform(*evidence).ok()) out->performed.push_back(k);
     }
+  }
+  if (controller_ && in.sense != nullptr) {
+    const uint64_t k = state_->index();
+    const uint64_t performed = state_->performed();
+    out->control = controller_->Step(in.now_ms, *in.sense, *this);
+    if (state_->performed() != performed) out->performed.push_back(k);
   }
   sync_.Tick(in.now_ms, in.position, *state_, &out->sync);
   out->state_changed = out->state_changed || state_->index() != before;

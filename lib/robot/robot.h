@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/controller.h"
 #include "robot/mission_state.h"
 #include "sync/sync_engine.h"
 
@@ -29,6 +30,11 @@ struct RobotConfig {
   RobotId id = 0;
   std::vector<std::string> actions;  // what this robot can do
   SyncConfig sync;
+  // With a controller, the robot moves and acts in a world (Sense in,
+  // Control out); without, sensor readings complete operations directly.
+  std::optional<MissionKind> controller;
+  ControllerConfig control;
+  uint64_t seed = 0;  // the controller's random walk
 };
 
 struct RobotInput {
@@ -36,12 +42,14 @@ struct RobotInput {
   Position position;
   std::vector<std::string> sensed;  // sensor readings since the last step
   std::vector<PeerMessage> received;
+  const Sense* sense = nullptr;  // this tick's senses, for the controller
 };
 
 struct RobotOutput {
   SyncOutput sync;                // messages to send, protocol events
   std::vector<uint64_t> performed;  // operations this robot completed itself
   bool state_changed = false;     // persist before sending
+  Control control;                // the controller's command (zero without one)
 };
 
 class Robot {
@@ -77,6 +85,7 @@ class Robot {
   std::optional<MissionState> state_;
   std::optional<TreeHasher> hasher_;
   std::vector<Digest> action_hashes_;  // H(a) for each action, for the mission's hash
+  std::optional<Controller> controller_;
 };
 
 }  // namespace swarmproof

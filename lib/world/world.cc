@@ -424,6 +424,18 @@ void World::Stop(size_t robot) {
   stopped_[robot] = 1;
 }
 
+Status World::StopAt(size_t robot, double x, double y, double tolerance_m) {
+  if (auto s = CheckRobot(robot); !s.ok()) return s;
+  const Pose p = poses_[robot];
+  const double d = std::hypot(p.x - x, p.y - y);
+  if (!(d <= tolerance_m)) {
+    return Error{"robot is " + std::to_string(d) + " m from the stopping point, more than " + std::to_string(tolerance_m)};
+  }
+  if (auto s = SetPose(robot, Pose{x, y, p.theta}); !s.ok()) return s;
+  Stop(robot);
+  return OkStatus();
+}
+
 Status World::SetPose(size_t robot, Pose pose) {
   if (auto s = CheckRobot(robot); !s.ok()) return s;
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {

@@ -180,6 +180,13 @@ class World {
   // ignoring its commands, and becomes an immovable obstacle. Idempotent.
   // REQUIRES: robot < robot_count()
   void Stop(size_t robot);
+  // Maze formation's final positioning: a robot within tolerance_m of (x, y)
+  // (a cell centre, which the robot locates with its positioning sensor) is
+  // put exactly there and stopped. Exact centres make stopped robots' mutual
+  // distances exact multiples of the cell side, so whether two of them are
+  // within C_range does not hang on centimetres. Fails, changing nothing,
+  // when farther than tolerance_m or on a bad index.
+  Status StopAt(size_t robot, double x, double y, double tolerance_m);
 
   // Puts `robot` at `pose` exactly (tests; replaying tracker poses), heading
   // wrapped to [-pi, pi]. Overlaps with other robots are resolved by the next

@@ -1,0 +1,231 @@
+#include "robot/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "robot/robot.h"
+
+namespace swarmproof {
+namespace {
+
+double Wrap(double a) { return world::WrapAngle(a); }
+
+}  // namespace
+
+Controller::Controller(MissionKind kind, ControllerConfig config, uint64_t seed)
+    : kind_(kind), config_(std::move(config)), rng_(seed) {}
+
+std::string Controller::CellReading(const world::Cell& c) const {
+  std::string out;
+  const std::string& f = config_.cell_reading;
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (f.compare(i, 3, "{x}") == 0) {
+      out += std::to_string(c.x);
+      i += 2;
+    } else if (f.compare(i, 3, "{y}") == 0) {
+      out += std::to_string(c.y);
+      i += 2;
+    } else {
+      out.push_back(f[i]);
+    }
+  }
+  return out;
+}
+
+bool Controller::Blocked(const world::Perception& p, double* turn_sign) {
+  for (const world::Obstacle& o : p.obstacles) {
+    if (std::abs(o.bearing_rad) < config_.avoid_cone_rad) {
+      // Turn away from the first obstacle met, and keep turning that way
+      // until the way is clear: re-deciding every tick between obstacles on
+      // both sides makes a robot dither on the spot for ever.
+      if (avoid_sign_ == 0) avoid_sign_ = o.bearing_rad >= 0 ? -1.0 : 1.0;
+      *turn_sign = avoid_sign_;
+      return true;
+    }
+  }
+  avoid_sign_ = 0;
+  return false;
+}
+
+Control Controller::Wander(uint64_t now_ms, const world::Perception& p) {
+  Control c;
+  double away = 1;
+  if (Blocked(p, &away)) {
+    c.motion = {0, away * config_.turn_radps};
+    turning_ = false;  // once clear, a fresh straight run
+    phase_end_ms_ = 0;
+    return c;
+  }
+  if (now_ms >= phase_end_ms_) {
+    turning_ = !turning_ && phase_end_ms_ != 0;
+    if (turning_) {
+      const double angle = rng_.UniformReal(-std::numbers::pi, std::numbers::pi);
+      turn_sign_ = angle >= 0 ? 1.0 : -1.0;
+      phase_end_ms_ = now_ms + static_cast<uint64_t>(std::abs(angle) / config_.turn_radps * 1000.0);
+    } else {
+      const double span = static_cast<double>(config_.run_max_ms - config_.run_min_ms);
+      phase_end_ms_ = now_ms + config_.run_min_ms + static_cast<uint64_t>(rng_.UniformDouble() * span);
+    }
+  }
+  c.motion = turning_ ? world::MotionCommand{0, turn_sign_ * config_.turn_radps}
+                      : world::MotionCommand{config_.cruise_mps, 0};
+  return c;
+}
+
+Control Controller::SteerTo(const world::Perception& p, const Eigen::Vector2d& goal) {
+  Control c;
+  const Eigen::Vector2d here(p.pose.x, p.pose.y);
+  const Eigen::Vector2d d = goal - here;
+  const double dist = d.norm();
+  if (dist <= config_.arrive_m) return c;  // arrived: stand still
+  double away = 1;
+  if (Blocked(p, &away)) {
+    // Sidestep: turn away while creeping forward, so two robots heading for
+    // each other do not deadlock.
+    c.motion = {0.3 * config_.approach_mps, away * config_.turn_radps};
+    return c;
+  }
+  const double error = Wrap(std::atan2(d.y(), d.x()) - p.pose.theta);
+  const double speed = std::abs(error) > 1.0 ? 0.0 : std::min(config_.approach_mps, 2.0 * dist);
+  c.motion = {speed, std::clamp(config_.heading_gain * error, -config_.turn_radps, config_.turn_radps)};
+  return c;
+}
+
+void Controller::Abandon(Control* c, const Sense& s) {
+  if (s.carrying) c->action = WorldAction::kDrop;
+  evidence_.reset();
+  state_ = State::kWander;
+}
+
+Control Controller::Step(uint64_t now_ms, const Sense& sense, Robot& robot) {
+  if (!robot.has_mission()) return Wander(now_ms, sense.perception);
+  const uint64_t index = robot.state().index();
+  if (index != checked_index_) {
+    checked_index_ = index;
+    checked_.clear();
+  }
+  return kind_ == MissionKind::kMaze ? MazeStep(now_ms, sense, robot) : ForagingStep(now_ms, sense, robot);
+}
+
+Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot) {
+  const world::Perception& p = s.perception;
+  const uint64_t index = robot.state().index();
+  Control c;
+  if (state_ != State::kWander && (robot.state().done() || index != attempt_index_)) {
+    // Someone proved the operation done meanwhile.
+    c = Wander(now_ms, p);
+    Abandon(&c, s);
+    return c;
+  }
+  switch (state_) {
+    case State::kWander: {
+      if (s.carrying) {  // left over from an abandoned attempt
+        c = Wander(now_ms, p);
+        c.action = WorldAction::kDrop;
+        return c;
+      }
+      for (const world::VisibleTask& t : p.tasks) {
+        if (std::find(checked_.begin(), checked_.end(), t.colour) != checked_.end()) continue;
+        checked_.push_back(t.colour);
+        if (auto e = robot.Check(t.colour)) {
+          evidence_ = *e;
+          attempt_index_ = index;
+          colour_ = t.colour;
+          goal_ = t.centre;
+          state_ = State::kGoToTask;
+          return SteerTo(p, goal_);
+        }
+      }
+      return Wander(now_ms, p);
+    }
+    case State::kGoToTask: {
+      const bool in_cell = p.cell.x == static_cast<int>(std::floor(goal_.x() / s.cell_size_m)) &&
+                           p.cell.y == static_cast<int>(std::floor(goal_.y() / s.cell_size_m));
+      if (s.carrying == colour_) {
+        state_ = State::kCarry;
+        goal_ = s.target_centre;
+        return SteerTo(p, goal_);
+      }
+      c = SteerTo(p, goal_);
+      if (in_cell && (Eigen::Vector2d(p.pose.x, p.pose.y) - goal_).norm() < 0.5 * s.cell_size_m - 0.05) {
+        c.action = WorldAction::kTake;
+        c.colour = colour_;
+      }
+      return c;
+    }
+    case State::kCarry: {
+      if (!s.carrying) {  // the colour was lost (dropped elsewhere): give up
+        state_ = State::kWander;
+        evidence_.reset();
+        return Wander(now_ms, p);
+      }
+      c = SteerTo(p, goal_);
+      if (p.in_target) {
+        c.action = WorldAction::kRelease;
+        state_ = State::kReleasing;
+      }
+      return c;
+    }
+    case State::kReleasing: {
+      if (!s.carrying) {
+        // Delivered: the operation is done by this robot.
+        if (evidence_) (void)robot.Perform(*evidence_);
+        evidence_.reset();
+        state_ = State::kWander;
+        return Wander(now_ms, p);
+      }
+      // Release refused (the task was consumed by another robot): try again
+      // while in the target, else carry on toward it.
+      c = SteerTo(p, goal_);
+      if (p.in_target) c.action = WorldAction::kRelease;
+      return c;
+    }
+    default:
+      state_ = State::kWander;
+      return Wander(now_ms, p);
+  }
+}
+
+Control Controller::MazeStep(uint64_t now_ms, const Sense& s, Robot& robot) {
+  const world::Perception& p = s.perception;
+  Control c;
+  if (state_ == State::kStopped) return c;  // for good
+  const uint64_t index = robot.state().index();
+  if (state_ == State::kGoToCentre) {
+    if (robot.state().done() || index != attempt_index_) {
+      c = Wander(now_ms, p);
+      Abandon(&c, s);
+      return c;
+    }
+    if (s.stopped) {
+      if (evidence_) (void)robot.Perform(*evidence_);
+      evidence_.reset();
+      state_ = State::kStopped;
+      return c;
+    }
+    c = SteerTo(p, goal_);
+    if ((Eigen::Vector2d(p.pose.x, p.pose.y) - goal_).norm() <= config_.arrive_m) {
+      c.motion = {0, 0};
+      c.action = WorldAction::kStop;
+      c.point = goal_;
+    }
+    return c;
+  }
+  if (!robot.state().done()) {
+    const std::string reading = CellReading(p.cell);
+    if (std::find(checked_.begin(), checked_.end(), reading) == checked_.end()) {
+      checked_.push_back(reading);
+      if (auto e = robot.Check(reading)) {
+        evidence_ = *e;
+        attempt_index_ = index;
+        goal_ = Eigen::Vector2d((p.cell.x + 0.5) * s.cell_size_m, (p.cell.y + 0.5) * s.cell_size_m);
+        state_ = State::kGoToCentre;
+        return SteerTo(p, goal_);
+      }
+    }
+  }
+  return Wander(now_ms, p);
+}
+
+}  // namespace swarmproof

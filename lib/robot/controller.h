@@ -1,0 +1,116 @@
+// Controllers: the robot's brain for the paper's two missions (S4, Fig. S2),
+// as finite state machines stepped once per tick. A controller reads what the
+// robot senses, asks the Robot's Check whether a reading is its working
+// operation, and answers with a wheel command and at most one action on the
+// world (take a colour, release it, drop it, stop for good). It completes an
+// operation (Robot::Perform) only once the world has shown the action done:
+// the colour left the robot's hands at the target, or the robot stands
+// stopped at the cell centre.
+//
+//   foraging  Wander -> (a visible task passes Check) -> GoToTask -> Take ->
+//             Carry to the target cell -> Release -> completed, i + 1 -> Wander
+//   maze      Wander -> (the current cell passes Check) -> GoToCentre -> Stop
+//             -> completed -> Stopped, for good
+// In any state but Stopped, a proof received meanwhile that the working
+// operation is done (Robot's index moves on) abandons the attempt (the
+// paper's Handle and Stop rules): the robot drops what it carries and wanders.
+//
+// Wander is a random walk with obstacle avoidance, parameters in
+// ControllerConfig: straight runs at cruise speed of uniformly random
+// length, each followed by a turn on the spot by a uniformly random angle;
+// an obstacle within O_range ahead (|bearing| < avoid_cone) makes the robot
+// turn away from it on the spot until the way ahead is clear. This is the
+// behaviour ARGoS's foot-bot/e-puck diffusion examples use, kept simple so
+// that coverage of the 2.5 m arena, not cleverness, sets finishing times.
+//
+// Deterministic: all randomness comes from the controller's own seeded Rng.
+#ifndef SWARMPROOF_ROBOT_CONTROLLER_H_
+#define SWARMPROOF_ROBOT_CONTROLLER_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mission/mission.h"
+#include "world/kinematics.h"
+#include "world/rng.h"
+#include "world/world.h"
+
+namespace swarmproof {
+
+class Robot;
+
+// What the robot senses in one tick: the world's Perception plus the state of
+// its own hands, which the world (or the bridge) reports back.
+struct Sense {
+  world::Perception perception;
+  std::optional<std::string> carrying;  // the colour held, if any
+  bool stopped = false;
+  Eigen::Vector2d target_centre{1.25, 1.25};  // centre of the target cell
+  double cell_size_m = 0.5;
+};
+
+enum class WorldAction : uint8_t { kNone = 0, kTake = 1, kRelease = 2, kDrop = 3, kStop = 4 };
+
+struct Control {
+  world::MotionCommand motion;
+  WorldAction action = WorldAction::kNone;
+  std::string colour;  // for kTake
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // for kStop: where (a cell centre)
+};
+
+struct ControllerConfig {
+  double cruise_mps = 0.15;         // the e-puck's top speed
+  double approach_mps = 0.10;       // when steering to a point
+  double turn_radps = 3.0;          // turning on the spot
+  uint64_t run_min_ms = 2000;       // straight runs last U[min, max]
+  uint64_t run_max_ms = 8000;
+  double avoid_cone_rad = 1.2;      // obstacles within this of the heading (about 70 degrees) block the way
+  double arrive_m = 0.04;           // a point counts as reached within this
+  double heading_gain = 3.0;        // omega = gain * heading error, when steering
+  std::string cell_reading = "({x},{y})";  // maze: how a cell is read, as the mission encodes it
+};
+
+class Controller {
+ public:
+  enum class State { kWander, kGoToTask, kCarry, kReleasing, kGoToCentre, kStopped };
+
+  Controller(MissionKind kind, ControllerConfig config, uint64_t seed);
+
+  Control Step(uint64_t now_ms, const Sense& sense, Robot& robot);
+  State state() const { return state_; }
+
+ private:
+  Control Wander(uint64_t now_ms, const world::Perception& p);
+  Control SteerTo(const world::Perception& p, const Eigen::Vector2d& goal);
+  bool Blocked(const world::Perception& p, double* turn_sign);
+  void Abandon(Control* c, const Sense& s);
+  std::string CellReading(const world::Cell& c) const;
+  Control ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot);
+  Control MazeStep(uint64_t now_ms, const Sense& s, Robot& robot);
+
+  MissionKind kind_;
+  ControllerConfig config_;
+  world::Rng rng_;
+  State state_ = State::kWander;
+  // Wander's plan: a straight run or a turn on the spot, until phase_end_ms_
+  // (0: no plan yet).
+  bool turning_ = false;
+  uint64_t phase_end_ms_ = 0;
+  double turn_sign_ = 1;
+  double avoid_sign_ = 0;  // the way an avoidance turn goes, 0 when not avoiding
+  // The attempt in progress.
+  std::optional<OperationHashes> evidence_;
+  uint64_t attempt_index_ = 0;
+  std::string colour_;
+  Eigen::Vector2d goal_ = Eigen::Vector2d::Zero();
+  // Readings already checked against the current working index, so Check
+  // (two hashes per action) runs once per reading and operation.
+  uint64_t checked_index_ = UINT64_MAX;
+  std::vector<std::string> checked_;
+};
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_ROBOT_CONTROLLER_H_

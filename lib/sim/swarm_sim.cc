@@ -1,0 +1,152 @@
+#include "sim/swarm_sim.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "metrics/communication.h"
+#include "metrics/equitability.h"
+
+namespace swarmproof {
+namespace {
+
+struct InFlight {
+  PeerMessage message;
+  Position from;
+  size_t sender;
+  uint64_t deliver_tick;
+};
+
+}  // namespace
+
+Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const MissionTree> tree,
+                                const SwarmSimConfig& config, const TickObserver& observer) {
+  if (mission.kind != MissionKind::kForaging && mission.kind != MissionKind::kMaze) {
+    return Error{"the simulator runs foraging and maze missions only"};
+  }
+  if (config.robots == 0) return Error{"a swarm needs at least one robot"};
+  auto created = world::World::Create(config.world, config.robots,
+                                      mission.kind == MissionKind::kForaging ? mission.colours : std::vector<std::string>{},
+                                      config.seed);
+  if (!created.ok()) return Error{"world: " + created.error()};
+  world::World w = std::move(created).value();
+  world::Rng bus_rng(config.seed ^ 0x6275735f726e67ULL);  // the bus's own stream
+
+  std::vector<Robot> robots;
+  robots.reserve(config.robots);
+  for (size_t r = 0; r < config.robots; ++r) {
+    RobotConfig rc;
+    rc.id = static_cast<RobotId>(r + 1);
+    for (const Operation& op : mission.operations) {
+      if (std::find(rc.actions.begin(), rc.actions.end(), op.action) == rc.actions.end()) rc.actions.push_back(op.action);
+    }
+    rc.sync = config.sync;
+    rc.controller = mission.kind;
+    rc.control = config.control;
+    rc.seed = config.seed * 1000003 + r;
+    robots.emplace_back(rc);
+    robots.back().SetMission(tree);
+  }
+
+  const uint64_t n = tree->size();
+  const uint64_t proof_bytes = PaperProofBytes(n, DigestSize(tree->algorithm()));
+  const double range = config.sync.comm_range_m;
+  SwarmSimResult result;
+  std::vector<InFlight> in_flight;
+  std::vector<std::vector<PeerMessage>> inbox(config.robots);
+  std::vector<world::MotionCommand> commands(config.robots);
+  std::vector<Sense> senses(config.robots);
+  for (Sense& s : senses) {
+    s.cell_size_m = w.arena().cell_side_m();
+    const auto centre = w.arena().CellCentre(w.arena().target());
+    s.target_centre = centre;
+  }
+
+  while (!w.reached_time_cap()) {
+    const uint64_t now = w.time_ms();
+    // Deliver what is due: to every robot in range of where the sender was.
+    for (auto& box : inbox) box.clear();
+    size_t keep = 0;
+    for (size_t k = 0; k < in_flight.size(); ++k) {
+      InFlight& f = in_flight[k];
+      if (f.deliver_tick > w.tick()) {
+        in_flight[keep++] = std::move(f);
+        continue;
+      }
+      for (size_t r = 0; r < config.robots; ++r) {
+        if (r == f.sender) continue;
+        const world::Pose p = w.pose(r);
+        if (std::hypot(p.x - f.from.x, p.y - f.from.y) > range) continue;
+        if (config.drop_probability > 0 && bus_rng.UniformDouble() < config.drop_probability) {
+          ++result.messages_dropped;
+          continue;
+        }
+        inbox[r].push_back(f.message);
+      }
+    }
+    in_flight.resize(keep);
+
+    for (size_t r = 0; r < config.robots; ++r) {
+      Sense& s = senses[r];
+      w.Sense(r, &s.perception);
+      s.carrying = w.carried(r);
+      s.stopped = w.stopped(r);
+      RobotInput in;
+      in.now_ms = now;
+      in.position = {s.perception.pose.x, s.perception.pose.y};
+      in.received = std::move(inbox[r]);
+      in.sense = &s;
+      RobotOutput out;
+      robots[r].Step(in, &out);
+      for (uint64_t k : out.performed) {
+        if (k + 1 == n && !result.finished) {
+          result.finished = true;
+          result.finish_ms = now;
+          uint64_t accepted = 0;
+          for (const Robot& robot : robots) accepted += robot.counters().proofs_accepted;
+          result.ac_at_finish = accepted * proof_bytes;
+        }
+      }
+      switch (out.control.action) {
+        case WorldAction::kTake: (void)w.Take(r, out.control.colour); break;
+        case WorldAction::kRelease: (void)w.Release(r); break;
+        case WorldAction::kDrop: w.DropCarried(r); break;
+        case WorldAction::kStop: (void)w.StopAt(r, out.control.point.x(), out.control.point.y(), 0.05); break;
+        case WorldAction::kNone: break;
+      }
+      commands[r] = out.control.motion;
+      for (PeerMessage& m : out.sync.messages) {
+        uint64_t due = w.tick() + 1;
+        while (config.delay_probability > 0 && bus_rng.UniformDouble() < config.delay_probability) ++due;
+        in_flight.push_back({std::move(m), in.position, r, due});
+      }
+    }
+    w.Step(commands);
+    result.robot_ticks += config.robots;
+    if (observer) observer(w, robots);
+
+    bool all = true;
+    for (const Robot& robot : robots) all = all && robot.state().done();
+    if (all) {
+      result.synced = true;
+      result.synced_ms = w.time_ms();
+      break;
+    }
+    if (config.stop_at_finish && result.finished) break;
+  }
+  result.end_ms = w.time_ms();
+  for (const Robot& robot : robots) {
+    const SyncCounters& c = robot.counters();
+    result.proofs_sent += c.proofs_sent;
+    result.sent_paper_bytes += c.paper_bytes_sent;
+    result.proofs_accepted += c.proofs_accepted;
+    result.wire_bytes += c.wire_bytes_sent;
+    result.proofs_rejected += c.proofs_rejected;
+    result.performed.push_back(robot.state().performed());
+    result.final_index.push_back(robot.state().index());
+  }
+  result.paper_bytes = result.proofs_accepted * proof_bytes;
+  result.equitability = ShannonEquitability(result.performed);
+  return result;
+}
+
+}  // namespace swarmproof

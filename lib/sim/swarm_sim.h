@@ -1,0 +1,73 @@
+// SwarmSim: the in-process experiment runner's inner loop. It runs one
+// mission with R robots, each the same Robot and Controller a swarmd process
+// runs, in one World, with an in-memory bus in place of DDS: what a robot
+// sends at tick t reaches, at tick t + 1 (plus any injected delay), every
+// robot within C_range of where the sender was, unless dropped.
+//
+// One seed fixes the world (task and robot placement), every robot's random
+// walk and the bus's losses: the same seed gives the same run, bit for bit.
+//
+// A run ends when every robot holds all n operations, or at the Time Cap.
+// F_t is when the last operation was performed (the paper's finishing time).
+// AC counts, by the paper's accounting, the prover-verifier exchanges that
+// took place: proofs a verifier received and accepted. At F_t that is the
+// paper's AC; once every robot holds every operation it is exactly AC_ul,
+// since each robot accepts each operation it did not perform once. Proofs
+// sent but lost on the way (the verifier moved out of range) are counted
+// apart, with every byte of every message.
+#ifndef SWARMPROOF_SIM_SWARM_SIM_H_
+#define SWARMPROOF_SIM_SWARM_SIM_H_
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "mission/mission.h"
+#include "mission/mission_tree.h"
+#include "robot/robot.h"
+#include "world/world.h"
+
+namespace swarmproof {
+
+struct SwarmSimConfig {
+  size_t robots = 4;
+  uint64_t seed = 1;
+  world::WorldConfig world;
+  SyncConfig sync;
+  ControllerConfig control;
+  double drop_probability = 0;   // each delivery of each message
+  double delay_probability = 0;  // a delivered message waits one more tick, repeatedly
+  bool stop_at_finish = false;   // end at F_t instead of when all robots are synced
+};
+
+struct SwarmSimResult {
+  bool finished = false;           // every operation performed before TC
+  uint64_t finish_ms = 0;          // F_t (valid when finished)
+  bool synced = false;             // every robot holds every operation
+  uint64_t synced_ms = 0;
+  uint64_t end_ms = 0;
+  uint64_t proofs_sent = 0;        // by provers, including those lost on the way
+  uint64_t proofs_accepted = 0;    // by verifiers
+  uint64_t ac_at_finish = 0;       // AC at F_t, bytes (paper accounting)
+  uint64_t paper_bytes = 0;        // AC at the end of the run, bytes (paper accounting)
+  uint64_t sent_paper_bytes = 0;   // proofs sent x P_l |H|
+  uint64_t wire_bytes = 0;         // every message as encoded on the wire
+  uint64_t messages_dropped = 0;
+  uint64_t proofs_rejected = 0;
+  std::vector<uint64_t> performed;  // operations each robot performed itself
+  std::vector<uint64_t> final_index;
+  double equitability = 0;          // I_e (NaN for one robot)
+  uint64_t robot_ticks = 0;
+};
+
+// Called after every tick with the world, for traces and pictures.
+using TickObserver = std::function<void(const world::World&, const std::vector<Robot>&)>;
+
+// REQUIRES: mission.kind is kForaging or kMaze; tree encodes mission.
+Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const MissionTree> tree,
+                                const SwarmSimConfig& config, const TickObserver& observer = nullptr);
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_SIM_SWARM_SIM_H_

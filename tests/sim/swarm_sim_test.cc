@@ -1,0 +1,104 @@
+#include "sim/swarm_sim.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "metrics/communication.h"
+
+namespace swarmproof {
+namespace {
+
+Mission Foraging(size_t n) {
+  Mission m;
+  m.kind = MissionKind::kForaging;
+  for (size_t i = 0; i < n; ++i) {
+    m.colours.push_back(PaperColours()[i]);
+    m.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
+  }
+  return m;
+}
+
+Mission Maze() {
+  auto m = ParseMission(R"J({"maze": {"matrix": ["1 1 * 1 1", "1 0 0 0 1", "1 0 1 1 1", "1 0 0 0 1", "1 1 @ 1 1"],
+    "order": [[0,0],[1,0],[3,0],[4,0],[0,1],[4,1],[0,2],[2,2],[3,2],[4,2],[0,3],[4,3],[0,4],[1,4],[3,4],[4,4]]}})J");
+  EXPECT_TRUE(m.ok()) << m.error();
+  return *m;
+}
+
+SwarmSimResult RunOnce(const Mission& m, size_t robots, uint64_t seed) {
+  SwarmSimConfig c;
+  c.robots = robots;
+  c.seed = seed;
+  auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(m));
+  auto r = RunSwarm(m, tree, c);
+  EXPECT_TRUE(r.ok()) << r.error();
+  return *r;
+}
+
+TEST(SwarmSimTest, ForagingFourWithFourRobotsCompletesAndSyncs) {
+  const Mission m = Foraging(4);
+  const SwarmSimResult r = RunOnce(m, 4, 7);
+  ASSERT_TRUE(r.finished);
+  EXPECT_GT(r.finish_ms, 0u);
+  EXPECT_TRUE(r.synced);
+  for (uint64_t i : r.final_index) EXPECT_EQ(i, 4u);
+  uint64_t performed = 0;
+  for (uint64_t k : r.performed) performed += k;
+  EXPECT_EQ(performed, 4u) << "each operation performed exactly once";
+  // Synced: each robot accepted each operation it did not perform once.
+  EXPECT_EQ(r.proofs_accepted, 3u * 4u);
+  EXPECT_EQ(r.paper_bytes, PaperAcUpperLimit(4, 4, 32));
+  EXPECT_LE(r.ac_at_finish, r.paper_bytes);
+  EXPECT_GE(r.proofs_sent, r.proofs_accepted);
+  EXPECT_EQ(r.proofs_rejected, 0u);
+}
+
+TEST(SwarmSimTest, MazeWithSixteenRobotsGivesEvenness) {
+  const Mission m = Maze();
+  const SwarmSimResult r = RunOnce(m, 16, 3);
+  ASSERT_TRUE(r.finished);
+  ASSERT_TRUE(r.synced);
+  // A robot stops for good after one wall: 16 walls, 16 robots, one each.
+  for (uint64_t k : r.performed) EXPECT_EQ(k, 1u);
+  EXPECT_NEAR(r.equitability, 1.0, 1e-12);
+  EXPECT_LE(r.ac_at_finish, PaperAcUpperLimit(16, 16, 32));
+  EXPECT_EQ(r.paper_bytes, PaperAcUpperLimit(16, 16, 32));
+  EXPECT_GT(r.ac_at_finish, 0u);
+  for (uint64_t i : r.final_index) EXPECT_EQ(i, 16u);
+}
+
+TEST(SwarmSimTest, SameSeedSameRunOtherSeedOtherRun) {
+  const Mission m = Foraging(3);
+  const SwarmSimResult a = RunOnce(m, 3, 11), b = RunOnce(m, 3, 11), c = RunOnce(m, 3, 12);
+  EXPECT_EQ(a.finish_ms, b.finish_ms);
+  EXPECT_EQ(a.paper_bytes, b.paper_bytes);
+  EXPECT_EQ(a.wire_bytes, b.wire_bytes);
+  EXPECT_EQ(a.performed, b.performed);
+  EXPECT_NE(a.finish_ms, c.finish_ms);
+}
+
+TEST(SwarmSimTest, OneRobotDoesEverything) {
+  const SwarmSimResult r = RunOnce(Foraging(2), 1, 5);
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.performed[0], 2u);
+  EXPECT_EQ(r.paper_bytes, 0u);
+  EXPECT_TRUE(std::isnan(r.equitability));
+}
+
+TEST(SwarmSimTest, LossyBusStillCompletes) {
+  SwarmSimConfig c;
+  c.robots = 6;
+  c.seed = 9;
+  c.drop_probability = 0.3;
+  c.delay_probability = 0.3;
+  const Mission m = Foraging(4);
+  auto r = RunSwarm(m, std::make_shared<const MissionTree>(MissionTree::Encode(m)), c);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->finished);
+  EXPECT_TRUE(r->synced);
+  EXPECT_GT(r->messages_dropped, 0u);
+}
+
+}  // namespace
+}  // namespace swarmproof
