@@ -17,4 +17,8 @@ if(SWARMPROOF_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(swarmproof_bench bench/merkle_bench.cc)
   target_link_libraries(swarmproof_bench PRIVATE swarmproof_core benchmark::benchmark)
+  # Proof query round trip over DDS between two processes; run it through
+  # tools/bench/dds_rtt.sh, which compares it with ddsperf.
+  add_executable(swarmproof_dds_bench bench/dds_rtt_bench.cc)
+  target_link_libraries(swarmproof_dds_bench PRIVATE swarmproof_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()

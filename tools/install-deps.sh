@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                      # command lines
   nlohmann-json3-dev                # mission, proof and record files
   python3                           # test helpers and plots
+  jq                                # the DDS round-trip benchmark script
 )
 
 missing=()
