@@ -1,5 +1,5 @@
 # Shell code shared by the programs: file I/O and the like. Never in lib/.
-add_library(swarmproof_shell STATIC common/file_io.cc common/keys.cc)
+add_library(swarmproof_shell STATIC common/file_io.cc common/keys.cc common/process.cc)
 target_include_directories(swarmproof_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmproof_shell PUBLIC swarmproof_core)
 
@@ -10,6 +10,8 @@ add_executable(swarmctl
   swarmctl/bench_table1.cc
   swarmctl/key_commands.cc
   swarmctl/swarm_commands.cc
+  swarmctl/run_command.cc
+  swarmctl/run_picture.cc
 )
 target_link_libraries(swarmctl PRIVATE swarmproof_shell swarmproof_dds CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 

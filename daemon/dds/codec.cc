@@ -24,6 +24,10 @@ struct EncodeAccess {
   static std::vector<swarmproof_wire_Hash>& path_hashes(Encoded<Wire>& encoded) {
     return encoded.path_hashes_;
   }
+  template <typename Wire>
+  static PerceptionStorage& perception_storage(Encoded<Wire>& encoded) {
+    return encoded.perception_;
+  }
 };
 
 namespace {
@@ -171,7 +175,48 @@ Status Check(const swarmproof_wire_SensorEvent& s) {
   return OkStatus();
 }
 
-Status Check(const swarmproof_wire_MotionCommand& s) { return CheckFinite("MotionCommand", "command", {s.v, s.omega}); }
+// A string<32> arrives as char[33]: NUL-terminated inside, valid UTF-8.
+Status CheckBoundedString(std::string_view type, std::string_view field, const char* text, size_t size) {
+  const void* end = std::memchr(text, '\0', size);
+  if (end == nullptr) return Error{std::string(type) + ": " + std::string(field) + " is not NUL-terminated within its bound"};
+  if (!IsValidUtf8(std::string_view(text, static_cast<size_t>(static_cast<const char*>(end) - text)))) {
+    return Error{std::string(type) + ": " + std::string(field) + " is not valid UTF-8"};
+  }
+  return OkStatus();
+}
+
+Status Check(const swarmproof_wire_MotionCommand& s) {
+  if (Status st = CheckFinite("MotionCommand", "command", {s.v, s.omega, s.x, s.y}); !st.ok()) return st;
+  if (s.action > static_cast<uint32_t>(WorldAction::kStop)) {
+    return Error{"MotionCommand: action " + std::to_string(s.action) + " is unknown"};
+  }
+  return CheckBoundedString("MotionCommand", "colour", s.colour, sizeof s.colour);
+}
+
+Status Check(const swarmproof_wire_Perception& s) {
+  constexpr std::string_view kType = "Perception";
+  if (Status st = CheckFinite(kType, "pose", {s.x, s.y, s.theta, s.target_x, s.target_y, s.cell_size}); !st.ok()) return st;
+  if (!(s.cell_size > 0)) return Error{"Perception: cell size is not positive"};
+  if (Status st = CheckSequence(kType, "obstacles", s.obstacles._length, s.obstacles._buffer, world::kObstacleCapacity);
+      !st.ok()) {
+    return st;
+  }
+  if (Status st = CheckSequence(kType, "tasks", s.tasks._length, s.tasks._buffer, world::kVisibleTaskCapacity); !st.ok()) {
+    return st;
+  }
+  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
+    const auto& o = s.obstacles._buffer[i];
+    if (Status st = CheckFinite(kType, "obstacle", {o.distance, o.bearing}); !st.ok()) return st;
+  }
+  for (uint32_t i = 0; i < s.tasks._length; ++i) {
+    const auto& t = s.tasks._buffer[i];
+    if (Status st = CheckFinite(kType, "task", {t.x, t.y, t.distance, t.bearing}); !st.ok()) return st;
+    if (Status st = CheckBoundedString(kType, "task colour", t.colour, sizeof t.colour); !st.ok()) return st;
+  }
+  return CheckBoundedString(kType, "carrying", s.carrying, sizeof s.carrying);
+}
+
+Status Check(const swarmproof_wire_WorldStatus&) { return OkStatus(); }
 
 template <typename Wire>
 Result<Encoded<Wire>> Checked(Encoded<Wire> encoded) {
@@ -290,6 +335,7 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.bytes_sent = s.bytes_sent;
   m.operations_performed = s.operations_performed;
   m.messages_received = s.messages_received;
+  m.finished_ms = s.finished_ms;
   return m;
 }
 
@@ -303,9 +349,47 @@ Result<SensorEvent> Decode(const swarmproof_wire_SensorEvent& s) {
   return SensorEvent{s.robot, s.tick, std::string(s.sensor)};  // NUL-terminated: checked
 }
 
+Result<PerceptionReport> Decode(const swarmproof_wire_Perception& s) {
+  if (Status st = Check(s); !st.ok()) return Error{st.error()};
+  PerceptionReport m;
+  m.robot = s.robot;
+  m.tick = s.tick;
+  m.time_ms = s.time_ms;
+  world::Perception& p = m.sense.perception;
+  p.pose = {s.x, s.y, s.theta};
+  p.cell = {static_cast<int>(s.cell_x), static_cast<int>(s.cell_y)};
+  p.in_target = s.in_target;
+  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
+    world::Obstacle o;
+    o.distance_m = s.obstacles._buffer[i].distance;
+    o.bearing_rad = s.obstacles._buffer[i].bearing;
+    p.obstacles.push_back(o);
+  }
+  for (uint32_t i = 0; i < s.tasks._length; ++i) {
+    const auto& t = s.tasks._buffer[i];
+    world::VisibleTask v;
+    v.colour = t.colour;
+    v.cell = {static_cast<int>(t.cell_x), static_cast<int>(t.cell_y)};
+    v.centre = {t.x, t.y};
+    v.distance_m = t.distance;
+    v.bearing_rad = t.bearing;
+    p.tasks.push_back(v);
+  }
+  if (s.carrying[0] != '\0') m.sense.carrying = std::string(s.carrying);
+  m.sense.stopped = s.stopped;
+  m.sense.target_centre = {s.target_x, s.target_y};
+  m.sense.cell_size_m = s.cell_size;
+  return m;
+}
+
+Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& s) {
+  return WorldStatusReport{s.tick, s.time_ms, s.robots, s.robots_answering, s.deliveries, s.stopped, s.time_cap_reached};
+}
+
 Result<MotionCommand> Decode(const swarmproof_wire_MotionCommand& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  return MotionCommand{s.robot, s.tick, s.v, s.omega};
+  return MotionCommand{s.robot, s.tick, s.v, s.omega, static_cast<WorldAction>(s.action), std::string(s.colour),
+                       {s.x, s.y}};
 }
 
 // ---- Encode
@@ -398,6 +482,7 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   s.bytes_sent = m.bytes_sent;
   s.operations_performed = m.operations_performed;
   s.messages_received = m.messages_received;
+  s.finished_ms = m.finished_ms;
   return Checked(std::move(encoded));
 }
 
@@ -434,6 +519,74 @@ Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& m) {
   s.tick = m.tick;
   s.v = m.v;
   s.omega = m.omega;
+  s.action = static_cast<uint32_t>(m.action);
+  if (m.colour.size() > kMaxColourLength || m.colour.find('\0') != std::string::npos) {
+    return Error{"MotionCommand: colour is longer than " + Bytes(kMaxColourLength) + " or holds a NUL"};
+  }
+  std::memcpy(s.colour, m.colour.data(), m.colour.size());
+  s.x = m.point.x;
+  s.y = m.point.y;
+  return Checked(std::move(encoded));
+}
+
+Result<Encoded<swarmproof_wire_Perception>> Encode(const PerceptionReport& m) {
+  auto encoded = EncodeAccess::Make<swarmproof_wire_Perception>();
+  auto& s = EncodeAccess::sample(encoded);
+  const world::Perception& p = m.sense.perception;
+  s.robot = m.robot;
+  s.tick = m.tick;
+  s.time_ms = m.time_ms;
+  s.x = p.pose.x;
+  s.y = p.pose.y;
+  s.theta = p.pose.theta;
+  s.cell_x = p.cell.x;
+  s.cell_y = p.cell.y;
+  s.in_target = p.in_target;
+  auto copy_string = [](char* dst, size_t size, const std::string& src) -> bool {
+    if (src.size() >= size || src.find('\0') != std::string::npos) return false;
+    std::memcpy(dst, src.data(), src.size());
+    return true;
+  };
+  // The sequences point into storage the Encoded object owns.
+  auto& store = EncodeAccess::perception_storage(encoded);
+  store.obstacles.resize(p.obstacles.size());
+  for (size_t i = 0; i < p.obstacles.size(); ++i) store.obstacles[i] = {p.obstacles[i].distance_m, p.obstacles[i].bearing_rad};
+  store.tasks.assign(p.tasks.size(), swarmproof_wire_SensedTask{});
+  for (size_t i = 0; i < p.tasks.size(); ++i) {
+    const world::VisibleTask& t = p.tasks[i];
+    auto& w = store.tasks[i];
+    if (!copy_string(w.colour, sizeof w.colour, t.colour)) return Error{"Perception: task colour too long"};
+    w.cell_x = t.cell.x;
+    w.cell_y = t.cell.y;
+    w.x = t.centre.x();
+    w.y = t.centre.y();
+    w.distance = t.distance_m;
+    w.bearing = t.bearing_rad;
+  }
+  s.obstacles = {static_cast<uint32_t>(store.obstacles.size()), static_cast<uint32_t>(store.obstacles.size()),
+                 store.obstacles.data(), false};
+  s.tasks = {static_cast<uint32_t>(store.tasks.size()), static_cast<uint32_t>(store.tasks.size()), store.tasks.data(),
+             false};
+  if (m.sense.carrying && !copy_string(s.carrying, sizeof s.carrying, *m.sense.carrying)) {
+    return Error{"Perception: carried colour too long"};
+  }
+  s.stopped = m.sense.stopped;
+  s.target_x = m.sense.target_centre.x();
+  s.target_y = m.sense.target_centre.y();
+  s.cell_size = m.sense.cell_size_m;
+  return Checked(std::move(encoded));
+}
+
+Result<Encoded<swarmproof_wire_WorldStatus>> Encode(const WorldStatusReport& m) {
+  auto encoded = EncodeAccess::Make<swarmproof_wire_WorldStatus>();
+  auto& s = EncodeAccess::sample(encoded);
+  s.tick = m.tick;
+  s.time_ms = m.time_ms;
+  s.robots = m.robots;
+  s.robots_answering = m.robots_answering;
+  s.deliveries = m.deliveries;
+  s.stopped = m.stopped;
+  s.time_cap_reached = m.time_cap_reached;
   return Checked(std::move(encoded));
 }
 

@@ -29,6 +29,7 @@
 
 #include "crypto/digest.h"
 #include "mission/announcement.h"
+#include "robot/controller.h"
 #include "daemon/dds/dds.h"
 #include "daemon/dds/topics.h"
 #include "sync/messages.h"
@@ -41,6 +42,7 @@ inline constexpr size_t kMaxHashLength = 64;           // typedef sequence<octet
 inline constexpr size_t kMaxSensorLength = 256;        // string<256> sensor
 inline constexpr size_t kMaxTreeFileBytes = 33554560;  // sequence<octet, 33554560> tree
 inline constexpr size_t kSignatureLength = 64;         // Ed25519
+inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
 static_assert(kMaxHashLength == kMaxDigestSize);
 static_assert(sizeof(swarmproof_wire_SensorEvent::sensor) == kMaxSensorLength + 1);
 
@@ -60,6 +62,7 @@ struct StatusReport {
   uint64_t bytes_sent = 0;
   uint64_t operations_performed = 0;
   uint64_t messages_received = 0;  // from other robots, before any check
+  uint64_t finished_ms = 0;        // when this robot performed the last operation (0: it did not)
 };
 
 // From the bridge: where robot `robot` is at simulation tick `tick`.
@@ -77,12 +80,35 @@ struct SensorEvent {
   std::string sensor;  // UTF-8, no NUL, at most kMaxSensorLength bytes
 };
 
-// To the bridge: robot `robot`'s wheel command, answering tick `tick`.
+// To the bridge: robot `robot`'s wheel command and action, answering tick
+// `tick` (lib/robot/controller.h's Control).
 struct MotionCommand {
   RobotId robot = 0;
   uint64_t tick = 0;
   double v = 0;      // forward speed, m/s
   double omega = 0;  // turn rate, rad/s
+  WorldAction action = WorldAction::kNone;
+  std::string colour;  // for kTake; at most kMaxColourLength bytes
+  Position point;      // for kStop
+};
+
+// From the bridge: what robot `robot` senses at tick `tick`.
+struct PerceptionReport {
+  RobotId robot = 0;
+  uint64_t tick = 0;
+  uint64_t time_ms = 0;
+  Sense sense;
+};
+
+// From the bridge: the world's clock and what happened, for `swarmctl run`.
+struct WorldStatusReport {
+  uint64_t tick = 0;
+  uint64_t time_ms = 0;
+  uint32_t robots = 0;
+  uint32_t robots_answering = 0;
+  uint32_t deliveries = 0;
+  uint32_t stopped = 0;
+  bool time_cap_reached = false;
 };
 
 // The operator's signed mission travels as the core's MissionAnnouncement
@@ -94,6 +120,12 @@ using swarmproof::MissionAnnouncement;
 // message it was encoded from. Move-only: a ProofReply's path hashes live in
 // `path_hashes_`, whose heap buffer the sample points to and which a move
 // keeps in place.
+// Storage a Perception sample's sequences point into.
+struct PerceptionStorage {
+  std::vector<swarmproof_wire_SensedObstacle> obstacles;
+  std::vector<swarmproof_wire_SensedTask> tasks;
+};
+
 template <typename Wire>
 class Encoded {
  public:
@@ -109,6 +141,7 @@ class Encoded {
   friend struct EncodeAccess;
   Wire sample_{};
   std::vector<swarmproof_wire_Hash> path_hashes_;
+  PerceptionStorage perception_;
 };
 
 // Decoding: a copy of the sample's contents that owns its memory, or why the
@@ -121,6 +154,8 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& sample);
 Result<Pose> Decode(const swarmproof_wire_Pose& sample);
 Result<SensorEvent> Decode(const swarmproof_wire_SensorEvent& sample);
 Result<MotionCommand> Decode(const swarmproof_wire_MotionCommand& sample);
+Result<PerceptionReport> Decode(const swarmproof_wire_Perception& sample);
+Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& sample);
 
 // Encoding. The rvalue overloads are deleted: the sample would borrow from a
 // temporary.
@@ -132,6 +167,8 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& message)
 Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& message);
 Result<Encoded<swarmproof_wire_SensorEvent>> Encode(const SensorEvent& message);
 Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& message);
+Result<Encoded<swarmproof_wire_Perception>> Encode(const PerceptionReport& message);
+Result<Encoded<swarmproof_wire_WorldStatus>> Encode(const WorldStatusReport& message);
 void Encode(const Beacon&&) = delete;
 void Encode(const ProofQuery&&) = delete;
 void Encode(const ProofReply&&) = delete;

@@ -49,6 +49,8 @@ SWARMPROOF_WIRE_TRAITS(Pose, "swarmproof_Pose");
 SWARMPROOF_WIRE_TRAITS(SensorEvent, "swarmproof_SensorEvent");
 SWARMPROOF_WIRE_TRAITS(MotionCommand, "swarmproof_MotionCommand");
 SWARMPROOF_WIRE_TRAITS(RobotStatus, "swarmproof_RobotStatus");
+SWARMPROOF_WIRE_TRAITS(Perception, "swarmproof_Perception");
+SWARMPROOF_WIRE_TRAITS(WorldStatus, "swarmproof_WorldStatus");
 
 #undef SWARMPROOF_WIRE_TRAITS
 

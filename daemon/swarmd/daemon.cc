@@ -57,6 +57,8 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(pose_topic_, dds::Topic<swarmproof_wire_Pose>::Create(p), "pose topic"));
   SWARMD_TRY(mk(sensor_topic_, dds::Topic<swarmproof_wire_SensorEvent>::Create(p), "sensor topic"));
   SWARMD_TRY(mk(status_topic_, dds::Topic<swarmproof_wire_RobotStatus>::Create(p), "status topic"));
+  SWARMD_TRY(mk(perception_topic_, dds::Topic<swarmproof_wire_Perception>::Create(p), "perception topic"));
+  SWARMD_TRY(mk(command_topic_, dds::Topic<swarmproof_wire_MotionCommand>::Create(p), "command topic"));
 
   const std::vector<std::string> own = {dds::CellPartition(cell_.x, cell_.y)};
   const std::vector<std::string> around = dds::NeighbourhoodPartitions(cell_.x, cell_.y);
@@ -73,7 +75,10 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(mission_reader_, dds::Reader<swarmproof_wire_MissionAnnouncement>::Create(*mission_topic_, {dds::kMissionPartition}, Qos::ReliableTransientLocal()), "mission reader"));
   SWARMD_TRY(mk(pose_reader_, dds::Reader<swarmproof_wire_Pose>::Create(*pose_topic_, mine, Qos::BestEffortLatest()), "pose reader"));
   SWARMD_TRY(mk(sensor_reader_, dds::Reader<swarmproof_wire_SensorEvent>::Create(*sensor_topic_, mine, Qos::Reliable(256)), "sensor reader"));
+  SWARMD_TRY(mk(perception_reader_, dds::Reader<swarmproof_wire_Perception>::Create(*perception_topic_, mine, Qos::Reliable(8)), "perception reader"));
+  SWARMD_TRY(mk(command_writer_, dds::Writer<swarmproof_wire_MotionCommand>::Create(*command_topic_, mine, Qos::Reliable(8)), "command writer"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
+  SWARMD_TRY(waitset_->Attach(*perception_reader_));
   SWARMD_TRY(waitset_->Attach(*beacon_reader_));
   SWARMD_TRY(waitset_->Attach(*query_reader_));
   SWARMD_TRY(waitset_->Attach(*reply_reader_));
@@ -228,23 +233,66 @@ void Daemon::MoveTo(const Position& p) {
   spdlog::debug("moved to cell ({}, {})", c.x, c.y);
 }
 
-void Daemon::Iterate(uint64_t now_ms) {
+void Daemon::Iterate(uint64_t wall_ms) {
   TakeAnnouncements();
-  RobotInput in;
-  in.now_ms = now_ms;
-  TakeInputs(&in);
-  if (!robot_.has_mission()) {
-    if (now_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
-    return;
+  std::vector<dds::PerceptionReport> perceptions;
+  if (auto batch = dds::TakeDecoded(*perception_reader_, 16); batch.ok()) {
+    if (batch->refused > 0) {
+      garbled_ += batch->refused;
+      spdlog::warn("dropped {} garbled perception(s): {}", batch->refused, batch->last_refusal);
+    }
+    for (auto& p : batch->messages) {
+      if (p.robot == options_.id && (!bridge_clock_ || p.time_ms >= bridge_now_ms_)) perceptions.push_back(std::move(p));
+    }
   }
+  if (!perceptions.empty() && !bridge_clock_) {
+    bridge_clock_ = true;
+    spdlog::info("bridge's clock from now on (tick {})", perceptions.front().tick);
+  }
+  // Behind the bridge (real-time mode): only the newest tick matters.
+  if (perceptions.size() > 1) perceptions.erase(perceptions.begin(), perceptions.end() - 1);
+
+  RobotInput in;
+  TakeInputs(&in);
+  const dds::PerceptionReport* perception = perceptions.empty() ? nullptr : &perceptions.front();
+  if (perception != nullptr) {
+    bridge_now_ms_ = perception->time_ms;
+    MoveTo({perception->sense.perception.pose.x, perception->sense.perception.pose.y});
+    in.position = position_;
+    in.sense = &perception->sense;
+  }
+  in.now_ms = bridge_clock_ ? bridge_now_ms_ : wall_ms;
   RobotOutput out;
   robot_.Step(in, &out);
+  if (perception != nullptr) AnswerPerception(*perception, out);
+  if (!robot_.has_mission()) {
+    if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+    return;
+  }
   if (out.state_changed) {
     if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
   }
+  for (uint64_t k : out.performed) {
+    if (k + 1 == robot_.state().size()) finished_ms_ = in.now_ms;
+  }
   LogEvents(out);
   Publish(out);
-  if (out.state_changed || now_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+  if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+}
+
+void Daemon::AnswerPerception(const dds::PerceptionReport& p, const RobotOutput& out) {
+  dds::MotionCommand c;
+  c.robot = options_.id;
+  c.tick = p.tick;
+  c.v = out.control.motion.v;
+  c.omega = out.control.motion.omega;
+  c.action = out.control.action;
+  c.colour = out.control.colour;
+  c.point = {out.control.point.x(), out.control.point.y()};
+  if (c.action != WorldAction::kNone) {
+    spdlog::debug("tick {}: action {} {}", p.tick, static_cast<int>(c.action), c.colour);
+  }
+  if (auto s = dds::EncodeAndWrite(*command_writer_, c); !s.ok()) spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
 }
 
 void Daemon::LogEvents(const RobotOutput& out) {
@@ -305,6 +353,7 @@ void Daemon::PublishStatus() {
     r.bytes_sent = c.wire_bytes_sent;
     r.operations_performed = st.performed();
     r.messages_received = c.messages_received;
+    r.finished_ms = finished_ms_;
   }
   if (auto s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
 }

@@ -8,6 +8,13 @@
 // crash); log what happened; publish the Robot's messages in the partition
 // of the robot's current cell; now and then publish a RobotStatus.
 //
+// Time: until the bridge's first Perception arrives the robot runs on the
+// wall clock; from then on it runs on the bridge's clock. Each Perception of
+// tick t is one controller step at the tick's time, answered by a
+// MotionCommand of tick t (in lockstep the bridge waits for it); messages
+// from peers arriving between ticks are handled at once, at the last tick's
+// time.
+//
 // Thread-safety: one thread runs the daemon; Stop() may be called from a
 // signal handler's thread.
 #ifndef SWARMPROOF_DAEMON_SWARMD_DAEMON_H_
@@ -61,6 +68,7 @@ class Daemon {
   void LogEvents(const RobotOutput& out);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
+  void AnswerPerception(const dds::PerceptionReport& p, const RobotOutput& out);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -74,6 +82,9 @@ class Daemon {
   std::chrono::steady_clock::time_point start_;
   uint64_t last_status_ms_ = 0;
   uint64_t garbled_ = 0;
+  bool bridge_clock_ = false;     // a Perception has arrived: time is the bridge's
+  uint64_t bridge_now_ms_ = 0;
+  uint64_t finished_ms_ = 0;
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;
@@ -83,6 +94,10 @@ class Daemon {
   std::optional<dds::Topic<swarmproof_wire_Pose>> pose_topic_;
   std::optional<dds::Topic<swarmproof_wire_SensorEvent>> sensor_topic_;
   std::optional<dds::Topic<swarmproof_wire_RobotStatus>> status_topic_;
+  std::optional<dds::Topic<swarmproof_wire_Perception>> perception_topic_;
+  std::optional<dds::Topic<swarmproof_wire_MotionCommand>> command_topic_;
+  std::optional<dds::Writer<swarmproof_wire_MotionCommand>> command_writer_;
+  std::optional<dds::Reader<swarmproof_wire_Perception>> perception_reader_;
   std::optional<dds::Writer<swarmproof_wire_Beacon>> beacon_writer_;
   std::optional<dds::Writer<swarmproof_wire_ProofQuery>> query_writer_;
   std::optional<dds::Writer<swarmproof_wire_ProofReply>> reply_writer_;

@@ -66,6 +66,13 @@ int main(int argc, char** argv) {
   app.add_option("--peer", peers, "Unicast discovery address (repeat for every robot) instead of multicast");
   app.add_option("--lease-ms", lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  std::string controller = "none";
+  app.add_option("--controller", controller,
+                 "foraging or maze: the robot moves by the paper's FSM on the bridge's perceptions; none: sensor "
+                 "readings complete operations directly")
+      ->check(CLI::IsMember({"none", "foraging", "maze"}))
+      ->capture_default_str();
+  app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   auto logger = spdlog::stderr_color_mt("swarmd");
@@ -89,6 +96,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.robot.id = o.id;
+  if (controller == "foraging") o.robot.controller = swarmproof::MissionKind::kForaging;
+  if (controller == "maze") o.robot.controller = swarmproof::MissionKind::kMaze;
   o.robot.actions = SplitCommas(actions);
   o.network.multicast = multicast;
   if (!peers.empty()) o.network.peers = peers;

@@ -15,6 +15,7 @@ void RegisterMissionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
 void RegisterKeyCommands(CLI::App& app);
 void RegisterSwarmCommands(CLI::App& app);
+void RegisterRunCommand(CLI::App& app);
 
 }  // namespace swarmproof::swarmctl
 

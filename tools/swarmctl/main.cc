@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterBenchCommands(app);
   swarmproof::swarmctl::RegisterKeyCommands(app);
   swarmproof::swarmctl::RegisterSwarmCommands(app);
+  swarmproof::swarmctl::RegisterRunCommand(app);
   CLI11_PARSE(app, argc, argv);
   return swarmproof::swarmctl::ExitCode();
 }

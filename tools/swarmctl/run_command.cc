@@ -1,0 +1,360 @@
+// swarmctl run: the main job. Starts a simulated swarm on this machine (one
+// swarmd per robot and the sim-bridge, all over DDS on loopback), pushes the
+// signed mission, shows progress, stops everything it started, and reports
+// the paper's metrics, with a run record (JSON) and a picture (SVG).
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/file_io.h"
+#include "common/keys.h"
+#include "common/process.h"
+#include "daemon/dds/codec.h"
+#include "daemon/dds/dds.h"
+#include "metrics/communication.h"
+#include "metrics/equitability.h"
+#include "mission/announcement.h"
+#include "mission/tree_file.h"
+#include "swarmctl/commands.h"
+#include "swarmctl/mission_io.h"
+#include "swarmctl/run_picture.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using nlohmann::json;
+
+struct RunOptions {
+  std::string mission_path;
+  size_t robots = 4;
+  uint64_t seed = 1;
+  bool lockstep = false;
+  double speed = 0;  // > 0: real time x speed
+  uint32_t domain = 42;
+  std::string out_dir;
+  double time_cap_s = 5100;
+  int wall_timeout_s = 1800;
+  bool json = false;
+  bool quiet = false;
+};
+
+volatile sig_atomic_t g_interrupted = 0;
+void OnInterrupt(int) { g_interrupted = 1; }
+
+// Everything the run started, stopped on every way out.
+struct Children {
+  std::vector<pid_t> robots;
+  pid_t bridge = 0;
+  ~Children() { StopAll(); }
+  void StopAll() {
+    if (bridge > 0) StopProcess(bridge, 5000);
+    bridge = 0;
+    for (pid_t p : robots) {
+      if (p > 0) kill(p, SIGTERM);
+    }
+    for (pid_t p : robots) {
+      if (p > 0) StopProcess(p, 5000);
+    }
+    robots.clear();
+  }
+};
+
+struct Observed {
+  std::map<RobotId, dds::StatusReport> robots;
+  dds::WorldStatusReport world;
+  bool world_heard = false;
+};
+
+int RunSwarm(const RunOptions& o) {
+  auto mission = LoadMission(o.mission_path);
+  if (!mission.ok()) {
+    PrintError(mission.error());
+    return 1;
+  }
+  if (mission->kind != MissionKind::kForaging && mission->kind != MissionKind::kMaze) {
+    PrintError(o.mission_path + ": swarmctl run simulates foraging and maze missions (the file uses \"operations\")");
+    return 1;
+  }
+  if (o.robots == 0 || o.robots > 100) {
+    PrintError("--robots must be 1..100");
+    return 1;
+  }
+  const std::string kind = mission->kind == MissionKind::kMaze ? "maze" : "foraging";
+  const std::string dir = o.out_dir.empty() ? "runs/" + kind + "-" + std::to_string(o.robots) + "-seed" + std::to_string(o.seed)
+                                            : o.out_dir;
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    PrintError(dir + ": " + ec.message());
+    return 1;
+  }
+  const MissionTree tree = MissionTree::Encode(*mission, 0);
+  const uint64_t n = tree.size();
+  const std::string tree_path = dir + "/mission.tree";
+  if (auto s = WriteFileAtomic(tree_path, EncodeTreeFile(tree)); !s.ok()) {
+    PrintError(s.error());
+    return 1;
+  }
+  // The demo run is its own operator: a fresh key signs this mission.
+  auto key = GenerateEd25519Key();
+  if (!key.ok()) {
+    PrintError(key.error());
+    return 1;
+  }
+  auto pub = Ed25519PublicKeyOf(*key);
+  if (!pub.ok() || !WritePublicKeyPem(dir + "/operator.pub", *pub).ok()) {
+    PrintError("cannot write the operator key");
+    return 1;
+  }
+  auto announcement = SignAnnouncement(1, tree, *key);
+  if (!announcement.ok()) {
+    PrintError(announcement.error());
+    return 1;
+  }
+
+  auto domain = dds::Domain::Create(o.domain);
+  if (!domain.ok()) {
+    PrintError("DDS domain " + std::to_string(o.domain) + ": " + domain.error());
+    return 1;
+  }
+  const auto& participant = domain->participant();
+  auto status_topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(participant);
+  auto world_topic = dds::Topic<swarmproof_wire_WorldStatus>::Create(participant);
+  auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(participant);
+  if (!status_topic.ok() || !world_topic.ok() || !mission_topic.ok()) {
+    PrintError("cannot create DDS topics");
+    return 1;
+  }
+  auto status_reader = dds::Reader<swarmproof_wire_RobotStatus>::Create(*status_topic, {dds::kStatusPartition},
+                                                                        dds::Qos::BestEffortLatest());
+  auto world_reader = dds::Reader<swarmproof_wire_WorldStatus>::Create(*world_topic, {dds::kStatusPartition},
+                                                                       dds::Qos::BestEffortLatest());
+  auto mission_writer = dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(
+      *mission_topic, {dds::kMissionPartition}, dds::Qos::ReliableTransientLocal());
+  if (!status_reader.ok() || !world_reader.ok() || !mission_writer.ok()) {
+    PrintError("cannot create DDS readers and writers");
+    return 1;
+  }
+
+  signal(SIGINT, OnInterrupt);
+  signal(SIGTERM, OnInterrupt);
+  Children children;
+  const std::string bin = ExecutableDir();
+  std::string actions;
+  for (const Operation& op : mission->operations) {
+    if (actions.find(op.action) == std::string::npos) actions += (actions.empty() ? "" : ",") + op.action;
+  }
+  if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
+  for (size_t r = 1; r <= o.robots; ++r) {
+    auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
+                             "--operator-key", dir + "/operator.pub", "--state-dir", dir + "/robot-" + std::to_string(r),
+                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + r), "--actions", actions},
+                            dir + "/swarmd-" + std::to_string(r) + ".log");
+    if (!pid.ok()) {
+      PrintError(pid.error());
+      return 1;
+    }
+    children.robots.push_back(*pid);
+  }
+
+  Observed seen;
+  auto poll = [&] {
+    if (auto b = dds::TakeDecoded(*status_reader, 256); b.ok()) {
+      for (auto& r : b->messages) seen.robots[r.robot] = r;
+    }
+    if (auto b = dds::TakeDecoded(*world_reader, 16); b.ok()) {
+      for (auto& w : b->messages) {
+        seen.world = w;
+        seen.world_heard = true;
+      }
+    }
+  };
+  auto holding = [&] {
+    size_t k = 0;
+    for (const auto& [id, r] : seen.robots) k += r.root == tree.root() ? 1 : 0;
+    return k;
+  };
+  // Push, and wait until every robot holds the mission before the world starts.
+  if (auto s = dds::EncodeAndWrite(*mission_writer, *announcement); !s.ok()) {
+    PrintError("cannot push the mission: " + s.error());
+    return 1;
+  }
+  const auto push_deadline = Clock::now() + std::chrono::seconds(60);
+  while (holding() < o.robots && Clock::now() < push_deadline && !g_interrupted) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  if (holding() < o.robots) {
+    PrintError("only " + std::to_string(holding()) + " of " + std::to_string(o.robots) +
+               " robots accepted the mission within 60 s; see " + dir + "/swarmd-*.log");
+    return 1;
+  }
+  if (!o.quiet) std::cerr << "run: every robot holds mission " << tree.root().hex().substr(0, 12) << " (" << n << " operations); starting the world\n";
+
+  std::vector<std::string> bridge_args = {bin + "/sim-bridge", "--domain", std::to_string(o.domain), "--robots",
+                                          std::to_string(o.robots), "--seed", std::to_string(o.seed), "--mission-kind",
+                                          kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
+                                          dir + "/world.json"};
+  if (mission->kind == MissionKind::kForaging) {
+    std::string colours;
+    for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
+    bridge_args.insert(bridge_args.end(), {"--colours", colours});
+  }
+  if (o.speed > 0) bridge_args.insert(bridge_args.end(), {"--speed", std::to_string(o.speed)});
+  else bridge_args.push_back("--lockstep");
+  auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
+  if (!bridge.ok()) {
+    PrintError(bridge.error());
+    return 1;
+  }
+  children.bridge = *bridge;
+
+  const auto wall_start = Clock::now();
+  auto last_print = Clock::now();
+  bool all_done = false;
+  for (;;) {
+    poll();
+    uint64_t best = 0, synced = 0, proofs = 0;
+    for (const auto& [id, r] : seen.robots) {
+      best = std::max(best, r.index);
+      synced += r.index == n ? 1 : 0;
+      proofs += r.proofs_received;
+    }
+    all_done = synced == o.robots;
+    const bool capped = seen.world_heard && seen.world.time_cap_reached;
+    const bool bridge_gone = !ProcessRunning(children.bridge);
+    if (!o.quiet && (Clock::now() - last_print > milliseconds(1000) || all_done)) {
+      std::fprintf(stderr, "\rrun: t = %7.1f s simulated | operations %3llu/%llu | robots holding all %3llu/%zu | proofs %5llu",
+                   seen.world.time_ms / 1000.0, static_cast<unsigned long long>(best), static_cast<unsigned long long>(n),
+                   static_cast<unsigned long long>(synced), o.robots, static_cast<unsigned long long>(proofs));
+      std::fflush(stderr);
+      last_print = Clock::now();
+    }
+    if (all_done || capped || bridge_gone || g_interrupted ||
+        Clock::now() - wall_start > std::chrono::seconds(o.wall_timeout_s)) {
+      break;
+    }
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  // Last statuses, then stop everything.
+  const auto settle = Clock::now() + milliseconds(800);
+  while (Clock::now() < settle) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  children.StopAll();
+
+  // The report.
+  const size_t h = DigestSize(tree.algorithm());
+  const uint64_t proof_bytes = PaperProofBytes(n, h);
+  uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0;
+  std::vector<uint64_t> performed;
+  json per_robot = json::array();
+  bool every_robot_all = seen.robots.size() == o.robots;
+  for (const auto& [id, r] : seen.robots) {
+    if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) finish_ms = r.finished_ms;
+    accepted += r.proofs_received;
+    sent += r.proofs_sent;
+    sent_paper += r.paper_bytes_sent;
+    wire += r.bytes_sent;
+    rejected += r.proofs_rejected;
+    performed.push_back(r.operations_performed);
+    every_robot_all = every_robot_all && r.index == n;
+    per_robot.push_back({{"robot", id}, {"index", r.index}, {"operations_performed", r.operations_performed},
+                         {"proofs_sent", r.proofs_sent}, {"proofs_received", r.proofs_received},
+                         {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent}});
+  }
+  const double ie = ShannonEquitability(performed);
+  const uint64_t ac = accepted * proof_bytes;
+  const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
+  const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
+  json record{{"mission", o.mission_path},
+              {"kind", kind},
+              {"root", tree.root().hex()},
+              {"n", n},
+              {"robots", o.robots},
+              {"seed", o.seed},
+              {"mode", o.speed > 0 ? "realtime" : "lockstep"},
+              {"domain", o.domain},
+              {"finished", finished},
+              {"F_t_s", finished ? json(finish_ms / 1000.0) : json(nullptr)},
+              {"time_cap_s", o.time_cap_s},
+              {"simulated_s", seen.world.time_ms / 1000.0},
+              {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
+              {"every_robot_holds_all", every_robot_all},
+              {"AC_bytes", ac},
+              {"AC_ul_bytes", ac_ul},
+              {"proofs_accepted", accepted},
+              {"proofs_sent", sent},
+              {"proofs_sent_paper_bytes", sent_paper},
+              {"bytes_sent", wire},
+              {"proofs_rejected", rejected},
+              {"I_e", std::isnan(ie) ? json(nullptr) : json(ie)},
+              {"per_robot", per_robot}};
+  (void)WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n");
+  std::string picture_note;
+  if (auto world = ReadFileText(dir + "/world.json"); world.ok()) {
+    auto svg = RenderRunSvg(*mission, json::parse(*world, nullptr, false), record);
+    if (svg.ok() && WriteFileAtomic(dir + "/run.svg", *svg).ok()) picture_note = dir + "/run.svg";
+  }
+  if (o.json) {
+    std::cout << record.dump(2) << "\n";
+  } else {
+    std::printf("mission      %s (%s, n = %llu), %zu robots, seed %llu, %s\n", o.mission_path.c_str(), kind.c_str(),
+                static_cast<unsigned long long>(n), o.robots, static_cast<unsigned long long>(o.seed),
+                o.speed > 0 ? "real time" : "lockstep");
+    if (finished) {
+      std::printf("F_t          %.1f s simulated (before the time cap of %.0f s)\n", finish_ms / 1000.0, o.time_cap_s);
+    } else {
+      std::printf("F_t          not finished (time cap %.0f s)\n", o.time_cap_s);
+    }
+    std::printf("all synced   %s\n", every_robot_all ? "yes: every robot holds all n operations" : "no");
+    std::printf("AC           %llu bytes by the paper's accounting (AC_ul = %llu); %llu proofs accepted, %llu sent\n",
+                static_cast<unsigned long long>(ac), static_cast<unsigned long long>(ac_ul),
+                static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(sent));
+    std::printf("bytes sent   %llu on the wire (every message), %llu proofs rejected\n",
+                static_cast<unsigned long long>(wire), static_cast<unsigned long long>(rejected));
+    if (std::isnan(ie)) std::printf("I_e          undefined for one robot\n");
+    else std::printf("I_e          %.3f\n", ie);
+    std::printf("operations   ");
+    for (const auto& [id, r] : seen.robots) std::printf("r%u:%llu ", id, static_cast<unsigned long long>(r.operations_performed));
+    std::printf("\nrecord       %s/run.json%s%s\n", dir.c_str(), picture_note.empty() ? "" : ", picture ", picture_note.c_str());
+  }
+  return finished && every_robot_all ? 0 : 3;
+}
+
+}  // namespace
+
+void RegisterRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand(
+      "run", "Run a simulated swarm on this machine: one swarmd per robot and the sim-bridge over DDS on loopback");
+  run->add_option("--mission", o->mission_path, "Mission file (foraging or maze)")->required()->check(CLI::ExistingFile);
+  run->add_option("--robots", o->robots, "Number of robots")->capture_default_str();
+  run->add_option("--seed", o->seed, "Seed of the world and the robots' random walks")->capture_default_str();
+  auto* lock = run->add_flag("--lockstep", o->lockstep, "Advance a tick when every robot has answered (the default)");
+  run->add_option("--speed", o->speed, "Real time times this instead of lockstep")->excludes(lock);
+  run->add_option("--domain", o->domain, "DDS domain id for this run (0..232)")->capture_default_str();
+  run->add_option("--out", o->out_dir, "Directory for logs, the run record and the picture (default runs/KIND-R-seedS)");
+  run->add_option("--time-cap-s", o->time_cap_s, "Time cap TC, simulated seconds")->capture_default_str();
+  run->add_option("--timeout-s", o->wall_timeout_s, "Give up after this much wall time")->capture_default_str();
+  run->add_flag("--json", o->json, "Print the run record as JSON");
+  run->add_flag("--quiet", o->quiet, "No progress line");
+  run->callback([o] { ExitCode() = RunSwarm(*o); });
+}
+
+}  // namespace swarmproof::swarmctl
