@@ -232,7 +232,7 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   EXPECT_EQ(pose_back->position, pose.position);
   EXPECT_EQ(pose_back->theta, -3.0);
 
-  const MotionCommand command{2, 78, 0.3, -0.5};
+  const MotionCommand command{2, 78, 0.3, -0.5, WorldAction::kStop, "lime", {1.25, 0.75}};
   auto command_wire = Encode(command);
   ASSERT_TRUE(command_wire.ok()) << command_wire.error();
   auto command_back = Decode(command_wire->sample());
@@ -241,6 +241,40 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   EXPECT_EQ(command_back->tick, 78u);
   EXPECT_EQ(command_back->v, 0.3);
   EXPECT_EQ(command_back->omega, -0.5);
+  EXPECT_EQ(command_back->action, WorldAction::kStop);
+  EXPECT_EQ(command_back->colour, "lime");
+  EXPECT_EQ(command_back->point, command.point);
+
+  PerceptionReport perception;
+  perception.robot = 3;
+  perception.tick = 80;
+  perception.time_ms = 8000;
+  perception.sense.perception.pose = {0.4, 0.6, 1.0};
+  perception.sense.perception.cell = {0, 1};
+  world::Obstacle obstacle;
+  obstacle.distance_m = 0.05;
+  obstacle.bearing_rad = -0.3;
+  perception.sense.perception.obstacles.push_back(obstacle);
+  world::VisibleTask task;
+  task.colour = "magenta";
+  task.cell = {1, 1};
+  task.centre = {0.75, 0.75};
+  task.distance_m = 0.3;
+  perception.sense.perception.tasks.push_back(task);
+  perception.sense.carrying = "green";
+  perception.sense.stopped = true;
+  auto perception_wire = Encode(perception);
+  ASSERT_TRUE(perception_wire.ok()) << perception_wire.error();
+  auto perception_back = Decode(perception_wire->sample());
+  ASSERT_TRUE(perception_back.ok()) << perception_back.error();
+  EXPECT_EQ(perception_back->time_ms, 8000u);
+  EXPECT_EQ(perception_back->sense.perception.cell, perception.sense.perception.cell);
+  ASSERT_EQ(perception_back->sense.perception.obstacles.size(), 1u);
+  EXPECT_EQ(perception_back->sense.perception.obstacles[0].bearing_rad, -0.3);
+  ASSERT_EQ(perception_back->sense.perception.tasks.size(), 1u);
+  EXPECT_EQ(perception_back->sense.perception.tasks[0].colour, "magenta");
+  EXPECT_EQ(perception_back->sense.carrying, "green");
+  EXPECT_TRUE(perception_back->sense.stopped);
 
   for (const std::string& text :
        {std::string(), std::string("(3,4)"), std::string("gr\xc3\xbcn \xe2\x82\xac \xf0\x9f\xa4\x96"),
@@ -293,7 +327,8 @@ TEST(DdsCodecTest, EncodeRefusesBadMessages) {
   EXPECT_FALSE(Encode(empty_tree).ok());
 
   EXPECT_FALSE(Encode(Pose{1, 1, {0, 0}, kInf}).ok());
-  EXPECT_FALSE(Encode(MotionCommand{1, 1, kNaN, 0}).ok());
+  EXPECT_FALSE(Encode(MotionCommand{1, 1, kNaN, 0, WorldAction::kNone, "", {}}).ok());
+  EXPECT_FALSE(Encode(MotionCommand{1, 1, 0, 0, WorldAction::kTake, std::string(40, 'c'), {}}).ok());
 }
 
 // ---- Garbled samples. Each fixture owns buffers as large as the IDL bounds
@@ -500,6 +535,27 @@ TEST(DdsCodecTest, GarbledStatusAndBridgeMessagesRefused) {
   swarmproof_wire_MotionCommand command{};
   command.omega = -kInf;
   ExpectRefused(command, "command");
+  swarmproof_wire_MotionCommand bad_action{};
+  bad_action.action = 9;
+  ExpectRefused(bad_action, "action");
+  swarmproof_wire_MotionCommand unterminated{};
+  std::memset(unterminated.colour, 'c', sizeof unterminated.colour);
+  ExpectRefused(unterminated, "NUL");
+
+  swarmproof_wire_Perception p{};
+  p.cell_size = 0.5;
+  p.x = kNaN;
+  ExpectRefused(p, "pose");
+  swarmproof_wire_Perception no_cell{};
+  ExpectRefused(no_cell, "cell size");
+  swarmproof_wire_Perception many{};
+  many.cell_size = 0.5;
+  many.obstacles._length = 17;
+  ExpectRefused(many, "obstacles");
+  swarmproof_wire_Perception no_buffer{};
+  no_buffer.cell_size = 0.5;
+  no_buffer.tasks._length = 1;
+  ExpectRefused(no_buffer, "no buffer");
 
   swarmproof_wire_SensorEvent event{};
   std::memset(event.sensor, 'a', sizeof event.sensor);  // no terminator anywhere
