@@ -12,6 +12,7 @@ add_executable(swarmctl
   swarmctl/swarm_commands.cc
   swarmctl/run_command.cc
   swarmctl/run_picture.cc
+  swarmctl/experiment_command.cc
 )
 target_link_libraries(swarmctl PRIVATE swarmproof_shell swarmproof_dds CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 

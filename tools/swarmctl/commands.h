@@ -16,6 +16,7 @@ void RegisterBenchCommands(CLI::App& app);
 void RegisterKeyCommands(CLI::App& app);
 void RegisterSwarmCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
+void RegisterExperimentCommands(CLI::App& app);
 
 }  // namespace swarmproof::swarmctl
 

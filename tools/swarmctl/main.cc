@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterKeyCommands(app);
   swarmproof::swarmctl::RegisterSwarmCommands(app);
   swarmproof::swarmctl::RegisterRunCommand(app);
+  swarmproof::swarmctl::RegisterExperimentCommands(app);
   CLI11_PARSE(app, argc, argv);
   return swarmproof::swarmctl::ExitCode();
 }

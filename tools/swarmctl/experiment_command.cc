@@ -1,0 +1,281 @@
+// swarmctl experiment foraging|maze: the paper's experiments, in process. Each
+// run is the same robots, controllers and world as the DDS swarm (lib/sim),
+// with an in-memory range-limited bus; runs go in parallel over the cores.
+// Writes one CSV row per run, a summary per configuration (mean and standard
+// deviation), and the P_s(t) curves.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "common/file_io.h"
+#include "metrics/communication.h"
+#include "sim/swarm_sim.h"
+#include "swarmctl/commands.h"
+#include "swarmctl/mission_io.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ExperimentOptions {
+  std::string kind;
+  std::string n_list = "2,4,5,6,7,8";
+  std::string robots = "1-16";
+  int runs = 100;
+  uint64_t seed = 1;
+  std::string out = "experiments";
+  unsigned threads = 0;
+  double drop = 0;
+  double delay = 0;
+  std::string maze_path = "missions/maze.json";
+  bool quiet = false;
+};
+
+// "1-16", "2,4,8", "16-28", "3".
+Result<std::vector<uint64_t>> ParseList(const std::string& text, const char* what) {
+  std::vector<uint64_t> out;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      const auto dash = part.find('-');
+      if (dash == std::string::npos) {
+        out.push_back(std::stoull(part));
+      } else {
+        const uint64_t a = std::stoull(part.substr(0, dash)), b = std::stoull(part.substr(dash + 1));
+        if (b < a || b - a > 10000) throw std::invalid_argument("range");
+        for (uint64_t v = a; v <= b; ++v) out.push_back(v);
+      }
+    } catch (const std::exception&) {
+      return Error{std::string("--") + what + ": \"" + text + "\" is not a list like 1-16 or 2,4,8"};
+    }
+  }
+  if (out.empty()) return Error{std::string("--") + what + " is empty"};
+  return out;
+}
+
+struct Config {
+  Mission mission;
+  std::shared_ptr<const MissionTree> tree;
+  uint64_t n = 0;
+  uint64_t robots = 0;
+};
+
+struct Row {
+  size_t config = 0;
+  int run = 0;
+  uint64_t seed = 0;
+  SwarmSimResult result;
+};
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+double Sd(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+std::string Num(double x) {
+  if (std::isnan(x)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+int RunExperiment(const ExperimentOptions& o) {
+  auto robot_counts = ParseList(o.robots, "robots");
+  if (!robot_counts.ok()) {
+    PrintError(robot_counts.error());
+    return 1;
+  }
+  std::vector<Config> configs;
+  if (o.kind == "foraging") {
+    auto ns = ParseList(o.n_list, "n");
+    if (!ns.ok()) {
+      PrintError(ns.error());
+      return 1;
+    }
+    for (uint64_t n : *ns) {
+      if (n < 1 || n > PaperColours().size()) {
+        PrintError("--n must be 1..8 (the paper's colours)");
+        return 1;
+      }
+      Mission m;
+      m.kind = MissionKind::kForaging;
+      m.name = "foraging-" + std::to_string(n);
+      for (uint64_t i = 0; i < n; ++i) {
+        m.colours.push_back(PaperColours()[i]);
+        m.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
+      }
+      auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(m));
+      for (uint64_t r : *robot_counts) configs.push_back({m, tree, n, r});
+    }
+  } else {
+    auto m = LoadMission(o.maze_path);
+    if (!m.ok()) {
+      PrintError(m.error());
+      return 1;
+    }
+    auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(*m));
+    for (uint64_t r : *robot_counts) configs.push_back({*m, tree, tree->size(), r});
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) {
+    PrintError(o.out + ": " + ec.message());
+    return 1;
+  }
+
+  const size_t total = configs.size() * static_cast<size_t>(o.runs);
+  std::vector<Row> rows(total);
+  std::atomic<size_t> next{0}, done{0};
+  std::atomic<uint64_t> robot_ticks{0};
+  std::mutex error_mu;
+  std::string error;
+  unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  const auto start = Clock::now();
+  auto worker = [&] {
+    for (size_t k = next++; k < total; k = next++) {
+      const size_t ci = k / static_cast<size_t>(o.runs);
+      const int run = static_cast<int>(k % static_cast<size_t>(o.runs));
+      SwarmSimConfig sc;
+      sc.robots = configs[ci].robots;
+      sc.seed = o.seed + static_cast<uint64_t>(run);
+      sc.drop_probability = o.drop;
+      sc.delay_probability = o.delay;
+      auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
+      if (!r.ok()) {
+        std::lock_guard<std::mutex> l(error_mu);
+        error = r.error();
+      } else {
+        robot_ticks += r->robot_ticks;
+        rows[k] = Row{ci, run, sc.seed, std::move(r).value()};
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  while (done < total) {
+    if (!o.quiet) {
+      const double f = static_cast<double>(done) / static_cast<double>(total);
+      const int bar = static_cast<int>(f * 40);
+      std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu runs, %.0f s", o.kind.c_str(), bar,
+                   "########################################", 40 - bar, "", done.load(), total,
+                   std::chrono::duration<double>(Clock::now() - start).count());
+      std::fflush(stderr);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (auto& t : pool) t.join();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!error.empty()) {
+    PrintError(error);
+    return 1;
+  }
+
+  // runs.csv: one row per run.
+  std::ostringstream runs_csv;
+  runs_csv << "kind,n,robots,run,seed,finished,F_t_s,synced,synced_s,AC_bytes,AC_end_bytes,AC_ul_bytes,proofs_sent,"
+              "proofs_accepted,bytes_sent,I_e,ops_per_robot\n";
+  for (const Row& r : rows) {
+    const Config& c = configs[r.config];
+    const auto& x = r.result;
+    std::string ops;
+    for (size_t i = 0; i < x.performed.size(); ++i) ops += (i ? ";" : "") + std::to_string(x.performed[i]);
+    runs_csv << o.kind << ',' << c.n << ',' << c.robots << ',' << r.run << ',' << r.seed << ',' << (x.finished ? 1 : 0)
+             << ',' << (x.finished ? Num(x.finish_ms / 1000.0) : "") << ',' << (x.synced ? 1 : 0) << ','
+             << (x.synced ? Num(x.synced_ms / 1000.0) : "") << ',' << x.ac_at_finish << ',' << x.paper_bytes << ','
+             << PaperAcUpperLimit(c.robots, c.n, 32) << ',' << x.proofs_sent << ',' << x.proofs_accepted << ','
+             << x.wire_bytes << ',' << Num(x.equitability) << ',' << ops << '\n';
+  }
+  // summary.csv and ps.csv: per configuration.
+  std::ostringstream summary, ps;
+  summary << "kind,n,robots,runs,finished_fraction,F_t_mean_s,F_t_sd_s,AC_mean_bytes,AC_sd_bytes,AC_end_mean_bytes,"
+             "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd\n";
+  ps << "kind,n,robots,t_s,P_s\n";
+  const double cap_s = world::WorldConfig{}.time_cap_ms() / 1000.0;
+  for (size_t ci = 0; ci < configs.size(); ++ci) {
+    std::vector<double> ft, ac, ac_end, bytes, ie, finish_times;
+    size_t finished = 0;
+    for (const Row& r : rows) {
+      if (r.config != ci) continue;
+      const auto& x = r.result;
+      if (x.finished) {
+        ++finished;
+        ft.push_back(x.finish_ms / 1000.0);
+        finish_times.push_back(x.finish_ms / 1000.0);
+      }
+      ac.push_back(static_cast<double>(x.ac_at_finish));
+      ac_end.push_back(static_cast<double>(x.paper_bytes));
+      bytes.push_back(static_cast<double>(x.wire_bytes));
+      if (!std::isnan(x.equitability)) ie.push_back(x.equitability);
+    }
+    const Config& c = configs[ci];
+    summary << o.kind << ',' << c.n << ',' << c.robots << ',' << o.runs << ','
+            << Num(static_cast<double>(finished) / o.runs) << ',' << Num(Mean(ft)) << ',' << Num(Sd(ft)) << ','
+            << Num(Mean(ac)) << ',' << Num(Sd(ac)) << ',' << Num(Mean(ac_end)) << ','
+            << PaperAcUpperLimit(c.robots, c.n, 32) << ',' << Num(Mean(bytes)) << ',' << Num(Mean(ie)) << ','
+            << Num(Sd(ie)) << '\n';
+    // P_s(tau <= t) = |{j : r_j <= t}| / k, every 10 s up to TC.
+    for (double t = 0; t <= cap_s + 1e-9; t += 10) {
+      size_t k = 0;
+      for (double f : finish_times) k += f <= t ? 1 : 0;
+      ps << o.kind << ',' << c.n << ',' << c.robots << ',' << t << ',' << Num(static_cast<double>(k) / o.runs) << '\n';
+    }
+  }
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"runs.csv", runs_csv.str()},
+                                   {"summary.csv", summary.str()}, {"ps.csv", ps.str()}}) {
+    if (auto s = WriteFileAtomic(o.out + "/" + name, text); !s.ok()) {
+      PrintError(s.error());
+      return 1;
+    }
+  }
+  std::printf("%zu runs of %zu configurations in %.1f s on %u threads: %.3g robot-ticks/s\n", total, configs.size(),
+              seconds, threads, static_cast<double>(robot_ticks.load()) / seconds);
+  std::printf("wrote %s/runs.csv, %s/summary.csv, %s/ps.csv\n", o.out.c_str(), o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void RegisterExperimentCommands(CLI::App& app) {
+  CLI::App* exp = app.add_subcommand("experiment", "Run the paper's experiments in process, in parallel, to CSV");
+  exp->require_subcommand(1);
+  for (const char* kind : {"foraging", "maze"}) {
+    auto o = std::make_shared<ExperimentOptions>();
+    o->kind = kind;
+    if (o->kind == "maze") o->robots = "16-28";
+    CLI::App* cmd = exp->add_subcommand(kind, o->kind == "maze" ? "The maze formation mission (Fig. 6)"
+                                                                : "The foraging mission (Figs. 3 to 5)");
+    if (o->kind == "foraging") cmd->add_option("--n", o->n_list, "Mission lengths, e.g. 2,4,5,6,7,8")->capture_default_str();
+    else cmd->add_option("--mission", o->maze_path, "The maze mission file")->capture_default_str();
+    cmd->add_option("--robots", o->robots, "Swarm sizes R_n, e.g. 1-16")->capture_default_str();
+    cmd->add_option("--runs", o->runs, "Runs per configuration")->capture_default_str()->check(CLI::Range(1, 100000));
+    cmd->add_option("--seed", o->seed, "Seed of run 0; run k uses seed + k")->capture_default_str();
+    cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)");
+    cmd->add_option("--drop", o->drop, "Probability that a delivery of a message is lost")->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--delay", o->delay, "Probability that a message waits another tick, repeatedly")
+        ->check(CLI::Range(0.0, 0.99));
+    cmd->add_flag("--quiet", o->quiet, "No progress bar");
+    cmd->callback([o] { ExitCode() = RunExperiment(*o); });
+  }
+}
+
+}  // namespace swarmproof::swarmctl
