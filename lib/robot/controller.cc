@@ -50,13 +50,26 @@ bool Controller::Blocked(const world::Perception& p, double* turn_sign) {
 
 Control Controller::Wander(uint64_t now_ms, const world::Perception& p) {
   Control c;
+  if (now_ms < escape_until_ms_) {
+    // Backing out of a pocket (walls and robots all round), turning a little.
+    c.motion = {-0.5 * config_.cruise_mps, escape_turn_};
+    return c;
+  }
   double away = 1;
   if (Blocked(p, &away)) {
+    if (blocked_since_ms_ == UINT64_MAX) blocked_since_ms_ = now_ms;
+    if (now_ms - blocked_since_ms_ >= config_.stuck_ms) {
+      escape_until_ms_ = now_ms + config_.escape_ms;
+      escape_turn_ = rng_.UniformReal(-1.0, 1.0);
+      blocked_since_ms_ = UINT64_MAX;
+      avoid_sign_ = 0;
+    }
     c.motion = {0, away * config_.turn_radps};
     turning_ = false;  // once clear, a fresh straight run
     phase_end_ms_ = 0;
     return c;
   }
+  blocked_since_ms_ = UINT64_MAX;
   if (now_ms >= phase_end_ms_) {
     turning_ = !turning_ && phase_end_ms_ != 0;
     if (turning_) {

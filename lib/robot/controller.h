@@ -19,7 +19,9 @@
 // ControllerConfig: straight runs at cruise speed of uniformly random
 // length, each followed by a turn on the spot by a uniformly random angle;
 // an obstacle within O_range ahead (|bearing| < avoid_cone) makes the robot
-// turn away from it on the spot until the way ahead is clear. This is the
+// turn away from it on the spot until the way ahead is clear; a robot blocked
+// for stuck_ms (a pocket between walls and stopped robots, where every heading
+// is blocked) backs out for escape_ms. This is the
 // behaviour ARGoS's foot-bot/e-puck diffusion examples use, kept simple so
 // that coverage of the 2.5 m arena, not cleverness, sets finishing times.
 //
@@ -66,7 +68,9 @@ struct ControllerConfig {
   double turn_radps = 3.0;          // turning on the spot
   uint64_t run_min_ms = 2000;       // straight runs last U[min, max]
   uint64_t run_max_ms = 8000;
-  double avoid_cone_rad = 1.2;      // obstacles within this of the heading (about 70 degrees) block the way
+  double avoid_cone_rad = 0.9;      // obstacles within this of the heading (about 50 degrees) block the way
+  uint64_t stuck_ms = 3000;         // blocked this long (a pocket of walls and robots): back out
+  uint64_t escape_ms = 1500;        // for this long, in reverse with a slight random turn
   double arrive_m = 0.04;           // a point counts as reached within this
   double heading_gain = 3.0;        // omega = gain * heading error, when steering
   std::string cell_reading = "({x},{y})";  // maze: how a cell is read, as the mission encodes it
@@ -100,6 +104,9 @@ class Controller {
   uint64_t phase_end_ms_ = 0;
   double turn_sign_ = 1;
   double avoid_sign_ = 0;  // the way an avoidance turn goes, 0 when not avoiding
+  uint64_t blocked_since_ms_ = UINT64_MAX;
+  uint64_t escape_until_ms_ = 0;
+  double escape_turn_ = 0;
   // The attempt in progress.
   std::optional<OperationHashes> evidence_;
   uint64_t attempt_index_ = 0;
