@@ -431,6 +431,13 @@ Status World::StopAt(size_t robot, double x, double y, double tolerance_m) {
   if (!(d <= tolerance_m)) {
     return Error{"robot is " + std::to_string(d) + " m from the stopping point, more than " + std::to_string(tolerance_m)};
   }
+  // Two robots can be within tolerance of one point at once (on either side
+  // of it); only one can stand there.
+  for (size_t other = 0; other < poses_.size(); ++other) {
+    if (other != robot && std::hypot(poses_[other].x - x, poses_[other].y - y) < 2 * radius_) {
+      return Error{"robot " + std::to_string(other) + " stands at the stopping point"};
+    }
+  }
   if (auto s = SetPose(robot, Pose{x, y, p.theta}); !s.ok()) return s;
   Stop(robot);
   return OkStatus();

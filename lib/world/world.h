@@ -185,7 +185,8 @@ class World {
   // put exactly there and stopped. Exact centres make stopped robots' mutual
   // distances exact multiples of the cell side, so whether two of them are
   // within C_range does not hang on centimetres. Fails, changing nothing,
-  // when farther than tolerance_m or on a bad index.
+  // when farther than tolerance_m, when another robot stands at the point,
+  // or on a bad index.
   Status StopAt(size_t robot, double x, double y, double tolerance_m);
 
   // Puts `robot` at `pose` exactly (tests; replaying tracker poses), heading

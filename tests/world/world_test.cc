@@ -663,3 +663,28 @@ TEST(WorldDeterminismTest, ADifferentSeedGivesADifferentRun) {
 
 }  // namespace
 }  // namespace swarmproof::world
+
+namespace swarmproof::world {
+namespace {
+
+// Two robots within tolerance of one cell centre, on either side of it: only
+// the first may stop there.
+TEST(WorldStopAtTest, OnlyOneRobotStopsAtAPoint) {
+  auto created = World::Create(WorldConfig{}, 2, {}, 1);
+  ASSERT_TRUE(created.ok()) << created.error();
+  World w = std::move(created).value();
+  ASSERT_TRUE(w.SetPose(0, Pose{1.21, 0.75, 0}).ok());
+  ASSERT_TRUE(w.SetPose(1, Pose{1.29, 0.75, 0}).ok());
+  EXPECT_FALSE(w.StopAt(0, 1.25, 0.75, 0.01).ok()) << "farther than the tolerance";
+  EXPECT_FALSE(w.stopped(0));
+  ASSERT_TRUE(w.SetPose(1, Pose{1.75, 0.75, 0}).ok());
+  ASSERT_TRUE(w.StopAt(0, 1.25, 0.75, 0.05).ok());
+  EXPECT_TRUE(w.stopped(0));
+  EXPECT_EQ(w.pose(0).x, 1.25);
+  ASSERT_TRUE(w.SetPose(1, Pose{1.29, 0.75, 0}).ok());
+  EXPECT_FALSE(w.StopAt(1, 1.25, 0.75, 0.05).ok()) << "the point is taken";
+  EXPECT_FALSE(w.stopped(1));
+}
+
+}  // namespace
+}  // namespace swarmproof::world
