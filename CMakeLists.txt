@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(daemon)
+add_subdirectory(sim-bridge)
 add_subdirectory(tools)
 
 if(SWARMPROOF_BUILD_TESTS)

@@ -60,3 +60,33 @@ foreach(case IN LISTS swarm_cases)
   math(EXPR swarm_domain "${swarm_domain} + 4")
 endforeach()
 swarmproof_test(sim_swarm_sim_test sim/swarm_sim_test.cc)
+
+# The main job end to end: swarmctl run with real swarmd and sim-bridge
+# processes over DDS.
+add_test(NAME swarm_run_foraging4
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${CMAKE_SOURCE_DIR}/missions 175 foraging4)
+add_test(NAME swarm_run_maze16
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${CMAKE_SOURCE_DIR}/missions 176 maze16)
+set_tests_properties(swarm_run_foraging4 swarm_run_maze16 PROPERTIES TIMEOUT 500)
+
+# The sim-bridge (sim-bridge/): its pure parts in memory, then the real
+# binary over DDS on loopback, each process test on its own domain id in
+# 211..220 so that they run in parallel.
+swarmproof_test(sim_bridge_tracker_line_test sim-bridge/tracker_line_test.cc)
+target_link_libraries(sim_bridge_tracker_line_test PRIVATE swarmproof_bridge)
+swarmproof_test(sim_bridge_world_driver_test sim-bridge/world_driver_test.cc)
+target_link_libraries(sim_bridge_world_driver_test PRIVATE swarmproof_bridge)
+add_executable(sim_bridge_process_test sim-bridge/bridge_process_test.cc)
+target_link_libraries(sim_bridge_process_test PRIVATE swarmproof_bridge GTest::gtest GTest::gtest_main)
+target_include_directories(sim_bridge_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(sim_bridge_process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
+add_dependencies(sim_bridge_process_test sim-bridge)
+# tools/replay-trace.py into `sim-bridge --tracker` (domain 216).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME sim_bridge_replay_trace_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/replay_trace_test.py
+                 $<TARGET_FILE_DIR:sim-bridge> ${CMAKE_SOURCE_DIR}/tools 216)
+set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)

@@ -1,0 +1,643 @@
+#include "sim-bridge/bridge.h"
+
+#include <spdlog/spdlog.h>
+
+#include <spdlog/fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "common/file_io.h"
+#include "sim-bridge/bridge_topics.h"
+#include "sim-bridge/rate_limit.h"
+#include "sim-bridge/record.h"
+
+namespace swarmproof::bridge {
+namespace {
+
+using std::chrono::milliseconds;
+
+// The longest the loop blocks without looking at the stop flag.
+constexpr milliseconds kMaxBlock(100);
+// How many samples one drain takes from a reader; the wait set wakes again
+// if more are left.
+constexpr size_t kTakeBatch = 16;
+// The largest UDP payload; a datagram cannot be longer.
+constexpr size_t kMaxDatagramBytes = 65507;
+// Datagrams read per tick at most, so a flood cannot starve the tick loop.
+constexpr size_t kMaxDatagramsPerTick = 100000;
+
+// A garbage line, made fit for a log line: printable ASCII, at most 80 chars.
+std::string Printable(std::string_view s) {
+  std::string out;
+  for (const char c : s.substr(0, 80)) out.push_back(c >= 0x20 && c < 0x7f ? c : '?');
+  if (s.size() > 80) out += "...";
+  return out;
+}
+
+dds::MotionCommand ZeroCommand(RobotId robot, uint64_t tick) {
+  dds::MotionCommand c;
+  c.robot = robot;
+  c.tick = tick;
+  return c;
+}
+
+}  // namespace
+
+std::string_view ModeName(Mode mode) {
+  switch (mode) {
+    case Mode::kLockstep: return "lockstep";
+    case Mode::kRealtime: return "realtime";
+    case Mode::kTracker: return "tracker";
+  }
+  return "lockstep";
+}
+
+// One robot as the bridge sees it.
+struct Bridge::Link {
+  RobotId id = 0;
+  size_t index = 0;
+  std::optional<dds::Writer<swarmproof_wire_Perception>> perception;
+  std::optional<dds::Reader<swarmproof_wire_MotionCommand>> commands;
+  bool answering = true;
+  // Lockstep: the answer to the tick being served.
+  std::optional<dds::MotionCommand> answer;
+  // Realtime and tracker: the command with the highest tick so far (its
+  // motion is used every tick), the actions not applied yet (arrival order),
+  // when the robot was last heard and whether since the last tick.
+  std::optional<dds::MotionCommand> latest;
+  std::vector<dds::MotionCommand> pending;
+  std::optional<uint64_t> last_action_tick;
+  Clock::time_point last_heard;
+  bool heard_since_tick = false;
+  // Tracker: the newest pose, once the tracker has reported one.
+  std::optional<TrackerPose> pose;
+  RobotCounters counters;
+  RateLimiter refusal_log;
+  RateLimiter action_log;
+  RateLimiter publish_log;
+};
+
+Bridge::Bridge(BridgeOptions options, WorldDriver driver) : options_(std::move(options)), driver_(std::move(driver)) {}
+
+Bridge::~Bridge() = default;
+
+Result<std::unique_ptr<Bridge>> Bridge::Create(BridgeOptions options) {
+  if (options.domain > dds::Domain::kMaxDomainId) {
+    return Error{"--domain must be 0.." + std::to_string(dds::Domain::kMaxDomainId)};
+  }
+  if (!(options.speed > 0) || !std::isfinite(options.speed)) return Error{"--speed must be a positive number"};
+  if (options.answer_timeout_ms == 0) return Error{"--answer-timeout-ms must be at least 1"};
+  if (options.record_every == 0) return Error{"--record-every must be at least 1"};
+  if (options.status_every == 0) return Error{"the status period must be at least 1 tick"};
+  if (options.time_cap_ms == 0) return Error{"the time cap must be positive"};
+  if (options.world.robots == 0) return Error{"--robots must be at least 1"};
+  if (options.world.robots > std::numeric_limits<RobotId>::max()) return Error{"--robots is too large"};
+  Result<WorldDriver> driver = WorldDriver::Create(options.world);
+  if (!driver.ok()) return Error{driver.error()};
+  std::unique_ptr<Bridge> bridge(new Bridge(std::move(options), std::move(driver).value()));
+  if (Status s = bridge->Open(); !s.ok()) return Error{s.error()};
+  return bridge;
+}
+
+Status Bridge::Open() {
+  Result<dds::Domain> domain = dds::Domain::Create(options_.domain, options_.network);
+  if (!domain.ok()) return Error{"DDS domain " + std::to_string(options_.domain) + ": " + domain.error()};
+  domain_.emplace(std::move(domain).value());
+  const dds::Participant& p = domain_->participant();
+  auto perception_topic = dds::Topic<swarmproof_wire_Perception>::Create(p);
+  auto command_topic = dds::Topic<swarmproof_wire_MotionCommand>::Create(p);
+  auto status_topic = dds::Topic<swarmproof_wire_WorldStatus>::Create(p);
+  if (!perception_topic.ok()) return Error{perception_topic.error()};
+  if (!command_topic.ok()) return Error{command_topic.error()};
+  if (!status_topic.ok()) return Error{status_topic.error()};
+  perception_topic_.emplace(std::move(perception_topic).value());
+  command_topic_.emplace(std::move(command_topic).value());
+  status_topic_.emplace(std::move(status_topic).value());
+  auto status_writer = dds::Writer<swarmproof_wire_WorldStatus>::Create(*status_topic_, StatusPartitions(),
+                                                                       WorldStatusQos());
+  if (!status_writer.ok()) return Error{status_writer.error()};
+  status_writer_.emplace(std::move(status_writer).value());
+  auto waitset = dds::WaitSet::Create(p);
+  if (!waitset.ok()) return Error{waitset.error()};
+  waitset_.emplace(std::move(waitset).value());
+
+  // One writer and one reader per robot: a writer in robot N's partition
+  // reaches robot N only, and a reader per partition tells us for sure which
+  // robot a command came from.
+  const auto now = Clock::now();
+  for (size_t i = 0; i < driver_.robots(); ++i) {
+    auto link = std::make_unique<Link>();
+    link->id = static_cast<RobotId>(i + 1);
+    link->index = i;
+    link->last_heard = now;
+    auto writer = dds::Writer<swarmproof_wire_Perception>::Create(*perception_topic_, RobotPartitions(link->id),
+                                                                 PerceptionQos());
+    if (!writer.ok()) return Error{"robot " + std::to_string(link->id) + ": " + writer.error()};
+    link->perception.emplace(std::move(writer).value());
+    auto reader = dds::Reader<swarmproof_wire_MotionCommand>::Create(*command_topic_, RobotPartitions(link->id),
+                                                                    MotionCommandQos());
+    if (!reader.ok()) return Error{"robot " + std::to_string(link->id) + ": " + reader.error()};
+    link->commands.emplace(std::move(reader).value());
+    if (Status s = waitset_->Attach(*link->commands); !s.ok()) return Error{s.error()};
+    links_.push_back(std::move(link));
+  }
+
+  if (options_.mode == Mode::kTracker) {
+    // DDS domain d uses UDP ports 7400 + 250 d .. + 249 (the first is its
+    // multicast discovery port): a tracker there would receive RTPS traffic,
+    // or fail to bind.
+    const uint32_t dds_low = 7400 + 250 * options_.domain;
+    for (const HostPort* hp : {&options_.tracker_listen, &options_.command_to}) {
+      if (hp->port >= dds_low && hp->port < dds_low + 250) {
+        spdlog::warn("UDP {} is in DDS domain {}'s port range {}..{}: pick another tracker port if DDS misbehaves",
+                     hp->ToString(), options_.domain, dds_low, dds_low + 249);
+      }
+    }
+    auto listen = UdpSocket::Bind(options_.tracker_listen);
+    if (!listen.ok()) return Error{"--tracker-listen: " + listen.error()};
+    tracker_socket_.emplace(std::move(listen).value());
+    auto send = UdpSocket::SendingTo(options_.command_to);
+    if (!send.ok()) return Error{"--command-to: " + send.error()};
+    command_socket_.emplace(std::move(send).value());
+    // Until the tracker reports a robot, its world pose is a random
+    // placement: no one must see it there.
+    for (size_t i = 0; i < driver_.robots(); ++i) driver_.SetVisible(i, false);
+  }
+  return OkStatus();
+}
+
+bool Bridge::ShouldEnd() const {
+  if (stop_.load(std::memory_order_relaxed)) return true;
+  const world::World& w = driver_.world();
+  if (w.time_ms() >= options_.time_cap_ms) return true;
+  return options_.max_ticks && w.tick() >= *options_.max_ticks;
+}
+
+void Bridge::WaitForRobots() {
+  const auto start = Clock::now();
+  const auto deadline = start + milliseconds(options_.wait_robots_ms);
+  auto next_log = start + std::chrono::seconds(2);
+  std::vector<RobotId> missing;
+  while (true) {
+    missing.clear();
+    for (const auto& link : links_) {
+      const auto readers = link->perception->MatchedCount();
+      const auto writers = link->commands->MatchedCount();
+      const bool matched = readers.ok() && *readers >= 1 && writers.ok() && *writers >= 1;
+      if (!matched) missing.push_back(link->id);
+    }
+    const auto now = Clock::now();
+    const auto waited_ms = std::chrono::duration_cast<milliseconds>(now - start).count();
+    if (missing.empty()) {
+      spdlog::info("all {} robots are matched (after {} ms)", links_.size(), waited_ms);
+      return;
+    }
+    if (stop_.load(std::memory_order_relaxed)) return;
+    if (now >= deadline) {
+      spdlog::warn("after {} ms, {} of {} robots are not matched ({}): they start as not answering", waited_ms,
+                   missing.size(), links_.size(), fmt::join(missing, ", "));
+      for (RobotId id : missing) links_[id - 1]->answering = false;
+      return;
+    }
+    if (now >= next_log) {
+      spdlog::info("waiting for robots: {} of {} matched; missing {}", links_.size() - missing.size(), links_.size(),
+                   fmt::join(missing, ", "));
+      next_log = now + std::chrono::seconds(2);
+    }
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+}
+
+int Bridge::Run() {
+  started_ = Clock::now();
+  spdlog::info("{} mode, {} robots, seed {}, tick {} ms, time cap {} ms{}", ModeName(options_.mode), links_.size(),
+               options_.world.seed, driver_.world().config().tick_ms, options_.time_cap_ms,
+               options_.mode == Mode::kLockstep ? (options_.sequential ? ", sequential" : ", parallel")
+                                                : ", speed x" + std::to_string(options_.speed));
+  for (const world::Task& t : driver_.world().tasks()) {
+    spdlog::info("task {} at cell ({}, {})", t.colour, t.cell.x, t.cell.y);
+  }
+  if (tracker_socket_) {
+    auto local = tracker_socket_->LocalAddress();
+    spdlog::info("tracker: poses from udp {}, commands to udp {}",
+                 local.ok() ? local->ToString() : options_.tracker_listen.ToString(), options_.command_to.ToString());
+  }
+  WaitForRobots();
+  if (options_.mode == Mode::kLockstep) {
+    RunLockstep();
+  } else {
+    RunRealtime();
+  }
+  const world::World& w = driver_.world();
+  const std::string stopped_by = stop_.load(std::memory_order_relaxed) ? "signal"
+                                 : w.time_ms() >= options_.time_cap_ms ? "time_cap"
+                                                                       : "max_ticks";
+  // The final pose (unless the last sample is of this very time).
+  driver_.SampleTrajectories();
+  // The last status goes out a few times: it is best effort, and an observer
+  // (swarmctl run) decides from it that the run is over.
+  for (int k = 0; k < 3; ++k) {
+    PublishStatus();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
+  spdlog::info("stopped ({}) at tick {}, {:.1f} s simulated, {:.1f} s wall: {} deliveries, {} robots stopped",
+               stopped_by, w.tick(), w.time_s(), wall_s, w.deliveries().size(), driver_.stopped_count());
+  for (const auto& link : links_) {
+    const RobotCounters& k = link->counters;
+    spdlog::info("robot {}: {} answers, {} stale, {} refused, {} timeouts, {} comebacks, {} refused actions", link->id,
+                 k.answers, k.stale, k.refused, k.timeouts, k.comebacks, k.action_failures);
+  }
+  if (options_.mode == Mode::kTracker) {
+    spdlog::info("tracker: {} lines ok ({} stale), {} bad, {} datagrams; {} commands forwarded", tracker_.lines_ok,
+                 tracker_.lines_stale, tracker_.lines_bad, tracker_.datagrams, tracker_.commands_forwarded);
+  }
+  if (!options_.record_path.empty()) {
+    if (Status s = WriteRecord(stopped_by); !s.ok()) {
+      spdlog::error("cannot write the record: {}", s.error());
+      return 1;
+    }
+    spdlog::info("record written to {}", options_.record_path);
+  }
+  return 0;
+}
+
+// ---- Lockstep
+
+void Bridge::RunLockstep() {
+  std::vector<size_t> all(links_.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::vector<size_t> one(1);
+  while (!ShouldEnd()) {
+    const uint64_t t = driver_.world().tick();
+    if (t % options_.record_every == 0) driver_.SampleTrajectories();
+    if (t % options_.status_every == 0) PublishStatus();
+    bool served = true;
+    if (options_.sequential) {
+      for (size_t i = 0; i < links_.size() && served; ++i) {
+        one[0] = i;
+        served = Serve(one);
+      }
+    } else {
+      served = Serve(all);
+    }
+    if (!served) return;  // stopped mid-tick: the tick is not done
+    answering_last_tick_ = 0;
+    for (const auto& link : links_) answering_last_tick_ += link->answer ? 1 : 0;
+    driver_.Step();
+  }
+}
+
+bool Bridge::Serve(const std::vector<size_t>& group) {
+  const uint64_t t = driver_.world().tick();
+  for (size_t i : group) {
+    links_[i]->answer.reset();
+    Publish(i);
+  }
+  const auto deadline = Clock::now() + milliseconds(options_.answer_timeout_ms);
+  while (true) {
+    DrainLockstep(t);
+    bool waiting = false;
+    for (size_t i : group) waiting = waiting || (links_[i]->answering && !links_[i]->answer);
+    if (!waiting) break;
+    if (stop_.load(std::memory_order_relaxed)) return false;
+    const auto now = Clock::now();
+    if (now >= deadline) {
+      for (size_t i : group) {
+        if (links_[i]->answering && !links_[i]->answer) {
+          ++links_[i]->counters.timeouts;
+          MarkNotAnswering(i, "no answer to tick " + std::to_string(t) + " within " +
+                                  std::to_string(options_.answer_timeout_ms) + " ms");
+        }
+      }
+      break;
+    }
+    const auto left = std::chrono::duration_cast<milliseconds>(deadline - now) + milliseconds(1);
+    if (auto woke = waitset_->Wait(std::min(left, kMaxBlock)); !woke.ok()) {
+      spdlog::error("waiting for commands: {}", woke.error());
+      std::this_thread::sleep_for(milliseconds(1));  // never spin on a broken wait set
+    }
+  }
+  // In robot order, as the in-process runner: the action, then the motion
+  // for the coming Step. A robot without an answer stands still.
+  for (size_t i : group) {
+    Link& link = *links_[i];
+    const dds::MotionCommand command = link.answer ? *link.answer : ZeroCommand(link.id, t);
+    ApplyAction(i, command);
+    driver_.SetMotion(i, command.v, command.omega);
+  }
+  return true;
+}
+
+void Bridge::DrainLockstep(uint64_t tick) {
+  const uint64_t now_ms = NowMs();
+  for (auto& link_ptr : links_) {
+    Link& link = *link_ptr;
+    auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
+    if (!batch.ok()) {
+      if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
+      continue;
+    }
+    if (batch->refused > 0) {
+      link.counters.refused += batch->refused;
+      if (link.refusal_log.Allow(now_ms)) {
+        spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
+      }
+    }
+    for (dds::MotionCommand& c : batch->messages) {
+      if (c.robot != link.id) {
+        ++link.counters.refused;
+        if (link.refusal_log.Allow(now_ms)) {
+          spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
+        }
+        continue;
+      }
+      if (c.tick > tick) {
+        ++link.counters.ahead;
+        spdlog::debug("robot {}: command for tick {} while at tick {}: ignored", link.id, c.tick, tick);
+        continue;
+      }
+      if (!link.answering) MarkAnswering(link.index, c.tick);
+      if (c.tick == tick && !link.answer) {
+        ++link.counters.answers;
+        link.answer = std::move(c);
+      } else {
+        ++link.counters.stale;
+        spdlog::trace("robot {}: stale command for tick {} at tick {}", link.id, c.tick, tick);
+      }
+    }
+  }
+}
+
+// ---- Real time and tracker
+
+void Bridge::RunRealtime() {
+  const bool tracker = options_.mode == Mode::kTracker;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double, std::milli>(driver_.world().config().tick_ms / options_.speed));
+  auto start = Clock::now();
+  for (auto& link : links_) link->last_heard = start;
+  uint64_t k = 0;
+  RateLimiter behind_log(1, 10000);
+  auto publish_all = [&] {
+    const uint64_t t = driver_.world().tick();
+    if (t % options_.record_every == 0) driver_.SampleTrajectories();
+    if (t % options_.status_every == 0) PublishStatus();
+    for (size_t i = 0; i < links_.size(); ++i) {
+      // Tracker: a robot the tracker has not seen has no pose to report.
+      if (!tracker || links_[i]->pose) Publish(i);
+    }
+  };
+  if (tracker) DrainTracker();
+  publish_all();
+  while (!ShouldEnd()) {
+    const auto next = start + period * static_cast<int64_t>(k + 1);
+    while (!stop_.load(std::memory_order_relaxed)) {
+      const auto now = Clock::now();
+      DrainRealtime(now);
+      if (now >= next) break;
+      const auto left = std::chrono::duration_cast<milliseconds>(next - now) + milliseconds(1);
+      if (auto woke = waitset_->Wait(std::min(left, kMaxBlock)); !woke.ok()) {
+        spdlog::error("waiting for commands: {}", woke.error());
+        std::this_thread::sleep_for(milliseconds(1));
+      }
+    }
+    if (stop_.load(std::memory_order_relaxed)) return;
+    const auto now = Clock::now();
+    const uint64_t t = driver_.world().tick();
+    answering_last_tick_ = 0;
+    for (size_t i = 0; i < links_.size(); ++i) {
+      Link& link = *links_[i];
+      if (link.answering && now - link.last_heard > milliseconds(options_.answer_timeout_ms)) {
+        ++link.counters.timeouts;
+        MarkNotAnswering(i, "no command for " + std::to_string(options_.answer_timeout_ms) + " ms");
+      }
+      answering_last_tick_ += link.heard_since_tick ? 1 : 0;
+      link.heard_since_tick = false;
+      for (const dds::MotionCommand& c : link.pending) ApplyAction(i, c);
+      link.pending.clear();
+      // A robot that stopped answering stands still rather than carrying on
+      // with its last command.
+      if (tracker || !link.answering || !link.latest) {
+        driver_.SetMotion(i, 0, 0);
+      } else {
+        driver_.SetMotion(i, link.latest->v, link.latest->omega);
+      }
+    }
+    // Tracker mode: Step only advances the clock (and settles contacts,
+    // which the next SetPose overrides); the real robots do the moving.
+    driver_.Step();
+    ++k;
+    if (now - next > std::max<Clock::duration>(2 * period, kMaxBlock)) {
+      // Far behind (a slow machine, a debugger): catch up by re-anchoring,
+      // not by a burst of ticks. Jitter below that is caught up tick by tick.
+      if (behind_log.Allow(static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(now - start).count()))) {
+        spdlog::warn("tick {} is {} ms late: running slower than x{}", t,
+                     std::chrono::duration_cast<milliseconds>(now - next).count(), options_.speed);
+      }
+      start = now - period * static_cast<int64_t>(k);
+    }
+    if (tracker) DrainTracker();
+    publish_all();
+  }
+}
+
+void Bridge::DrainRealtime(Clock::time_point now) {
+  const uint64_t tick = driver_.world().tick();
+  const auto now_ms = static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(now - started_).count());
+  for (auto& link_ptr : links_) {
+    Link& link = *link_ptr;
+    auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
+    if (!batch.ok()) {
+      if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
+      continue;
+    }
+    if (batch->refused > 0) {
+      link.counters.refused += batch->refused;
+      if (link.refusal_log.Allow(now_ms)) {
+        spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
+      }
+    }
+    for (dds::MotionCommand& c : batch->messages) {
+      if (c.robot != link.id) {
+        ++link.counters.refused;
+        if (link.refusal_log.Allow(now_ms)) {
+          spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
+        }
+        continue;
+      }
+      if (c.tick > tick) {
+        ++link.counters.ahead;
+        continue;
+      }
+      if (!link.answering) MarkAnswering(link.index, c.tick);
+      link.last_heard = now;
+      link.heard_since_tick = true;
+      ++link.counters.answers;
+      if (options_.mode == Mode::kTracker) Forward(c);
+      // One action per robot and tick: a repeated answer must not take or
+      // release twice.
+      if (c.action != WorldAction::kNone && (!link.last_action_tick || c.tick > *link.last_action_tick)) {
+        link.last_action_tick = c.tick;
+        link.pending.push_back(c);
+      }
+      if (!link.latest || c.tick >= link.latest->tick) {
+        link.latest = std::move(c);
+      } else {
+        ++link.counters.stale;  // reordered: its motion is older than the one held
+      }
+    }
+  }
+}
+
+void Bridge::DrainTracker() {
+  const world::World& w = driver_.world();
+  const TrackerBounds bounds{links_.size(), w.arena().side_m(), w.config().robot_radius_m()};
+  RateLimiter& bad_log = tracker_log_;
+  const uint64_t now_ms = NowMs();
+  for (size_t n = 0; n < kMaxDatagramsPerTick; ++n) {
+    bool truncated = false;
+    auto got = tracker_socket_->Receive(kMaxDatagramBytes, &truncated);
+    if (!got.ok()) {
+      if (bad_log.Allow(now_ms)) spdlog::warn("tracker socket: {}", got.error());
+      break;
+    }
+    if (!*got) break;
+    ++tracker_.datagrams;
+    if (truncated) {
+      ++tracker_.lines_bad;
+      if (bad_log.Allow(now_ms)) spdlog::warn("tracker: datagram above {} bytes refused", kMaxDatagramBytes);
+      continue;
+    }
+    for (std::string_view line : SplitLines(**got)) {
+      Result<TrackerPose> pose = ParseTrackerLine(line, bounds);
+      if (!pose.ok()) {
+        ++tracker_.lines_bad;
+        uint64_t suppressed = 0;
+        if (bad_log.Allow(now_ms, &suppressed)) {
+          spdlog::warn("tracker line refused ({}): {}{}", pose.error(), Printable(line),
+                       suppressed > 0 ? " (and " + std::to_string(suppressed) + " more before)" : "");
+        }
+        continue;
+      }
+      ++tracker_.lines_ok;
+      Link& link = *links_[pose->robot - 1];
+      if (link.pose && pose->t_ms < link.pose->t_ms) {
+        ++tracker_.lines_stale;  // reordered on the way: keep the newer
+        continue;
+      }
+      if (!link.pose) {
+        spdlog::info("robot {}: first pose from the tracker ({:.3f}, {:.3f}, {:.3f} rad)", link.id, pose->x, pose->y,
+                     pose->theta);
+        driver_.SetVisible(link.index, true);
+      }
+      link.pose = *pose;
+    }
+  }
+  for (const auto& link : links_) {
+    if (!link->pose) continue;
+    if (Status s = driver_.SetPose(link->index, {link->pose->x, link->pose->y, link->pose->theta}); !s.ok()) {
+      // Cannot happen: ParseTrackerLine checks what SetPose checks.
+      spdlog::error("robot {}: tracker pose refused by the world: {}", link->id, s.error());
+    }
+  }
+}
+
+void Bridge::Forward(const dds::MotionCommand& c) {
+  if (Status s = command_socket_->Send(FormatCommandLine(c)); !s.ok()) {
+    ++tracker_.forward_errors;
+    if (forward_log_.Allow(NowMs())) spdlog::warn("forwarding robot {}'s command: {}", c.robot, s.error());
+    return;
+  }
+  ++tracker_.commands_forwarded;
+}
+
+// ---- Shared
+
+void Bridge::Publish(size_t index) {
+  Link& link = *links_[index];
+  driver_.Perceive(index, &scratch_);
+  if (Status s = dds::EncodeAndWrite(*link.perception, scratch_); !s.ok()) {
+    if (link.publish_log.Allow(NowMs())) {
+      spdlog::warn("robot {}: cannot publish Perception({}): {}", link.id, scratch_.tick, s.error());
+    }
+  }
+}
+
+void Bridge::PublishStatus() {
+  const world::World& w = driver_.world();
+  dds::WorldStatusReport r;
+  r.tick = w.tick();
+  r.time_ms = w.time_ms();
+  r.robots = static_cast<uint32_t>(links_.size());
+  r.robots_answering = answering_last_tick_;
+  r.deliveries = static_cast<uint32_t>(w.deliveries().size());
+  r.stopped = static_cast<uint32_t>(driver_.stopped_count());
+  r.time_cap_reached = w.time_ms() >= options_.time_cap_ms;
+  if (Status s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("WorldStatus: {}", s.error());
+}
+
+void Bridge::MarkNotAnswering(size_t index, const std::string& why) {
+  Link& link = *links_[index];
+  link.answering = false;
+  link.latest.reset();
+  spdlog::warn("robot {} stopped answering at tick {} ({}): it stands still and is not waited for until it answers "
+               "again",
+               link.id, driver_.world().tick(), why);
+  // A real robot keeps executing its last wheel command: tell it to stop.
+  if (options_.mode == Mode::kTracker) Forward(ZeroCommand(link.id, driver_.world().tick()));
+}
+
+void Bridge::MarkAnswering(size_t index, uint64_t tick) {
+  Link& link = *links_[index];
+  link.answering = true;
+  ++link.counters.comebacks;
+  spdlog::info("robot {} answers again at tick {} (its command for tick {}): waited for from now on", link.id,
+               driver_.world().tick(), tick);
+}
+
+void Bridge::ApplyAction(size_t index, const dds::MotionCommand& c) {
+  if (c.action == WorldAction::kNone) return;
+  Link& link = *links_[index];
+  const Status s = driver_.ApplyAction(index, c);
+  const uint64_t t = driver_.world().tick();
+  if (!s.ok()) {
+    ++link.counters.action_failures;
+    if (link.action_log.Allow(NowMs())) {
+      spdlog::debug("robot {}: {} at tick {} refused by the world: {}", link.id, ActionName(c.action), t, s.error());
+    }
+    return;
+  }
+  switch (c.action) {
+    case WorldAction::kTake: spdlog::info("robot {} took {} at tick {}", link.id, c.colour, t); break;
+    case WorldAction::kRelease: {
+      const auto& d = driver_.world().deliveries().back();
+      spdlog::info("robot {} delivered {} at tick {} ({} of {} tasks)", link.id, d.colour, t,
+                   driver_.world().deliveries().size(), driver_.world().tasks().size());
+      break;
+    }
+    case WorldAction::kDrop: spdlog::debug("robot {} dropped what it carried at tick {}", link.id, t); break;
+    case WorldAction::kStop: spdlog::info("robot {} stopped at ({:.3f}, {:.3f}) at tick {}", link.id, c.point.x, c.point.y, t); break;
+    case WorldAction::kNone: break;
+  }
+}
+
+uint64_t Bridge::NowMs() const {
+  return static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(Clock::now() - started_).count());
+}
+
+Status Bridge::WriteRecord(const std::string& stopped_by) const {
+  RecordFacts facts;
+  facts.options = &options_;
+  facts.driver = &driver_;
+  for (const auto& link : links_) facts.robots.push_back(link->counters);
+  facts.tracker = tracker_;
+  facts.stopped_by = stopped_by;
+  facts.wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
+  return WriteFileAtomic(options_.record_path, BuildRecord(facts).dump() + "\n");
+}
+
+}  // namespace swarmproof::bridge

@@ -1,0 +1,185 @@
+// Bridge: the sim-bridge process's main object. It owns the WORLD and
+// nothing else (it never sees the mission tree): it tells each robot over
+// DDS what it senses (Perception), takes back what each robot does
+// (MotionCommand), applies the actions to the world and advances it. Three
+// modes:
+//
+//   lockstep  (default) tick t: publish Perception(t) to every robot; wait
+//             until every answering robot has sent MotionCommand(tick = t),
+//             or answer_timeout; apply the actions in robot order; Step.
+//             As fast as the robots answer. See "Lockstep protocol" below.
+//   realtime  (--speed X) one tick every tick_ms / X wall ms, with the latest
+//             command each robot sent; no waiting.
+//   tracker   (--tracker) the real set-up: poses come from a motion tracker
+//             as JSON lines over UDP (sim-bridge/tracker_line.h) and are put
+//             into the world each tick (no kinematics); Perceptions and
+//             actions as in realtime; every MotionCommand is forwarded as a
+//             JSON line over UDP to the robots' motor driver.
+//
+// Lockstep protocol (what swarmd must do):
+//   1. Start-up: the bridge waits (up to wait_robots_ms) until, for every
+//      robot N, its Perception writer in "robot.N" has matched a reader and
+//      its MotionCommand reader in "robot.N" has matched a writer. Robots not
+//      matched by then start as "not answering".
+//   2. Tick t: the bridge writes Perception{robot N, tick t, time_ms =
+//      t * tick_ms, ...} to every robot (answering or not), at once in
+//      parallel mode, or robot by robot in sequential mode (--sequential:
+//      robot N+1 is sensed after robot N's action, exactly the in-process
+//      runner's order).
+//   3. Robot N answers with MotionCommand{robot N, tick t, ...}, written in
+//      "robot.N". The robot field must equal N (else the sample is refused);
+//      a tick above t is ignored; a tick below t (stale) is ignored, except
+//      that it brings a not-answering robot back.
+//   4. The bridge waits for the answers of the answering robots only, up to
+//      answer_timeout_ms after it wrote Perception(t) (in sequential mode,
+//      after it wrote that robot's). A robot that misses the deadline gets a
+//      zero command (v = omega = 0, no action) for t and is marked not
+//      answering: it is no longer waited for, so a dead robot cannot stall
+//      the swarm. Any later answer (tick <= current tick) marks it answering
+//      again: it is used if its tick is the current one, and waited for from
+//      then on. Both transitions are logged.
+//   5. Actions are applied in robot order (take, release, drop, stop at the
+//      point with World::StopAt's 0.05 m tolerance), then World::Step with
+//      the commands; t + 1. One answer per robot and tick: the first counts.
+//
+// Invariants: the world advances only in Run's loop; a command's action is
+// applied at most once; a robot's answer is taken only from its own
+// partition and only with its own id; a dead robot is never driven by a
+// stale command (in realtime, a robot silent for answer_timeout_ms gets zero
+// motion); the record (if asked for) is written on every way out of Run.
+//
+// Thread-safety: Run() on one thread; Stop() from anywhere, including a
+// signal handler (it only sets an atomic flag; the loop looks at it at least
+// every 100 ms).
+#ifndef SWARMPROOF_SIM_BRIDGE_BRIDGE_H_
+#define SWARMPROOF_SIM_BRIDGE_BRIDGE_H_
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "daemon/dds/codec.h"
+#include "daemon/dds/config.h"
+#include "daemon/dds/dds.h"
+#include "sim-bridge/rate_limit.h"
+#include "sim-bridge/tracker_line.h"
+#include "sim-bridge/udp.h"
+#include "sim-bridge/world_driver.h"
+#include "util/result.h"
+
+namespace swarmproof::bridge {
+
+enum class Mode { kLockstep, kRealtime, kTracker };
+std::string_view ModeName(Mode mode);
+
+struct BridgeOptions {
+  uint32_t domain = 0;
+  dds::NetworkConfig network;
+  WorldSetup world;
+  std::string mission_kind = "foraging";  // for the record: what the world was set up for
+  Mode mode = Mode::kLockstep;
+  bool sequential = false;     // lockstep: serve robots one at a time, in order
+  double speed = 1.0;          // realtime and tracker: wall ms per tick = tick_ms / speed
+  uint64_t time_cap_ms = 5100 * 1000;  // exact; WorldConfig's cap is whole seconds
+  uint32_t answer_timeout_ms = 2000;
+  uint32_t wait_robots_ms = 60000;
+  std::string record_path;     // empty: no record
+  uint64_t record_every = 10;  // ticks between trajectory samples
+  std::optional<uint64_t> max_ticks;
+  uint64_t status_every = 10;  // ticks between WorldStatus samples
+  HostPort tracker_listen{"127.0.0.1", 7900};
+  HostPort command_to{"127.0.0.1", 7901};
+};
+
+// Per robot counters, for logs and the record.
+struct RobotCounters {
+  uint64_t answers = 0;    // commands used (lockstep: tick == current)
+  uint64_t stale = 0;      // commands for an earlier tick, ignored
+  uint64_t ahead = 0;      // commands for a later tick, ignored
+  uint64_t refused = 0;    // samples the codec refused, or with another robot's id
+  uint64_t timeouts = 0;   // times it was marked not answering
+  uint64_t comebacks = 0;  // times it answered again after that
+  uint64_t action_failures = 0;  // actions the world refused
+};
+
+struct TrackerCounters {
+  uint64_t lines_ok = 0;
+  uint64_t lines_bad = 0;
+  uint64_t lines_stale = 0;  // well formed, but older than the pose held (counted in lines_ok too)
+  uint64_t datagrams = 0;
+  uint64_t commands_forwarded = 0;
+  uint64_t forward_errors = 0;
+};
+
+class Bridge {
+ public:
+  static Result<std::unique_ptr<Bridge>> Create(BridgeOptions options);
+  ~Bridge();
+
+  // Runs until the time cap, max_ticks or Stop(); writes the record.
+  // Returns the process exit code: 0, or 1 when the record could not be
+  // written.
+  int Run();
+  // Async-signal-safe: a store to a lock-free atomic.
+  void Stop() { stop_.store(true, std::memory_order_relaxed); }
+  static_assert(std::atomic<bool>::is_always_lock_free);
+
+ private:
+  struct Link;
+  using Clock = std::chrono::steady_clock;
+
+  explicit Bridge(BridgeOptions options, WorldDriver driver);
+  Status Open();
+
+  bool ShouldEnd() const;
+  void WaitForRobots();
+  void RunLockstep();
+  void RunRealtime();
+  // Lockstep: publish to, wait for and apply the actions of the robots in
+  // `group` (all robots, or one in sequential mode). False if stopped.
+  bool Serve(const std::vector<size_t>& group);
+  void DrainLockstep(uint64_t tick);
+  void DrainRealtime(Clock::time_point now);
+  void DrainTracker();
+  void Publish(size_t index);
+  void PublishStatus();
+  void MarkNotAnswering(size_t index, const std::string& why);
+  void MarkAnswering(size_t index, uint64_t tick);
+  void ApplyAction(size_t index, const dds::MotionCommand& command);
+  void Forward(const dds::MotionCommand& command);
+  Status WriteRecord(const std::string& stopped_by) const;
+  // Milliseconds since Run() started, for the rate limiters.
+  uint64_t NowMs() const;
+
+  BridgeOptions options_;
+  WorldDriver driver_;
+  std::atomic<bool> stop_{false};
+
+  // DDS, in dependency order: the domain outlives the topics, which outlive
+  // the endpoints (links_), destroyed first.
+  std::optional<dds::Domain> domain_;
+  std::optional<dds::Topic<swarmproof_wire_Perception>> perception_topic_;
+  std::optional<dds::Topic<swarmproof_wire_MotionCommand>> command_topic_;
+  std::optional<dds::Topic<swarmproof_wire_WorldStatus>> status_topic_;
+  std::optional<dds::Writer<swarmproof_wire_WorldStatus>> status_writer_;
+  std::optional<dds::WaitSet> waitset_;
+  std::vector<std::unique_ptr<Link>> links_;
+
+  std::optional<UdpSocket> tracker_socket_;
+  std::optional<UdpSocket> command_socket_;
+  TrackerCounters tracker_;
+
+  dds::PerceptionReport scratch_;  // reused: Perceive allocates nothing then
+  uint32_t answering_last_tick_ = 0;
+  RateLimiter tracker_log_;
+  RateLimiter forward_log_;
+  Clock::time_point started_;
+};
+
+}  // namespace swarmproof::bridge
+
+#endif  // SWARMPROOF_SIM_BRIDGE_BRIDGE_H_

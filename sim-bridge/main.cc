@@ -1,0 +1,199 @@
+// sim-bridge: the process that owns the WORLD of a swarmproof swarm (and
+// nothing else: it never sees the mission). It tells every swarmd what its
+// robot senses and applies what the robot does, over DDS, stepping the
+// kinematic world (lockstep or real time) or taking poses from a motion
+// tracker. All the logic is in bridge.h; this file is the command line.
+#include <signal.h>
+#include <unistd.h>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "sim-bridge/bridge.h"
+
+namespace {
+
+swarmproof::bridge::Bridge* g_bridge = nullptr;
+
+void OnSignal(int) {
+  if (g_bridge != nullptr) g_bridge->Stop();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using swarmproof::bridge::BridgeOptions;
+  using swarmproof::bridge::Mode;
+  BridgeOptions o;
+  swarmproof::world::WorldConfig& wc = o.world.config;
+  std::string colours, tasks, mission_kind = "foraging", target, log_level = "info";
+  std::string tracker_listen = o.tracker_listen.ToString(), command_to = o.command_to.ToString();
+  std::vector<std::string> peers;
+  bool multicast = false, lockstep = false, tracker = false;
+  int lease_ms = 0;
+  double speed = 0, time_cap_s = static_cast<double>(wc.time_cap_s);
+  uint64_t max_ticks = 0;
+  size_t robots = 0;
+
+  CLI::App app{
+      "sim-bridge: the world of a swarmproof swarm. Each tick it publishes to every robot's swarmd what the robot "
+      "senses (DDS topic Perception, partition robot.N), takes back what the robot does (MotionCommand: wheels plus "
+      "take / release / drop / stop), applies the actions and advances the world. It never sees the mission.\n"
+      "Modes: --lockstep (default; a tick advances when every answering robot has answered it, so runs go as fast "
+      "as the robots think; a robot silent for --answer-timeout-ms is not waited for until it answers again), "
+      "--speed X (real time times X, with each robot's latest command), or --tracker (real robots: poses arrive as "
+      "JSON lines over UDP and commands leave as JSON lines over UDP).\n"
+      "DDS stays on loopback (127.0.0.1, no multicast) unless --interface says otherwise. --record writes a JSON "
+      "record (tasks, deliveries, stops, trajectories) on exit, including on SIGINT/SIGTERM."};
+  app.add_option("--domain", o.domain, "DDS domain id, 0..232 (the swarm's)")->required()->check(CLI::Range(0, 232));
+  app.add_option("--interface", o.network.interface, "Network interface for DDS; default lo")->capture_default_str();
+  app.add_flag("--multicast", multicast, "Use multicast discovery on --interface (real LANs only)");
+  app.add_option("--peer", peers, "Unicast discovery address (repeat for every host) instead of multicast");
+  app.add_option("--lease-ms", lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)");
+
+  app.add_option("--robots", robots, "Number of robots; their ids are 1..N")->required()->check(CLI::Range(1, 100000));
+  app.add_option("--seed", o.world.seed, "Seed of the world: task cells and robot placement")->capture_default_str();
+  app.add_option("--mission-kind", mission_kind, "What the world is set up for: foraging (tasks) or maze (none)")
+      ->check(CLI::IsMember({"foraging", "maze"}))
+      ->capture_default_str();
+  auto* colours_opt =
+      app.add_option("--colours", colours, "Foraging task colours, comma-separated, on cells drawn from the seed");
+  app.add_option("--tasks", tasks, "Foraging tasks at given cells: colour@x,y;colour@x,y;... (cells from (0,0) bottom left)")
+      ->excludes(colours_opt);
+
+  app.add_option("--tick-ms", wc.tick_ms, "Simulated time per tick, ms")->capture_default_str()->check(CLI::Range(1, 60000));
+  app.add_option("--time-cap-s", time_cap_s, "Time cap TC: the run stops when simulated time reaches it, s")
+      ->capture_default_str();
+  app.add_option("--arena-side-m", wc.arena.side_m, "Side of the square arena, m")->capture_default_str();
+  app.add_option("--cells-per-side", wc.arena.cells_per_side, "Grid cells per side")->capture_default_str();
+  app.add_option("--target", target, "Target cell x,y (default the centre cell (2,2))");
+  app.add_option("--robot-diameter-m", wc.robot_diameter_m, "Robot diameter, m")->capture_default_str();
+  app.add_option("--max-speed-mps", wc.max_speed_mps, "Top wheel speed, m/s")->capture_default_str();
+  app.add_option("--obstacle-range-m", wc.obstacle_range_m, "O_range: obstacles sensed within this gap, m")
+      ->capture_default_str();
+  app.add_option("--vision-range-m", wc.vision_range_m, "V_range: task cells seen within this distance, m")
+      ->capture_default_str();
+  app.add_flag("--place-outside-target", wc.place_outside_target, "Place no robot in the target cell at start");
+
+  auto* lockstep_opt = app.add_flag("--lockstep", lockstep, "Advance a tick when every answering robot answered it (the default)");
+  app.add_flag("--sequential", o.sequential,
+               "Lockstep, robot by robot: robot N+1 senses after robot N's action, exactly as the in-process runner");
+  app.add_option("--speed", speed, "Real time times X: one tick every tick-ms / X wall ms")->excludes(lockstep_opt);
+  auto* tracker_opt = app.add_flag("--tracker", tracker, "Poses from a motion tracker over UDP instead of kinematics")
+                          ->excludes(lockstep_opt);
+  app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
+                 "A robot silent this long is marked not answering (and stands still)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  app.add_option("--wait-robots-ms", o.wait_robots_ms, "At start, wait at most this long for every robot to be matched")
+      ->capture_default_str();
+  app.add_option("--tracker-listen", tracker_listen, "Tracker mode: receive pose lines on this UDP HOST:PORT only")
+      ->capture_default_str()
+      ->needs(tracker_opt);
+  app.add_option("--command-to", command_to, "Tracker mode: send command lines to this UDP HOST:PORT")
+      ->capture_default_str()
+      ->needs(tracker_opt);
+
+  app.add_option("--record", o.record_path, "Write the run record (JSON) to this file on exit");
+  app.add_option("--record-every", o.record_every, "Trajectory sample period, ticks")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--max-ticks", max_ticks, "Stop after this many ticks")->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stderr_color_mt("sim-bridge");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e [sim-bridge] %^%l%$ %v");
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::flush_on(spdlog::level::info);
+
+  auto fail = [](const std::string& why) {
+    spdlog::critical("{}", why);
+    return 2;
+  };
+  o.world.robots = robots;
+  o.mission_kind = mission_kind;
+  o.network.multicast = multicast;
+  if (!peers.empty()) {
+    o.network.peers = peers;
+  } else if (multicast) {
+    o.network.peers.clear();
+  }
+  if (lease_ms > 0) o.network.lease_ms = lease_ms;
+  if (tracker) {
+    o.mode = Mode::kTracker;
+    if (speed < 0 || (app.count("--speed") > 0 && !(speed > 0))) return fail("--speed must be positive");
+    o.speed = speed > 0 ? speed : 1.0;
+  } else if (app.count("--speed") > 0) {
+    if (!(speed > 0) || !std::isfinite(speed)) return fail("--speed must be positive");
+    o.mode = Mode::kRealtime;
+    o.speed = speed;
+  }
+  if (o.sequential && o.mode != Mode::kLockstep) return fail("--sequential is a lockstep option");
+  // The world keeps whole seconds; the bridge stops at the exact cap.
+  if (!(time_cap_s > 0) || !std::isfinite(time_cap_s) || time_cap_s > 1e9) {
+    return fail("--time-cap-s must be positive");
+  }
+  o.time_cap_ms = static_cast<uint64_t>(std::llround(time_cap_s * 1000));
+  if (o.time_cap_ms == 0) return fail("--time-cap-s must be at least 1 ms");
+  wc.time_cap_s = static_cast<uint64_t>(std::ceil(time_cap_s));
+  if (max_ticks > 0) o.max_ticks = max_ticks;
+  if (!target.empty()) {
+    std::istringstream in(target);
+    char comma = 0;
+    int x = 0, y = 0;
+    if (!(in >> x >> comma >> y) || comma != ',' || !in.eof()) return fail("--target must be x,y, got \"" + target + "\"");
+    wc.arena.target = {x, y};
+  }
+  if (mission_kind == "maze" && (!colours.empty() || !tasks.empty())) {
+    return fail("a maze world has no tasks: drop --colours / --tasks");
+  }
+  if (!colours.empty()) {
+    auto c = swarmproof::bridge::ParseColours(colours);
+    if (!c.ok()) return fail("--colours: " + c.error());
+    o.world.colours = *c;
+  }
+  if (!tasks.empty()) {
+    auto t = swarmproof::bridge::ParseTasks(tasks);
+    if (!t.ok()) return fail("--tasks: " + t.error());
+    o.world.tasks = *t;
+  }
+  if (mission_kind == "foraging" && o.world.colours.empty() && o.world.tasks.empty()) {
+    spdlog::warn("foraging world without tasks (no --colours or --tasks): robots will find nothing to carry");
+  }
+  if (o.mode == Mode::kTracker) {
+    auto listen = swarmproof::bridge::ParseHostPort(tracker_listen);
+    if (!listen.ok()) return fail("--tracker-listen: " + listen.error());
+    o.tracker_listen = *listen;
+    auto to = swarmproof::bridge::ParseHostPort(command_to);
+    if (!to.ok()) return fail("--command-to: " + to.error());
+    o.command_to = *to;
+  }
+
+  if (!o.record_path.empty()) {
+    // Fail now rather than after a long run: the record is written at exit.
+    const std::filesystem::path parent = std::filesystem::path(o.record_path).parent_path();
+    const std::string dir = parent.empty() ? "." : parent.string();
+    if (!std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
+      return fail("--record: cannot write into directory " + dir);
+    }
+  }
+
+  auto bridge = swarmproof::bridge::Bridge::Create(o);
+  if (!bridge.ok()) return fail(bridge.error());
+  g_bridge = bridge->get();
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const int rc = (*bridge)->Run();
+  g_bridge = nullptr;
+  return rc;
+}

@@ -1,0 +1,183 @@
+#include "sim-bridge/world_driver.h"
+
+#include <algorithm>
+#include <charconv>
+#include <utility>
+
+namespace swarmproof::bridge {
+namespace {
+
+// The wire's colour bound (string<32> in idl/swarmproof.idl).
+constexpr size_t kMaxColourBytes = sizeof(swarmproof_wire_SensedTask::colour) - 1;
+static_assert(kMaxColourBytes == dds::kMaxColourLength);
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> Split(std::string_view s, char sep) {
+  std::vector<std::string_view> parts;
+  while (true) {
+    const size_t at = s.find(sep);
+    parts.push_back(s.substr(0, at));
+    if (at == std::string_view::npos) return parts;
+    s.remove_prefix(at + 1);
+  }
+}
+
+Result<std::string> CheckColour(std::string_view raw) {
+  const std::string_view c = Trim(raw);
+  if (c.empty()) return Error{"empty colour name"};
+  if (c.size() > kMaxColourBytes) {
+    return Error{"colour \"" + std::string(c) + "\" is longer than " + std::to_string(kMaxColourBytes) + " bytes"};
+  }
+  for (const char ch : c) {
+    if (ch == ',' || ch == ';' || ch == '@' || static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      return Error{"colour \"" + std::string(c) + "\" has a separator or control character"};
+    }
+  }
+  if (!dds::IsValidUtf8(c)) return Error{"colour name is not valid UTF-8"};
+  return std::string(c);
+}
+
+Result<int> CellCoordinate(std::string_view raw) {
+  const std::string_view s = Trim(raw);
+  int v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size()) {
+    return Error{"\"" + std::string(raw) + "\" is not an integer cell coordinate"};
+  }
+  return v;
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> ParseColours(std::string_view text) {
+  std::vector<std::string> colours;
+  if (Trim(text).empty()) return colours;
+  for (std::string_view part : Split(text, ',')) {
+    Result<std::string> c = CheckColour(part);
+    if (!c.ok()) return Error{c.error()};
+    if (std::find(colours.begin(), colours.end(), *c) != colours.end()) return Error{"colour " + *c + " is repeated"};
+    colours.push_back(std::move(c).value());
+  }
+  return colours;
+}
+
+Result<std::vector<world::TaskPlacement>> ParseTasks(std::string_view text) {
+  std::vector<world::TaskPlacement> tasks;
+  if (Trim(text).empty()) return tasks;
+  for (std::string_view item : Split(text, ';')) {
+    if (Trim(item).empty()) continue;  // tolerate a trailing ';'
+    const size_t at = item.find('@');
+    if (at == std::string_view::npos) return Error{"task \"" + std::string(item) + "\" is not colour@x,y"};
+    Result<std::string> colour = CheckColour(item.substr(0, at));
+    if (!colour.ok()) return Error{colour.error()};
+    const std::vector<std::string_view> xy = Split(item.substr(at + 1), ',');
+    if (xy.size() != 2) return Error{"task \"" + std::string(item) + "\" is not colour@x,y"};
+    Result<int> x = CellCoordinate(xy[0]);
+    Result<int> y = CellCoordinate(xy[1]);
+    if (!x.ok()) return Error{x.error()};
+    if (!y.ok()) return Error{y.error()};
+    for (const auto& t : tasks) {
+      if (t.colour == *colour) return Error{"colour " + *colour + " is repeated"};
+    }
+    tasks.push_back({std::move(colour).value(), world::Cell{*x, *y}});
+  }
+  return tasks;
+}
+
+Result<WorldDriver> WorldDriver::Create(const WorldSetup& setup) {
+  if (setup.robots == 0) return Error{"a world needs at least one robot"};
+  if (!setup.tasks.empty() && !setup.colours.empty()) return Error{"give task colours or task cells, not both"};
+  Result<world::World> w = setup.tasks.empty()
+                               ? world::World::Create(setup.config, setup.robots, setup.colours, setup.seed)
+                               : world::World::CreateWithTasks(setup.config, setup.robots, setup.tasks, setup.seed);
+  if (!w.ok()) return Error{"world: " + w.error()};
+  return WorldDriver(std::move(w).value());
+}
+
+WorldDriver::WorldDriver(world::World w)
+    : world_(std::move(w)),
+      motions_(world_.robot_count()),
+      visible_(world_.robot_count(), 1),
+      trajectories_(world_.robot_count()) {}
+
+void WorldDriver::Perceive(size_t index, dds::PerceptionReport* out) const {
+  out->robot = static_cast<RobotId>(index + 1);
+  out->tick = world_.tick();
+  out->time_ms = world_.time_ms();
+  Sense& s = out->sense;
+  world_.Sense(index, &s.perception);
+  // Hidden robots are no obstacles: filter in place, keeping the order.
+  auto& obstacles = s.perception.obstacles;
+  size_t keep = 0;
+  for (size_t k = 0; k < obstacles.size(); ++k) {
+    const world::Obstacle& o = obstacles[k];
+    if (o.kind == world::ObstacleKind::kRobot && !visible_[o.robot]) continue;
+    if (keep != k) obstacles[keep] = o;
+    ++keep;
+  }
+  while (obstacles.size() > keep) obstacles.pop_back();
+  s.carrying = world_.carried(index);
+  s.stopped = world_.stopped(index);
+  s.target_centre = world_.arena().CellCentre(world_.arena().target());
+  s.cell_size_m = world_.arena().cell_side_m();
+}
+
+dds::PerceptionReport WorldDriver::Perceive(size_t index) const {
+  dds::PerceptionReport r;
+  Perceive(index, &r);
+  return r;
+}
+
+Status WorldDriver::ApplyAction(size_t index, const dds::MotionCommand& c) {
+  // The same calls, with the same arguments, as RunSwarm's tick.
+  switch (c.action) {
+    case WorldAction::kTake: return world_.Take(index, c.colour);
+    case WorldAction::kRelease: return world_.Release(index);
+    case WorldAction::kDrop: world_.DropCarried(index); return OkStatus();
+    case WorldAction::kStop: {
+      const bool was_stopped = world_.stopped(index);
+      Status s = world_.StopAt(index, c.point.x, c.point.y, kStopToleranceM);
+      if (s.ok() && !was_stopped) {
+        const world::Pose p = world_.pose(index);
+        stops_.push_back({world_.tick(), static_cast<RobotId>(index + 1), p.x, p.y});
+      }
+      return s;
+    }
+    case WorldAction::kNone: return OkStatus();
+  }
+  return OkStatus();
+}
+
+void WorldDriver::SetMotion(size_t index, double v, double omega) { motions_[index] = {v, omega}; }
+
+void WorldDriver::SetAllMotionsToZero() { std::fill(motions_.begin(), motions_.end(), world::MotionCommand{}); }
+
+void WorldDriver::Step() { world_.Step(motions_); }
+
+Status WorldDriver::SetPose(size_t index, const world::Pose& pose) { return world_.SetPose(index, pose); }
+
+void WorldDriver::SetVisible(size_t index, bool visible) { visible_[index] = visible ? 1 : 0; }
+
+void WorldDriver::SampleTrajectories() {
+  if (sampled_at_ms_ == world_.time_ms()) return;  // one sample per instant
+  sampled_at_ms_ = world_.time_ms();
+  for (size_t i = 0; i < world_.robot_count(); ++i) {
+    // A hidden robot's pose is a placeholder (tracker mode, not seen yet).
+    if (!visible_[i]) continue;
+    const world::Pose p = world_.pose(i);
+    trajectories_[i].push_back({world_.time_ms(), p.x, p.y});
+  }
+}
+
+size_t WorldDriver::stopped_count() const {
+  size_t n = 0;
+  for (size_t i = 0; i < world_.robot_count(); ++i) n += world_.stopped(i) ? 1 : 0;
+  return n;
+}
+
+}  // namespace swarmproof::bridge

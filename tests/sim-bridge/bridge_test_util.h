@@ -1,0 +1,222 @@
+// Helpers for the sim-bridge process tests: start the real binary with its
+// log in a file, stop it, and play robots over DDS in the test process (a
+// Perception reader and a MotionCommand writer per robot, in the same
+// partitions and QoS as swarmd). Loopback only; every wait is bounded.
+#ifndef SWARMPROOF_TESTS_SIM_BRIDGE_BRIDGE_TEST_UTIL_H_
+#define SWARMPROOF_TESTS_SIM_BRIDGE_BRIDGE_TEST_UTIL_H_
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "daemon/dds/codec.h"
+#include "daemon/dds/dds.h"
+#include "sim-bridge/bridge_topics.h"
+
+extern char** environ;
+
+namespace swarmproof::bridge::testing {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+template <typename T>
+T Must(Result<T> result) {
+  if (!result.ok()) {
+    ADD_FAILURE() << result.error();
+    std::abort();  // nothing after this makes sense
+  }
+  return std::move(result).value();
+}
+
+// A fresh directory under the system temp dir, removed at the end unless
+// the test failed (then its logs are worth keeping).
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name) {
+    path_ = std::filesystem::temp_directory_path() /
+            ("sim-bridge-test-" + name + "-" + std::to_string(getpid()));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    if (!::testing::Test::HasFailure()) {
+      std::error_code ec;
+      std::filesystem::remove_all(path_, ec);
+    } else {
+      std::fprintf(stderr, "kept %s for inspection\n", path_.c_str());
+    }
+  }
+  std::string operator/(const std::string& file) const { return (path_ / file).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The sim-bridge binary running as a child, killed if still running at the
+// end of the test.
+class BridgeProcess {
+ public:
+  BridgeProcess(const std::vector<std::string>& args, const std::string& log_path) : log_path_(log_path) {
+    std::vector<std::string> argv = {SWARMPROOF_SIM_BRIDGE};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> cargv;
+    for (auto& a : argv) cargv.push_back(a.data());
+    cargv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    const int rc = posix_spawn(&pid_, argv[0].c_str(), &actions, nullptr, cargv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) {
+      ADD_FAILURE() << "cannot start " << argv[0];
+      pid_ = 0;
+    }
+  }
+  ~BridgeProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+    }
+  }
+  BridgeProcess(const BridgeProcess&) = delete;
+  BridgeProcess& operator=(const BridgeProcess&) = delete;
+
+  // Still running? Reaps it, keeping the status, once it has ended.
+  bool Running() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      status_ = status;
+      pid_ = 0;
+      return false;
+    }
+    return true;
+  }
+  void Signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+  }
+  // Waits up to `timeout` for the exit; its exit code, or nullopt (still
+  // running or killed by a signal).
+  std::optional<int> WaitExit(milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    while (Running() && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
+    if (Running()) return std::nullopt;
+    if (status_ && WIFEXITED(*status_)) return WEXITSTATUS(*status_);
+    return std::nullopt;
+  }
+  std::string Log() const { return ReadFile(log_path_); }
+
+ private:
+  pid_t pid_ = 0;
+  std::optional<int> status_;
+  std::string log_path_;
+};
+
+// Robots played by the test: robot ids 1..n on one participant.
+class RobotPlayers {
+ public:
+  RobotPlayers(uint32_t domain, size_t robots)
+      : domain_(Must(dds::Domain::Create(domain))),
+        perception_topic_(Must(dds::Topic<swarmproof_wire_Perception>::Create(domain_.participant()))),
+        command_topic_(Must(dds::Topic<swarmproof_wire_MotionCommand>::Create(domain_.participant()))),
+        status_topic_(Must(dds::Topic<swarmproof_wire_WorldStatus>::Create(domain_.participant()))),
+        status_reader_(Must(dds::Reader<swarmproof_wire_WorldStatus>::Create(status_topic_, StatusPartitions(),
+                                                                              WorldStatusQos()))) {
+    for (size_t i = 1; i <= robots; ++i) {
+      const auto id = static_cast<RobotId>(i);
+      perceptions_.push_back(std::make_unique<dds::Reader<swarmproof_wire_Perception>>(
+          Must(dds::Reader<swarmproof_wire_Perception>::Create(perception_topic_, RobotPartitions(id),
+                                                               PerceptionQos()))));
+      commands_.push_back(std::make_unique<dds::Writer<swarmproof_wire_MotionCommand>>(
+          Must(dds::Writer<swarmproof_wire_MotionCommand>::Create(command_topic_, RobotPartitions(id),
+                                                                  MotionCommandQos()))));
+    }
+  }
+
+  size_t robots() const { return perceptions_.size(); }
+
+  // Every reader and writer matched with the bridge's.
+  bool WaitMatched(milliseconds timeout) {
+    for (size_t i = 0; i < robots(); ++i) {
+      if (!dds::WaitForMatched(*perceptions_[i], 1, timeout)) return false;
+      if (!dds::WaitForMatched(*commands_[i], 1, timeout)) return false;
+    }
+    return true;
+  }
+
+  std::vector<dds::PerceptionReport> Take(RobotId robot) {
+    auto batch = Must(dds::TakeDecoded(*perceptions_[robot - 1], 64));
+    EXPECT_EQ(batch.refused, 0u) << batch.last_refusal;
+    return std::move(batch.messages);
+  }
+
+  std::vector<dds::WorldStatusReport> TakeStatus() {
+    return std::move(Must(dds::TakeDecoded(status_reader_, 64)).messages);
+  }
+
+  void Answer(const dds::MotionCommand& command) { AnswerIn(command.robot, command); }
+  // Writes `command` in robot `partition_robot`'s partition, whatever its id
+  // says (to forge one).
+  void AnswerIn(RobotId partition_robot, const dds::MotionCommand& command) {
+    Status s = dds::EncodeAndWrite(*commands_[partition_robot - 1], command);
+    EXPECT_TRUE(s.ok()) << s.error();
+  }
+
+  static dds::MotionCommand Forward(RobotId robot, uint64_t tick, double v = 0.1, double omega = 0.5) {
+    dds::MotionCommand c;
+    c.robot = robot;
+    c.tick = tick;
+    c.v = v;
+    c.omega = omega;
+    return c;
+  }
+
+ private:
+  dds::Domain domain_;
+  dds::Topic<swarmproof_wire_Perception> perception_topic_;
+  dds::Topic<swarmproof_wire_MotionCommand> command_topic_;
+  dds::Topic<swarmproof_wire_WorldStatus> status_topic_;
+  dds::Reader<swarmproof_wire_WorldStatus> status_reader_;
+  std::vector<std::unique_ptr<dds::Reader<swarmproof_wire_Perception>>> perceptions_;
+  std::vector<std::unique_ptr<dds::Writer<swarmproof_wire_MotionCommand>>> commands_;
+};
+
+// Parses the record file, failing the test if it is not one JSON object.
+inline nlohmann::json ReadRecord(const std::string& path) {
+  const std::string text = ReadFile(path);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << path << " is not JSON: " << text.substr(0, 200);
+  EXPECT_TRUE(j.is_object()) << path;
+  return j;
+}
+
+}  // namespace swarmproof::bridge::testing
+
+#endif  // SWARMPROOF_TESTS_SIM_BRIDGE_BRIDGE_TEST_UTIL_H_
