@@ -90,3 +90,4 @@ add_test(NAME sim_bridge_replay_trace_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/replay_trace_test.py
                  $<TARGET_FILE_DIR:sim-bridge> ${CMAKE_SOURCE_DIR}/tools 216)
 set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)
+swarmproof_test(robot_controller_test robot/controller_test.cc)

@@ -1,0 +1,182 @@
+#include "robot/controller.h"
+
+#include <gtest/gtest.h>
+
+#include "robot/robot.h"
+
+namespace swarmproof {
+namespace {
+
+// A robot holding a two-operation mission, driven by hand-made senses: every
+// transition of the paper's FSMs (S4, Fig. S2), one at a time.
+struct Fixture {
+  explicit Fixture(MissionKind kind) {
+    Mission m;
+    m.kind = kind;
+    if (kind == MissionKind::kForaging) {
+      m.operations = {{"green", "carry to target", std::nullopt}, {"blue", "carry to target", std::nullopt}};
+    } else {
+      m.operations = {{"(0,0)", "stop", std::nullopt}, {"(4,0)", "stop", std::nullopt}};
+    }
+    tree = std::make_shared<const MissionTree>(MissionTree::Encode(m));
+    RobotConfig rc;
+    rc.id = 1;
+    rc.actions = {"carry to target", "stop"};
+    rc.controller = kind;
+    rc.seed = 5;
+    robot.emplace(rc);
+    robot->SetMission(tree);
+    Hasher h(HashAlgorithm::kSha256);
+    for (const auto& op : m.operations) evidence.push_back(HashOperation(h, op));
+    controller.emplace(kind, ControllerConfig{}, 5);
+  }
+  Sense At(double x, double y) const {
+    Sense s;
+    s.perception.pose = {x, y, 0};
+    s.perception.cell = {static_cast<int>(x / 0.5), static_cast<int>(y / 0.5)};
+    s.perception.in_target = s.perception.cell == world::Cell{2, 2};
+    return s;
+  }
+  static void See(Sense* s, const std::string& colour, int cx, int cy) {
+    world::VisibleTask t;
+    t.colour = colour;
+    t.cell = {cx, cy};
+    t.centre = {(cx + 0.5) * 0.5, (cy + 0.5) * 0.5};
+    s->perception.tasks.push_back(t);
+  }
+  Control Step(const Sense& s) { return controller->Step(now += 100, s, *robot); }
+  // A peer's proof of operation k, applied as SyncEngine would after
+  // verifying it (the protocol itself is tested in tests/sync/).
+  void LearnFromPeer(uint64_t k) {
+    TreeHasher th(tree->scheme(), tree->algorithm());
+    ASSERT_TRUE(const_cast<MissionState&>(robot->state()).Complete(th, evidence[k], Origin::kLearned, 9).ok());
+  }
+
+  std::shared_ptr<const MissionTree> tree;
+  std::optional<Robot> robot;
+  std::optional<Controller> controller;
+  std::vector<OperationHashes> evidence;
+  uint64_t now = 0;
+};
+
+TEST(ForagingControllerTest, WanderIgnoresTasksThatAreNotTheWorkingOperation) {
+  Fixture f(MissionKind::kForaging);
+  Sense s = f.At(1.0, 0.4);
+  Fixture::See(&s, "blue", 1, 0);  // operation 1, but the robot works on 0
+  Control c = f.Step(s);
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(c.action, WorldAction::kNone);
+  EXPECT_GT(c.motion.v + std::abs(c.motion.omega), 0) << "wandering moves";
+}
+
+TEST(ForagingControllerTest, CheckHandleReleaseCompletes) {
+  Fixture f(MissionKind::kForaging);
+  Sense s = f.At(0.6, 0.25);
+  Fixture::See(&s, "green", 0, 0);
+  f.Step(s);
+  EXPECT_EQ(f.controller->state(), Controller::State::kGoToTask);  // Check passed
+  Sense in_cell = f.At(0.26, 0.25);
+  Fixture::See(&in_cell, "green", 0, 0);
+  Control c = f.Step(in_cell);
+  EXPECT_EQ(c.action, WorldAction::kTake);
+  EXPECT_EQ(c.colour, "green");
+  Sense carrying = f.At(0.26, 0.25);
+  carrying.carrying = "green";
+  f.Step(carrying);
+  EXPECT_EQ(f.controller->state(), Controller::State::kCarry);
+  Sense at_target = f.At(1.25, 1.25);
+  at_target.carrying = "green";
+  c = f.Step(at_target);
+  EXPECT_EQ(c.action, WorldAction::kRelease);
+  EXPECT_EQ(f.robot->state().index(), 0u) << "not done until the world shows the delivery";
+  f.Step(f.At(1.25, 1.25));  // hands empty: delivered
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  EXPECT_EQ(f.robot->state().performed(), 1u);
+}
+
+TEST(ForagingControllerTest, AProofReceivedWhileCarryingAbandonsTheAttempt) {
+  Fixture f(MissionKind::kForaging);
+  Sense s = f.At(0.26, 0.25);
+  Fixture::See(&s, "green", 0, 0);
+  f.Step(s);
+  Sense carrying = f.At(0.6, 0.6);
+  carrying.carrying = "green";
+  f.Step(carrying);
+  ASSERT_EQ(f.controller->state(), Controller::State::kCarry);
+  f.LearnFromPeer(0);  // another robot delivered green first and proved it
+  Control c = f.Step(carrying);
+  EXPECT_EQ(c.action, WorldAction::kDrop);
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(f.robot->state().performed(), 0u);
+}
+
+TEST(ForagingControllerTest, ARefusedReleaseIsRetriedAndNeverCompletes) {
+  Fixture f(MissionKind::kForaging);
+  Sense s = f.At(0.26, 0.25);
+  Fixture::See(&s, "green", 0, 0);
+  f.Step(s);
+  Sense at_target = f.At(1.25, 1.25);
+  at_target.carrying = "green";
+  f.Step(at_target);  // GoToTask sees the colour in hand: Carry
+  f.Step(at_target);  // Release
+  ASSERT_EQ(f.controller->state(), Controller::State::kReleasing);
+  Control c = f.Step(at_target);  // still carrying: the world refused
+  EXPECT_EQ(c.action, WorldAction::kRelease);
+  EXPECT_EQ(f.robot->state().index(), 0u);
+}
+
+TEST(MazeControllerTest, CheckStopCompletesAndNeverMovesAgain) {
+  Fixture f(MissionKind::kMaze);
+  f.Step(f.At(2.3, 0.3));  // cell (4,0) is operation 1, not 0
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  f.Step(f.At(0.3, 0.3));  // cell (0,0): operation 0
+  EXPECT_EQ(f.controller->state(), Controller::State::kGoToCentre);
+  Control c = f.Step(f.At(0.251, 0.25));
+  EXPECT_EQ(c.action, WorldAction::kStop);
+  EXPECT_DOUBLE_EQ(c.point.x(), 0.25);
+  EXPECT_DOUBLE_EQ(c.point.y(), 0.25);
+  EXPECT_EQ(f.robot->state().index(), 0u);
+  Sense stopped = f.At(0.25, 0.25);
+  stopped.stopped = true;
+  f.Step(stopped);
+  EXPECT_EQ(f.controller->state(), Controller::State::kStopped);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  for (int i = 0; i < 50; ++i) {
+    c = f.Step(f.At(2.3, 0.3));  // even in operation 1's cell
+    EXPECT_EQ(c.motion.v, 0);
+    EXPECT_EQ(c.motion.omega, 0);
+    EXPECT_EQ(c.action, WorldAction::kNone);
+  }
+  EXPECT_EQ(f.robot->state().index(), 1u);
+}
+
+TEST(MazeControllerTest, AProofThatTheCellIsFilledSendsTheRobotWandering) {
+  Fixture f(MissionKind::kMaze);
+  f.Step(f.At(0.4, 0.4));
+  ASSERT_EQ(f.controller->state(), Controller::State::kGoToCentre);
+  f.LearnFromPeer(0);
+  f.Step(f.At(0.35, 0.35));
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(f.robot->state().performed(), 0u);
+}
+
+TEST(ControllerTest, WanderTurnsAwayFromAnObstacleAhead) {
+  Fixture f(MissionKind::kMaze);
+  Sense s = f.At(1.0, 1.0);
+  world::Obstacle o;
+  o.distance_m = 0.05;
+  o.bearing_rad = 0.2;  // ahead, slightly left
+  s.perception.obstacles.push_back(o);
+  Control c = f.Step(s);
+  EXPECT_EQ(c.motion.v, 0);
+  EXPECT_LT(c.motion.omega, 0) << "turns right, away from it";
+  o.bearing_rad = 2.5;  // behind: no longer in the way
+  s.perception.obstacles.clear();
+  s.perception.obstacles.push_back(o);
+  c = f.Step(s);
+  EXPECT_GT(c.motion.v, 0);
+}
+
+}  // namespace
+}  // namespace swarmproof
