@@ -91,3 +91,8 @@ add_test(NAME sim_bridge_replay_trace_test
                  $<TARGET_FILE_DIR:sim-bridge> ${CMAKE_SOURCE_DIR}/tools 216)
 set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)
 swarmproof_test(robot_controller_test robot/controller_test.cc)
+add_test(NAME sim_bridge_tracker_mission_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/tracker_mission_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/missions
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl 217)
+set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
