@@ -332,34 +332,45 @@ bool Bridge::Serve(const std::vector<size_t>& group) {
   return true;
 }
 
+// The commands robot `link` sent that may count at `tick`: decoded, signed
+// by the robot whose partition carried them, and not for a future tick.
+// Refusals are counted and logged (rate-limited).
+std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t tick, uint64_t now_ms) {
+  std::vector<dds::MotionCommand> out;
+  auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
+  if (!batch.ok()) {
+    if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
+    return out;
+  }
+  if (batch->refused > 0) {
+    link.counters.refused += batch->refused;
+    if (link.refusal_log.Allow(now_ms)) {
+      spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
+    }
+  }
+  for (dds::MotionCommand& c : batch->messages) {
+    if (c.robot != link.id) {
+      ++link.counters.refused;
+      if (link.refusal_log.Allow(now_ms)) {
+        spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
+      }
+      continue;
+    }
+    if (c.tick > tick) {
+      ++link.counters.ahead;
+      spdlog::debug("robot {}: command for tick {} while at tick {}: ignored", link.id, c.tick, tick);
+      continue;
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 void Bridge::DrainLockstep(uint64_t tick) {
   const uint64_t now_ms = NowMs();
   for (auto& link_ptr : links_) {
     Link& link = *link_ptr;
-    auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
-    if (!batch.ok()) {
-      if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
-      continue;
-    }
-    if (batch->refused > 0) {
-      link.counters.refused += batch->refused;
-      if (link.refusal_log.Allow(now_ms)) {
-        spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
-      }
-    }
-    for (dds::MotionCommand& c : batch->messages) {
-      if (c.robot != link.id) {
-        ++link.counters.refused;
-        if (link.refusal_log.Allow(now_ms)) {
-          spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
-        }
-        continue;
-      }
-      if (c.tick > tick) {
-        ++link.counters.ahead;
-        spdlog::debug("robot {}: command for tick {} while at tick {}: ignored", link.id, c.tick, tick);
-        continue;
-      }
+    for (dds::MotionCommand& c : TakeCommands(link, tick, now_ms)) {
       if (!link.answering) MarkAnswering(link.index, c.tick);
       if (c.tick == tick && !link.answer) {
         ++link.counters.answers;
@@ -450,29 +461,7 @@ void Bridge::DrainRealtime(Clock::time_point now) {
   const auto now_ms = static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(now - started_).count());
   for (auto& link_ptr : links_) {
     Link& link = *link_ptr;
-    auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
-    if (!batch.ok()) {
-      if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
-      continue;
-    }
-    if (batch->refused > 0) {
-      link.counters.refused += batch->refused;
-      if (link.refusal_log.Allow(now_ms)) {
-        spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
-      }
-    }
-    for (dds::MotionCommand& c : batch->messages) {
-      if (c.robot != link.id) {
-        ++link.counters.refused;
-        if (link.refusal_log.Allow(now_ms)) {
-          spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
-        }
-        continue;
-      }
-      if (c.tick > tick) {
-        ++link.counters.ahead;
-        continue;
-      }
+    for (dds::MotionCommand& c : TakeCommands(link, tick, now_ms)) {
       if (!link.answering) MarkAnswering(link.index, c.tick);
       link.last_heard = now;
       link.heard_since_tick = true;

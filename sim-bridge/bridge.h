@@ -142,6 +142,7 @@ class Bridge {
   // Lockstep: publish to, wait for and apply the actions of the robots in
   // `group` (all robots, or one in sequential mode). False if stopped.
   bool Serve(const std::vector<size_t>& group);
+  std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t tick, uint64_t now_ms);
   void DrainLockstep(uint64_t tick);
   void DrainRealtime(Clock::time_point now);
   void DrainTracker();
