@@ -10,6 +10,7 @@ add_library(swarmproof_core STATIC
   mission/mission_tree.cc
   mission/tree_file.cc
   mission/proof_json.cc
+  util/page_allocator.cc
 )
 target_include_directories(swarmproof_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmproof_core

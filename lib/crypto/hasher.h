@@ -4,8 +4,11 @@
 // OpenSSL 3's one-shot calls fetch the algorithm on every call, which costs
 // more than hashing a 65-byte node (see shared/notes/hashing.md). A Hasher
 // fetches once and reuses one context; for SHA-256 messages that fit in two
-// compression blocks (every Merkle node and RFC 9162 leaf of a mission) it pads
-// the message itself and drives the compression function directly.
+// compression blocks it pads the message itself and drives the compression
+// function directly. The two lengths every tree hashes by the million, 65
+// bytes (prefix || 64 bytes: RFC 9162 nodes and leaves) and 64 bytes (paper
+// nodes), go through prebuilt padded blocks in which only the data bytes are
+// rewritten, compressed with one two-block call.
 //
 // Thread-safety: a Hasher is not thread-safe. Use one per thread.
 #ifndef SWARMPROOF_CRYPTO_HASHER_H_
@@ -61,6 +64,14 @@ class Hasher {
 
  private:
   void HashGeneric(std::initializer_list<std::span<const uint8_t>> parts, uint8_t* out);
+
+  // The two padded SHA-256 messages of the fixed-size path, each two blocks.
+  // Invariant: every byte past the data (the 0x80 marker, the zeros, the bit
+  // length) is the padding of a message of that length; calls only overwrite
+  // data bytes, [0, 64) and [0, 65) respectively.
+  static constexpr size_t kPairBlockBytes = 128;
+  alignas(64) uint8_t message64_[kPairBlockBytes];
+  alignas(64) uint8_t message65_[kPairBlockBytes];
 
   HashAlgorithm algorithm_;
   size_t digest_size_;

@@ -12,16 +12,25 @@
 // Invariants: size() >= 1; every stored interior node equals
 // NodeHash(left child, right child) under the tree's scheme.
 //
+// Building is the costly operation (2n - 1 hashes; see
+// shared/notes/hashing.md): leaves are hashed straight into the node storage,
+// which is never zero-filled and comes in huge pages when large (PageAllocator),
+// and a parallel build starts its threads once; they claim pair-aligned
+// chunks of leaves in turn and hash each chunk's subtree, so they need no
+// synchronisation but the claims and the final join.
+//
 // Thread-safety: const methods may be called concurrently.
 #ifndef SWARMPROOF_MERKLE_MERKLE_TREE_H_
 #define SWARMPROOF_MERKLE_MERKLE_TREE_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "crypto/digest.h"
 #include "merkle/tree_hasher.h"
+#include "util/page_allocator.h"
 
 namespace swarmproof {
 
@@ -32,6 +41,22 @@ class MerkleTree {
   // per hardware core).
   // REQUIRES: leaf_hashes non-empty, its size a multiple of the digest size.
   static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+                          unsigned threads = 1);
+
+  // Writes the hashes of leaves [begin, end) to out, digest_size() bytes
+  // each, out pointing at leaf `begin`'s slot; `hasher` belongs to the
+  // calling thread.
+  using LeafFiller = std::function<void(TreeHasher& hasher, uint64_t begin, uint64_t end, uint8_t* out)>;
+
+  // Builds the tree over n leaves that `fill` hashes directly into the tree's
+  // storage, with no intermediate leaf buffer. fill is called on disjoint
+  // ranges that together cover [0, n): once on one thread; for large trees,
+  // on up to `threads` threads (0 = one per hardware core) concurrently, each
+  // call with its own thread's hasher. An exception thrown by fill propagates
+  // to the caller.
+  // REQUIRES: n >= 1; fill writes every byte of its range, and is safe to call
+  // concurrently on disjoint ranges.
+  static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, uint64_t n, const LeafFiller& fill,
                           unsigned threads = 1);
 
   TreeScheme scheme() const { return scheme_; }
@@ -49,6 +74,7 @@ class MerkleTree {
   const uint8_t* Node(size_t level, uint64_t index) const;
 
   // Sibling hashes from the leaf up to the root (RFC 9162's PATH(m, D[n])).
+  // Allocates only if *path has too little capacity.
   // REQUIRES: index < size()
   void InclusionPath(uint64_t index, std::vector<Digest>* path) const;
 
@@ -56,12 +82,20 @@ class MerkleTree {
   size_t memory_bytes() const { return nodes_.capacity(); }
 
  private:
-  MerkleTree(TreeScheme scheme, HashAlgorithm algorithm);
+  // Sizes every level of a tree of n leaves and allocates (without
+  // initialising) the node storage.
+  MerkleTree(TreeScheme scheme, HashAlgorithm algorithm, uint64_t n);
+
+  // Pairs at `level`: the number of nodes stored at level + 1.
+  uint64_t Pairs(size_t level) const { return level_stored_[level + 1]; }
+  // Hashes pairs [begin, end) of `level` into level + 1.
+  // REQUIRES: the children of those pairs are hashed.
+  void HashPairs(TreeHasher& hasher, size_t level, uint64_t begin, uint64_t end);
 
   TreeScheme scheme_;
   HashAlgorithm algorithm_;
   size_t digest_size_;
-  std::vector<uint8_t> nodes_;          // all stored levels, leaves first
+  std::vector<uint8_t, PageAllocator<uint8_t>> nodes_;  // all stored levels, leaves first
   std::vector<uint64_t> level_size_;    // nodes per level, promoted included
   std::vector<uint64_t> level_stored_;  // nodes per level actually stored
   std::vector<uint64_t> level_offset_;  // first stored node of each level

@@ -1,16 +1,8 @@
 #include "mission/mission_tree.h"
 
-#include <algorithm>
 #include <string>
-#include <thread>
 
 namespace swarmproof {
-namespace {
-
-// As in MerkleTree::Build: below this, a thread costs more than it saves.
-constexpr size_t kParallelLeaves = 8192;
-
-}  // namespace
 
 MissionTree MissionTree::FromLeafHashes(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
                                         unsigned threads) {
@@ -19,22 +11,13 @@ MissionTree MissionTree::FromLeafHashes(TreeScheme scheme, HashAlgorithm algorit
 
 MissionTree MissionTree::FromOperations(TreeScheme scheme, HashAlgorithm algorithm,
                                         std::span<const OperationHashes> ops, unsigned threads) {
+  // Each leaf is hashed straight into the tree's storage, by whichever of
+  // the build's threads owns it: no leaf buffer to fill, then copy.
   const size_t h = DigestSize(algorithm);
-  std::vector<uint8_t> leaves(ops.size() * h);
-  auto hash_range = [&](size_t begin, size_t end) {
-    TreeHasher th(scheme, algorithm);
-    for (size_t i = begin; i < end; ++i) OperationLeafHash(th, ops[i], leaves.data() + i * h);
+  auto hash_leaves = [ops, h](TreeHasher& th, uint64_t begin, uint64_t end, uint8_t* out) {
+    for (uint64_t i = begin; i < end; ++i, out += h) OperationLeafHash(th, ops[i], out);
   };
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  if (threads > 1 && ops.size() >= kParallelLeaves) {
-    const size_t mid = ops.size() / 2;
-    std::thread helper(hash_range, mid, ops.size());
-    hash_range(0, mid);
-    helper.join();
-  } else {
-    hash_range(0, ops.size());
-  }
-  return FromLeafHashes(scheme, algorithm, std::move(leaves), threads);
+  return MissionTree(MerkleTree::Build(scheme, algorithm, ops.size(), hash_leaves, threads));
 }
 
 MissionTree MissionTree::Encode(const Mission& mission, unsigned threads) {

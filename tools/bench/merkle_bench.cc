@@ -4,7 +4,7 @@
 // Before any benchmark runs, the binary measures what one SHA-256 compression
 // block costs on this machine when hashing in bulk (no per-call overhead).
 // Every Merkle node and RFC 9162 leaf is a 65-byte message, two blocks, so
-// that figure gives a hard lower bound for each operation:
+// that figure gives the limit for one thread hashing one message at a time:
 //   G  build a tree of n operations: (2n - 1) nodes x 2 blocks
 //   V  verify one proof:             (path length + 1 leaf) x 2 blocks
 // and the benchmarks report their time as a ratio to that bound. P (produce a
@@ -13,6 +13,8 @@
 // summary is informational: the exit status does not depend on it.
 //
 // Usage: swarmproof_bench [--benchmark_filter=REGEX] [other Google Benchmark flags]
+// The machine is shared and noisy: --benchmark_repetitions=3 makes the
+// summary use each benchmark's fastest repetition.
 #include <benchmark/benchmark.h>
 #include <openssl/evp.h>
 #include <sys/resource.h>
@@ -23,11 +25,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "crypto/hasher.h"
@@ -51,11 +56,11 @@ using swarmproof::TreeScheme;
 constexpr TreeScheme kScheme = TreeScheme::kRfc9162;
 constexpr HashAlgorithm kAlgorithm = HashAlgorithm::kSha256;
 
-// Three sizes of real missions, then two powers of two where threading and
-// memory effects show.
+// Three irregular sizes, whose odd level counts exercise promoted nodes, then
+// two powers of two where threading and memory effects show.
 constexpr uint64_t kMissionSizes[] = {3599, 5923, 7541, 65536, 1048576};
 // The size from which G(2 threads) is expected to beat one thread's limit;
-// below it the library hashes on one thread anyway (kParallelLeaves = 8192).
+// below 8192 the library hashes on one thread whatever it is asked.
 constexpr uint64_t kLargeMission = 65536;
 
 // Both node and leaf inputs are 65 bytes: with SHA-256 padding, two blocks.
@@ -188,6 +193,23 @@ benchmark::Counter TimeRatioTo(double seconds) {
   return benchmark::Counter(seconds, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// One interior node through the library's hash path. Not a goal: it shows
+// how much of the G and V ratios is per-hash overhead rather than tree code.
+void BM_NodeHash(benchmark::State& state) {
+  TreeHasher th(kScheme, kAlgorithm);
+  uint8_t nodes[64][32];
+  for (size_t i = 0; i < 64; ++i) std::memset(nodes[i], static_cast<int>(i), sizeof nodes[i]);
+  uint8_t out[32];
+  size_t k = 0;
+  for (auto _ : state) {
+    th.NodeHash(nodes[k & 63], nodes[(k + 1) & 63], out);
+    benchmark::DoNotOptimize(out);
+    ++k;
+  }
+  state.counters["ratio_to_limit"] = TimeRatioTo(kBlocksPerHash * g_block_ns * 1e-9);
+  state.counters["ns_per_call"] = TimeRatioTo(1e-9);
+}
+
 void BM_Build(benchmark::State& state, uint64_t n, unsigned threads) {
   const MissionFixture& f = FixtureOfSize(n);
   const double limit_ns = (2.0 * static_cast<double>(n) - 1.0) * kBlocksPerHash * g_block_ns;
@@ -202,7 +224,7 @@ void BM_Build(benchmark::State& state, uint64_t n, unsigned threads) {
   const long faults = MinorPageFaults() - faults_before;
   state.counters["ratio_to_limit"] = TimeRatioTo(limit_ns * 1e-9);
   state.counters["bytes_per_leaf"] = static_cast<double>(memory_bytes) / static_cast<double>(n);
-  // Page faults explain most of any gap on the largest tree.
+  // On the largest tree, first touches of fresh pages cost more than hashing.
   state.counters["faults_per_iter"] = benchmark::Counter(static_cast<double>(faults), benchmark::Counter::kAvgIterations);
 }
 
@@ -251,6 +273,7 @@ void BM_Verify(benchmark::State& state, uint64_t n) {
   state.counters["path_length"] = f.mean_path_length;
 }
 
+constexpr char kNodeHashName[] = "H_node_hash";
 std::string BuildName(uint64_t n, unsigned threads) {
   return "G_build/n:" + std::to_string(n) + "/threads:" + std::to_string(threads);
 }
@@ -259,6 +282,7 @@ std::string PathName(uint64_t n) { return "P_inclusion_path/n:" + std::to_string
 std::string VerifyName(uint64_t n) { return "V_verify/n:" + std::to_string(n); }
 
 void RegisterBenchmarks() {
+  benchmark::RegisterBenchmark(kNodeHashName, BM_NodeHash)->UseRealTime()->MinTime(0.2);
   for (const uint64_t n : kMissionSizes) {
     for (const unsigned threads : {1u, 2u}) {
       auto* b = benchmark::RegisterBenchmark(BuildName(n, threads).c_str(), BM_Build, n, threads);
@@ -290,13 +314,20 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   using benchmark::ConsoleReporter::ConsoleReporter;
 
   void ReportRuns(const std::vector<Run>& runs) override {
-    benchmark::ConsoleReporter::ReportRuns(runs);
+    // The counters are final by now; without their rate and invert flags the
+    // console prints a ratio as "1.23" rather than as a time ("1.23s").
+    std::vector<Run> shown = runs;
+    for (Run& run : shown) {
+      for (auto& named : run.counters) named.second.flags = benchmark::Counter::kDefaults;
+    }
+    benchmark::ConsoleReporter::ReportRuns(shown);
     for (const Run& run : runs) {
       if (run.error_occurred || run.run_type != Run::RT_Iteration || run.iterations == 0) continue;
       Measured m;
       m.real_ns_per_iter = run.real_accumulated_time * 1e9 / static_cast<double>(run.iterations);
       for (const auto& [name, counter] : run.counters) m.counters[name] = counter.value;
-      auto [it, inserted] = results_.try_emplace(run.benchmark_name(), m);
+      // The registered name, without the "/min_time:..." decorations.
+      auto [it, inserted] = results_.try_emplace(run.run_name.function_name, m);
       if (!inserted && m.real_ns_per_iter < it->second.real_ns_per_iter) it->second = m;
     }
   }
@@ -319,20 +350,25 @@ double CounterOf(const Measured& m, const std::string& name) {
 
 void PrintSummary(const CollectingReporter& reporter) {
   std::printf("\nGoals (block_ns = %.2f; informational)\n", g_block_ns);
+  if (const Measured* h = reporter.Find(kNodeHashName)) {
+    std::printf("one node hash  %8.1f ns  limit %8.1f ns  ratio %5.2fx  (no goal: the floor under G and V)\n",
+                CounterOf(*h, "ns_per_call"), kBlocksPerHash * g_block_ns, CounterOf(*h, "ratio_to_limit"));
+  }
   for (const uint64_t n : kMissionSizes) {
     std::printf("n = %llu\n", static_cast<unsigned long long>(n));
     const double limit_ms = (2.0 * static_cast<double>(n) - 1.0) * kBlocksPerHash * g_block_ns * 1e-6;
     if (const Measured* g1 = reporter.Find(BuildName(n, 1))) {
       const double ratio = CounterOf(*g1, "ratio_to_limit");
-      std::printf("  G 1 thread   %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <= %.1fx  %s\n",
+      std::printf("  G 1 thread   %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <= %.1fx  %s  (%.0f page faults)\n",
                   g1->real_ns_per_iter * 1e-6, limit_ms, ratio, kGoalBuildRatio1Thread,
-                  Verdict(ratio <= kGoalBuildRatio1Thread));
+                  Verdict(ratio <= kGoalBuildRatio1Thread), CounterOf(*g1, "faults_per_iter"));
     }
     if (const Measured* g2 = reporter.Find(BuildName(n, 2))) {
       const double ratio = CounterOf(*g2, "ratio_to_limit");
-      std::printf("  G 2 threads  %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <  %.1fx  %s\n",
+      std::printf("  G 2 threads  %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <  %.1fx  %s  (%.0f page faults)\n",
                   g2->real_ns_per_iter * 1e-6, limit_ms, ratio, kGoalBuildRatio2Threads,
-                  n >= kLargeMission ? Verdict(ratio < kGoalBuildRatio2Threads) : "(not judged below 65536)");
+                  n >= kLargeMission ? Verdict(ratio < kGoalBuildRatio2Threads) : "(not judged below 65536)",
+                  CounterOf(*g2, "faults_per_iter"));
     }
     if (const Measured* p = reporter.Find(PathName(n))) {
       const double ns = CounterOf(*p, "ns_per_call");
