@@ -110,7 +110,7 @@ void WorldDriver::Perceive(size_t index, dds::PerceptionReport* out) const {
   out->tick = world_.tick();
   out->time_ms = world_.time_ms();
   Sense& s = out->sense;
-  world_.Sense(index, &s.perception);
+  SenseOf(world_, index, &s);
   // Hidden robots are no obstacles: filter in place, keeping the order.
   auto& obstacles = s.perception.obstacles;
   size_t keep = 0;
@@ -121,10 +121,6 @@ void WorldDriver::Perceive(size_t index, dds::PerceptionReport* out) const {
     ++keep;
   }
   while (obstacles.size() > keep) obstacles.pop_back();
-  s.carrying = world_.carried(index);
-  s.stopped = world_.stopped(index);
-  s.target_centre = world_.arena().CellCentre(world_.arena().target());
-  s.cell_size_m = world_.arena().cell_side_m();
 }
 
 dds::PerceptionReport WorldDriver::Perceive(size_t index) const {
@@ -134,23 +130,14 @@ dds::PerceptionReport WorldDriver::Perceive(size_t index) const {
 }
 
 Status WorldDriver::ApplyAction(size_t index, const dds::MotionCommand& c) {
-  // The same calls, with the same arguments, as RunSwarm's tick.
-  switch (c.action) {
-    case WorldAction::kTake: return world_.Take(index, c.colour);
-    case WorldAction::kRelease: return world_.Release(index);
-    case WorldAction::kDrop: world_.DropCarried(index); return OkStatus();
-    case WorldAction::kStop: {
-      const bool was_stopped = world_.stopped(index);
-      Status s = world_.StopAt(index, c.point.x, c.point.y, kStopToleranceM);
-      if (s.ok() && !was_stopped) {
-        const world::Pose p = world_.pose(index);
-        stops_.push_back({world_.tick(), static_cast<RobotId>(index + 1), p.x, p.y});
-      }
-      return s;
-    }
-    case WorldAction::kNone: return OkStatus();
+  // The same rules as RunSwarm's tick (sim/world_actions.h).
+  const bool was_stopped = world_.stopped(index);
+  Status s = ApplyWorldAction(world_, index, c.action, c.colour, c.point.x, c.point.y);
+  if (c.action == WorldAction::kStop && s.ok() && !was_stopped) {
+    const world::Pose p = world_.pose(index);
+    stops_.push_back({world_.tick(), static_cast<RobotId>(index + 1), p.x, p.y});
   }
-  return OkStatus();
+  return s;
 }
 
 void WorldDriver::SetMotion(size_t index, double v, double omega) { motions_[index] = {v, omega}; }

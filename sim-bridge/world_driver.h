@@ -29,13 +29,13 @@
 
 #include "daemon/dds/codec.h"
 #include "util/result.h"
+#include "sim/world_actions.h"
 #include "world/world.h"
 
 namespace swarmproof::bridge {
 
 // World::StopAt's tolerance, the in-process runner's (lib/sim/swarm_sim.cc):
 // the two must agree or DDS runs and in-process runs diverge.
-inline constexpr double kStopToleranceM = 0.05;
 
 // What the world is made of.
 struct WorldSetup {

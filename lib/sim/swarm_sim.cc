@@ -5,6 +5,7 @@
 
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
+#include "sim/world_actions.h"
 
 namespace swarmproof {
 namespace {
@@ -55,11 +56,6 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   std::vector<std::vector<PeerMessage>> inbox(config.robots);
   std::vector<world::MotionCommand> commands(config.robots);
   std::vector<Sense> senses(config.robots);
-  for (Sense& s : senses) {
-    s.cell_size_m = w.arena().cell_side_m();
-    const auto centre = w.arena().CellCentre(w.arena().target());
-    s.target_centre = centre;
-  }
 
   while (!w.reached_time_cap()) {
     const uint64_t now = w.time_ms();
@@ -87,9 +83,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
 
     for (size_t r = 0; r < config.robots; ++r) {
       Sense& s = senses[r];
-      w.Sense(r, &s.perception);
-      s.carrying = w.carried(r);
-      s.stopped = w.stopped(r);
+      SenseOf(w, r, &s);
       RobotInput in;
       in.now_ms = now;
       in.position = {s.perception.pose.x, s.perception.pose.y};
@@ -106,13 +100,8 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
           result.ac_at_finish = accepted * proof_bytes;
         }
       }
-      switch (out.control.action) {
-        case WorldAction::kTake: (void)w.Take(r, out.control.colour); break;
-        case WorldAction::kRelease: (void)w.Release(r); break;
-        case WorldAction::kDrop: w.DropCarried(r); break;
-        case WorldAction::kStop: (void)w.StopAt(r, out.control.point.x(), out.control.point.y(), 0.05); break;
-        case WorldAction::kNone: break;
-      }
+      (void)ApplyWorldAction(w, r, out.control.action, out.control.colour, out.control.point.x(),
+                             out.control.point.y());
       commands[r] = out.control.motion;
       for (PeerMessage& m : out.sync.messages) {
         uint64_t due = w.tick() + 1;
