@@ -37,7 +37,7 @@ namespace swarmproof {
 class MerkleTree {
  public:
   // Builds the tree over leaf_hashes, a concatenation of n digests of the
-  // algorithm's size. Uses up to `threads` threads for large levels (0 = one
+  // algorithm's size. Uses up to `threads` threads for large trees (0 = one
   // per hardware core).
   // REQUIRES: leaf_hashes non-empty, its size a multiple of the digest size.
   static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
@@ -50,10 +50,10 @@ class MerkleTree {
 
   // Builds the tree over n leaves that `fill` hashes directly into the tree's
   // storage, with no intermediate leaf buffer. fill is called on disjoint
-  // ranges that together cover [0, n): once on one thread; for large trees,
-  // on up to `threads` threads (0 = one per hardware core) concurrently, each
-  // call with its own thread's hasher. An exception thrown by fill propagates
-  // to the caller.
+  // ranges that together cover [0, n): in one call on one thread, or, for a
+  // large tree built on up to `threads` threads (0 = one per hardware core),
+  // in several calls made concurrently, each with its own thread's hasher.
+  // An exception thrown by fill propagates to the caller.
   // REQUIRES: n >= 1; fill writes every byte of its range, and is safe to call
   // concurrently on disjoint ranges.
   static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, uint64_t n, const LeafFiller& fill,
