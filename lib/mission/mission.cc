@@ -139,16 +139,6 @@ Result<std::string> ParseMazeRow(const json& row, size_t r) {
   return out;
 }
 
-std::string FormatCell(const std::string& format, int x, int y) {
-  std::string out;
-  for (size_t i = 0; i < format.size(); ++i) {
-    if (format.compare(i, 3, "{x}") == 0) { out += std::to_string(x); i += 2; }
-    else if (format.compare(i, 3, "{y}") == 0) { out += std::to_string(y); i += 2; }
-    else out.push_back(format[i]);
-  }
-  return out;
-}
-
 Status ParseMaze(const json& mz, Mission* m) {
   if (!mz.is_object()) return Error{"\"maze\" must be an object"};
   if (auto s = CheckKnownFields(mz, "\"maze\"", {"matrix", "order", "action", "sensor"}); !s.ok()) return s;
@@ -202,12 +192,22 @@ Status ParseMaze(const json& mz, Mission* m) {
   if (!action.ok()) return Error{action.error()};
   auto format = GetStringOr(mz, "sensor", "\"maze\"", "({x},{y})");
   if (!format.ok()) return Error{format.error()};
-  for (const MazeCell& c : m->wall_order) m->operations.push_back({FormatCell(*format, c.x, c.y), *action, std::nullopt});
+  for (const MazeCell& c : m->wall_order) m->operations.push_back({FormatCellReading(*format, c.x, c.y), *action, std::nullopt});
   m->kind = MissionKind::kMaze;
   return OkStatus();
 }
 
 }  // namespace
+
+std::string FormatCellReading(const std::string& format, int x, int y) {
+  std::string out;
+  for (size_t i = 0; i < format.size(); ++i) {
+    if (format.compare(i, 3, "{x}") == 0) { out += std::to_string(x); i += 2; }
+    else if (format.compare(i, 3, "{y}") == 0) { out += std::to_string(y); i += 2; }
+    else out.push_back(format[i]);
+  }
+  return out;
+}
 
 const std::vector<std::string>& PaperColours() {
   static const std::vector<std::string> colours = {"green", "magenta", "blue", "yellow",

@@ -55,6 +55,11 @@ struct Mission {
 // (the caller adds it).
 Result<Mission> ParseMission(std::string_view json_text);
 
+// The sensor reading of maze cell (x, y): `format` with {x} and {y} replaced,
+// e.g. "({x},{y})" gives "(3,4)". Missions and maze controllers share it, so
+// what a robot reads is what the operator encoded.
+std::string FormatCellReading(const std::string& format, int x, int y);
+
 // The colours of the paper's foraging missions, in order (Supplementary S3).
 const std::vector<std::string>& PaperColours();
 

@@ -17,20 +17,7 @@ Controller::Controller(MissionKind kind, ControllerConfig config, uint64_t seed)
     : kind_(kind), config_(std::move(config)), rng_(seed) {}
 
 std::string Controller::CellReading(const world::Cell& c) const {
-  std::string out;
-  const std::string& f = config_.cell_reading;
-  for (size_t i = 0; i < f.size(); ++i) {
-    if (f.compare(i, 3, "{x}") == 0) {
-      out += std::to_string(c.x);
-      i += 2;
-    } else if (f.compare(i, 3, "{y}") == 0) {
-      out += std::to_string(c.y);
-      i += 2;
-    } else {
-      out.push_back(f[i]);
-    }
-  }
-  return out;
+  return FormatCellReading(config_.cell_reading, c.x, c.y);
 }
 
 bool Controller::Blocked(const world::Perception& p, double* turn_sign) {
