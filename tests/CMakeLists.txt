@@ -96,3 +96,9 @@ add_test(NAME sim_bridge_tracker_mission_test
                  $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/missions
                  ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl 217)
 set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
+# tools/plot-figures.py on a quick real `swarmctl experiment` (skips without
+# Debian's matplotlib).
+add_test(NAME plot_figures_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
+                 ${CMAKE_SOURCE_DIR}/tools/plot-figures.py ${CMAKE_SOURCE_DIR}/missions/maze.json)
+set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

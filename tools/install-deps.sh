@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                      # command lines
   nlohmann-json3-dev                # mission, proof and record files
   python3                           # test helpers and plots
+  python3-matplotlib                # tools/plot-figures.py (with /usr/bin/python3)
   jq                                # the DDS round-trip benchmark script
 )
 
