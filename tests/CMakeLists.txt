@@ -102,3 +102,6 @@ add_test(NAME plot_figures_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
                  ${CMAKE_SOURCE_DIR}/tools/plot-figures.py ${CMAKE_SOURCE_DIR}/missions/maze.json)
 set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# tools/agreement.py's statistics against hand-worked values (no DDS).
+add_test(NAME agreement_stats_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py ${CMAKE_SOURCE_DIR}/tools)

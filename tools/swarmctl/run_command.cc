@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -41,6 +42,7 @@ struct RunOptions {
   size_t robots = 4;
   uint64_t seed = 1;
   bool lockstep = false;
+  bool sequential = false;  // lockstep robot by robot, as the in-process runner
   double speed = 0;  // > 0: real time x speed
   uint32_t domain = 42;
   std::string out_dir;
@@ -76,6 +78,54 @@ struct Observed {
   dds::WorldStatusReport world;
   bool world_heard = false;
 };
+
+// The paper's AC is counted at F_t, as the in-process runner does: proofs
+// accepted by the time the last operation was performed. swarmd reports only
+// running totals, so this reads the robots' logs, which this command wrote
+// and whose stamps all come from this machine's one clock: every acceptance
+// the performer logged (once it holds all n it can accept nothing more), and
+// every other robot's acceptance stamped strictly before the performer
+// logged the last operation. Within one tick the order of robots acting in
+// parallel is a matter of scheduling, so the count is exact up to
+// acceptances in the tick of F_t itself.
+// Returns nullopt when the logs do not hold what is needed or disagree with
+// the robots' own totals (`accepted_total`).
+std::optional<uint64_t> AcceptedByFinish(const std::string& dir, size_t robots, RobotId performer, uint64_t n,
+                                         uint64_t accepted_total) {
+  constexpr size_t kStampLength = 23;  // "YYYY-MM-DD HH:MM:SS.mmm": fixed width, so text order is time order
+  auto stamp_of = [](const std::string& line) -> std::optional<std::string> {
+    if (line.size() < kStampLength || line[4] != '-' || line[10] != ' ' || line[19] != '.') return std::nullopt;
+    return line.substr(0, kStampLength);
+  };
+  auto is_acceptance = [](const std::string& line) {
+    return line.find(" info proof of operation ") != std::string::npos &&
+           line.find(" accepted (i = ") != std::string::npos;
+  };
+  const std::string last_line = " info performed operation " + std::to_string(n - 1) + " (";
+  std::vector<std::vector<std::string>> stamps(robots + 1);  // of acceptances, per robot
+  std::optional<std::string> finish_stamp;
+  for (size_t r = 1; r <= robots; ++r) {
+    std::ifstream in(dir + "/swarmd-" + std::to_string(r) + ".log");
+    if (!in) return std::nullopt;
+    for (std::string line; std::getline(in, line);) {
+      const bool acceptance = is_acceptance(line);
+      const bool finish = r == performer && line.find(last_line) != std::string::npos;
+      if (!acceptance && !finish) continue;
+      auto stamp = stamp_of(line);
+      if (!stamp) return std::nullopt;
+      if (acceptance) stamps[r].push_back(*stamp);
+      if (finish) finish_stamp = stamp;
+    }
+  }
+  if (!finish_stamp) return std::nullopt;
+  uint64_t before = 0, logged = 0;
+  for (size_t r = 1; r <= robots; ++r) {
+    logged += stamps[r].size();
+    for (const std::string& s : stamps[r]) before += (r == performer || s < *finish_stamp) ? 1 : 0;
+  }
+  if (logged != accepted_total) return std::nullopt;
+  return before;
+}
 
 int RunSwarm(const RunOptions& o) {
   auto mission = LoadMission(o.mission_path);
@@ -157,11 +207,13 @@ int RunSwarm(const RunOptions& o) {
   for (const Operation& op : mission->operations) {
     if (actions.find(op.action) == std::string::npos) actions += (actions.empty() ? "" : ",") + op.action;
   }
+  // Robot r walks with the in-process runner's stream for robot r
+  // (lib/sim/swarm_sim.cc), so one seed means the same world and walks in both.
   if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
   for (size_t r = 1; r <= o.robots; ++r) {
     auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
                              "--operator-key", dir + "/operator.pub", "--state-dir", dir + "/robot-" + std::to_string(r),
-                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + r), "--actions", actions},
+                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions},
                             dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -215,6 +267,7 @@ int RunSwarm(const RunOptions& o) {
   }
   if (o.speed > 0) bridge_args.insert(bridge_args.end(), {"--speed", std::to_string(o.speed)});
   else bridge_args.push_back("--lockstep");
+  if (o.sequential) bridge_args.push_back("--sequential");
   auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
   if (!bridge.ok()) {
     PrintError(bridge.error());
@@ -262,11 +315,15 @@ int RunSwarm(const RunOptions& o) {
   const size_t h = DigestSize(tree.algorithm());
   const uint64_t proof_bytes = PaperProofBytes(n, h);
   uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0;
+  RobotId performer = 0;
   std::vector<uint64_t> performed;
   json per_robot = json::array();
   bool every_robot_all = seen.robots.size() == o.robots;
   for (const auto& [id, r] : seen.robots) {
-    if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) finish_ms = r.finished_ms;
+    if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) {
+      finish_ms = r.finished_ms;
+      performer = id;
+    }
     accepted += r.proofs_received;
     sent += r.proofs_sent;
     sent_paper += r.paper_bytes_sent;
@@ -279,16 +336,25 @@ int RunSwarm(const RunOptions& o) {
                          {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent}});
   }
   const double ie = ShannonEquitability(performed);
-  const uint64_t ac = accepted * proof_bytes;
+  const uint64_t ac_end = accepted * proof_bytes;
   const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
   const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
+  // AC at F_t when it can be told; otherwise over the whole run, and said so.
+  const std::optional<uint64_t> by_finish =
+      finished ? AcceptedByFinish(dir, o.robots, performer, n, accepted) : std::nullopt;
+  const bool at_finish = by_finish.has_value();
+  const uint64_t accepted_at_finish = by_finish.value_or(0);
+  const uint64_t ac = at_finish ? accepted_at_finish * proof_bytes : ac_end;
+  const char* ac_counted_at = at_finish ? "F_t" : "end";
+  const char* mode = o.speed > 0 ? "realtime" : "lockstep";
   json record{{"mission", o.mission_path},
               {"kind", kind},
               {"root", tree.root().hex()},
               {"n", n},
               {"robots", o.robots},
               {"seed", o.seed},
-              {"mode", o.speed > 0 ? "realtime" : "lockstep"},
+              {"mode", mode},
+              {"sequential", o.sequential},
               {"domain", o.domain},
               {"finished", finished},
               {"F_t_s", finished ? json(finish_ms / 1000.0) : json(nullptr)},
@@ -297,8 +363,11 @@ int RunSwarm(const RunOptions& o) {
               {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
               {"every_robot_holds_all", every_robot_all},
               {"AC_bytes", ac},
+              {"AC_counted_at", ac_counted_at},
+              {"AC_end_bytes", ac_end},
               {"AC_ul_bytes", ac_ul},
               {"proofs_accepted", accepted},
+              {"proofs_accepted_at_F_t", at_finish ? json(accepted_at_finish) : json(nullptr)},
               {"proofs_sent", sent},
               {"proofs_sent_paper_bytes", sent_paper},
               {"bytes_sent", wire},
@@ -316,16 +385,19 @@ int RunSwarm(const RunOptions& o) {
   } else {
     std::printf("mission      %s (%s, n = %llu), %zu robots, seed %llu, %s\n", o.mission_path.c_str(), kind.c_str(),
                 static_cast<unsigned long long>(n), o.robots, static_cast<unsigned long long>(o.seed),
-                o.speed > 0 ? "real time" : "lockstep");
+                o.speed > 0 ? "real time" : (o.sequential ? "lockstep, robot by robot" : "lockstep"));
     if (finished) {
       std::printf("F_t          %.1f s simulated (before the time cap of %.0f s)\n", finish_ms / 1000.0, o.time_cap_s);
     } else {
       std::printf("F_t          not finished (time cap %.0f s)\n", o.time_cap_s);
     }
     std::printf("all synced   %s\n", every_robot_all ? "yes: every robot holds all n operations" : "no");
-    std::printf("AC           %llu bytes by the paper's accounting (AC_ul = %llu); %llu proofs accepted, %llu sent\n",
-                static_cast<unsigned long long>(ac), static_cast<unsigned long long>(ac_ul),
-                static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(sent));
+    std::printf("AC           %llu bytes %s by the paper's accounting (AC_ul = %llu); %llu at the end\n",
+                static_cast<unsigned long long>(ac), at_finish ? "at F_t" : "over the whole run",
+                static_cast<unsigned long long>(ac_ul), static_cast<unsigned long long>(ac_end));
+    std::printf("proofs       %llu accepted%s, %llu sent\n", static_cast<unsigned long long>(accepted),
+                at_finish ? (" (" + std::to_string(accepted_at_finish) + " by F_t)").c_str() : "",
+                static_cast<unsigned long long>(sent));
     std::printf("bytes sent   %llu on the wire (every message), %llu proofs rejected\n",
                 static_cast<unsigned long long>(wire), static_cast<unsigned long long>(rejected));
     if (std::isnan(ie)) std::printf("I_e          undefined for one robot\n");
@@ -347,7 +419,9 @@ void RegisterRunCommand(CLI::App& app) {
   run->add_option("--robots", o->robots, "Number of robots")->capture_default_str();
   run->add_option("--seed", o->seed, "Seed of the world and the robots' random walks")->capture_default_str();
   auto* lock = run->add_flag("--lockstep", o->lockstep, "Advance a tick when every robot has answered (the default)");
-  run->add_option("--speed", o->speed, "Real time times this instead of lockstep")->excludes(lock);
+  auto* seq = run->add_flag("--sequential", o->sequential,
+                            "Lockstep robot by robot: robot N+1 senses after robot N's action, as the in-process runner");
+  run->add_option("--speed", o->speed, "Real time times this instead of lockstep")->excludes(lock)->excludes(seq);
   run->add_option("--domain", o->domain, "DDS domain id for this run (0..232)")->capture_default_str();
   run->add_option("--out", o->out_dir, "Directory for logs, the run record and the picture (default runs/KIND-R-seedS)");
   run->add_option("--time-cap-s", o->time_cap_s, "Time cap TC, simulated seconds")->capture_default_str();
