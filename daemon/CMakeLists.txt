@@ -40,6 +40,7 @@ add_executable(swarmd
   swarmd/main.cc
   swarmd/daemon.cc
   swarmd/state_store.cc
+  swarmd/malformed_samples.cc
 )
 # -iquote, not -I: with daemon/ on the <...> search path, Cyclone's
 # <dds/dds.h> resolves to daemon/dds/dds.h and nothing compiles.

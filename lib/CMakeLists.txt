@@ -26,9 +26,21 @@ target_sources(swarmproof_core PRIVATE
   robot/controller.cc
   sim/swarm_sim.cc
 )
+# Mission tokens, and the captured-robot attacker the audit runs.
+target_sources(swarmproof_core PRIVATE
+  mission/mission_token.cc
+  audit/alphabet.cc
+  audit/input_space.cc
+  audit/exhaustive_search.cc
+)
 # The kinematic world: robots, walls, cells and tasks, stepped by its caller.
 target_sources(swarmproof_core PRIVATE
   world/world_config.cc
   world/world.cc
+  world/world_snapshot.cc
 )
 target_link_libraries(swarmproof_core PUBLIC Eigen3::Eigen)
+# Faults injected into a robot's outgoing peer messages (swarmd --inject-*).
+target_sources(swarmproof_core PRIVATE sync/link_faults.cc)
+# Tampered robots, for tests and the attack experiments.
+target_sources(swarmproof_core PRIVATE adversary/adversary.cc)

@@ -6,13 +6,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <thread>
 
 #include "common/file_io.h"
 #include "sim-bridge/bridge_topics.h"
+#include "sim-bridge/checkpoint.h"
 #include "sim-bridge/rate_limit.h"
 #include "sim-bridge/record.h"
+#include "world/world_snapshot.h"
 
 namespace swarmproof::bridge {
 namespace {
@@ -95,11 +98,81 @@ Result<std::unique_ptr<Bridge>> Bridge::Create(BridgeOptions options) {
   if (options.time_cap_ms == 0) return Error{"the time cap must be positive"};
   if (options.world.robots == 0) return Error{"--robots must be at least 1"};
   if (options.world.robots > std::numeric_limits<RobotId>::max()) return Error{"--robots is too large"};
+  if (options.checkpoint_every == 0) return Error{"--checkpoint-every must be at least 1"};
+  if (options.resume != Resume::kNo && options.checkpoint_path.empty()) return Error{"resuming needs --checkpoint FILE"};
   Result<WorldDriver> driver = WorldDriver::Create(options.world);
   if (!driver.ok()) return Error{driver.error()};
   std::unique_ptr<Bridge> bridge(new Bridge(std::move(options), std::move(driver).value()));
   if (Status s = bridge->Open(); !s.ok()) return Error{s.error()};
+  if (Status s = bridge->ResumeFromCheckpoint(); !s.ok()) return Error{s.error()};
   return bridge;
+}
+
+Status Bridge::ResumeFromCheckpoint() {
+  const std::string& path = options_.checkpoint_path;
+  if (path.empty()) return OkStatus();
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (options_.resume == Resume::kNo) {
+    if (exists) spdlog::warn("{} exists and will be overwritten: --resume carries on from it", path);
+    return OkStatus();
+  }
+  if (!exists) {
+    if (options_.resume == Resume::kRequired) return Error{"cannot resume: no checkpoint at " + path};
+    spdlog::info("no checkpoint at {}: starting fresh", path);
+    return OkStatus();
+  }
+  // A checkpoint holds the world, a few counters and the trajectories: a
+  // generous bound, so a wrong path cannot make us read a disk image.
+  constexpr size_t kMaxCheckpointBytes = size_t{1} << 30;
+  auto refuse = [&](const std::string& why) -> Status {
+    if (options_.resume == Resume::kRequired) return Error{"cannot resume from " + path + ": " + why};
+    std::filesystem::rename(path, path + ".corrupt", ec);
+    spdlog::error("checkpoint {} refused: {}; {}; starting fresh", path, why,
+                  ec ? "could not move it aside (" + ec.message() + ")" : "moved aside to " + path + ".corrupt");
+    return OkStatus();
+  };
+  Result<std::vector<uint8_t>> bytes = ReadFileBytes(path, kMaxCheckpointBytes);
+  if (!bytes.ok()) return refuse(bytes.error());
+  Result<Checkpoint> c = DecodeCheckpoint(*bytes);
+  if (!c.ok()) return refuse(c.error());
+  if (c->robots.size() != links_.size()) {
+    return refuse("it is of " + std::to_string(c->robots.size()) + " robots, this bridge has " +
+                  std::to_string(links_.size()));
+  }
+  if (Status s = driver_.Restore(c->world, std::move(c->driver)); !s.ok()) return refuse(s.error());
+  for (size_t i = 0; i < links_.size(); ++i) links_[i]->counters = c->robots[i];
+  tracker_ = c->tracker;
+  resumed_at_ticks_ = std::move(c->resumed_at_ticks);
+  const world::World& w = driver_.world();
+  resumed_at_ticks_.push_back(w.tick());
+  spdlog::info("resumed from checkpoint {} at tick {} ({:.1f} s simulated): {} takes, {} deliveries, {} robots "
+               "stopped; resume {} of this run",
+               path, w.tick(), w.time_s(), w.takes().size(), w.deliveries().size(), driver_.stopped_count(),
+               resumed_at_ticks_.size());
+  return OkStatus();
+}
+
+void Bridge::CheckpointIfDue() {
+  if (options_.checkpoint_path.empty()) return;
+  if (!world_changed_ && driver_.world().tick() % options_.checkpoint_every != 0) return;
+  if (Status s = WriteCheckpoint(); !s.ok()) {
+    // The run goes on: a stale checkpoint costs work, stopping would cost more.
+    if (checkpoint_log_.Allow(NowMs())) spdlog::error("cannot write the checkpoint: {}", s.error());
+  }
+}
+
+Status Bridge::WriteCheckpoint() {
+  Checkpoint c;
+  c.world = world::EncodeWorldSnapshot(driver_.world());
+  c.driver = driver_.memory();
+  for (const auto& link : links_) c.robots.push_back(link->counters);
+  c.tracker = tracker_;
+  c.resumed_at_ticks = resumed_at_ticks_;
+  if (Status s = WriteFileAtomic(options_.checkpoint_path, EncodeCheckpoint(c)); !s.ok()) return s;
+  world_changed_ = false;
+  spdlog::debug("checkpoint at tick {}", driver_.world().tick());
+  return OkStatus();
 }
 
 Status Bridge::Open() {
@@ -255,6 +328,15 @@ int Bridge::Run() {
     spdlog::info("tracker: {} lines ok ({} stale), {} bad, {} datagrams; {} commands forwarded", tracker_.lines_ok,
                  tracker_.lines_stale, tracker_.lines_bad, tracker_.datagrams, tracker_.commands_forwarded);
   }
+  int rc = 0;
+  if (!options_.checkpoint_path.empty()) {
+    if (Status s = WriteCheckpoint(); !s.ok()) {
+      spdlog::error("cannot write the checkpoint: {}", s.error());
+      rc = 1;
+    } else {
+      spdlog::info("checkpoint at tick {} written to {}", w.tick(), options_.checkpoint_path);
+    }
+  }
   if (!options_.record_path.empty()) {
     if (Status s = WriteRecord(stopped_by); !s.ok()) {
       spdlog::error("cannot write the record: {}", s.error());
@@ -262,7 +344,7 @@ int Bridge::Run() {
     }
     spdlog::info("record written to {}", options_.record_path);
   }
-  return 0;
+  return rc;
 }
 
 // ---- Lockstep
@@ -288,6 +370,7 @@ void Bridge::RunLockstep() {
     answering_last_tick_ = 0;
     for (const auto& link : links_) answering_last_tick_ += link->answer ? 1 : 0;
     driver_.Step();
+    CheckpointIfDue();
   }
 }
 
@@ -441,6 +524,7 @@ void Bridge::RunRealtime() {
     // Tracker mode: Step only advances the clock (and settles contacts,
     // which the next SetPose overrides); the real robots do the moving.
     driver_.Step();
+    CheckpointIfDue();
     ++k;
     if (now - next > std::max<Clock::duration>(2 * period, kMaxBlock)) {
       // Far behind (a slow machine, a debugger): catch up by re-anchoring,
@@ -591,7 +675,10 @@ void Bridge::MarkAnswering(size_t index, uint64_t tick) {
 void Bridge::ApplyAction(size_t index, const dds::MotionCommand& c) {
   if (c.action == WorldAction::kNone) return;
   Link& link = *links_[index];
+  const bool carried = driver_.world().carried_task(index).has_value();
   const Status s = driver_.ApplyAction(index, c);
+  // Dropping nothing changes nothing; any other accepted action does.
+  if (s.ok() && (c.action != WorldAction::kDrop || carried)) world_changed_ = true;
   const uint64_t t = driver_.world().tick();
   if (!s.ok()) {
     ++link.counters.action_failures;
@@ -625,6 +712,7 @@ Status Bridge::WriteRecord(const std::string& stopped_by) const {
   for (const auto& link : links_) facts.robots.push_back(link->counters);
   facts.tracker = tracker_;
   facts.stopped_by = stopped_by;
+  facts.resumed_at_ticks = resumed_at_ticks_;
   facts.wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
   return WriteFileAtomic(options_.record_path, BuildRecord(facts).dump() + "\n");
 }

@@ -42,6 +42,12 @@
 //      point with World::StopAt's 0.05 m tolerance), then World::Step with
 //      the commands; t + 1. One answer per robot and tick: the first counts.
 //
+// Checkpoints (--checkpoint, sim-bridge/checkpoint.h): written after a
+// tick's Step and before the next Perception, every checkpoint_every ticks,
+// after any tick with an action the world accepted, and on exit; --resume
+// restores the world, the driver's memory and the counters from one before
+// the first tick, and the loop carries on from its tick.
+//
 // Invariants: the world advances only in Run's loop; a command's action is
 // applied at most once; a robot's answer is taken only from its own
 // partition and only with its own id; a dead robot is never driven by a
@@ -76,6 +82,15 @@ namespace swarmproof::bridge {
 enum class Mode { kLockstep, kRealtime, kTracker };
 std::string_view ModeName(Mode mode);
 
+// What to do with an existing checkpoint at start (sim-bridge/checkpoint.h).
+enum class Resume {
+  kNo,        // start fresh (the file is overwritten by the first checkpoint)
+  kRequired,  // carry on from it; a missing or refused file is an error: exit
+  kOrFresh,   // carry on from it if it is there and sound; otherwise (a
+              // refused file is reported and moved aside to FILE.corrupt)
+              // start fresh
+};
+
 struct BridgeOptions {
   uint32_t domain = 0;
   dds::NetworkConfig network;
@@ -91,6 +106,9 @@ struct BridgeOptions {
   uint64_t record_every = 10;  // ticks between trajectory samples
   std::optional<uint64_t> max_ticks;
   uint64_t status_every = 10;  // ticks between WorldStatus samples
+  std::string checkpoint_path;     // empty: no checkpoints
+  uint64_t checkpoint_every = 50;  // ticks; also after any tick with an accepted action, and on exit
+  Resume resume = Resume::kNo;
   HostPort tracker_listen{"127.0.0.1", 7900};
   HostPort command_to{"127.0.0.1", 7901};
 };
@@ -120,9 +138,9 @@ class Bridge {
   static Result<std::unique_ptr<Bridge>> Create(BridgeOptions options);
   ~Bridge();
 
-  // Runs until the time cap, max_ticks or Stop(); writes the record.
-  // Returns the process exit code: 0, or 1 when the record could not be
-  // written.
+  // Runs until the time cap, max_ticks or Stop(); writes the checkpoint and
+  // the record. Returns the process exit code: 0, or 1 when the record or
+  // the last checkpoint could not be written.
   int Run();
   // Async-signal-safe: a store to a lock-free atomic.
   void Stop() { stop_.store(true, std::memory_order_relaxed); }
@@ -153,6 +171,12 @@ class Bridge {
   void ApplyAction(size_t index, const dds::MotionCommand& command);
   void Forward(const dds::MotionCommand& command);
   Status WriteRecord(const std::string& stopped_by) const;
+  // Restores the world, the driver's memory and the counters from the
+  // checkpoint file, as options_.resume says.
+  Status ResumeFromCheckpoint();
+  // After a Step: a checkpoint if one is due (see checkpoint.h).
+  void CheckpointIfDue();
+  Status WriteCheckpoint();
   // Milliseconds since Run() started, for the rate limiters.
   uint64_t NowMs() const;
 
@@ -175,6 +199,9 @@ class Bridge {
   TrackerCounters tracker_;
 
   dds::PerceptionReport scratch_;  // reused: Perceive allocates nothing then
+  bool world_changed_ = false;     // an action changed the world since the last checkpoint
+  std::vector<uint64_t> resumed_at_ticks_;
+  RateLimiter checkpoint_log_;
   uint32_t answering_last_tick_ = 0;
   RateLimiter tracker_log_;
   RateLimiter forward_log_;

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   std::string colours, tasks, mission_kind = "foraging", target, log_level = "info";
   std::string tracker_listen = o.tracker_listen.ToString(), command_to = o.command_to.ToString();
   std::vector<std::string> peers;
-  bool multicast = false, lockstep = false, tracker = false;
+  bool multicast = false, lockstep = false, tracker = false, resume = false, resume_or_fresh = false;
   int lease_ms = 0;
   double speed = 0, time_cap_s = static_cast<double>(wc.time_cap_s);
   uint64_t max_ticks = 0;
@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
       "--speed X (real time times X, with each robot's latest command), or --tracker (real robots: poses arrive as "
       "JSON lines over UDP and commands leave as JSON lines over UDP).\n"
       "DDS stays on loopback (127.0.0.1, no multicast) unless --interface says otherwise. --record writes a JSON "
-      "record (tasks, deliveries, stops, trajectories) on exit, including on SIGINT/SIGTERM."};
+      "record (tasks, deliveries, stops, trajectories) on exit, including on SIGINT/SIGTERM. --checkpoint and "
+      "--resume let a bridge that died carry on where it was."};
   app.add_option("--domain", o.domain, "DDS domain id, 0..232 (the swarm's)")->required()->check(CLI::Range(0, 232));
   app.add_option("--interface", o.network.interface, "Network interface for DDS; default lo")->capture_default_str();
   app.add_flag("--multicast", multicast, "Use multicast discovery on --interface (real LANs only)");
@@ -102,6 +103,22 @@ int main(int argc, char** argv) {
   app.add_option("--record", o.record_path, "Write the run record (JSON) to this file on exit");
   app.add_option("--record-every", o.record_every, "Trajectory sample period, ticks")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--max-ticks", max_ticks, "Stop after this many ticks")->check(CLI::PositiveNumber);
+  auto* checkpoint_opt = app.add_option(
+      "--checkpoint", o.checkpoint_path,
+      "Save the world's state (tick, poses, what robots carry, tasks, stops, deliveries, the record's data) to this "
+      "file, atomically, every --checkpoint-every ticks, after every tick in which an action changed the world, and "
+      "on exit");
+  app.add_option("--checkpoint-every", o.checkpoint_every, "Ticks between checkpoints")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  auto* resume_opt = app.add_flag("--resume", resume,
+                                  "Carry on from the --checkpoint file; exit with an error if it is missing or refused")
+                         ->needs(checkpoint_opt);
+  app.add_flag("--resume-or-fresh", resume_or_fresh,
+               "Carry on from the --checkpoint file if it is there and sound; otherwise start fresh (a refused file "
+               "is reported and moved aside to FILE.corrupt)")
+      ->needs(checkpoint_opt)
+      ->excludes(resume_opt);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -176,14 +193,18 @@ int main(int argc, char** argv) {
     o.command_to = *to;
   }
 
-  if (!o.record_path.empty()) {
-    // Fail now rather than after a long run: the record is written at exit.
-    const std::filesystem::path parent = std::filesystem::path(o.record_path).parent_path();
+  // Fail now rather than after a long run: the record is written at exit.
+  for (const auto& [flag, path] : {std::pair<const char*, const std::string&>{"--record", o.record_path},
+                                   std::pair<const char*, const std::string&>{"--checkpoint", o.checkpoint_path}}) {
+    if (path.empty()) continue;
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     const std::string dir = parent.empty() ? "." : parent.string();
     if (!std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
-      return fail("--record: cannot write into directory " + dir);
+      return fail(std::string(flag) + ": cannot write into directory " + dir);
     }
   }
+  if (resume) o.resume = swarmproof::bridge::Resume::kRequired;
+  if (resume_or_fresh) o.resume = swarmproof::bridge::Resume::kOrFresh;
 
   auto bridge = swarmproof::bridge::Bridge::Create(o);
   if (!bridge.ok()) return fail(bridge.error());

@@ -4,7 +4,9 @@
 //   mode             "lockstep" | "realtime" | "tracker"; sequential, speed
 //   config           the world's parameters and the bridge's options
 //   seed, ticks, time_ms, time_cap_reached, stopped_by ("time_cap",
-//                    "max_ticks" or "signal"), wall_s
+//                    "max_ticks" or "signal"), wall_s (of this process)
+//   resumed_at_ticks [tick, ...]: where this run carried on from a
+//                    checkpoint (--resume), oldest first; [] for none
 //   tasks            [{colour, cell: [x, y], delivered_tick (or null)}]
 //   takes,
 //   deliveries       [{tick, time_ms, robot, colour}]
@@ -40,6 +42,7 @@ struct RecordFacts {
   TrackerCounters tracker;
   std::string stopped_by;
   double wall_s = 0;
+  std::vector<uint64_t> resumed_at_ticks;
 };
 
 // REQUIRES: facts.options, facts.driver non-null; robots.size() == driver's

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <utility>
 
+#include "world/world_snapshot.h"
+
 namespace swarmproof::bridge {
 namespace {
 
@@ -159,6 +161,49 @@ void WorldDriver::SampleTrajectories() {
     const world::Pose p = world_.pose(i);
     trajectories_[i].push_back({world_.time_ms(), p.x, p.y});
   }
+}
+
+DriverMemory WorldDriver::memory() const { return DriverMemory{stops_, trajectories_, visible_, sampled_at_ms_}; }
+
+Status WorldDriver::Restore(std::span<const uint8_t> world_snapshot, DriverMemory memory) {
+  world::World w = world_;
+  if (Status s = world::RestoreWorldSnapshot(world_snapshot, &w); !s.ok()) return s;
+  const size_t n = w.robot_count();
+  if (memory.trajectories.size() != n || memory.visible.size() != n) {
+    return Error{"the checkpoint has " + std::to_string(memory.trajectories.size()) + " robots' trajectories for a " +
+                 std::to_string(n) + "-robot world"};
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (memory.visible[i] > 1) return Error{"the checkpoint's visibility of robot " + std::to_string(i + 1) + " is malformed"};
+    uint64_t last = 0;
+    for (const TrajectoryPoint& p : memory.trajectories[i]) {
+      if (p.t_ms < last || p.t_ms > w.time_ms()) {
+        return Error{"the checkpoint's trajectory of robot " + std::to_string(i + 1) + " is out of time order"};
+      }
+      last = p.t_ms;
+    }
+  }
+  if (memory.sampled_at_ms && *memory.sampled_at_ms > w.time_ms()) {
+    return Error{"the checkpoint's last sample is after the world's time"};
+  }
+  std::vector<uint8_t> has_stop(n, 0);
+  uint64_t last = 0;
+  for (const StopEvent& s : memory.stops) {
+    if (s.robot < 1 || s.robot > n) return Error{"the checkpoint has a stop of robot " + std::to_string(s.robot) + ", which does not exist"};
+    const size_t i = s.robot - 1;
+    if (has_stop[i]++ || !w.stopped(i)) {
+      return Error{"the checkpoint's stops do not match the world's stopped robots (robot " + std::to_string(s.robot) + ")"};
+    }
+    if (s.tick < last || s.tick > w.tick()) return Error{"the checkpoint's stops are out of tick order"};
+    last = s.tick;
+  }
+  world_ = std::move(w);
+  std::fill(motions_.begin(), motions_.end(), world::MotionCommand{});
+  visible_ = std::move(memory.visible);
+  stops_ = std::move(memory.stops);
+  trajectories_ = std::move(memory.trajectories);
+  sampled_at_ms_ = memory.sampled_at_ms;
+  return OkStatus();
 }
 
 size_t WorldDriver::stopped_count() const {

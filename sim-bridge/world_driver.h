@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -70,6 +71,16 @@ struct TrajectoryPoint {
   double y = 0;
 };
 
+// What the driver keeps besides the world, for checkpoints
+// (sim-bridge/checkpoint.h): the record's stops and trajectories, and which
+// robots are shown to the others.
+struct DriverMemory {
+  std::vector<StopEvent> stops;
+  std::vector<std::vector<TrajectoryPoint>> trajectories;  // by index
+  std::vector<uint8_t> visible;                            // by index, 0 or 1
+  std::optional<uint64_t> sampled_at_ms;
+};
+
 class WorldDriver {
  public:
   static Result<WorldDriver> Create(const WorldSetup& setup);
@@ -106,6 +117,16 @@ class WorldDriver {
   const std::vector<std::vector<TrajectoryPoint>>& trajectories() const { return trajectories_; }
   const std::vector<StopEvent>& stops() const { return stops_; }
   size_t stopped_count() const;
+
+  DriverMemory memory() const;
+  // Puts the world in the state `world_snapshot` describes
+  // (world::RestoreWorldSnapshot) and the driver's memory to `memory`, after
+  // checking that it fits the restored world: one trajectory and visibility
+  // per robot; trajectory samples in time order, none after the world's
+  // time; stops in tick order, none after the world's tick, at most one per
+  // robot and only of robots the world has stopped. Motions are zero
+  // afterwards. Fails, changing nothing, with the reason.
+  Status Restore(std::span<const uint8_t> world_snapshot, DriverMemory memory);
 
  private:
   explicit WorldDriver(world::World w);

@@ -40,6 +40,7 @@ swarmproof_test(world_arena_test world/arena_test.cc)
 swarmproof_test(world_kinematics_test world/kinematics_test.cc)
 swarmproof_test(world_world_config_test world/world_config_test.cc)
 swarmproof_test(world_world_test world/world_test.cc)
+swarmproof_test(world_world_snapshot_test world/world_snapshot_test.cc)
 
 # Multi-process swarm tests: real swarmd processes over real DDS on loopback.
 # One ctest entry per test case, each on its own DDS domain ids, so they run
@@ -96,12 +97,58 @@ add_test(NAME sim_bridge_tracker_mission_test
                  $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/missions
                  ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl 217)
 set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
+swarmproof_test(sync_link_faults_test sync/link_faults_test.cc)
+# Tampered robots (lib/adversary) against honest ones.
+swarmproof_test(adversary_adversary_test adversary/adversary_test.cc)
+# The captured-robot attacker (lib/audit) and token missions in the swarm.
+swarmproof_test(audit_exhaustive_search_test audit/exhaustive_search_test.cc)
+target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${CMAKE_SOURCE_DIR}/missions")
+swarmproof_test(audit_alphabet_test audit/alphabet_test.cc)
+swarmproof_test(audit_token_mission_sim_test audit/token_mission_sim_test.cc)
+# tools/agreement.py's statistics against hand-worked values (no DDS).
+add_test(NAME agreement_stats_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py ${CMAKE_SOURCE_DIR}/tools)
 # tools/plot-figures.py on a quick real `swarmctl experiment` (skips without
 # Debian's matplotlib).
 add_test(NAME plot_figures_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
                  ${CMAKE_SOURCE_DIR}/tools/plot-figures.py ${CMAKE_SOURCE_DIR}/missions/maze.json)
 set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
-# tools/agreement.py's statistics against hand-worked values (no DDS).
-add_test(NAME agreement_stats_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py ${CMAKE_SOURCE_DIR}/tools)
+# A lossy LAN: three hosts as network namespaces on a bridge, 20% of UDP
+# dropped by nftables, DDS multicast over each host's veth (domains 200..202).
+# Needs root; skipped (exit 77) where namespaces cannot be made.
+add_test(NAME lossy_lan_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/lossy_lan_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions 200)
+set_tests_properties(lossy_lan_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150)
+# The samples `swarmd --adversary malformed` writes, against the codec.
+swarmproof_test(adversary_malformed_samples_test adversary/malformed_samples_test.cc
+                ${CMAKE_SOURCE_DIR}/daemon/swarmd/malformed_samples.cc)
+target_link_libraries(adversary_malformed_samples_test PRIVATE swarmproof_dds)
+target_compile_options(adversary_malformed_samples_test PRIVATE "SHELL:-iquote ${CMAKE_SOURCE_DIR}/daemon")
+# Tampered swarmd processes among honest ones over DDS (domains 180..189).
+set(adversary_domain 180)
+foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)
+  add_test(NAME adversary_swarm_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/adversary_test.py
+                   $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions ${adversary_domain}
+                   AdversaryTest.test_honest_daemons_${case})
+  set_tests_properties(adversary_swarm_${case} PROPERTIES TIMEOUT 120)
+  math(EXPR adversary_domain "${adversary_domain} + 1")
+endforeach()
+
+# Crashes (DDS domains 190..199): the sim-bridge's checkpoint in memory and
+# through the real binary killed and resumed, then random SIGKILLs of swarmd
+# processes and of the bridge during a mission.
+swarmproof_test(sim_bridge_checkpoint_test sim-bridge/checkpoint_test.cc)
+target_link_libraries(sim_bridge_checkpoint_test PRIVATE swarmproof_bridge)
+add_executable(sim_bridge_checkpoint_process_test sim-bridge/checkpoint_process_test.cc)
+target_link_libraries(sim_bridge_checkpoint_process_test PRIVATE swarmproof_bridge GTest::gtest GTest::gtest_main)
+target_include_directories(sim_bridge_checkpoint_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sim_bridge_checkpoint_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
+add_dependencies(sim_bridge_checkpoint_process_test sim-bridge)
+gtest_discover_tests(sim_bridge_checkpoint_process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+add_test(NAME swarm_crash_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/crash_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions 190)
+set_tests_properties(swarm_crash_test PROPERTIES TIMEOUT 150)

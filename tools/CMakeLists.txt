@@ -13,6 +13,9 @@ add_executable(swarmctl
   swarmctl/run_command.cc
   swarmctl/run_picture.cc
   swarmctl/experiment_command.cc
+  swarmctl/attack_command.cc
+  swarmctl/audit_command.cc
+  swarmctl/tokens_command.cc
 )
 target_link_libraries(swarmctl PRIVATE swarmproof_shell swarmproof_dds CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 

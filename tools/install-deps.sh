@@ -16,6 +16,8 @@ packages=(
   python3                           # test helpers and plots
   python3-matplotlib                # tools/plot-figures.py (with /usr/bin/python3)
   jq                                # the DDS round-trip benchmark script
+  iproute2 nftables                 # the lossy-LAN test: namespaces, packet loss
+  clang-14 libclang-rt-14-dev llvm-14   # tools/fuzz.sh: libFuzzer, ASan/UBSan, llvm-symbolizer
 )
 
 missing=()

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <thread>
 
 namespace swarmproof {
@@ -30,6 +31,13 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
   if (options.cell_size_m < options.robot.sync.comm_range_m) {
     return Error{"cell size " + std::to_string(options.cell_size_m) + " m is smaller than the communication range " +
                  std::to_string(options.robot.sync.comm_range_m) + " m: robots in range could miss each other"};
+  }
+  if (auto s = CheckLinkFaultConfig(options.link_faults); !s.ok()) return Error{"injected link faults: " + s.error()};
+  if (!options.adversary.empty()) {
+    if (options.adversary != "malformed" && !ParseAdversaryMode(options.adversary)) {
+      return Error{"--adversary: unknown mode \"" + options.adversary + "\""};
+    }
+    options.robot = Adversary::TamperedRobotConfig(std::move(options.robot));  // it never performs
   }
   auto domain = dds::Domain::Create(options.domain, options.network);
   if (!domain.ok()) return Error{"DDS domain " + std::to_string(options.domain) + ": " + domain.error()};
@@ -86,6 +94,14 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*pose_reader_));
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
 #undef SWARMD_TRY
+  if (options_.link_faults.any()) link_faults_.emplace(options_.link_faults);
+  if (!options_.adversary.empty()) {
+    AdversaryConfig ac;
+    // malformed: valid high claims, so that peers listen, beside its samples.
+    ac.mode = ParseAdversaryMode(options_.adversary).value_or(AdversaryMode::kHighClaim);
+    ac.seed = options_.robot.seed * 1000003 + options_.id;
+    adversary_.emplace(ac);
+  }
   Restore();
   return OkStatus();
 }
@@ -133,16 +149,36 @@ void Daemon::Stop() {
 int Daemon::Run() {
   spdlog::info("swarmd robot {} on DDS domain {} ({}), at ({:.2f}, {:.2f}), C_range {} m", options_.id, options_.domain,
                options_.network.interface, position_.x, position_.y, options_.robot.sync.comm_range_m);
+  if (adversary_) {
+    spdlog::warn("TAMPERED ROBOT (testing only): adversary mode {}: it claims every operation, attacks its peers and "
+                 "never performs an operation",
+                 options_.adversary);
+  }
   uint64_t next_tick = 0;
   while (!stop_) {
     const uint64_t now = NowMs();
-    const uint64_t wait = next_tick > now ? next_tick - now : 0;
+    uint64_t wait = next_tick > now ? next_tick - now : 0;
+    // Held peer messages are sent when due, not at the next tick.
+    const auto due = link_faults_ ? link_faults_->NextDueMs() : std::nullopt;
+    if (due) wait = std::min(wait, *due > now ? *due - now : 0);
     auto woke = waitset_->Wait(std::chrono::milliseconds(wait));
     if (!woke.ok()) spdlog::warn("wait: {}", woke.error());
     if (stop_) break;
     const uint64_t t = NowMs();
     Iterate(t);
     if (t >= next_tick) next_tick = t + options_.tick_ms;
+  }
+  if (link_faults_) {
+    const auto& c = link_faults_->counters();
+    spdlog::info("injected link faults: {} peer messages, {} dropped, {} sent after {:.1f} ms on average (at most {} ms), "
+                 "{} still held", c.submitted, c.dropped, c.released,
+                 c.released > 0 ? static_cast<double>(c.total_delay_ms) / static_cast<double>(c.released) : 0.0,
+                 c.max_delay_ms, link_faults_->queued());
+  }
+  if (adversary_) {
+    const AdversaryCounters& c = adversary_->counters();
+    spdlog::warn("TAMPERED ROBOT ({}): {} queries received, {} forged, {} replayed, {} flood messages sent",
+                 options_.adversary, c.queries_received, c.forged_sent, c.replayed_sent, c.flood_sent);
   }
   spdlog::info("stopping");
   return 0;
@@ -242,9 +278,24 @@ void Daemon::Iterate(uint64_t wall_ms) {
       spdlog::warn("dropped {} garbled perception(s): {}", batch->refused, batch->last_refusal);
     }
     for (auto& p : batch->messages) {
-      if (p.robot == options_.id && (!bridge_clock_ || p.time_ms >= bridge_now_ms_)) perceptions.push_back(std::move(p));
+      if (p.robot != options_.id) continue;
+      if (bridge_clock_ && p.time_ms < bridge_now_ms_) {
+        // One bridge's Perceptions arrive in order, so an earlier time is
+        // another bridge's. After a silence, or once it has kept on, it is a
+        // restarted bridge (resumed from a checkpoint some ticks back, or
+        // fresh), whose clock is the world's from now on; else a stray.
+        const uint64_t silence_ms = wall_ms - last_perception_wall_ms_;
+        if (silence_ms < kBridgeRestartSilenceMs && ++perceptions_behind_ < kBridgeRestartPerceptions) continue;
+        spdlog::warn("the bridge's clock went back from {} ms to {} ms (tick {}) after {} ms without a Perception: "
+                     "a restarted bridge; following it",
+                     bridge_now_ms_, p.time_ms, p.tick, silence_ms);
+        bridge_now_ms_ = p.time_ms;
+      }
+      perceptions_behind_ = 0;
+      perceptions.push_back(std::move(p));
     }
   }
+  if (!perceptions.empty()) last_perception_wall_ms_ = wall_ms;
   if (!perceptions.empty() && !bridge_clock_) {
     bridge_clock_ = true;
     spdlog::info("bridge's clock from now on (tick {})", perceptions.front().tick);
@@ -263,7 +314,8 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
   in.now_ms = bridge_clock_ ? bridge_now_ms_ : wall_ms;
   RobotOutput out;
-  robot_.Step(in, &out);
+  if (adversary_) adversary_->Step(robot_, in, &out);
+  else robot_.Step(in, &out);
   if (perception != nullptr) AnswerPerception(*perception, out);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
@@ -277,6 +329,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
   LogEvents(out);
   Publish(out);
+  if (options_.adversary == "malformed") WriteMalformed(wall_ms);
   if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
 }
 
@@ -326,12 +379,39 @@ void Daemon::LogEvents(const RobotOutput& out) {
 
 void Daemon::Publish(const RobotOutput& out) {
   for (const PeerMessage& m : out.sync.messages) {
-    Status s = OkStatus();
-    if (const auto* b = std::get_if<Beacon>(&m)) s = dds::EncodeAndWrite(*beacon_writer_, *b);
-    else if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::EncodeAndWrite(*query_writer_, *q);
-    else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::EncodeAndWrite(*reply_writer_, *r);
-    if (!s.ok()) spdlog::warn("cannot send: {}", s.error());
+    if (link_faults_) link_faults_->Submit(m, NowMs());
+    else WritePeer(m);
   }
+  ReleaseDelayed();
+}
+
+void Daemon::ReleaseDelayed() {
+  if (!link_faults_) return;
+  for (const PeerMessage& m : link_faults_->TakeDue(NowMs())) WritePeer(m);
+}
+
+void Daemon::WritePeer(const PeerMessage& m) {
+  Status s = OkStatus();
+  if (const auto* b = std::get_if<Beacon>(&m)) s = dds::EncodeAndWrite(*beacon_writer_, *b);
+  else if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::EncodeAndWrite(*query_writer_, *q);
+  else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::EncodeAndWrite(*reply_writer_, *r);
+  if (!s.ok()) spdlog::warn("cannot send: {}", s.error());
+}
+
+void Daemon::WriteMalformed(uint64_t wall_ms) {
+  if (last_malformed_ms_ != 0 && wall_ms - last_malformed_ms_ < 500) return;
+  last_malformed_ms_ = wall_ms;
+  malformed_.emplace(options_.id, robot_.state().tree().root(), robot_.state().size(), position_);
+  size_t written = 0;
+  for (const MalformedSample& m : malformed_->samples()) {
+    Status s = OkStatus();
+    if (const auto* b = std::get_if<swarmproof_wire_Beacon>(&m.sample)) s = beacon_writer_->Write(*b);
+    else if (const auto* q = std::get_if<swarmproof_wire_ProofQuery>(&m.sample)) s = query_writer_->Write(*q);
+    else if (const auto* r = std::get_if<swarmproof_wire_ProofReply>(&m.sample)) s = reply_writer_->Write(*r);
+    if (s.ok()) ++written;
+    else spdlog::debug("malformed sample not written ({}): {}", m.what, s.error());
+  }
+  spdlog::debug("wrote {} of {} malformed samples", written, malformed_->samples().size());
 }
 
 void Daemon::PublishStatus() {

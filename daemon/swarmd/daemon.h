@@ -7,13 +7,20 @@
 // (before anything is sent, so nothing the swarm heard of is lost in a
 // crash); log what happened; publish the Robot's messages in the partition
 // of the robot's current cell; now and then publish a RobotStatus.
+// With injected link faults (testing: options.link_faults), peer messages
+// pass through LinkFaults first and are written when due, on the wall clock.
 //
 // Time: until the bridge's first Perception arrives the robot runs on the
 // wall clock; from then on it runs on the bridge's clock. Each Perception of
 // tick t is one controller step at the tick's time, answered by a
 // MotionCommand of tick t (in lockstep the bridge waits for it); messages
 // from peers arriving between ticks are handled at once, at the last tick's
-// time.
+// time. A bridge's clock only goes forward, but a restarted bridge's may
+// start behind (resumed from a checkpoint, or fresh): an earlier time is
+// followed after kBridgeRestartSilenceMs without a Perception, or at the
+// kBridgeRestartPerceptions-th earlier one in a row (robot time then repeats
+// some ticks, which the controllers and the sync engine tolerate, as at the
+// switch from the wall clock); until then it is dropped as a stray.
 //
 // Thread-safety: one thread runs the daemon; Stop() may be called from a
 // signal handler's thread.
@@ -29,9 +36,12 @@
 #include "crypto/ed25519.h"
 #include "daemon/dds/codec.h"
 #include "daemon/dds/dds.h"
+#include "adversary/adversary.h"
 #include "robot/robot.h"
+#include "swarmd/malformed_samples.h"
 #include "swarmd/state_store.h"
 #include "sync/cells.h"
+#include "sync/link_faults.h"
 
 namespace swarmproof {
 
@@ -46,6 +56,11 @@ struct DaemonOptions {
   uint64_t tick_ms = 100;
   uint64_t status_ms = 500;
   RobotConfig robot;
+  LinkFaultConfig link_faults;  // testing: injected into outgoing peer messages
+  // Testing: empty for an honest robot; else a tampered one, in an
+  // AdversaryMode (lib/adversary) or "malformed" (high-claim, plus samples the
+  // codec must refuse, written straight to DDS: swarmd/malformed_samples.h).
+  std::string adversary;
 };
 
 class Daemon {
@@ -65,6 +80,9 @@ class Daemon {
   void TakeInputs(RobotInput* in);
   void MoveTo(const Position& p);
   void Publish(const RobotOutput& out);
+  void WritePeer(const PeerMessage& m);
+  void ReleaseDelayed();
+  void WriteMalformed(uint64_t wall_ms);
   void LogEvents(const RobotOutput& out);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
@@ -84,7 +102,15 @@ class Daemon {
   uint64_t garbled_ = 0;
   bool bridge_clock_ = false;     // a Perception has arrived: time is the bridge's
   uint64_t bridge_now_ms_ = 0;
+  uint64_t last_perception_wall_ms_ = 0;
+  uint32_t perceptions_behind_ = 0;  // earlier than the bridge's clock, in a row
+  static constexpr uint64_t kBridgeRestartSilenceMs = 500;
+  static constexpr uint32_t kBridgeRestartPerceptions = 3;
   uint64_t finished_ms_ = 0;
+  std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
+  std::optional<Adversary> adversary_;     // set when options_.adversary is not empty
+  std::optional<MalformedSamples> malformed_;
+  uint64_t last_malformed_ms_ = 0;
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;

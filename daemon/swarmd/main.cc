@@ -73,6 +73,22 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "foraging", "maze"}))
       ->capture_default_str();
   app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")->capture_default_str();
+  // Testing: faults in the robot's own outgoing peer messages (sync/link_faults.h).
+  auto& faults = o.link_faults;
+  app.add_option("--inject-delay-ms", faults.mean_delay_ms,
+                 "Testing: hold each outgoing beacon, query and proof for a random delay of this mean, ms "
+                 "(exponential, in order)");
+  auto* delay_max = app.add_option("--inject-delay-max-ms", faults.max_delay_ms,
+                                   "Testing: bound on that delay, ms (default 4 x --inject-delay-ms)");
+  app.add_option("--inject-drop", faults.drop_probability, "Testing: drop each outgoing peer message with this probability");
+  auto* fault_seed = app.add_option("--inject-seed", faults.seed, "Testing: seed of those faults (default from --seed, --id)");
+  std::vector<std::string> adversary_modes;
+  for (auto m : swarmproof::AllAdversaryModes()) adversary_modes.emplace_back(swarmproof::AdversaryModeName(m));
+  adversary_modes.emplace_back("malformed");
+  app.add_option("--adversary", o.adversary,
+                 "Testing: run as a tampered robot that claims every operation, never performs one and attacks its "
+                 "peers in this mode (lib/adversary/adversary.h; malformed: samples the codec must refuse)")
+      ->check(CLI::IsMember(adversary_modes));
   CLI11_PARSE(app, argc, argv);
 
   auto logger = spdlog::stderr_color_mt("swarmd");
@@ -103,6 +119,8 @@ int main(int argc, char** argv) {
   if (!peers.empty()) o.network.peers = peers;
   else if (multicast) o.network.peers.clear();
   if (lease_ms > 0) o.network.lease_ms = lease_ms;
+  if (delay_max->count() == 0) faults.max_delay_ms = 4 * faults.mean_delay_ms;
+  if (fault_seed->count() == 0) faults.seed = (o.robot.seed * 1000003 + o.id) ^ 0x6c696e6b6661756cULL;
 
   auto daemon = swarmproof::Daemon::Create(o);
   if (!daemon.ok()) {

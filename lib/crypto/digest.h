@@ -24,7 +24,9 @@ class Digest {
   Digest() = default;
   // REQUIRES: bytes.size() <= kMaxDigestSize
   explicit Digest(std::span<const uint8_t> bytes) : size_(static_cast<uint8_t>(bytes.size())) {
-    std::memcpy(bytes_.data(), bytes.data(), bytes.size());
+    // An empty span may have a null data(), which memcpy must never be given
+    // (an empty wire sequence has no buffer).
+    if (!bytes.empty()) std::memcpy(bytes_.data(), bytes.data(), bytes.size());
   }
 
   size_t size() const { return size_; }

@@ -7,8 +7,9 @@ namespace swarmproof {
 size_t InclusionPathLength(uint64_t index, uint64_t size) {
   size_t length = 0;
   // Walk up the levels: a node has a sibling unless it is the last, unpaired
-  // node of its level (which is then promoted).
-  for (uint64_t count = size; count > 1; count = (count + 1) / 2, index >>= 1) {
+  // node of its level (which is then promoted). The next level's count is
+  // ceil(count / 2), written so that it does not overflow at 2^64 - 1.
+  for (uint64_t count = size; count > 1; count = count / 2 + (count & 1), index >>= 1) {
     if ((index ^ 1) < count) ++length;
   }
   return length;

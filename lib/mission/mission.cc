@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mission/mission_token.h"
+
 namespace swarmproof {
 namespace {
 
@@ -35,8 +37,10 @@ Result<json> ParseStrictJson(std::string_view text) {
   json doc;
   try {
     doc = json::parse(text.begin(), text.end(), callback);
-  } catch (const json::parse_error& e) {
-    // e.what() carries the byte position, which is what a reader needs.
+  } catch (const json::exception& e) {
+    // Not only parse_error: a number too large for a double (1e400) throws
+    // out_of_range. e.what() carries the byte position, which is what a
+    // reader needs.
     std::string what = e.what();
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     return Error{"not valid JSON: " + what};
@@ -90,9 +94,41 @@ Status ParseOperations(const json& ops, Mission* m) {
   return OkStatus();
 }
 
+// One canonical token per colour, all distinct: a repeated token would mean
+// a broken generator, and a colour holding the separator would make a
+// reading ambiguous.
+Result<std::vector<std::string>> ParseTokens(const json& tokens, const json& colours) {
+  if (!tokens.is_array()) {
+    return Error{"\"tokens\" must be a list of tokens, one per colour (swarmctl mission tokens writes them)"};
+  }
+  if (tokens.size() != colours.size()) {
+    return Error{"\"tokens\" has " + std::to_string(tokens.size()) + " entries for " + std::to_string(colours.size()) +
+                 " colours"};
+  }
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (size_t k = 0; k < tokens.size(); ++k) {
+    const std::string where = "token " + std::to_string(k);
+    if (!tokens[k].is_string()) return Error{where + " must be a string"};
+    const std::string& t = tokens[k].get_ref<const std::string&>();
+    if (!DecodeMissionToken(t)) {
+      return Error{where + " \"" + t + "\" is not a 128-bit token (" + std::to_string(kMissionTokenChars) +
+                   " base64url characters)"};
+    }
+    if (!seen.insert(t).second) return Error{where + " repeats an earlier token"};
+    const std::string& colour = colours[k].get_ref<const std::string&>();
+    if (colour.find(kTokenSeparator) != std::string::npos) {
+      return Error{"colour \"" + colour + "\" holds '" + std::string(1, kTokenSeparator) +
+                   "', which separates colour and token"};
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
 Status ParseForaging(const json& f, Mission* m) {
   if (!f.is_object()) return Error{"\"foraging\" must be an object"};
-  if (auto s = CheckKnownFields(f, "\"foraging\"", {"colours", "colors", "action"}); !s.ok()) return s;
+  if (auto s = CheckKnownFields(f, "\"foraging\"", {"colours", "colors", "action", "tokens"}); !s.ok()) return s;
   if (f.contains("colours") && f.contains("colors")) return Error{"\"foraging\" has both \"colours\" and \"colors\""};
   const std::string key = f.contains("colors") ? "colors" : "colours";
   if (!f.contains(key)) return Error{"\"foraging\" lacks \"colours\""};
@@ -102,8 +138,17 @@ Status ParseForaging(const json& f, Mission* m) {
   if (!action.ok()) return Error{action.error()};
   for (const json& c : colours) {
     if (!c.is_string()) return Error{"\"" + key + "\" must be an array of strings"};
-    m->colours.push_back(c.get<std::string>());
-    m->operations.push_back(Operation{c.get<std::string>(), *action, std::nullopt});
+  }
+  if (f.contains("tokens")) {
+    auto tokens = ParseTokens(f["tokens"], colours);
+    if (!tokens.ok()) return Error{tokens.error()};
+    m->tokens = std::move(tokens).value();
+  }
+  for (size_t k = 0; k < colours.size(); ++k) {
+    const std::string& colour = colours[k].get_ref<const std::string&>();
+    std::string reading = m->tokens.empty() ? colour : TokenReading(colour, m->tokens[k]);
+    m->colours.push_back(reading);
+    m->operations.push_back(Operation{std::move(reading), *action, std::nullopt});
   }
   m->kind = MissionKind::kForaging;
   return OkStatus();
@@ -193,6 +238,7 @@ Status ParseMaze(const json& mz, Mission* m) {
   auto format = GetStringOr(mz, "sensor", "\"maze\"", "({x},{y})");
   if (!format.ok()) return Error{format.error()};
   for (const MazeCell& c : m->wall_order) m->operations.push_back({FormatCellReading(*format, c.x, c.y), *action, std::nullopt});
+  m->cell_reading = *format;
   m->kind = MissionKind::kMaze;
   return OkStatus();
 }

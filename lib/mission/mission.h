@@ -6,13 +6,18 @@
 // the default, or "paper"), "hash" ("sha256", the default, "sha3-256",
 // "sha512"), and exactly one of:
 //   "operations": [{"sensor": S, "action": A, "location": L (optional)}, ...]
-//   "foraging":   {"colours": [C, ...], "action": A (default "carry to target")}
+//   "foraging":   {"colours": [C, ...], "action": A (default "carry to target"),
+//                  "tokens": [T, ...] (optional, one per colour)}
 //   "maze":       {"matrix": [ROW, ...], "order": [[x, y], ...],
 //                  "action": A (default "stop"), "sensor": F (default "({x},{y})")}
 // A maze ROW is a string over 0 (empty), 1 (wall), @ (entrance), * (exit),
 // spaces ignored, top row first. Cell (x, y) has x the column from the left
 // and y the row from the bottom, both from 0, as arena coordinates. "order"
 // lists every wall cell exactly once, in the order the walls are to be built.
+// With "tokens" (see mission_token.h), task k shows colour k and token k, and
+// operation k's sensor reading is "C#T"; every token must be a distinct
+// canonical 128-bit token, and colours then may not hold '#'. A mission
+// without tokens encodes exactly as before they existed.
 // Unknown or repeated fields are errors, so a typo cannot silently change a
 // mission.
 #ifndef SWARMPROOF_MISSION_MISSION_H_
@@ -44,11 +49,17 @@ struct Mission {
   MissionKind kind = MissionKind::kGeneric;
   std::vector<Operation> operations;
 
-  // Set for kForaging: the colours in mission order.
+  // Set for kForaging: what task k shows, in mission order, which is also
+  // operation k's sensor reading: the colour, or "COLOUR#TOKEN" when the
+  // mission has tokens. The world shows exactly these labels at the tasks.
   std::vector<std::string> colours;
+  // Set for kForaging with tokens: token k, shown at task k. Empty otherwise.
+  std::vector<std::string> tokens;
   // Set for kMaze: the matrix rows (top first, spaces removed) and wall order.
   std::vector<std::string> maze_rows;
   std::vector<MazeCell> wall_order;
+  // Set for kMaze: the format cells are read in ("sensor", with {x}, {y}).
+  std::string cell_reading;
 };
 
 // Parses a mission file's text. Errors are one line, without the file name

@@ -45,7 +45,8 @@ std::string ProofDocumentToJson(const ProofDocument& doc, int indent) {
   j["h_s"] = doc.proof.evidence.h_s.hex();
   j["h_a"] = doc.proof.evidence.h_a.hex();
   if (doc.proof.evidence.h_l) j["h_l"] = doc.proof.evidence.h_l->hex();
-  j["leaf"] = doc.leaf.hex();
+  // A document parsed without "leaf" prints without it: "" would not parse.
+  if (!doc.leaf.empty()) j["leaf"] = doc.leaf.hex();
   j["path"] = json::array();
   for (const Digest& d : doc.proof.inclusion.path) j["path"].push_back(d.hex());
   return j.dump(indent);

@@ -40,6 +40,10 @@ Result<MissionTree> DecodeTreeFile(std::span<const uint8_t> bytes, unsigned thre
   if (!scheme) return Error{"tree file names unknown scheme " + std::to_string(bytes[9])};
   const auto algorithm = HashAlgorithmFromByte(bytes[10]);
   if (!algorithm) return Error{"tree file names unknown hash algorithm " + std::to_string(bytes[10])};
+  // Zero as the format says, so that one tree has exactly one file.
+  for (size_t i = 11; i < 16; ++i) {
+    if (bytes[i] != 0) return Error{"tree file has a non-zero reserved header byte at offset " + std::to_string(i)};
+  }
   uint64_t n = 0;
   for (int i = 0; i < 8; ++i) n |= uint64_t{bytes[16 + i]} << (8 * i);
   if (n == 0) return Error{"tree file holds no operations"};

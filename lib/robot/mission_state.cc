@@ -94,7 +94,10 @@ Result<MissionState> DecodeMissionState(std::shared_ptr<const MissionTree> tree,
   r.Take(8);
   if (r.U8() != kVersion) return Error{"state file format version is not supported"};
   if (r.U8() != static_cast<uint8_t>(tree->algorithm())) return Error{"state file uses another hash algorithm than the mission"};
-  r.Take(6);
+  // Zero as the format says, so that one state has exactly one file.
+  for (int i = 0; i < 6; ++i) {
+    if (r.U8() != 0) return Error{"state file has a non-zero reserved header byte"};
+  }
   if (!(r.Take(h) == tree->root())) return Error{"state file belongs to another mission (root differs)"};
   const uint64_t count = r.U64();
   if (count > tree->size()) return Error{"state file claims more operations than the mission has"};

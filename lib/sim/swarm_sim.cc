@@ -17,7 +17,33 @@ struct InFlight {
   uint64_t deliver_tick;
 };
 
+// Operations of `state` whose evidence is not the mission's: the evidence is
+// hashed here from the plaintext, not taken from the tree or the robots.
+uint64_t FalseRecords(const std::vector<OperationHashes>& truth, const MissionState& state) {
+  uint64_t wrong = 0;
+  const auto& records = state.records();
+  for (size_t k = 0; k < records.size(); ++k) wrong += k < truth.size() && records[k].evidence == truth[k] ? 0 : 1;
+  return wrong;
+}
+
+std::vector<OperationHashes> TrueEvidence(const Mission& mission) {
+  Hasher h(mission.hash);
+  std::vector<OperationHashes> out;
+  for (const Operation& op : mission.operations) {
+    OperationHashes e{h.Hash(op.sensor), h.Hash(op.action), std::nullopt};
+    if (op.location) e.h_l = h.Hash(*op.location);
+    out.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<SwarmSimConfig::Tampered> LastRobotsTampered(size_t robots, size_t k, AdversaryMode mode) {
+  std::vector<SwarmSimConfig::Tampered> out;
+  for (size_t i = 0; i < k && i < robots; ++i) out.push_back({robots - 1 - i, mode});
+  return out;
+}
 
 Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const MissionTree> tree,
                                 const SwarmSimConfig& config, const TickObserver& observer) {
@@ -25,6 +51,18 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     return Error{"the simulator runs foraging and maze missions only"};
   }
   if (config.robots == 0) return Error{"a swarm needs at least one robot"};
+  // Robots left out of the figures: tampered or idle.
+  std::vector<bool> excluded(config.robots, false);
+  std::vector<size_t> left_out = config.idle;
+  for (const auto& t : config.tampered) left_out.push_back(t.robot);
+  for (size_t r : left_out) {
+    if (r >= config.robots || excluded[r]) {
+      return Error{"tampered or idle robot " + std::to_string(r) + " is not a distinct robot of the " +
+                   std::to_string(config.robots)};
+    }
+    excluded[r] = true;
+  }
+  if (left_out.size() >= config.robots) return Error{"at least one robot must be honest and working"};
   auto created = world::World::Create(config.world, config.robots,
                                       mission.kind == MissionKind::kForaging ? mission.colours : std::vector<std::string>{},
                                       config.seed);
@@ -44,8 +82,15 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     rc.controller = mission.kind;
     rc.control = config.control;
     rc.seed = config.seed * 1000003 + r;
-    robots.emplace_back(rc);
+    robots.emplace_back(excluded[r] ? Adversary::TamperedRobotConfig(rc) : rc);
     robots.back().SetMission(tree);
+  }
+  std::vector<std::optional<Adversary>> adversaries(config.robots);
+  for (const auto& t : config.tampered) {
+    AdversaryConfig ac = config.adversary;
+    ac.mode = t.mode;
+    ac.seed = config.seed * 7919 + t.robot;
+    adversaries[t.robot].emplace(ac);
   }
 
   const uint64_t n = tree->size();
@@ -90,13 +135,17 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       in.received = std::move(inbox[r]);
       in.sense = &s;
       RobotOutput out;
-      robots[r].Step(in, &out);
+      if (adversaries[r]) {
+        adversaries[r]->Step(robots[r], in, &out);
+      } else {
+        robots[r].Step(in, &out);
+      }
       for (uint64_t k : out.performed) {
-        if (k + 1 == n && !result.finished) {
+        if (k + 1 == n && !result.finished && !excluded[r]) {
           result.finished = true;
           result.finish_ms = now;
           uint64_t accepted = 0;
-          for (const Robot& robot : robots) accepted += robot.counters().proofs_accepted;
+          for (size_t h = 0; h < robots.size(); ++h) accepted += excluded[h] ? 0 : robots[h].counters().proofs_accepted;
           result.ac_at_finish = accepted * proof_bytes;
         }
       }
@@ -114,7 +163,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     if (observer) observer(w, robots);
 
     bool all = true;
-    for (const Robot& robot : robots) all = all && robot.state().done();
+    for (size_t h = 0; h < robots.size(); ++h) all = all && (excluded[h] || robots[h].state().done());
     if (all) {
       result.synced = true;
       result.synced_ms = w.time_ms();
@@ -123,18 +172,34 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     if (config.stop_at_finish && result.finished) break;
   }
   result.end_ms = w.time_ms();
-  for (const Robot& robot : robots) {
+  const std::vector<OperationHashes> truth = TrueEvidence(mission);
+  std::vector<uint64_t> honest_performed;
+  for (size_t r = 0; r < robots.size(); ++r) {
+    const Robot& robot = robots[r];
     const SyncCounters& c = robot.counters();
+    result.wire_bytes += c.wire_bytes_sent;
+    result.performed.push_back(robot.state().performed());
+    result.final_index.push_back(robot.state().index());
+    if (excluded[r]) {
+      if (adversaries[r]) {
+        const AdversaryCounters& a = adversaries[r]->counters();
+        result.adversary_messages += a.forged_sent + a.replayed_sent + a.flood_sent + a.beacons_sent;
+        result.adversary_wire_bytes += a.wire_bytes_sent;
+      }
+      continue;
+    }
     result.proofs_sent += c.proofs_sent;
     result.sent_paper_bytes += c.paper_bytes_sent;
     result.proofs_accepted += c.proofs_accepted;
-    result.wire_bytes += c.wire_bytes_sent;
     result.proofs_rejected += c.proofs_rejected;
-    result.performed.push_back(robot.state().performed());
-    result.final_index.push_back(robot.state().index());
+    for (size_t k = 0; k < kRejectionKinds; ++k) result.rejected[k] += c.rejected[k];
+    result.false_accepted += FalseRecords(truth, robot.state());
+    honest_performed.push_back(robot.state().performed());
   }
+  result.wire_bytes += result.adversary_wire_bytes;
+  result.tampered = excluded;
   result.paper_bytes = result.proofs_accepted * proof_bytes;
-  result.equitability = ShannonEquitability(result.performed);
+  result.equitability = ShannonEquitability(honest_performed);
   return result;
 }
 

@@ -15,14 +15,27 @@
 // since each robot accepts each operation it did not perform once. Proofs
 // sent but lost on the way (the verifier moved out of range) are counted
 // apart, with every byte of every message.
+//
+// Some robots may be tampered with (lib/adversary): each runs the same Robot
+// through an Adversary in a given mode, never performs an operation and
+// attacks its peers. Then every figure above is about the honest robots
+// only: the mission is finished when honest robots have performed all n
+// operations (tampered ones cannot), synced when every honest robot holds
+// all n, and proofs, AC and I_e count honest robots' exchanges. An oracle
+// outside the robots checks each operation honest robots hold against the
+// plaintext mission: `false_accepted` counts those whose evidence is not the
+// operation's, which the protocol must keep at 0. With no tampered robot a
+// run is exactly what it was without this option.
 #ifndef SWARMPROOF_SIM_SWARM_SIM_H_
 #define SWARMPROOF_SIM_SWARM_SIM_H_
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <vector>
 
+#include "adversary/adversary.h"
 #include "mission/mission.h"
 #include "mission/mission_tree.h"
 #include "robot/robot.h"
@@ -39,7 +52,22 @@ struct SwarmSimConfig {
   double drop_probability = 0;   // each delivery of each message
   double delay_probability = 0;  // a delivered message waits one more tick, repeatedly
   bool stop_at_finish = false;   // end at F_t instead of when all robots are synced
+  // Tampered robots: which (0-based, distinct, fewer than `robots`) and how.
+  struct Tampered {
+    size_t robot = 0;
+    AdversaryMode mode = AdversaryMode::kMixed;
+  };
+  std::vector<Tampered> tampered;
+  AdversaryConfig adversary;  // rates of the tampered robots; mode and seed are set per robot
+  // Idle robots: honest, but without actions, so they never perform; left
+  // out of the figures like tampered ones. The control for a tampered run:
+  // the same swarm with the same robots not working, but not attacking.
+  std::vector<size_t> idle;
 };
+
+// The last k of `robots` robots, tampered in `mode`: robots are placed at
+// random, so which ones does not matter, only that the choice is fixed.
+std::vector<SwarmSimConfig::Tampered> LastRobotsTampered(size_t robots, size_t k, AdversaryMode mode);
 
 struct SwarmSimResult {
   bool finished = false;           // every operation performed before TC
@@ -59,6 +87,11 @@ struct SwarmSimResult {
   std::vector<uint64_t> final_index;
   double equitability = 0;          // I_e (NaN for one robot)
   uint64_t robot_ticks = 0;
+  std::vector<bool> tampered;        // per robot: tampered or idle, left out of the figures
+  uint64_t false_accepted = 0;       // operations honest robots hold with evidence not the mission's
+  std::array<uint64_t, kRejectionKinds> rejected{};  // messages honest robots rejected, by reason
+  uint64_t adversary_messages = 0;   // sent by tampered robots on top of their Robot's own
+  uint64_t adversary_wire_bytes = 0;
 };
 
 // Called after every tick with the world, for traces and pictures.

@@ -181,14 +181,24 @@ void SyncEngine::OnReply(const ProofReply& r, uint64_t now_ms, const Position& h
     drop(Rejection::kDuplicate, "operation " + std::to_string(k) + " is already complete");
     return;
   }
-  if (k > state.index() || k >= outstanding_->end) {
-    drop(Rejection::kOutOfOrder, "expected operation " + std::to_string(state.index()));
-    outstanding_.reset();  // a reply went missing; ask again later
-    return;
-  }
+  // Verified before the order is judged: a forged proof of any index gets its
+  // sender suspended, never merely a fresh query (which a forger claiming
+  // most would win again at once, forever).
   if (auto s = state.tree().Verify(hasher, r.proof); !s.ok()) {
     drop(Rejection::kInvalidProof, s.error());
     Suspend(r.from, now_ms, "sent an invalid proof", out);
+    return;
+  }
+  if (k > state.index() || k >= outstanding_->end) {
+    drop(Rejection::kOutOfOrder, "expected operation " + std::to_string(state.index()));
+    outstanding_.reset();  // a reply went missing; ask again later
+    // A lost reply looks the same once or twice; a peer that keeps sending
+    // valid proofs of other operations is stalling us.
+    uint32_t& strikes = PeerEntry(r.from, now_ms).out_of_order;
+    if (++strikes >= config_.max_out_of_order) {
+      strikes = 0;
+      Suspend(r.from, now_ms, "keeps sending proofs of operations not asked for", out);
+    }
     return;
   }
   if (auto s = state.Complete(hasher, r.proof.evidence, Origin::kLearned, r.from); !s.ok()) {
@@ -197,6 +207,7 @@ void SyncEngine::OnReply(const ProofReply& r, uint64_t now_ms, const Position& h
   }
   ++counters_.proofs_accepted;
   ++outstanding_->delivered;
+  PeerEntry(r.from, now_ms).out_of_order = 0;
   out->events.push_back({SyncEvent::Kind::kLearned, r.from, k, Rejection::kInvalidProof, ""});
   if (state.index() >= outstanding_->end) {
     outstanding_.reset();

@@ -11,7 +11,8 @@
 //     holds, performed or learned, within per-peer and total rate limits.
 //
 // Nothing a peer says is trusted: a claimed index is only a hint (a peer whose
-// claim yields no valid proof is not queried again for a while); an invalid,
+// claim yields no valid proof, or that sends invalid proofs or keeps sending
+// proofs of operations not asked for, is not queried again for a while); an invalid,
 // duplicate, out-of-order, unsolicited or oversized proof is dropped and
 // counted, never applied. What a peer can make this robot spend is bounded:
 // replies are verified only for its own outstanding query, queries are
@@ -43,6 +44,7 @@ struct SyncConfig {
   double queries_per_second_per_peer = 5;  // refill rate; the burst equals it
   double queries_per_second_total = 40;
   uint64_t suspend_ms = 15000;      // how long a peer whose claim failed is ignored
+  uint32_t max_out_of_order = 3;    // valid replies out of order in a row before a peer is suspended
   size_t max_peers = 256;           // peer table bound
 };
 
@@ -112,6 +114,7 @@ class SyncEngine {
     uint64_t suspended_until_ms = 0;
     double tokens = 0;
     uint64_t tokens_ms = 0;
+    uint32_t out_of_order = 0;  // valid replies out of order since its last accepted proof
   };
   struct Outstanding {
     RobotId peer;

@@ -218,6 +218,10 @@ class World {
   const std::vector<TaskEvent>& deliveries() const { return deliveries_; }
 
  private:
+  // world/world_snapshot.h: restores the state Step and the actions change,
+  // after checking it against this world's invariants.
+  friend Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* world);
+
   World(const WorldConfig& config, size_t robots);
 
   Status PlaceTasks(std::vector<TaskPlacement> tasks);

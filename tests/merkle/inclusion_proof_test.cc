@@ -139,6 +139,18 @@ TEST(InclusionProofTest, DegenerateClaimsFail) {
   EXPECT_FALSE(VerifyInclusion(f.th, f.leaves[2], f.Proof(1), f.tree.root()).ok());
 }
 
+// Found by tests/fuzz (inclusion_proof): the level count (count + 1) / 2
+// overflowed at size 2^64 - 1, giving a path length of 1 instead of 64.
+// RFC 9162's PATH(m, D[n]) first splits 2^64 - 1 leaves at k = 2^63.
+TEST(InclusionProofTest, PathLengthAtTheLargestSizeHasEveryLevel) {
+  constexpr uint64_t kMax = ~uint64_t{0};
+  EXPECT_EQ(InclusionPathLength(0, kMax), 64u);         // one split, then a full tree of 2^63
+  EXPECT_EQ(InclusionPathLength(255, kMax), 64u);
+  EXPECT_EQ(InclusionPathLength(kMax - 1, kMax), 63u);  // the last leaf: 2^64 - 1, 2^63 - 1, ..., 1
+  EXPECT_EQ(InclusionPathLength(0, kMax - 1), 64u);
+  EXPECT_EQ(InclusionPathLength(0, uint64_t{1} << 63), 63u);
+}
+
 // The second-preimage attack that RFC 9162's prefixes exist to stop: present
 // the two children of an interior node as 64 bytes of leaf data, claiming a
 // tree half the size. Under `paper` the leaf hash of those bytes is the

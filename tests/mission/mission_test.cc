@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "mission/mission_token.h"
+#include "mission/mission_tree.h"
+
 namespace swarmproof {
 namespace {
 
@@ -90,6 +93,101 @@ TEST(MissionTest, MalformedMissionsAreRefusedWithAReason) {
       {R"J({"maze": {"matrix": ["1@", "1*"], "order": [[1,1], [0,0]]}})J", "not a wall"},
       {R"J({"maze": {"matrix": ["1@", "1*"], "order": [[0], [0,0]]}})J", "[x, y]"},
       {R"J({"maze": {"matrix": []}})J", "non-empty array"},
+      // Found by tests/fuzz (mission): nlohmann throws out_of_range, not
+      // parse_error, for a number beyond a double, and swarmctl aborted.
+      {R"J({"operations": [{"sensor": "s", "action": "a"}], "name": 1e400})J", "number overflow"},
+  };
+  for (const Case& c : cases) {
+    auto m = ParseMission(c.text);
+    ASSERT_FALSE(m.ok()) << c.text;
+    EXPECT_NE(m.error().find(c.reason), std::string::npos) << c.text << " -> " << m.error();
+    EXPECT_EQ(m.error().find('\n'), std::string::npos) << "errors are one line: " << m.error();
+  }
+}
+
+// Two tokens that are canonical 128-bit spellings.
+constexpr const char* kTokenA = "x3Nf8WcI2lmdCWCL81kT0g";
+constexpr const char* kTokenB = "Jq-7_pTfHq0vLb1yS5wKQA";
+
+TEST(MissionTokenTest, SpellingRoundTripsAndOnlyCanonicalTokensDecode) {
+  MissionTokenBytes bytes{};
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<uint8_t>(0x11 * i + 7);
+  const std::string t = EncodeMissionToken(bytes);
+  EXPECT_EQ(t.size(), kMissionTokenChars);
+  EXPECT_EQ(DecodeMissionToken(t), bytes);
+  EXPECT_EQ(EncodeMissionToken(MissionTokenBytes{}), "AAAAAAAAAAAAAAAAAAAAAA");
+  MissionTokenBytes ones;
+  ones.fill(0xff);
+  EXPECT_EQ(EncodeMissionToken(ones), "_____________________w");
+  EXPECT_EQ(DecodeMissionToken(kTokenA).has_value(), true);
+  EXPECT_FALSE(DecodeMissionToken("_____________________x")) << "last character with non-zero low bits";
+  EXPECT_FALSE(DecodeMissionToken("AAAAAAAAAAAAAAAAAAAAA")) << "21 characters";
+  EXPECT_FALSE(DecodeMissionToken("AAAAAAAAAAAAAAAAAAAAAAA")) << "23 characters";
+  EXPECT_FALSE(DecodeMissionToken("AAAAAAAAAA+AAAAAAAAAAA")) << "'+' is base64, not base64url";
+  EXPECT_FALSE(DecodeMissionToken("AAAAAAAAAA=AAAAAAAAAAA"));
+  EXPECT_EQ(TokenReading("green", kTokenA), std::string("green#") + kTokenA);
+}
+
+TEST(MissionTest, ForagingTokensBecomeTheReadingsAndTheTaskLabels) {
+  auto m = ParseMission(std::string(R"J({"foraging": {"colours": ["green", "magenta"], "tokens": [")J") + kTokenA +
+                        R"J(", ")J" + kTokenB + R"J("]}})J");
+  ASSERT_TRUE(m.ok()) << m.error();
+  ASSERT_EQ(m->operations.size(), 2u);
+  EXPECT_EQ(m->operations[0].sensor, std::string("green#") + kTokenA);
+  EXPECT_EQ(m->operations[1].sensor, std::string("magenta#") + kTokenB);
+  EXPECT_EQ(m->operations[1].action, "carry to target");
+  EXPECT_EQ(m->colours, (std::vector<std::string>{m->operations[0].sensor, m->operations[1].sensor}));
+  EXPECT_EQ(m->tokens, (std::vector<std::string>{kTokenA, kTokenB}));
+  // The longest paper reading fits the wire's 32-byte colour.
+  EXPECT_LE(m->operations[1].sensor.size(), 32u);
+}
+
+// Existing missions encode exactly as before tokens existed: the same leaves
+// as the explicit operations they stand for.
+TEST(MissionTest, MissionsWithoutTokensEncodeAsBefore) {
+  auto plain = ParseMission(R"J({"foraging": {"colours": ["green", "magenta"]}})J");
+  auto explicit_ops = ParseMission(R"J({"operations": [{"sensor": "green", "action": "carry to target"},
+      {"sensor": "magenta", "action": "carry to target"}]})J");
+  ASSERT_TRUE(plain.ok() && explicit_ops.ok());
+  EXPECT_TRUE(plain->tokens.empty());
+  EXPECT_EQ(plain->colours, (std::vector<std::string>{"green", "magenta"}));
+  EXPECT_EQ(MissionTree::Encode(*plain).root(), MissionTree::Encode(*explicit_ops).root());
+  auto tokens = ParseMission(std::string(R"J({"foraging": {"colours": ["green", "magenta"], "tokens": [")J") +
+                             kTokenA + R"J(", ")J" + kTokenB + R"J("]}})J");
+  ASSERT_TRUE(tokens.ok());
+  EXPECT_FALSE(MissionTree::Encode(*tokens).root() == MissionTree::Encode(*plain).root());
+}
+
+TEST(MissionTest, MazeKeepsItsCellFormat) {
+  auto m = ParseMission(R"J({"maze": {"matrix": ["1@", "0*"], "order": [[0,1]], "sensor": "cell {x}/{y}"}})J");
+  ASSERT_TRUE(m.ok()) << m.error();
+  EXPECT_EQ(m->cell_reading, "cell {x}/{y}");
+  auto d = ParseMission(R"J({"maze": {"matrix": ["1@", "0*"], "order": [[0,1]]}})J");
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->cell_reading, "({x},{y})");
+}
+
+TEST(MissionTest, BadTokensAreRefusedWithAReason) {
+  const std::string a = kTokenA, b = kTokenB;
+  struct Case {
+    std::string text;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {R"J({"foraging": {"colours": ["red"], "tokens": true}})J", "must be a list of tokens"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": "abc"}})J", "must be a list of tokens"},
+      {R"J({"foraging": {"colours": ["red", "blue"], "tokens": [")J" + a + R"J("]}})J", "has 1 entries for 2 colours"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": [")J" + a + R"J(", ")J" + b + R"J("]}})J",
+       "has 2 entries for 1 colours"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": [7]}})J", "token 0 must be a string"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": ["short"]}})J", "is not a 128-bit token"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": ["_____________________x"]}})J", "is not a 128-bit token"},
+      {R"J({"foraging": {"colours": ["red"], "tokens": ["AAAAAAAAAAA#AAAAAAAAAA"]}})J", "is not a 128-bit token"},
+      {R"J({"foraging": {"colours": ["red", "blue"], "tokens": [")J" + a + R"J(", ")J" + a + R"J("]}})J",
+       "token 1 repeats"},
+      {R"J({"foraging": {"colours": ["re#d"], "tokens": [")J" + a + R"J("]}})J", "holds '#'"},
+      {R"J({"foraging": {"colours": ["red"], "token": [")J" + a + R"J("]}})J", "unknown field \"token\""},
+      {R"J({"foraging": {"colours": ["red"], "tokens": [")J" + a + R"J("], "tokens": []}})J", "appears twice"},
   };
   for (const Case& c : cases) {
     auto m = ParseMission(c.text);

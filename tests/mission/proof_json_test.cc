@@ -37,6 +37,21 @@ TEST(ProofJsonTest, HasTheDocumentedFieldsAndRoundTrips) {
   EXPECT_TRUE(VerifyOperationProof(th, back->proof, f.tree->root()).ok());
 }
 
+// Found by tests/fuzz (proof_json): a document parsed without "leaf" printed
+// "leaf": "", which the parser then refused.
+TEST(ProofJsonTest, ADocumentWithoutLeafPrintsWithoutItAndParsesBack) {
+  Fixture f;
+  auto j = nlohmann::json::parse(ProofDocumentToJson(f.doc));
+  j.erase("leaf");
+  auto parsed = ParseProofDocument(j.dump());
+  ASSERT_TRUE(parsed.ok()) << parsed.error();
+  const std::string printed = ProofDocumentToJson(*parsed);
+  EXPECT_FALSE(nlohmann::json::parse(printed).contains("leaf")) << printed;
+  auto again = ParseProofDocument(printed);
+  ASSERT_TRUE(again.ok()) << again.error();
+  EXPECT_EQ(again->proof.inclusion.path, f.doc.proof.inclusion.path);
+}
+
 TEST(ProofJsonTest, MalformedDocumentsAreRefused) {
   Fixture f;
   const auto good = nlohmann::json::parse(ProofDocumentToJson(f.doc));

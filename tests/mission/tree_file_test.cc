@@ -69,6 +69,20 @@ TEST(TreeFileTest, ConsistentChecksumButWrongRootIsRefused) {
   EXPECT_NE(r.error().find("stated root"), std::string::npos) << r.error();
 }
 
+// Found by tests/fuzz (tree_file): the five reserved header bytes were not
+// checked, so with a consistent checksum several files decoded to one tree.
+TEST(TreeFileTest, NonZeroReservedBytesAreRefusedEvenWithAConsistentChecksum) {
+  for (size_t offset = 11; offset < 16; ++offset) {
+    auto bytes = EncodeTreeFile(MissionTree::Encode(Sample(3)));
+    bytes[offset] = 0x99;
+    Hasher sha(HashAlgorithm::kSha256);
+    sha.Hash({std::span<const uint8_t>(bytes.data(), bytes.size() - 32)}, bytes.data() + bytes.size() - 32);
+    auto r = DecodeTreeFile(bytes);
+    ASSERT_FALSE(r.ok()) << offset;
+    EXPECT_NE(r.error().find("reserved"), std::string::npos) << r.error();
+  }
+}
+
 TEST(TreeFileTest, HugeClaimedSizeIsRefusedBeforeAllocating) {
   auto bytes = EncodeTreeFile(MissionTree::Encode(Sample(2)));
   for (int i = 0; i < 8; ++i) bytes[16 + i] = 0xff;

@@ -89,6 +89,21 @@ TEST(MissionStateTest, TamperedEvidenceWithValidChecksumIsRefused) {
   EXPECT_NE(r.error().find("does not match the mission"), std::string::npos) << r.error();
 }
 
+// Found by tests/fuzz (state_file): the six reserved header bytes were not
+// checked, so with a consistent checksum several files decoded to one state.
+TEST(MissionStateTest, NonZeroReservedBytesAreRefusedEvenWithAConsistentChecksum) {
+  Fixture f(6);
+  for (size_t offset = 10; offset < 16; ++offset) {
+    auto bytes = EncodeMissionState(Filled(f, 2));
+    bytes[offset] = 0x78;
+    Hasher sha(HashAlgorithm::kSha256);
+    sha.Hash({std::span<const uint8_t>(bytes.data(), bytes.size() - 32)}, bytes.data() + bytes.size() - 32);
+    auto r = DecodeMissionState(f.tree, bytes);
+    ASSERT_FALSE(r.ok()) << offset;
+    EXPECT_NE(r.error().find("reserved"), std::string::npos) << r.error();
+  }
+}
+
 TEST(MissionStateTest, StateOfAnotherMissionIsRefused) {
   Fixture f(6), g(7);
   auto r = DecodeMissionState(g.tree, EncodeMissionState(Filled(f, 2)));

@@ -88,5 +88,62 @@ expect_grep "paper warning" "domain separation" "$work/err"
 check "help explains" 0 "$swarmctl" mission --help
 expect_grep "help lists verify" "verify" "$work/out"
 
+# audit: what a captured robot's tree gives away. Small alphabets: all of it.
+check "audit foraging-8" 0 "$swarmctl" audit "$missions/foraging-8.json"
+expect_grep "audit recovers foraging-8" "8 of 8 operations recovered" "$work/out"
+expect_grep "audit verdict" "no secrecy" "$work/out"
+expect_grep "audit measured" "whole mission, measured" "$work/out"
+check "audit maze json" 0 "$swarmctl" audit "$missions/maze.json" --json
+expect_grep "audit json n" '"n": 16' "$work/out"
+expect_grep "audit json whole recovered" '"recovered": 16' "$work/out"
+expect_grep "audit json per-operation space" '"log2_input_space": 9.04' "$work/out"
+expect_grep "audit json rate" '"hashes_per_second"' "$work/out"
+expect_grep "audit json not extrapolated" '"extrapolated": false' "$work/out"
+check "audit maze-paper" 0 "$swarmctl" audit "$missions/maze-paper.json"
+expect_grep "audit recovers maze-paper" "16 of 16 operations recovered" "$work/out"
+
+# Token missions: fresh tokens each time, a valid mission, nothing recovered.
+check "mission tokens" 0 "$swarmctl" mission tokens "$missions/foraging-3.json" -o "$work/t1.json" --name t1
+expect_grep "tokens prints labels" "task 2  blue#" "$work/out"
+"$swarmctl" mission tokens "$missions/foraging-3.json" -o "$work/t2.json" >/dev/null 2>&1
+if cmp -s "$work/t1.json" "$work/t2.json"; then failed=$((failed + 1)); echo "FAIL: two token runs gave the same tokens"; else passed=$((passed + 1)); fi
+check "token mission encodes" 0 "$swarmctl" mission encode "$work/t1.json" -o "$work/t1.tree"
+if [ "$(cat "$work/out")" = "$("$swarmctl" mission encode "$missions/foraging-3.json" -o "$work/f3.tree" 2>/dev/null)" ]; then
+  failed=$((failed + 1)); echo "FAIL: tokens did not change the root"
+else passed=$((passed + 1)); fi
+check "tokens refuse a maze" 1 "$swarmctl" mission tokens "$missions/maze.json" -o "$work/mt.json"
+expect_grep "tokens maze reason" "tokens are for foraging missions" "$work/err"
+check "audit token mission" 0 "$swarmctl" audit "$work/t1.json" --json --max-seconds 0.3
+expect_grep "audit tokens flagged" '"tokens": true' "$work/out"
+expect_grep "audit token search ran" '"token_search"' "$work/out"
+expect_grep "audit tokens nothing recovered" '"recovered": 0' "$work/out"
+expect_grep "audit tokens extrapolated" '"extrapolated": true' "$work/out"
+if grep -q '"recovered": true' "$work/out"; then failed=$((failed + 1)); echo "FAIL: a token operation was recovered"; else passed=$((passed + 1)); fi
+check "audit token mission human" 0 "$swarmctl" audit "$work/t1.json" --max-seconds 0.3
+expect_grep "audit tokens marked extrapolated" "whole mission, extrapolated: 2^" "$work/out"
+expect_grep "audit tokens years" "10^[0-9]* years" "$work/out"
+
+# An alphabet file: the paper's block-tower mission falls to the right guesses.
+printf '{"operations": [{"sensor": "block (1)", "action": "push"}, {"sensor": "block (2)", "action": "lift"}, {"sensor": "bridge lowered", "action": "cross"}]}' >"$work/tower.json"
+printf '{"sensors": ["block (1)", "block (2)", "block (3)", "bridge raised", "bridge lowered"], "actions": ["push", "lift", "cross"]}' >"$work/guesses.json"
+check "audit default alphabet misses the tower" 0 "$swarmctl" audit "$work/tower.json"
+expect_grep "audit says alphabet too small" "not in the alphabet" "$work/out"
+check "audit with alphabet file" 0 "$swarmctl" audit "$work/tower.json" --alphabet "$work/guesses.json"
+expect_grep "audit alphabet file recovers" "3 of 3 operations recovered" "$work/out"
+
+# Bad input: one line naming the file, exit 1.
+printf '{"sensors": ["a"]}' >"$work/alpha-bad.json"
+check "audit bad alphabet" 1 "$swarmctl" audit "$missions/maze.json" --alphabet "$work/alpha-bad.json"
+expect_grep "audit bad alphabet named" "alpha-bad.json: the alphabet lacks" "$work/err"
+check "audit tree file" 1 "$swarmctl" audit "$work/maze.tree"
+expect_grep "audit tree file reason" "needs the mission file" "$work/err"
+check "audit malformed mission" 1 "$swarmctl" audit "$work/broken.json"
+expect_grep "audit malformed named" "broken.json: not valid JSON" "$work/err"
+check "audit bad max-seconds" 1 "$swarmctl" audit "$missions/maze.json" --max-seconds -1
+printf '{"foraging": {"colours": ["red"], "tokens": ["nope"]}}' >"$work/badtoken.json"
+check "bad token refused" 1 "$swarmctl" mission encode "$work/badtoken.json" -o "$work/bt.tree"
+expect_grep "bad token reason" "is not a 128-bit token" "$work/err"
+if [ "$(wc -l <"$work/err")" -ne 1 ]; then failed=$((failed + 1)); echo "FAIL: bad token: error is not one line"; fi
+
 echo "swarmctl_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -17,6 +17,11 @@ void RegisterKeyCommands(CLI::App& app);
 void RegisterSwarmCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterExperimentCommands(CLI::App& app);
+// `experiment attack`, under the `experiment` subcommand.
+void RegisterAttackExperiment(CLI::App& experiment);
+// `mission tokens`, added to the "mission" subcommand.
+void RegisterMissionTokensCommand(CLI::App& mission);
+void RegisterAuditCommand(CLI::App& app);
 
 }  // namespace swarmproof::swarmctl
 

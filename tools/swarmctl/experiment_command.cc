@@ -19,6 +19,8 @@
 #include "metrics/communication.h"
 #include "sim/swarm_sim.h"
 #include "swarmctl/commands.h"
+#include "swarmctl/experiment_stats.h"
+#include "swarmctl/parallel_runs.h"
 #include "swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
@@ -40,29 +42,6 @@ struct ExperimentOptions {
   bool quiet = false;
 };
 
-// "1-16", "2,4,8", "16-28", "3".
-Result<std::vector<uint64_t>> ParseList(const std::string& text, const char* what) {
-  std::vector<uint64_t> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    try {
-      const auto dash = part.find('-');
-      if (dash == std::string::npos) {
-        out.push_back(std::stoull(part));
-      } else {
-        const uint64_t a = std::stoull(part.substr(0, dash)), b = std::stoull(part.substr(dash + 1));
-        if (b < a || b - a > 10000) throw std::invalid_argument("range");
-        for (uint64_t v = a; v <= b; ++v) out.push_back(v);
-      }
-    } catch (const std::exception&) {
-      return Error{std::string("--") + what + ": \"" + text + "\" is not a list like 1-16 or 2,4,8"};
-    }
-  }
-  if (out.empty()) return Error{std::string("--") + what + " is empty"};
-  return out;
-}
-
 struct Config {
   Mission mission;
   std::shared_ptr<const MissionTree> tree;
@@ -76,25 +55,6 @@ struct Row {
   uint64_t seed = 0;
   SwarmSimResult result;
 };
-
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? NAN : s / static_cast<double>(v.size());
-}
-double Sd(const std::vector<double>& v) {
-  if (v.size() < 2) return NAN;
-  const double m = Mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-std::string Num(double x) {
-  if (std::isnan(x)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 int RunExperiment(const ExperimentOptions& o) {
   auto robot_counts = ParseList(o.robots, "robots");
@@ -142,50 +102,26 @@ int RunExperiment(const ExperimentOptions& o) {
 
   const size_t total = configs.size() * static_cast<size_t>(o.runs);
   std::vector<Row> rows(total);
-  std::atomic<size_t> next{0}, done{0};
   std::atomic<uint64_t> robot_ticks{0};
-  std::mutex error_mu;
-  std::string error;
-  unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  const unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
   const auto start = Clock::now();
-  auto worker = [&] {
-    for (size_t k = next++; k < total; k = next++) {
-      const size_t ci = k / static_cast<size_t>(o.runs);
-      const int run = static_cast<int>(k % static_cast<size_t>(o.runs));
-      SwarmSimConfig sc;
-      sc.robots = configs[ci].robots;
-      sc.seed = o.seed + static_cast<uint64_t>(run);
-      sc.drop_probability = o.drop;
-      sc.delay_probability = o.delay;
-      auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
-      if (!r.ok()) {
-        std::lock_guard<std::mutex> l(error_mu);
-        error = r.error();
-      } else {
-        robot_ticks += r->robot_ticks;
-        rows[k] = Row{ci, run, sc.seed, std::move(r).value()};
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  while (done < total) {
-    if (!o.quiet) {
-      const double f = static_cast<double>(done) / static_cast<double>(total);
-      const int bar = static_cast<int>(f * 40);
-      std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu runs, %.0f s", o.kind.c_str(), bar,
-                   "########################################", 40 - bar, "", done.load(), total,
-                   std::chrono::duration<double>(Clock::now() - start).count());
-      std::fflush(stderr);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  for (auto& t : pool) t.join();
+  const Status ran = RunInParallel(total, threads, o.quiet, o.kind, [&](size_t k) -> Status {
+    const size_t ci = k / static_cast<size_t>(o.runs);
+    const int run = static_cast<int>(k % static_cast<size_t>(o.runs));
+    SwarmSimConfig sc;
+    sc.robots = configs[ci].robots;
+    sc.seed = o.seed + static_cast<uint64_t>(run);
+    sc.drop_probability = o.drop;
+    sc.delay_probability = o.delay;
+    auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
+    if (!r.ok()) return Error{r.error()};
+    robot_ticks += r->robot_ticks;
+    rows[k] = Row{ci, run, sc.seed, std::move(r).value()};
+    return OkStatus();
+  });
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (!o.quiet) std::fprintf(stderr, "\n");
-  if (!error.empty()) {
-    PrintError(error);
+  if (!ran.ok()) {
+    PrintError(ran.error());
     return 1;
   }
 
@@ -276,6 +212,7 @@ void RegisterExperimentCommands(CLI::App& app) {
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });
   }
+  RegisterAttackExperiment(*exp);
 }
 
 }  // namespace swarmproof::swarmctl

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterSwarmCommands(app);
   swarmproof::swarmctl::RegisterRunCommand(app);
   swarmproof::swarmctl::RegisterExperimentCommands(app);
+  swarmproof::swarmctl::RegisterMissionTokensCommand(*app.get_subcommand("mission"));
+  swarmproof::swarmctl::RegisterAuditCommand(app);
   CLI11_PARSE(app, argc, argv);
   return swarmproof::swarmctl::ExitCode();
 }

@@ -1,0 +1,65 @@
+// RunInParallel: how the in-process experiment commands (experiment_command.cc,
+// attack_command.cc) spread independent runs over the machine's cores, with a
+// progress bar on stderr. Each run is a pure function of its index (its seed
+// and configuration come from it), so the results do not depend on the
+// number of threads or on which thread ran what.
+#ifndef SWARMPROOF_TOOLS_SWARMCTL_PARALLEL_RUNS_H_
+#define SWARMPROOF_TOOLS_SWARMCTL_PARALLEL_RUNS_H_
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "util/result.h"
+
+namespace swarmproof::swarmctl {
+
+// Calls job(i) once for every i in [0, total), on `threads` threads (0: one
+// per core). REQUIRES: job(i) touches only what belongs to run i. Returns
+// the error of a failed job, if any (every job still runs).
+inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const std::string& label,
+                            const std::function<Status(size_t)>& job) {
+  using Clock = std::chrono::steady_clock;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex error_mu;
+  std::string error;
+  const auto start = Clock::now();
+  auto worker = [&] {
+    for (size_t i = next++; i < total; i = next++) {
+      Status s = job(i);
+      if (!s.ok()) {
+        std::lock_guard<std::mutex> l(error_mu);
+        error = s.error();
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  while (done < total) {
+    if (!quiet) {
+      const double f = static_cast<double>(done) / static_cast<double>(total);
+      const int bar = static_cast<int>(f * 40);
+      std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu runs, %.0f s", label.c_str(), bar,
+                   "########################################", 40 - bar, "", done.load(), total,
+                   std::chrono::duration<double>(Clock::now() - start).count());
+      std::fflush(stderr);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (auto& t : pool) t.join();
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!error.empty()) return Error{error};
+  return OkStatus();
+}
+
+}  // namespace swarmproof::swarmctl
+
+#endif  // SWARMPROOF_TOOLS_SWARMCTL_PARALLEL_RUNS_H_

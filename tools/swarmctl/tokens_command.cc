@@ -1,0 +1,94 @@
+// swarmctl mission tokens: writes a copy of a foraging mission in which every
+// task carries a fresh 128-bit token (mission/mission_token.h), so that what
+// a robot reads at a task cannot be guessed from the colours alone. The
+// tokens come from OpenSSL's RAND_bytes, here in the operator's tool: the
+// core in lib/ has no source of randomness and only checks their spelling.
+#include <openssl/rand.h>
+
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "common/file_io.h"
+#include "daemon/dds/codec.h"
+#include "mission/mission_token.h"
+#include "swarmctl/commands.h"
+#include "swarmctl/mission_io.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+struct TokensOptions {
+  std::string mission_path;
+  std::string out_path;
+  std::string name;
+};
+
+int RunTokens(const TokensOptions& o) {
+  auto mission = LoadMission(o.mission_path);
+  if (!mission.ok()) {
+    PrintError(mission.error());
+    return 1;
+  }
+  if (mission->kind != MissionKind::kForaging) {
+    PrintError(o.mission_path +
+               ": tokens are for foraging missions, whose tasks can show one; a maze robot reads its cell from where "
+               "it stands");
+    return 1;
+  }
+  // The text is valid (it just parsed); ordered_json keeps its field order.
+  auto text = ReadFileText(o.mission_path, size_t{256} << 20);
+  if (!text.ok()) {
+    PrintError(o.mission_path + ": " + text.error());
+    return 1;
+  }
+  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(*text);
+  nlohmann::ordered_json tokens = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < mission->operations.size(); ++k) {
+    MissionTokenBytes bytes;
+    if (RAND_bytes(bytes.data(), static_cast<int>(bytes.size())) != 1) {
+      PrintError("OpenSSL's RAND_bytes failed: no tokens written");
+      return 1;
+    }
+    tokens.push_back(EncodeMissionToken(bytes));
+  }
+  doc["foraging"]["tokens"] = tokens;
+  if (!o.name.empty()) doc["name"] = o.name;
+  const std::string out_text = doc.dump(2) + "\n";
+  // What is written must be a mission the tools accept.
+  auto check = ParseMission(out_text);
+  if (!check.ok()) {
+    PrintError(o.mission_path + ": the mission with tokens would not parse: " + check.error());
+    return 1;
+  }
+  if (auto s = WriteFileAtomic(o.out_path, out_text); !s.ok()) {
+    PrintError(o.out_path + ": " + s.error());
+    return 1;
+  }
+  std::cerr << "wrote " << o.out_path << " (" << check->operations.size() << " tasks, each with a fresh "
+            << kMissionTokenBits << "-bit token); show each task's label at its task:\n";
+  for (size_t k = 0; k < check->colours.size(); ++k) std::cout << "task " << k << "  " << check->colours[k] << "\n";
+  for (const std::string& label : check->colours) {
+    if (label.size() > dds::kMaxColourLength) {
+      std::cerr << "swarmctl: warning: task label \"" << label << "\" is " << label.size() << " bytes; the DDS wire "
+                << "carries at most " << dds::kMaxColourLength << ", so swarmctl run cannot show it (use a shorter "
+                << "colour name)\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterMissionTokensCommand(CLI::App& mission) {
+  auto o = std::make_shared<TokensOptions>();
+  CLI::App* tokens = mission.add_subcommand(
+      "tokens", "Write a copy of a foraging mission with a fresh random 128-bit token at every task (COLOUR#TOKEN)");
+  tokens->add_option("FILE", o->mission_path, "Foraging mission file (JSON); existing tokens are replaced")->required();
+  tokens->add_option("-o,--output", o->out_path, "Mission file to write")->required();
+  tokens->add_option("--name", o->name, "Name of the new mission (default: the input's)");
+  tokens->callback([o] { ExitCode() = RunTokens(*o); });
+}
+
+}  // namespace swarmproof::swarmctl
