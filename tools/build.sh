@@ -4,5 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWARMPROOF_WERROR=ON "$@" >/dev/null
+# -O2 without debug info: -g nearly doubles the compile time of the JSON- and
+# CLI-heavy files, and the suite must build and run in under 10 minutes on 2
+# cores. For a debuggable build pass -DCMAKE_BUILD_TYPE=RelWithDebInfo.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELEASE="-O2 -DNDEBUG" -DSWARMPROOF_WERROR=ON "$@" >/dev/null
 cmake --build build -j "$(nproc)"

@@ -26,7 +26,8 @@ if(SWARMPROOF_FUZZ_COVERAGE)
   add_compile_options(-O0 -g ${SANITIZERS})
 else()
   set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all)
-  add_compile_options(-O1 -g -fno-omit-frame-pointer ${SANITIZERS} -fsanitize=fuzzer-no-link)
+  # Line tables are all a sanitizer report needs, and cost far less to build than -g.
+  add_compile_options(-O1 -gline-tables-only -fno-omit-frame-pointer ${SANITIZERS} -fsanitize=fuzzer-no-link)
 endif()
 add_link_options(${SANITIZERS})
 
