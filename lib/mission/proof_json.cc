@@ -1,5 +1,6 @@
 #include "mission/proof_json.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace swarmproof {
@@ -56,6 +57,13 @@ Result<ProofDocument> ParseProofDocument(std::string_view json_text) {
   json j = json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return Error{"proof is not valid JSON"};
   if (!j.is_object()) return Error{"proof must be a JSON object"};
+  // As in mission files, a misspelt field ("inde") must not be silently ignored.
+  static constexpr const char* kFields[] = {"scheme", "hash", "root", "size", "index", "h_s", "h_a", "h_l", "leaf", "path"};
+  for (const auto& item : j.items()) {
+    if (std::find(std::begin(kFields), std::end(kFields), item.key()) == std::end(kFields)) {
+      return Error{"proof has unknown field \"" + item.key() + "\""};
+    }
+  }
   ProofDocument doc;
   if (!j.contains("scheme") || !j["scheme"].is_string()) return Error{"proof lacks \"scheme\""};
   auto scheme = ParseTreeScheme(j["scheme"].get<std::string>());

@@ -73,5 +73,14 @@ TEST(ProofJsonTest, MalformedDocumentsAreRefused) {
   for (const auto& text : bad) EXPECT_FALSE(ParseProofDocument(text).ok()) << text;
 }
 
+TEST(ProofJsonTest, AnUnknownFieldIsRefusedByName) {
+  Fixture f;
+  auto j = nlohmann::json::parse(ProofDocumentToJson(f.doc));
+  j["inde"] = 3;
+  auto parsed = ParseProofDocument(j.dump());
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_NE(parsed.error().find("unknown field \"inde\""), std::string::npos) << parsed.error();
+}
+
 }  // namespace
 }  // namespace swarmproof

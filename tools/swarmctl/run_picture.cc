@@ -49,8 +49,14 @@ Result<std::string> RenderRunSvg(const Mission& mission, const nlohmann::json& w
   }
   if (world.is_object() && world.contains("tasks") && world["tasks"].is_array()) {
     for (const auto& t : world["tasks"]) {
-      if (!t.contains("cell") || !t["cell"].is_array() || t["cell"].size() != 2 || !t.contains("colour")) continue;
-      Cell(s, t["cell"][0].get<int>(), t["cell"][1].get<int>(), t["colour"].get<std::string>(), 0.45);
+      if (!t.contains("cell") || !t["cell"].is_array() || t["cell"].size() != 2 || !t["cell"][0].is_number_integer() ||
+          !t["cell"][1].is_number_integer() || !t.contains("colour") || !t["colour"].is_string()) {
+        continue;
+      }
+      // A token mission's label is COLOUR#TOKEN: the colour is what to paint.
+      std::string colour = t["colour"].get<std::string>();
+      colour = colour.substr(0, colour.find('#'));
+      Cell(s, t["cell"][0].get<int>(), t["cell"][1].get<int>(), colour, 0.45);
     }
   }
   // Grid and target.
