@@ -41,6 +41,15 @@ class SwarmRunTest(unittest.TestCase):
         self.assertEqual(sum(r["operations_performed"] for r in rec["per_robot"]), n,
                          "each operation performed exactly once")
         self.assertLessEqual(rec["AC_bytes"], rec["AC_ul_bytes"])
+        # AC is the paper's: counted at F_t, not once every robot holds all
+        # (which is always AC_ul, since each robot accepts each operation it
+        # did not perform exactly once).
+        self.assertEqual(rec["AC_counted_at"], "F_t")
+        self.assertLessEqual(rec["proofs_accepted_at_F_t"], rec["proofs_accepted"])
+        self.assertEqual(rec["proofs_accepted"], n * (robots - 1))
+        self.assertEqual(rec["AC_end_bytes"], rec["AC_ul_bytes"])
+        per_proof = rec["AC_ul_bytes"] // (n * (robots - 1))
+        self.assertEqual(rec["AC_bytes"], rec["proofs_accepted_at_F_t"] * per_proof)
         self.assertGreater(rec["bytes_sent"], 0)
 
     def test_case(self):
