@@ -35,10 +35,17 @@ Result<std::unique_ptr<addrinfo, AddrInfoDeleter>> Resolve(const HostPort& where
   return std::unique_ptr<addrinfo, AddrInfoDeleter>(found);
 }
 
-Status MakeNonBlocking(int fd) {
+// A non-blocking datagram socket of the family `a` needs.
+Result<int> OpenNonBlocking(const addrinfo* a) {
+  const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
+  if (fd < 0) return Error{Errno("socket")};
   const int flags = fcntl(fd, F_GETFL, 0);
-  if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) return Error{Errno("fcntl(O_NONBLOCK)")};
-  return OkStatus();
+  if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+    const std::string why = Errno("fcntl(O_NONBLOCK)");
+    close(fd);
+    return Error{why};
+  }
+  return fd;
 }
 
 }  // namespace
@@ -81,15 +88,14 @@ Result<UdpSocket> UdpSocket::Bind(const HostPort& where) {
   auto ai = Resolve(where);
   if (!ai.ok()) return Error{ai.error()};
   const addrinfo* a = ai->get();
-  const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
-  if (fd < 0) return Error{Errno("socket")};
-  UdpSocket s(fd);
-  if (auto st = MakeNonBlocking(fd); !st.ok()) return Error{st.error()};
+  auto fd = OpenNonBlocking(a);
+  if (!fd.ok()) return Error{fd.error()};
+  UdpSocket s(*fd);
   // Room for a burst: 64 robots at 10 Hz is about 64 kB/s; the bridge drains
   // once per tick, and a slow tick must not cost poses.
   const int rcvbuf = 1 << 20;
-  (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-  if (bind(fd, a->ai_addr, a->ai_addrlen) != 0) return Error{Errno("bind " + where.ToString())};
+  (void)setsockopt(*fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  if (bind(*fd, a->ai_addr, a->ai_addrlen) != 0) return Error{Errno("bind " + where.ToString())};
   return s;
 }
 
@@ -98,10 +104,9 @@ Result<UdpSocket> UdpSocket::SendingTo(const HostPort& to) {
   auto ai = Resolve(to);
   if (!ai.ok()) return Error{ai.error()};
   const addrinfo* a = ai->get();
-  const int fd = socket(a->ai_family, a->ai_socktype, a->ai_protocol);
-  if (fd < 0) return Error{Errno("socket")};
-  UdpSocket s(fd);
-  if (auto st = MakeNonBlocking(fd); !st.ok()) return Error{st.error()};
+  auto fd = OpenNonBlocking(a);
+  if (!fd.ok()) return Error{fd.error()};
+  UdpSocket s(*fd);
   std::memcpy(&s.to_, a->ai_addr, a->ai_addrlen);
   s.to_len_ = static_cast<socklen_t>(a->ai_addrlen);
   return s;

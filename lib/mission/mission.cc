@@ -261,6 +261,17 @@ const std::vector<std::string>& PaperColours() {
   return colours;
 }
 
+Mission PaperForagingMission(size_t n) {
+  Mission m;
+  m.name = "foraging-" + std::to_string(n);
+  m.kind = MissionKind::kForaging;
+  for (size_t k = 0; k < n; ++k) {
+    m.colours.push_back(PaperColours()[k]);
+    m.operations.push_back(Operation{PaperColours()[k], "carry to target", std::nullopt});
+  }
+  return m;
+}
+
 Result<Mission> ParseMission(std::string_view json_text) {
   auto doc = ParseStrictJson(json_text);
   if (!doc.ok()) return Error{doc.error()};

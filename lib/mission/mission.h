@@ -74,6 +74,11 @@ std::string FormatCellReading(const std::string& format, int x, int y);
 // The colours of the paper's foraging missions, in order (Supplementary S3).
 const std::vector<std::string>& PaperColours();
 
+// The paper's foraging mission of length n, named "foraging-N": what the file
+// {"foraging": {"colours": [the first n of PaperColours()]}} parses to.
+// REQUIRES: 1 <= n <= PaperColours().size()
+Mission PaperForagingMission(size_t n);
+
 }  // namespace swarmproof
 
 #endif  // SWARMPROOF_MISSION_MISSION_H_

@@ -42,6 +42,26 @@ TEST(MissionTest, ForagingShorthand) {
   EXPECT_EQ(custom->operations[0].action, "bring home");
 }
 
+TEST(MissionTest, PaperForagingMissionIsWhatItsFileParsesTo) {
+  for (size_t n = 1; n <= PaperColours().size(); ++n) {
+    std::string colours;
+    for (size_t k = 0; k < n; ++k) colours += (k ? ",\"" : "\"") + PaperColours()[k] + "\"";
+    auto parsed = ParseMission(R"({"name": "foraging-)" + std::to_string(n) + R"(", "foraging": {"colours": [)" +
+                               colours + "]}}");
+    ASSERT_TRUE(parsed.ok()) << parsed.error();
+    const Mission built = PaperForagingMission(n);
+    EXPECT_EQ(built.name, parsed->name);
+    EXPECT_EQ(built.kind, parsed->kind);
+    EXPECT_EQ(built.colours, parsed->colours);
+    ASSERT_EQ(built.operations.size(), n);
+    for (size_t k = 0; k < n; ++k) {
+      EXPECT_EQ(built.operations[k].sensor, parsed->operations[k].sensor);
+      EXPECT_EQ(built.operations[k].action, parsed->operations[k].action);
+      EXPECT_EQ(built.operations[k].location, parsed->operations[k].location);
+    }
+  }
+}
+
 TEST(MissionTest, MazeShorthandUsesArenaCoordinates) {
   auto m = ParseMission(R"J({"maze": {"matrix": ["1 * 0", "0 1 0", "1 @ 1"], "order": [[1,1], [0,0], [2,0], [0,2]]}})J");
   ASSERT_TRUE(m.ok()) << m.error();

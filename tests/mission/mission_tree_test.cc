@@ -10,9 +10,8 @@ namespace {
 using testing::FlipBit;
 
 Mission Foraging(size_t n, TreeScheme scheme) {
-  Mission m;
+  Mission m = PaperForagingMission(n);
   m.scheme = scheme;
-  for (size_t i = 0; i < n; ++i) m.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
   return m;
 }
 

@@ -166,15 +166,7 @@ TEST(WorldDriverTest, SamplesTrajectoriesWithTheWorldsClock) {
 
 // ---- The bridge's loop against the in-process runner
 
-Mission Foraging(size_t n) {
-  Mission m;
-  m.kind = MissionKind::kForaging;
-  for (size_t i = 0; i < n; ++i) {
-    m.colours.push_back(PaperColours()[i]);
-    m.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
-  }
-  return m;
-}
+Mission Foraging(size_t n) { return PaperForagingMission(n); }
 
 Mission Maze() {
   auto m = ParseMission(R"J({"maze": {"matrix": ["1 1 * 1 1", "1 0 0 0 1", "1 0 1 1 1", "1 0 0 0 1", "1 1 @ 1 1"],

@@ -153,13 +153,7 @@ int RunAttack(const AttackOptions& o) {
     configs.push_back({std::nullopt, k, true});
     for (AdversaryMode m : *modes) configs.push_back({m, k});
   }
-  Mission mission;
-  mission.kind = MissionKind::kForaging;
-  mission.name = "foraging-" + std::to_string(o.n);
-  for (uint64_t i = 0; i < o.n; ++i) {
-    mission.colours.push_back(PaperColours()[i]);
-    mission.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
-  }
+  const Mission mission = PaperForagingMission(o.n);
   auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(mission));
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);

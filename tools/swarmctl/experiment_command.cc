@@ -74,13 +74,7 @@ int RunExperiment(const ExperimentOptions& o) {
         PrintError("--n must be 1..8 (the paper's colours)");
         return 1;
       }
-      Mission m;
-      m.kind = MissionKind::kForaging;
-      m.name = "foraging-" + std::to_string(n);
-      for (uint64_t i = 0; i < n; ++i) {
-        m.colours.push_back(PaperColours()[i]);
-        m.operations.push_back({PaperColours()[i], "carry to target", std::nullopt});
-      }
+      const Mission m = PaperForagingMission(n);
       auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(m));
       for (uint64_t r : *robot_counts) configs.push_back({m, tree, n, r});
     }
