@@ -33,6 +33,14 @@ void SyncEngine::Reset() {
   last_beacon_index_ = 0;
 }
 
+void SyncEngine::FollowClock(uint64_t now_ms) {
+  if (clock_ms_ && now_ms < *clock_ms_) {
+    Reset();
+    total_tokens_init_ = false;
+  }
+  clock_ms_ = now_ms;
+}
+
 void SyncEngine::Send(PeerMessage m, SyncOutput* out) {
   counters_.wire_bytes_sent += WireSize(m);
   out->messages.push_back(std::move(m));
@@ -81,6 +89,7 @@ void SyncEngine::Receive(const PeerMessage& message, uint64_t now_ms, const Posi
                          TreeHasher& hasher, SyncOutput* out) {
   const RobotId from = SenderOf(message);
   if (from == self_) return;  // our own sample echoed back by the transport
+  FollowClock(now_ms);
   ++counters_.messages_received;
   const Position& there = PositionOf(message);
   if (!(Distance(here, there) <= config_.comm_range_m)) {
@@ -216,6 +225,7 @@ void SyncEngine::OnReply(const ProofReply& r, uint64_t now_ms, const Position& h
 }
 
 void SyncEngine::Tick(uint64_t now_ms, const Position& here, const MissionState& state, SyncOutput* out) {
+  FollowClock(now_ms);
   if (outstanding_ && now_ms >= outstanding_->deadline_ms) {
     const Outstanding o = *outstanding_;
     outstanding_.reset();

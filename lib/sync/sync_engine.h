@@ -19,7 +19,10 @@
 // answered within token buckets, the peer table has a fixed size.
 //
 // Time is whatever clock the caller runs on (simulated or wall), in ms; the
-// engine never reads a clock. Thread-safety: none.
+// engine never reads a clock. The clock may go back (a restarted simulator
+// resumes from a checkpoint, or starts afresh): every timer then starts over,
+// as after Reset(), so that no deadline, suspension or token bucket measured
+// on the old clock holds the robot up on the new one. Thread-safety: none.
 #ifndef SWARMPROOF_SYNC_SYNC_ENGINE_H_
 #define SWARMPROOF_SYNC_SYNC_ENGINE_H_
 
@@ -134,6 +137,7 @@ class SyncEngine {
   void Send(PeerMessage m, SyncOutput* out);
   Peer& PeerEntry(RobotId id, uint64_t now_ms);
   bool TakeToken(double* tokens, uint64_t* at_ms, double rate, uint64_t now_ms);
+  void FollowClock(uint64_t now_ms);
 
   RobotId self_;
   SyncConfig config_;
@@ -146,6 +150,7 @@ class SyncEngine {
   double total_tokens_ = 0;
   uint64_t total_tokens_ms_ = 0;
   bool total_tokens_init_ = false;
+  std::optional<uint64_t> clock_ms_;  // the latest time seen, to notice the clock going back
 };
 
 }  // namespace swarmproof

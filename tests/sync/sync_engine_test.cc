@@ -292,6 +292,25 @@ TEST(SyncEngineTest, LiarIsSuspendedAndHonestPeerStillSyncs) {
   EXPECT_EQ(v.state.index(), 4u);
 }
 
+TEST(SyncEngineTest, AClockThatGoesBackStartsTheTimersOver) {
+  auto tree = MakeTree(6);
+  Node prover(1, tree, {0, 0}), verifier(2, tree, {0.4, 0});
+  prover.CompleteUpTo(6, Evidence(6));
+  // At 300 s the verifier hears the prover and queries it; the query is lost
+  // with the simulator that dies at that moment.
+  const uint64_t before = 300000;
+  SyncOutput pout, vout;
+  prover.engine.Tick(before, prover.position, prover.state, &pout);
+  for (const auto& m : pout.messages) verifier.engine.Receive(m, before, verifier.position, verifier.state, verifier.hasher, &vout);
+  verifier.engine.Tick(before, verifier.position, verifier.state, &vout);
+  ASSERT_TRUE(verifier.engine.querying());
+  // A fresh simulator's clock starts at 0: the lost query's deadline (303 s on
+  // the old clock) must not hold the verifier up for 303 s of the new one.
+  uint64_t now = 0;
+  RunSwarm({&prover, &verifier}, &now, 20);
+  EXPECT_EQ(verifier.state.index(), 6u);
+}
+
 TEST(SyncEngineTest, QueriesAreAnsweredWithinRateLimits) {
   auto tree = MakeTree(8);
   SyncConfig config;
