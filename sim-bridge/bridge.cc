@@ -10,7 +10,7 @@
 #include <limits>
 #include <thread>
 
-#include "common/file_io.h"
+#include "platform/file_io.h"
 #include "sim-bridge/bridge_topics.h"
 #include "sim-bridge/checkpoint.h"
 #include "sim-bridge/rate_limit.h"

@@ -68,9 +68,9 @@
 #include <string>
 #include <vector>
 
-#include "daemon/dds/codec.h"
-#include "daemon/dds/config.h"
-#include "daemon/dds/dds.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/config.h"
+#include "platform/dds/entities.h"
 #include "sim-bridge/rate_limit.h"
 #include "sim-bridge/tracker_line.h"
 #include "sim-bridge/udp.h"

@@ -1,7 +1,7 @@
 // The bridge's side of the DDS contract with swarmd: which topic travels in
 // which partition with which QoS. swarmd must use the same presets (a
 // reliable reader does not match a best-effort writer), so both sides take
-// them from here (or from the identical calls in daemon/dds/topics.h).
+// them from here (or from the identical calls in platform/dds/topics.h).
 //
 //   Perception     bridge -> robot N   partition RobotPartition(N)  Reliable(8)
 //   MotionCommand  robot N -> bridge   partition RobotPartition(N)  Reliable(8)
@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "daemon/dds/dds.h"
-#include "daemon/dds/topics.h"
+#include "platform/dds/entities.h"
+#include "platform/dds/topics.h"
 
 namespace swarmproof::bridge {
 

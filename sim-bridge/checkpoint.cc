@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "crypto/checksum.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::bridge {
@@ -61,16 +62,16 @@ std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c) {
   }
   out.U64(c.resumed_at_ticks.size());
   for (uint64_t tick : c.resumed_at_ticks) out.U64(tick);
-  return std::move(out).FinishWithChecksum();
+  return AppendChecksum(std::move(out).Finish());
 }
 
 Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
-  if (bytes.size() < sizeof kMagic + 4 + kByteCodecChecksumSize ||
+  if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     return Error{"not a sim-bridge checkpoint (bad magic or too short)"};
   }
   if (!HasValidChecksum(bytes)) return Error{"checkpoint checksum does not match: truncated or corrupt"};
-  ByteReader in(bytes.first(bytes.size() - kByteCodecChecksumSize));
+  ByteReader in(bytes.first(bytes.size() - kChecksumSize));
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
     return Error{"checkpoint format version " + std::to_string(v) + " is not supported (this build reads " +

@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "daemon/dds/codec.h"
+#include "platform/dds/codec.h"
 #include "util/result.h"
 
 namespace swarmproof::bridge {

@@ -28,9 +28,9 @@
 #include <string_view>
 #include <vector>
 
-#include "daemon/dds/codec.h"
+#include "platform/dds/codec.h"
 #include "util/result.h"
-#include "sim/world_actions.h"
+#include "robot/world_actions.h"
 #include "world/world.h"
 
 namespace swarmproof::bridge {

@@ -1,154 +1,190 @@
-# One test binary per lib/ unit, mirroring lib/'s folders.
+# The tests: one GoogleTest binary per lib/ unit, mirroring lib/'s folders;
+# the platform and shell units; then the real binaries over real DDS.
 include(GoogleTest)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-function(swarmproof_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE swarmproof_core GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+# DDS domain ids: every test that uses DDS gets a block of its own here, so
+# that ctest can run them all at once. Tests take ids from
+# SWARMPROOF_TEST_DOMAIN_FIRST to SWARMPROOF_TEST_DOMAIN_LAST (1..199 by
+# default; two build trees tested at once on one machine need disjoint
+# ranges); 200..232 are left to the benchmarks (tools/bench) and to runs by
+# hand.
+set(SWARMPROOF_TEST_DOMAIN_FIRST 1 CACHE STRING "First DDS domain id the tests may use")
+set(SWARMPROOF_TEST_DOMAIN_LAST 199 CACHE STRING "Last DDS domain id the tests may use")
+set_property(GLOBAL PROPERTY SWARMPROOF_NEXT_TEST_DOMAIN ${SWARMPROOF_TEST_DOMAIN_FIRST})
+function(swarmproof_allocate_domains out count)
+  get_property(next GLOBAL PROPERTY SWARMPROOF_NEXT_TEST_DOMAIN)
+  math(EXPR after "${next} + ${count}")
+  math(EXPR limit "${SWARMPROOF_TEST_DOMAIN_LAST} + 1")
+  if(after GREATER limit)
+    message(FATAL_ERROR "the tests need more DDS domain ids than ${SWARMPROOF_TEST_DOMAIN_FIRST}.."
+                        "${SWARMPROOF_TEST_DOMAIN_LAST} (asked for ${count} more at ${next})")
+  endif()
+  set_property(GLOBAL PROPERTY SWARMPROOF_NEXT_TEST_DOMAIN ${after})
+  set(${out} ${next} PARENT_SCOPE)
 endfunction()
 
-swarmproof_test(crypto_hasher_test crypto/hasher_test.cc)
-swarmproof_test(merkle_tree_test merkle/merkle_tree_test.cc)
-swarmproof_test(merkle_inclusion_proof_test merkle/inclusion_proof_test.cc)
-swarmproof_test(mission_mission_test mission/mission_test.cc)
-swarmproof_test(mission_mission_tree_test mission/mission_tree_test.cc)
-swarmproof_test(mission_tree_file_test mission/tree_file_test.cc)
-swarmproof_test(mission_proof_json_test mission/proof_json_test.cc)
+# swarmproof_test(<name> SRCS <file>... DEPS <component>... [DOMAINS <n>]
+#                 [PROPERTIES <ctest properties>...])
+# A GoogleTest binary, one ctest entry per test case. DOMAINS gives it a block
+# of n DDS domain ids (tests/support/test_domain.h).
+function(swarmproof_test name)
+  cmake_parse_arguments(T "" "DOMAINS" "SRCS;DEPS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${T_SRCS})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  foreach(dep IN LISTS T_DEPS)
+    target_link_libraries(${name} PRIVATE swarmproof_${dep})
+  endforeach()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${SWARMPROOF_SOURCE_ROOT}
+                                             ${SWARMPROOF_SOURCE_ROOT}/lib)
+  if(T_DOMAINS)
+    swarmproof_allocate_domains(base ${T_DOMAINS})
+    target_compile_definitions(${name} PRIVATE SWARMPROOF_TEST_DOMAIN_BASE=${base}
+                                               SWARMPROOF_TEST_DOMAIN_COUNT=${T_DOMAINS})
+  endif()
+  if(T_PROPERTIES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${T_PROPERTIES})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
 
-# The operator's CLI, end to end, with the real binary.
-add_test(NAME swarmctl_cli_test
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarmctl_cli_test.sh $<TARGET_FILE:swarmctl>
-                 ${CMAKE_SOURCE_DIR}/missions)
-swarmproof_test(sync_sync_engine_test sync/sync_engine_test.cc)
-swarmproof_test(robot_mission_state_test robot/mission_state_test.cc)
-swarmproof_test(mission_announcement_test mission/announcement_test.cc)
+# ---- lib/, unit by unit
+swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util)
+swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto)
+swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle)
+swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle)
+swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission)
+swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS mission)
+swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission)
+swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission)
+swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission)
+swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world)
+swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world)
+swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world)
+swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world)
+swarmproof_test(world_world_test SRCS world/world_test.cc DEPS world)
+swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world)
+swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync)
+swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync adversary)
+swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync)
+swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot)
+swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim)
+swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim)
+swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit)
+target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${SWARMPROOF_SOURCE_ROOT}/missions")
+swarmproof_test(audit_alphabet_test SRCS audit/alphabet_test.cc DEPS audit)
+swarmproof_test(audit_token_mission_sim_test SRCS audit/token_mission_sim_test.cc DEPS audit sim)
 
-# The daemon's DDS layer: the codec in memory, and real DDS on loopback (each
-# test on its own domain id in 100..140, so they run in parallel).
-swarmproof_test(dds_codec_test daemon/dds_codec_test.cc)
-target_link_libraries(dds_codec_test PRIVATE swarmproof_dds)
-add_executable(dds_loopback_peer daemon/dds_loopback_peer.cc)
+# The layering rules themselves (cmake/swarmproof.cmake): the real tree
+# passes, and each kind of wrong arrow planted in a copy is refused.
+add_test(NAME layering_check_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py
+                 ${SWARMPROOF_SOURCE_ROOT}/tools/check-layering.py ${PROJECT_BINARY_DIR}/components.json
+                 ${SWARMPROOF_SOURCE_ROOT})
+
+# ---- platform/: the codec in memory, and real DDS on loopback
+swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
+add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
 target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)
-swarmproof_test(dds_loopback_test daemon/dds_loopback_test.cc)
-target_link_libraries(dds_loopback_test PRIVATE swarmproof_dds)
+swarmproof_test(dds_loopback_test SRCS platform/dds/loopback_test.cc DEPS dds DOMAINS 9)
 target_compile_definitions(dds_loopback_test PRIVATE SWARMPROOF_DDS_LOOPBACK_PEER="$<TARGET_FILE:dds_loopback_peer>")
 add_dependencies(dds_loopback_test dds_loopback_peer)
-swarmproof_test(world_rng_test world/rng_test.cc)
-swarmproof_test(world_fixed_vector_test world/fixed_vector_test.cc)
-swarmproof_test(world_arena_test world/arena_test.cc)
-swarmproof_test(world_kinematics_test world/kinematics_test.cc)
-swarmproof_test(world_world_config_test world/world_config_test.cc)
-swarmproof_test(world_world_test world/world_test.cc)
-swarmproof_test(world_world_snapshot_test world/world_snapshot_test.cc)
 
-# Multi-process swarm tests: real swarmd processes over real DDS on loopback.
-# One ctest entry per test case, each on its own DDS domain ids, so they run
-# in parallel.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(swarm_cases
-  five_daemons_reach_n_through_proofs_alone
-  daemons_beyond_range_never_exchange_anything
-  sigkill_and_restart_keeps_every_operation
-  corrupt_state_file_is_reported_and_rebuilt_from_peers
-  unsigned_or_wrongly_signed_push_changes_nothing)
-set(swarm_domain 150)
-foreach(case IN LISTS swarm_cases)
+# ---- The test-only tampered daemon (swarmd with lib/adversary inside) and
+# the samples its malformed mode writes, against the codec.
+add_subdirectory(tampered-robot)
+swarmproof_test(adversary_malformed_samples_test SRCS adversary/malformed_samples_test.cc DEPS malformed_samples)
+
+# ---- The operator's CLI, end to end, with the real binary.
+add_test(NAME swarmctl_cli_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarmctl_cli_test.sh $<TARGET_FILE:swarmctl>
+                 ${SWARMPROOF_SOURCE_ROOT}/missions)
+
+# ---- Multi-process swarm tests: real swarmd processes over real DDS on
+# loopback, one ctest entry per test case, each on its own domain ids.
+foreach(case IN ITEMS
+    five_daemons_reach_n_through_proofs_alone
+    daemons_beyond_range_never_exchange_anything
+    sigkill_and_restart_keeps_every_operation
+    corrupt_state_file_is_reported_and_rebuilt_from_peers
+    unsigned_or_wrongly_signed_push_changes_nothing)
+  swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/swarm_test.py
-                   $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions ${swarm_domain} SwarmTest.test_${case})
+                   $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain} SwarmTest.test_${case})
   set_tests_properties(swarm_${case} PROPERTIES TIMEOUT 180)
-  math(EXPR swarm_domain "${swarm_domain} + 4")
 endforeach()
-swarmproof_test(sim_swarm_sim_test sim/swarm_sim_test.cc)
 
-# The main job end to end: swarmctl run with real swarmd and sim-bridge
-# processes over DDS.
-add_test(NAME swarm_run_foraging4
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
-                 $<TARGET_FILE_DIR:swarmctl> ${CMAKE_SOURCE_DIR}/missions 175 foraging4)
-add_test(NAME swarm_run_maze16
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
-                 $<TARGET_FILE_DIR:swarmctl> ${CMAKE_SOURCE_DIR}/missions 176 maze16)
-set_tests_properties(swarm_run_foraging4 swarm_run_maze16 PROPERTIES TIMEOUT 500)
-
-# The sim-bridge (sim-bridge/): its pure parts in memory, then the real
-# binary over DDS on loopback, each process test on its own domain id in
-# 211..220 so that they run in parallel.
-swarmproof_test(sim_bridge_tracker_line_test sim-bridge/tracker_line_test.cc)
-target_link_libraries(sim_bridge_tracker_line_test PRIVATE swarmproof_bridge)
-swarmproof_test(sim_bridge_world_driver_test sim-bridge/world_driver_test.cc)
-target_link_libraries(sim_bridge_world_driver_test PRIVATE swarmproof_bridge)
-add_executable(sim_bridge_process_test sim-bridge/bridge_process_test.cc)
-target_link_libraries(sim_bridge_process_test PRIVATE swarmproof_bridge GTest::gtest GTest::gtest_main)
-target_include_directories(sim_bridge_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(sim_bridge_process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
-target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
-add_dependencies(sim_bridge_process_test sim-bridge)
-# tools/replay-trace.py into `sim-bridge --tracker` (domain 216).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME sim_bridge_replay_trace_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/replay_trace_test.py
-                 $<TARGET_FILE_DIR:sim-bridge> ${CMAKE_SOURCE_DIR}/tools 216)
-set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)
-swarmproof_test(robot_controller_test robot/controller_test.cc)
-add_test(NAME sim_bridge_tracker_mission_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/tracker_mission_test.py
-                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/missions
-                 ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl 217)
-set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
-swarmproof_test(sync_link_faults_test sync/link_faults_test.cc)
-# Tampered robots (lib/adversary) against honest ones.
-swarmproof_test(adversary_adversary_test adversary/adversary_test.cc)
-# The captured-robot attacker (lib/audit) and token missions in the swarm.
-swarmproof_test(audit_exhaustive_search_test audit/exhaustive_search_test.cc)
-target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${CMAKE_SOURCE_DIR}/missions")
-swarmproof_test(audit_alphabet_test audit/alphabet_test.cc)
-swarmproof_test(audit_token_mission_sim_test audit/token_mission_sim_test.cc)
-# tools/agreement.py's statistics against hand-worked values (no DDS).
-add_test(NAME agreement_stats_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py ${CMAKE_SOURCE_DIR}/tools)
-# tools/plot-figures.py on a quick real `swarmctl experiment` (skips without
-# Debian's matplotlib).
-add_test(NAME plot_figures_test
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
-                 ${CMAKE_SOURCE_DIR}/tools/plot-figures.py ${CMAKE_SOURCE_DIR}/missions/maze.json)
-set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
-# A lossy LAN: three hosts as network namespaces on a bridge, 20% of UDP
-# dropped by nftables, DDS multicast over each host's veth (domains 200..202).
-# Needs root; skipped (exit 77) where namespaces cannot be made.
-add_test(NAME lossy_lan_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/lossy_lan_test.py
-                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions 200)
-set_tests_properties(lossy_lan_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150)
-# The samples `swarmd --adversary malformed` writes, against the codec.
-swarmproof_test(adversary_malformed_samples_test adversary/malformed_samples_test.cc
-                ${CMAKE_SOURCE_DIR}/daemon/swarmd/malformed_samples.cc)
-target_link_libraries(adversary_malformed_samples_test PRIVATE swarmproof_dds)
-target_compile_options(adversary_malformed_samples_test PRIVATE "SHELL:-iquote ${CMAKE_SOURCE_DIR}/daemon")
-# Tampered swarmd processes among honest ones over DDS (domains 180..189).
-set(adversary_domain 180)
+# Tampered swarmd processes among honest ones over DDS.
 foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)
+  swarmproof_allocate_domains(domain 1)
   add_test(NAME adversary_swarm_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/adversary_test.py
-                   $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions ${adversary_domain}
+                   $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain}
                    AdversaryTest.test_honest_daemons_${case})
   set_tests_properties(adversary_swarm_${case} PROPERTIES TIMEOUT 120)
-  math(EXPR adversary_domain "${adversary_domain} + 1")
 endforeach()
 
-# Crashes (DDS domains 190..199): the sim-bridge's checkpoint in memory and
-# through the real binary killed and resumed, then random SIGKILLs of swarmd
-# processes and of the bridge during a mission.
-swarmproof_test(sim_bridge_checkpoint_test sim-bridge/checkpoint_test.cc)
-target_link_libraries(sim_bridge_checkpoint_test PRIVATE swarmproof_bridge)
-add_executable(sim_bridge_checkpoint_process_test sim-bridge/checkpoint_process_test.cc)
-target_link_libraries(sim_bridge_checkpoint_process_test PRIVATE swarmproof_bridge GTest::gtest GTest::gtest_main)
-target_include_directories(sim_bridge_checkpoint_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
+# processes over DDS.
+foreach(job IN ITEMS foraging4 maze16)
+  swarmproof_allocate_domains(domain 1)
+  add_test(NAME swarm_run_${job}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
+                   $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain} ${job})
+  set_tests_properties(swarm_run_${job} PROPERTIES TIMEOUT 500)
+endforeach()
+
+# ---- sim-bridge/: its pure parts in memory, then the real binary over DDS.
+swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
+swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc DEPS bridge sim)
+swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge)
+swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge DOMAINS 6
+                PROPERTIES TIMEOUT 120)
+target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
+add_dependencies(sim_bridge_process_test sim-bridge)
+swarmproof_test(sim_bridge_checkpoint_process_test SRCS sim-bridge/checkpoint_process_test.cc DEPS bridge DOMAINS 3
+                PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_checkpoint_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
 add_dependencies(sim_bridge_checkpoint_process_test sim-bridge)
-gtest_discover_tests(sim_bridge_checkpoint_process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# tools/replay-trace.py into `sim-bridge --tracker`.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME sim_bridge_replay_trace_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/replay_trace_test.py
+                 $<TARGET_FILE_DIR:sim-bridge> ${SWARMPROOF_SOURCE_ROOT}/tools ${domain})
+set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)
+swarmproof_allocate_domains(domain 1)
+add_test(NAME sim_bridge_tracker_mission_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/tracker_mission_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/tools ${SWARMPROOF_SOURCE_ROOT}/missions
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl ${domain})
+set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
+
+# ---- Crashes: random SIGKILLs of swarmd processes and of the bridge during
+# a mission.
+swarmproof_allocate_domains(domain 1)
 add_test(NAME swarm_crash_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/crash_test.py
-                 $<TARGET_FILE_DIR:swarmd> ${CMAKE_SOURCE_DIR}/missions 190)
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(swarm_crash_test PROPERTIES TIMEOUT 150)
+
+# ---- A lossy LAN: three hosts as network namespaces on a bridge, 20% of UDP
+# dropped by nftables, DDS multicast over each host's veth (three domains).
+# Needs root; skipped (exit 77) where namespaces cannot be made.
+swarmproof_allocate_domains(domain 3)
+add_test(NAME lossy_lan_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/lossy_lan_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(lossy_lan_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150)
+
+# ---- tools/: the statistics of tools/agreement.py against hand-worked
+# values, and tools/plot-figures.py on a quick real `swarmctl experiment`
+# (skips without Debian's matplotlib).
+add_test(NAME agreement_stats_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py
+                 ${SWARMPROOF_SOURCE_ROOT}/tools)
+add_test(NAME plot_figures_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
+                 ${SWARMPROOF_SOURCE_ROOT}/tools/plot-figures.py ${SWARMPROOF_SOURCE_ROOT}/missions/maze.json)
+set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

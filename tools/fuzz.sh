@@ -67,8 +67,8 @@ declare -A covered=(
   [announcement_file]="lib/mission/announcement.cc"
   [mission]="lib/mission/mission.cc"
   [tracker_line]="sim-bridge/tracker_line.cc"
-  [codec_sample]="daemon/dds/codec.cc"
-  [codec_cdr]="daemon/dds/codec.cc"
+  [codec_sample]="platform/dds/codec.cc"
+  [codec_cdr]="platform/dds/codec.cc"
 )
 if [ "$mode" = coverage ]; then
   cov=build-fuzz-cov

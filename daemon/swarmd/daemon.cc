@@ -1,4 +1,4 @@
-#include "swarmd/daemon.h"
+#include "daemon/swarmd/daemon.h"
 
 #include <spdlog/spdlog.h>
 
@@ -33,12 +33,7 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
                  std::to_string(options.robot.sync.comm_range_m) + " m: robots in range could miss each other"};
   }
   if (auto s = CheckLinkFaultConfig(options.link_faults); !s.ok()) return Error{"injected link faults: " + s.error()};
-  if (!options.adversary.empty()) {
-    if (options.adversary != "malformed" && !ParseAdversaryMode(options.adversary)) {
-      return Error{"--adversary: unknown mode \"" + options.adversary + "\""};
-    }
-    options.robot = Adversary::TamperedRobotConfig(std::move(options.robot));  // it never performs
-  }
+  if (options.tampering) options.robot = options.tampering->Configure(std::move(options.robot));
   auto domain = dds::Domain::Create(options.domain, options.network);
   if (!domain.ok()) return Error{"DDS domain " + std::to_string(options.domain) + ": " + domain.error()};
   auto store = StateStore::Open(options.state_dir);
@@ -95,13 +90,6 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
 #undef SWARMD_TRY
   if (options_.link_faults.any()) link_faults_.emplace(options_.link_faults);
-  if (!options_.adversary.empty()) {
-    AdversaryConfig ac;
-    // malformed: valid high claims, so that peers listen, beside its samples.
-    ac.mode = ParseAdversaryMode(options_.adversary).value_or(AdversaryMode::kHighClaim);
-    ac.seed = options_.robot.seed * 1000003 + options_.id;
-    adversary_.emplace(ac);
-  }
   Restore();
   return OkStatus();
 }
@@ -149,11 +137,7 @@ void Daemon::Stop() {
 int Daemon::Run() {
   spdlog::info("swarmd robot {} on DDS domain {} ({}), at ({:.2f}, {:.2f}), C_range {} m", options_.id, options_.domain,
                options_.network.interface, position_.x, position_.y, options_.robot.sync.comm_range_m);
-  if (adversary_) {
-    spdlog::warn("TAMPERED ROBOT (testing only): adversary mode {}: it claims every operation, attacks its peers and "
-                 "never performs an operation",
-                 options_.adversary);
-  }
+  if (options_.tampering) spdlog::warn("TAMPERED ROBOT (testing only): {}", options_.tampering->Describe());
   uint64_t next_tick = 0;
   while (!stop_) {
     const uint64_t now = NowMs();
@@ -175,11 +159,7 @@ int Daemon::Run() {
                  c.released > 0 ? static_cast<double>(c.total_delay_ms) / static_cast<double>(c.released) : 0.0,
                  c.max_delay_ms, link_faults_->queued());
   }
-  if (adversary_) {
-    const AdversaryCounters& c = adversary_->counters();
-    spdlog::warn("TAMPERED ROBOT ({}): {} queries received, {} forged, {} replayed, {} flood messages sent",
-                 options_.adversary, c.queries_received, c.forged_sent, c.replayed_sent, c.flood_sent);
-  }
+  if (options_.tampering) spdlog::warn("TAMPERED ROBOT: {}", options_.tampering->Summary());
   spdlog::info("stopping");
   return 0;
 }
@@ -314,7 +294,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
   in.now_ms = bridge_clock_ ? bridge_now_ms_ : wall_ms;
   RobotOutput out;
-  if (adversary_) adversary_->Step(robot_, in, &out);
+  if (options_.tampering) options_.tampering->Step(robot_, in, &out);
   else robot_.Step(in, &out);
   if (perception != nullptr) AnswerPerception(*perception, out);
   if (!robot_.has_mission()) {
@@ -329,7 +309,9 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
   LogEvents(out);
   Publish(out);
-  if (options_.adversary == "malformed") WriteMalformed(wall_ms);
+  if (options_.tampering) {
+    options_.tampering->AfterPublish({&*beacon_writer_, &*query_writer_, &*reply_writer_}, robot_, position_, wall_ms);
+  }
   if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
 }
 
@@ -396,22 +378,6 @@ void Daemon::WritePeer(const PeerMessage& m) {
   else if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::EncodeAndWrite(*query_writer_, *q);
   else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::EncodeAndWrite(*reply_writer_, *r);
   if (!s.ok()) spdlog::warn("cannot send: {}", s.error());
-}
-
-void Daemon::WriteMalformed(uint64_t wall_ms) {
-  if (last_malformed_ms_ != 0 && wall_ms - last_malformed_ms_ < 500) return;
-  last_malformed_ms_ = wall_ms;
-  malformed_.emplace(options_.id, robot_.state().tree().root(), robot_.state().size(), position_);
-  size_t written = 0;
-  for (const MalformedSample& m : malformed_->samples()) {
-    Status s = OkStatus();
-    if (const auto* b = std::get_if<swarmproof_wire_Beacon>(&m.sample)) s = beacon_writer_->Write(*b);
-    else if (const auto* q = std::get_if<swarmproof_wire_ProofQuery>(&m.sample)) s = query_writer_->Write(*q);
-    else if (const auto* r = std::get_if<swarmproof_wire_ProofReply>(&m.sample)) s = reply_writer_->Write(*r);
-    if (s.ok()) ++written;
-    else spdlog::debug("malformed sample not written ({}): {}", m.what, s.error());
-  }
-  spdlog::debug("wrote {} of {} malformed samples", written, malformed_->samples().size());
 }
 
 void Daemon::PublishStatus() {

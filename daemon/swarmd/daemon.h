@@ -34,12 +34,11 @@
 #include <string>
 
 #include "crypto/ed25519.h"
-#include "daemon/dds/codec.h"
-#include "daemon/dds/dds.h"
-#include "adversary/adversary.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
 #include "robot/robot.h"
-#include "swarmd/malformed_samples.h"
-#include "swarmd/state_store.h"
+#include "daemon/swarmd/state_store.h"
+#include "daemon/swarmd/tampering.h"
 #include "sync/cells.h"
 #include "sync/link_faults.h"
 
@@ -57,10 +56,9 @@ struct DaemonOptions {
   uint64_t status_ms = 500;
   RobotConfig robot;
   LinkFaultConfig link_faults;  // testing: injected into outgoing peer messages
-  // Testing: empty for an honest robot; else a tampered one, in an
-  // AdversaryMode (lib/adversary) or "malformed" (high-claim, plus samples the
-  // codec must refuse, written straight to DDS: swarmd/malformed_samples.h).
-  std::string adversary;
+  // Testing: null for an honest robot (always, in swarmd); else the tampered
+  // robot's behaviour (daemon/swarmd/tampering.h).
+  std::shared_ptr<Tampering> tampering;
 };
 
 class Daemon {
@@ -82,7 +80,6 @@ class Daemon {
   void Publish(const RobotOutput& out);
   void WritePeer(const PeerMessage& m);
   void ReleaseDelayed();
-  void WriteMalformed(uint64_t wall_ms);
   void LogEvents(const RobotOutput& out);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
@@ -108,9 +105,6 @@ class Daemon {
   static constexpr uint32_t kBridgeRestartPerceptions = 3;
   uint64_t finished_ms_ = 0;
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
-  std::optional<Adversary> adversary_;     // set when options_.adversary is not empty
-  std::optional<MalformedSamples> malformed_;
-  uint64_t last_malformed_ms_ = 0;
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;

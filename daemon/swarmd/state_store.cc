@@ -1,4 +1,4 @@
-#include "swarmd/state_store.h"
+#include "daemon/swarmd/state_store.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "common/file_io.h"
+#include "platform/file_io.h"
 
 namespace swarmproof {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "mission/announcement.h"
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 #include "util/result.h"
 
 namespace swarmproof {

@@ -55,7 +55,7 @@
 #include <vector>
 
 #include "robot/robot.h"
-#include "world/rng.h"
+#include "util/rng.h"
 
 namespace swarmproof {
 

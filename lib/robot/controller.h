@@ -36,7 +36,7 @@
 
 #include "mission/mission.h"
 #include "world/kinematics.h"
-#include "world/rng.h"
+#include "util/rng.h"
 #include "world/world.h"
 
 namespace swarmproof {

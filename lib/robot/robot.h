@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "robot/controller.h"
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 #include "sync/sync_engine.h"
 
 namespace swarmproof {

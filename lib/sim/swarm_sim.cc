@@ -5,7 +5,7 @@
 
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
-#include "sim/world_actions.h"
+#include "robot/world_actions.h"
 
 namespace swarmproof {
 namespace {

@@ -1,7 +1,7 @@
 // Cells: how the arena is cut up so that DDS partitions approximate the
 // communication range. A robot publishes in its own cell's partition and
 // subscribes to the 3x3 block around it (the partition names are in
-// daemon/dds/topics.h); with cells no smaller than C_range, every robot within
+// platform/dds/topics.h); with cells no smaller than C_range, every robot within
 // C_range is in that block. The exact distance check in SyncEngine then drops
 // what the block lets through from farther away.
 #ifndef SWARMPROOF_SYNC_CELLS_H_

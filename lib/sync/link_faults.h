@@ -32,7 +32,7 @@
 
 #include "sync/messages.h"
 #include "util/result.h"
-#include "world/rng.h"
+#include "util/rng.h"
 
 namespace swarmproof {
 

@@ -34,7 +34,7 @@
 #include <string_view>
 #include <vector>
 
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 #include "sync/messages.h"
 
 namespace swarmproof {

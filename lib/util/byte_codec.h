@@ -1,6 +1,6 @@
 // ByteWriter / ByteReader: the little-endian fields of the binary snapshot
-// formats (world/world_snapshot.h, the sim-bridge's checkpoint), and their
-// SHA-256 trailer.
+// formats (world/world_snapshot.h, the sim-bridge's checkpoint). Their SHA-256
+// trailer is crypto/checksum.h's: util/ depends on nothing else in lib/.
 //
 // Doubles travel as their IEEE 754 bit patterns, so a value read back is the
 // value written, bit for bit (NaNs and signed zeros included): a text format
@@ -24,11 +24,7 @@
 #include <string_view>
 #include <vector>
 
-#include "crypto/hasher.h"
-
 namespace swarmproof {
-
-inline constexpr size_t kByteCodecChecksumSize = 32;  // SHA-256
 
 class ByteWriter {
  public:
@@ -55,28 +51,12 @@ class ByteWriter {
   }
 
   size_t size() const { return out_.size(); }
-  // Appends the SHA-256 of everything written so far and returns the bytes.
-  std::vector<uint8_t> FinishWithChecksum() && {
-    const size_t n = out_.size();
-    out_.resize(n + kByteCodecChecksumSize);
-    Hasher sha(HashAlgorithm::kSha256);
-    sha.Hash({std::span<const uint8_t>(out_.data(), n)}, out_.data() + n);
-    return std::move(out_);
-  }
+  // The bytes written so far.
+  std::vector<uint8_t> Finish() && { return std::move(out_); }
 
  private:
   std::vector<uint8_t> out_;
 };
-
-// Whether `bytes` ends with the SHA-256 of what comes before it.
-inline bool HasValidChecksum(std::span<const uint8_t> bytes) {
-  if (bytes.size() < kByteCodecChecksumSize) return false;
-  const size_t n = bytes.size() - kByteCodecChecksumSize;
-  uint8_t sum[kByteCodecChecksumSize];
-  Hasher sha(HashAlgorithm::kSha256);
-  sha.Hash({bytes.first(n)}, sum);
-  return std::memcmp(sum, bytes.data() + n, kByteCodecChecksumSize) == 0;
-}
 
 class ByteReader {
  public:

@@ -50,7 +50,7 @@
 #include "world/arena.h"
 #include "world/fixed_vector.h"
 #include "world/kinematics.h"
-#include "world/rng.h"
+#include "util/rng.h"
 #include "world/world_config.h"
 
 namespace swarmproof::world {

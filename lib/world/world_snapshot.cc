@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "crypto/checksum.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::world {
@@ -148,16 +149,16 @@ std::vector<uint8_t> EncodeWorldSnapshot(const World& w) {
   }
   WriteEvents(w.takes(), out);
   WriteEvents(w.deliveries(), out);
-  return std::move(out).FinishWithChecksum();
+  return AppendChecksum(std::move(out).Finish());
 }
 
 Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
-  if (bytes.size() < sizeof kMagic + 4 + kByteCodecChecksumSize ||
+  if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     return Error{"not a world snapshot (bad magic or too short)"};
   }
   if (!HasValidChecksum(bytes)) return Error{"world snapshot checksum does not match: truncated or corrupt"};
-  ByteReader in(bytes.first(bytes.size() - kByteCodecChecksumSize));
+  ByteReader in(bytes.first(bytes.size() - kChecksumSize));
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
     return Error{"world snapshot format version " + std::to_string(v) + " is not supported (this build reads " +

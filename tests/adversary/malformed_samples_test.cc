@@ -1,10 +1,10 @@
-#include "swarmd/malformed_samples.h"
+#include "tests/tampered-robot/malformed_samples.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "daemon/dds/codec.h"
+#include "platform/dds/codec.h"
 
 namespace swarmproof {
 namespace {

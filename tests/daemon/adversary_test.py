@@ -1,9 +1,9 @@
-"""Tampered swarmd processes among honest ones, over real Cyclone DDS on
+"""Tampered daemons (the test-only swarmd-tampered) among honest swarmd processes, over real Cyclone DDS on
 loopback: the honest daemons still reach i = n through proofs, hold only the
 mission's true evidence (checked against the mission file's plaintext, not
 against anything a robot computed), and no daemon crashes.
 
-Usage: adversary_test.py BIN_DIR MISSIONS_DIR BASE_DOMAIN   (domains 180..189)
+Usage: adversary_test.py BIN_DIR MISSIONS_DIR BASE_DOMAIN   (each test case on BASE_DOMAIN + its rank)
 """
 import hashlib
 import json
@@ -73,8 +73,10 @@ class AdversaryTest(unittest.TestCase):
         first honest robot. Returns the final status."""
         robots = list(tampered) + list(honest)
         for k, r in enumerate(robots):
-            extra = ["--adversary", tampered[r]] if r in tampered else []
-            self.swarm.start(r, 0.15 + 0.1 * k, 0.3, extra=extra)
+            if r in tampered:
+                self.swarm.start(r, 0.15 + 0.1 * k, 0.3, extra=["--adversary", tampered[r]], program="swarmd-tampered")
+            else:
+                self.swarm.start(r, 0.15 + 0.1 * k, 0.3)
         self.assertEqual(self.swarm.push(self.tree).returncode, 0)
         self.swarm.wait_until(lambda s: all(r in s and s[r]["root"] == self.root for r in robots),
                               what="every robot holds the mission")

@@ -37,9 +37,9 @@ class Swarm:
         self.swarmctl(["mission", "encode", os.path.join(self.missions_dir, mission), "-o", tree])
         return tree
 
-    def start(self, robot, x, y, comm_range=1.0, extra=()):
+    def start(self, robot, x, y, comm_range=1.0, extra=(), program="swarmd"):
         state = self.path("state-%d" % robot)
-        args = [os.path.join(self.bin_dir, "swarmd"), "--id", str(robot), "--domain", str(self.domain),
+        args = [os.path.join(self.bin_dir, program), "--id", str(robot), "--domain", str(self.domain),
                 "--operator-key", self.path("operator.pub"), "--state-dir", state,
                 "--position", "%g,%g" % (x, y), "--comm-range", str(comm_range), "--log-level", "debug"]
         args += list(extra)

@@ -19,7 +19,7 @@ N = len(MAZE_READINGS)
 
 
 class SwarmTest(unittest.TestCase):
-    domain_offset = 0
+    domain_offset = -1
 
     def setUp(self):
         SwarmTest.domain_offset += 1

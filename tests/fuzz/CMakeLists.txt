@@ -35,41 +35,25 @@ find_package(OpenSSL 3 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CycloneDDS 0.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-idlc_generate(TARGET fuzz_idl FILES ${SWARMPROOF_SOURCE_DIR}/idl/swarmproof.idl)
-get_target_property(fuzz_idl_sources fuzz_idl INTERFACE_SOURCES)
+# The project's own component targets, under the sanitizers: only those the
+# harnesses link are built (EXCLUDE_FROM_ALL), from the same declarations as
+# the main build, so this build never lists lib's sources again.
+set(SWARMPROOF_SOURCE_ROOT ${SWARMPROOF_SOURCE_DIR})
+include(${SWARMPROOF_SOURCE_ROOT}/cmake/swarmproof.cmake)
+add_subdirectory(${SWARMPROOF_SOURCE_ROOT}/lib lib EXCLUDE_FROM_ALL)
+add_subdirectory(${SWARMPROOF_SOURCE_ROOT}/platform platform EXCLUDE_FROM_ALL)
+add_subdirectory(${SWARMPROOF_SOURCE_ROOT}/sim-bridge sim-bridge EXCLUDE_FROM_ALL)
 
-# What the harnesses reach, and nothing else: the hashing, tree, proof,
-# mission, tree-file, proof-JSON, state-file and announcement code of the
-# core, the DDS codec with the generated wire types, and the tracker lines.
-set(lib ${SWARMPROOF_SOURCE_DIR}/lib)
-add_library(fuzz_code STATIC
-  ${lib}/crypto/digest.cc
-  ${lib}/crypto/hasher.cc
-  ${lib}/crypto/ed25519.cc
-  ${lib}/merkle/tree_hasher.cc
-  ${lib}/merkle/merkle_tree.cc
-  ${lib}/merkle/inclusion_proof.cc
-  ${lib}/mission/operation.cc
-  ${lib}/mission/mission.cc
-  ${lib}/mission/mission_token.cc
-  ${lib}/mission/mission_tree.cc
-  ${lib}/mission/tree_file.cc
-  ${lib}/mission/proof_json.cc
-  ${lib}/mission/announcement.cc
-  ${lib}/robot/mission_state.cc
-  ${lib}/util/page_allocator.cc
-  ${SWARMPROOF_SOURCE_DIR}/daemon/dds/codec.cc
-  ${SWARMPROOF_SOURCE_DIR}/sim-bridge/tracker_line.cc
-  ${fuzz_idl_sources}
-  wire_sample.cc
-)
-add_dependencies(fuzz_code fuzz_idl_generate)
-target_include_directories(fuzz_code PUBLIC ${lib} ${SWARMPROOF_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(fuzz_code SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(fuzz_code PUBLIC OpenSSL::Crypto CycloneDDS::ddsc Eigen3::Eigen nlohmann_json::nlohmann_json
-                                       Threads::Threads)
+# What the harnesses reach: the hashing, tree, proof, mission, tree-file,
+# proof-JSON, state-file and announcement code of the core, the DDS codec
+# with the generated wire types, and the tracker lines.
+add_library(fuzz_code STATIC wire_sample.cc)
+target_include_directories(fuzz_code PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fuzz_code PUBLIC swarmproof_mission swarmproof_sync swarmproof_dds swarmproof_bridge)
 
 set(SWARMPROOF_FUZZ_TARGETS
   inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr)

@@ -15,11 +15,11 @@
 
 #include <dds/ddsi/ddsi_cdrstream.h>
 
-#include "daemon/dds/codec.h"
+#include "platform/dds/codec.h"
 #include "fixtures.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 #include "wire_sample.h"
 
 namespace swarmproof::fuzz {

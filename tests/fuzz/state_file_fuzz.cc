@@ -14,7 +14,7 @@
 #include "checksum.h"
 #include "fixtures.h"
 #include "fuzz_check.h"
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 
 namespace swarmproof::fuzz {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <dds/ddsi/ddsi_cdrstream.h>
 
-#include "daemon/dds/codec.h"
+#include "platform/dds/codec.h"
 #include "fuzz_check.h"
 
 namespace swarmproof::fuzz {

@@ -36,7 +36,7 @@
 namespace swarmproof::fuzz {
 
 // The topic types in idl/swarmproof.idl, each with its descriptor and the
-// codec's check of a sample of it: Decode (daemon/dds/codec.h) either refuses
+// codec's check of a sample of it: Decode (platform/dds/codec.h) either refuses
 // with one line, or gives a message that encodes again, whose encoding
 // decodes, and whose encoding serialises to the same CDR bytes as the
 // sample did; a sample the caller knows to be garbled (must_refuse) must be

@@ -2,7 +2,7 @@
 // process playing the robots (no swarmd): lockstep ticks, a robot that stops
 // answering and comes back, sequential lockstep, real time, clean stops on
 // signals, the record file, and tracker mode fed over UDP. Each test has its
-// own DDS domain id (211..220) so that ctest can run them in parallel; every
+// own DDS domain id (tests/support/test_domain.h) so that ctest can run them in parallel; every
 // wait is bounded.
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 
 #include "bridge_test_util.h"
 #include "sim-bridge/udp.h"
+#include "tests/support/test_domain.h"
 
 namespace swarmproof::bridge::testing {
 namespace {
@@ -50,7 +51,7 @@ void ExpectTrajectories(const json& record, size_t robots, size_t points_each) {
 }
 
 TEST(SimBridgeProcessTest, LockstepAdvancesAndASilentRobotStallsItOnlyOnce) {
-  constexpr uint32_t kDomain = 211;
+  constexpr uint32_t kDomain = TestDomain(1);
   constexpr int kTimeoutMs = 500;
   TempDir dir("lockstep");
   RobotPlayers players(kDomain, 2);
@@ -145,7 +146,7 @@ TEST(SimBridgeProcessTest, LockstepAdvancesAndASilentRobotStallsItOnlyOnce) {
 }
 
 TEST(SimBridgeProcessTest, SequentialLockstepSensesRobotTwoAfterRobotOnesAnswer) {
-  constexpr uint32_t kDomain = 212;
+  constexpr uint32_t kDomain = TestDomain(2);
   TempDir dir("sequential");
   RobotPlayers players(kDomain, 2);
   BridgeProcess bridge({"--domain", std::to_string(kDomain), "--robots", "2", "--sequential", "--max-ticks", "40",
@@ -186,7 +187,7 @@ TEST(SimBridgeProcessTest, SequentialLockstepSensesRobotTwoAfterRobotOnesAnswer)
 }
 
 TEST(SimBridgeProcessTest, StopsAtOnceOnSigtermWhileWaitingAndWritesTheRecord) {
-  constexpr uint32_t kDomain = 213;
+  constexpr uint32_t kDomain = TestDomain(3);
   TempDir dir("sigterm");
   RobotPlayers players(kDomain, 1);
   BridgeProcess bridge({"--domain", std::to_string(kDomain), "--robots", "1", "--answer-timeout-ms", "60000",
@@ -206,7 +207,7 @@ TEST(SimBridgeProcessTest, StopsAtOnceOnSigtermWhileWaitingAndWritesTheRecord) {
 }
 
 TEST(SimBridgeProcessTest, RealTimeTicksOnTheClockWithTheLatestCommand) {
-  constexpr uint32_t kDomain = 214;
+  constexpr uint32_t kDomain = TestDomain(4);
   TempDir dir("realtime");
   RobotPlayers players(kDomain, 1);
   // x10: a tick every 10 ms. The robot answers ticks [0, 20) only; 300 ms
@@ -270,7 +271,7 @@ std::string PoseLine(int robot, double x, double y, double theta, int t) {
 }
 
 TEST(SimBridgeProcessTest, TrackerModeUsesUdpPosesCountsGarbageAndForwardsCommands) {
-  constexpr uint32_t kDomain = 215;
+  constexpr uint32_t kDomain = TestDomain(5);
   TempDir dir("tracker");
   RobotPlayers players(kDomain, 3);
   auto commands_in = Must(UdpSocket::Bind({"127.0.0.1", kCommandPort}));

@@ -25,8 +25,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "daemon/dds/codec.h"
-#include "daemon/dds/dds.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
 #include "sim-bridge/bridge_topics.h"
 
 extern char** environ;

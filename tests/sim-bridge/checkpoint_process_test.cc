@@ -3,12 +3,13 @@
 // function of the tick and what they sense: the resumed run ends in the very
 // world (trajectories, stops, ticks) of a run that never died. Plus the
 // refusals at start: no checkpoint, a corrupt one, one of another world.
-// DDS domains 191..193.
+// DDS domains: a block of this binary's own (tests/support/test_domain.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "bridge_test_util.h"
+#include "tests/support/test_domain.h"
 
 namespace swarmproof::bridge::testing {
 namespace {
@@ -57,7 +58,7 @@ uint64_t PlayWhile(RobotPlayers& players, BridgeProcess& bridge, Until until) {
 }
 
 TEST(SimBridgeCheckpointTest, KilledAndResumedEndsInTheWorldOfARunThatNeverDied) {
-  constexpr uint32_t kDomain = 191;
+  constexpr uint32_t kDomain = TestDomain(1);
   TempDir dir("checkpoint-resume");
   RobotPlayers players(kDomain, 2);
 
@@ -109,7 +110,7 @@ TEST(SimBridgeCheckpointTest, KilledAndResumedEndsInTheWorldOfARunThatNeverDied)
 }
 
 TEST(SimBridgeCheckpointTest, ResumeRefusesAMissingCorruptOrForeignCheckpointAndOrFreshStartsOver) {
-  constexpr uint32_t kDomain = 192;
+  constexpr uint32_t kDomain = TestDomain(2);
   TempDir dir("checkpoint-refusals");
   auto args = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = {"--domain", std::to_string(kDomain), "--robots", "2", "--tasks", "red@0,0",

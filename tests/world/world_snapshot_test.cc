@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "crypto/hasher.h"
-#include "world/rng.h"
+#include "util/rng.h"
 
 namespace swarmproof::world {
 namespace {

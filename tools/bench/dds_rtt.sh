@@ -19,7 +19,7 @@
 # checks it: 2 x mean x round trips per interval comes to about 1 s.
 #
 # Everything is pinned to loopback: swarmproof through its own
-# configuration (daemon/dds/config.h), ddsperf through CYCLONEDDS_URI with the
+# configuration (platform/dds/config.h), ddsperf through CYCLONEDDS_URI with the
 # same settings. Domain ids are D, D+1 and D+2 (default 201; 200..210 only).
 # Every process is bounded by counts and `timeout`; the script kills only the
 # processes it started.
@@ -73,7 +73,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# The loopback pinning of daemon/dds/config.h, for ddsperf. Domain id "any":
+# The loopback pinning of platform/dds/config.h, for ddsperf. Domain id "any":
 # the id comes from ddsperf's -i.
 cat >"$work/cyclonedds.xml" <<'EOF'
 <CycloneDDS><Domain id="any">

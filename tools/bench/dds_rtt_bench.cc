@@ -8,7 +8,7 @@
 // binary in the prover role. Both build the same mission (from --ops and
 // --seed), so the verifier checks proofs against a tree it holds itself, as a
 // robot does. Everything goes through the daemon's path: Domain pinned to
-// loopback (daemon/dds/config.h), the cell partitions and QoS presets of
+// loopback (platform/dds/config.h), the cell partitions and QoS presets of
 // daemon/swarmd/daemon.cc (writers in "cell.0.0", readers in its 3 x 3
 // neighbourhood, queries Reliable(64), replies Reliable(256)), a WaitSet for
 // wake-up, TakeDecoded / EncodeAndWrite through the codec, MissionState::Prove
@@ -49,11 +49,11 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/dds/codec.h"
-#include "daemon/dds/dds.h"
-#include "daemon/dds/topics.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
+#include "platform/dds/topics.h"
 #include "mission/mission_tree.h"
-#include "robot/mission_state.h"
+#include "sync/mission_state.h"
 #include "sync/messages.h"
 
 extern char** environ;

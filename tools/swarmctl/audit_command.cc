@@ -24,9 +24,9 @@
 #include "audit/alphabet.h"
 #include "audit/exhaustive_search.h"
 #include "audit/input_space.h"
-#include "common/file_io.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
+#include "platform/file_io.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
 #include "world/world_config.h"
 
 namespace swarmproof::swarmctl {

@@ -12,7 +12,7 @@
 
 #include "metrics/communication.h"
 #include "mission/mission_tree.h"
-#include "swarmctl/commands.h"
+#include "tools/swarmctl/commands.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -15,13 +15,13 @@
 #include <sstream>
 #include <thread>
 
-#include "common/file_io.h"
+#include "platform/file_io.h"
 #include "metrics/communication.h"
 #include "sim/swarm_sim.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/experiment_stats.h"
-#include "swarmctl/parallel_runs.h"
-#include "swarmctl/mission_io.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/experiment_stats.h"
+#include "tools/swarmctl/parallel_runs.h"
+#include "tools/swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <memory>
 
-#include "common/keys.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
+#include "platform/keys.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
 namespace {

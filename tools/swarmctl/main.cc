@@ -1,7 +1,7 @@
 // swarmctl: the operator's command-line tool for swarmproof missions.
 #include <CLI/CLI.hpp>
 
-#include "swarmctl/commands.h"
+#include "tools/swarmctl/commands.h"
 
 namespace swarmproof::swarmctl {
 

@@ -5,12 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/file_io.h"
+#include "platform/file_io.h"
 #include "metrics/communication.h"
 #include "mission/proof_json.h"
 #include "mission/tree_file.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -1,9 +1,9 @@
-#include "swarmctl/mission_io.h"
+#include "tools/swarmctl/mission_io.h"
 
 #include <cstring>
 #include <iostream>
 
-#include "common/file_io.h"
+#include "platform/file_io.h"
 #include "mission/tree_file.h"
 
 namespace swarmproof::swarmctl {

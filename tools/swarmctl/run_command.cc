@@ -17,18 +17,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/file_io.h"
-#include "common/keys.h"
-#include "common/process.h"
-#include "daemon/dds/codec.h"
-#include "daemon/dds/dds.h"
+#include "platform/file_io.h"
+#include "platform/keys.h"
+#include "platform/process.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
-#include "swarmctl/run_picture.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
+#include "tools/swarmctl/run_picture.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -1,4 +1,4 @@
-#include "swarmctl/run_picture.h"
+#include "tools/swarmctl/run_picture.h"
 
 #include <cmath>
 #include <cstdio>

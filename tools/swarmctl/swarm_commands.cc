@@ -11,14 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/file_io.h"
-#include "common/keys.h"
-#include "daemon/dds/codec.h"
-#include "daemon/dds/dds.h"
+#include "platform/file_io.h"
+#include "platform/keys.h"
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -10,11 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/file_io.h"
-#include "daemon/dds/codec.h"
+#include "platform/file_io.h"
+#include "platform/dds/codec.h"
 #include "mission/mission_token.h"
-#include "swarmctl/commands.h"
-#include "swarmctl/mission_io.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
 
 namespace swarmproof::swarmctl {
 namespace {

@@ -1,0 +1,128 @@
+#include "daemon/swarmd/command_line.h"
+
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <sstream>
+#include <stdexcept>
+
+#include "platform/keys.h"
+
+namespace swarmproof {
+namespace {
+
+Daemon* g_daemon = nullptr;
+
+void OnSignal(int) {
+  if (g_daemon != nullptr) g_daemon->Stop();
+}
+
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string DaemonDescription() {
+  return "swarmd: one robot of a swarmproof swarm. It holds the robot's copy of the mission tree (hashes only), announces "
+      "how far it has got, and proves completed operations to peers within communication range over DDS.\n"
+      "DDS stays on loopback (127.0.0.1, no multicast) unless --interface says otherwise.";
+}
+
+void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
+  DaemonOptions& o = cl->options;
+  auto& faults = o.link_faults;
+  app.add_option("--id", o.id, "This robot's id")->required();
+  app.add_option("--domain", o.domain, "DDS domain id, 0..232 (all robots of a swarm use the same)")->required();
+  app.add_option("--operator-key", cl->key_path, "The operator's public key (PEM, from `swarmctl keygen`)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--state-dir", o.state_dir, "Directory for the durable state (mission and progress); none: keep nothing");
+  app.add_option("--position", cl->position, "Start position x,y in metres, until poses arrive from the bridge");
+  app.add_option("--actions", cl->actions, "Comma-separated actions this robot can perform")->capture_default_str();
+  app.add_option("--comm-range", o.robot.sync.comm_range_m, "C_range: peers farther than this (m) are not heard")
+      ->capture_default_str();
+  app.add_option("--cell-size", o.cell_size_m, "Side of a DDS partition cell (m), at least --comm-range")
+      ->capture_default_str();
+  app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")->capture_default_str();
+  app.add_option("--tick-ms", o.tick_ms, "Step period when nothing arrives")->capture_default_str();
+  app.add_option("--status-ms", o.status_ms, "RobotStatus period (for `swarmctl status`)")->capture_default_str();
+  app.add_option("--interface", o.network.interface,
+                 "Network interface for DDS (e.g. wlan0 on a real robot); default lo")->capture_default_str();
+  app.add_flag("--multicast", cl->multicast, "Use multicast discovery on --interface (real LANs only)");
+  app.add_option("--peer", cl->peers, "Unicast discovery address (repeat for every robot) instead of multicast");
+  app.add_option("--lease-ms", cl->lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)");
+  app.add_option("--log-level", cl->log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--controller", cl->controller,
+                 "foraging or maze: the robot moves by the paper's FSM on the bridge's perceptions; none: sensor "
+                 "readings complete operations directly")
+      ->check(CLI::IsMember({"none", "foraging", "maze"}))
+      ->capture_default_str();
+  app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")->capture_default_str();
+  // Testing: faults in the robot's own outgoing peer messages (sync/link_faults.h).
+  app.add_option("--inject-delay-ms", faults.mean_delay_ms,
+                 "Testing: hold each outgoing beacon, query and proof for a random delay of this mean, ms "
+                 "(exponential, in order)");
+  cl->delay_max = app.add_option("--inject-delay-max-ms", faults.max_delay_ms,
+                                   "Testing: bound on that delay, ms (default 4 x --inject-delay-ms)");
+  app.add_option("--inject-drop", faults.drop_probability, "Testing: drop each outgoing peer message with this probability");
+  cl->fault_seed = app.add_option("--inject-seed", faults.seed, "Testing: seed of those faults (default from --seed, --id)");
+}
+
+Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
+  DaemonOptions& o = cl.options;
+  auto& faults = o.link_faults;
+  auto logger = spdlog::stderr_color_mt("swarmd");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e [robot " + std::to_string(o.id) + "] %^%l%$ %v");
+  spdlog::set_level(spdlog::level::from_str(cl.log_level));
+  spdlog::flush_on(spdlog::level::trace);
+
+  auto key = ReadPublicKeyPem(cl.key_path);
+  if (!key.ok()) return Error{key.error()};
+  o.operator_key = *key;
+  const auto xy = SplitCommas(cl.position);
+  try {
+    if (xy.size() != 2) throw std::invalid_argument("");
+    o.start_position = {std::stod(xy[0]), std::stod(xy[1])};
+  } catch (const std::exception&) {
+    return Error{"--position must be x,y in metres, got \"" + cl.position + "\""};
+  }
+  o.robot.id = o.id;
+  if (cl.controller == "foraging") o.robot.controller = MissionKind::kForaging;
+  if (cl.controller == "maze") o.robot.controller = MissionKind::kMaze;
+  o.robot.actions = SplitCommas(cl.actions);
+  o.network.multicast = cl.multicast;
+  if (!cl.peers.empty()) o.network.peers = cl.peers;
+  else if (cl.multicast) o.network.peers.clear();
+  if (cl.lease_ms > 0) o.network.lease_ms = cl.lease_ms;
+  if (cl.delay_max->count() == 0) faults.max_delay_ms = 4 * faults.mean_delay_ms;
+  if (cl.fault_seed->count() == 0) faults.seed = (o.robot.seed * 1000003 + o.id) ^ 0x6c696e6b6661756cULL;
+
+  return o;
+}
+
+int RunDaemon(DaemonOptions options) {
+  auto daemon = Daemon::Create(std::move(options));
+  if (!daemon.ok()) {
+    spdlog::critical("{}", daemon.error());
+    return 2;
+  }
+  g_daemon = daemon->get();
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const int rc = (*daemon)->Run();
+  g_daemon = nullptr;
+  return rc;
+}
+
+}  // namespace swarmproof

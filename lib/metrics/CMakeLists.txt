@@ -1,0 +1,1 @@
+swarmproof_component(NAME metrics KIND INTERFACE)

@@ -1,0 +1,3 @@
+swarmproof_component(NAME sim KIND STATIC
+  SRCS swarm_sim.cc
+  DEPS robot adversary sync mission metrics world util)

@@ -1,0 +1,1 @@
+swarmproof_component(NAME util KIND STATIC SRCS page_allocator.cc)

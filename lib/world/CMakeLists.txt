@@ -1,0 +1,4 @@
+swarmproof_component(NAME world KIND STATIC
+  SRCS world_config.cc world.cc world_snapshot.cc
+  DEPS crypto util
+  EXTERNAL Eigen3::Eigen)

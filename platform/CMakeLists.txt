@@ -1,0 +1,7 @@
+# The platform layer: what the shells (daemon/, sim-bridge/, tools/) share of
+# the operating system, below them and above lib/: files, processes, keys on
+# disk, and (dds/) Cyclone DDS.
+swarmproof_component(NAME platform KIND STATIC
+  SRCS file_io.cc keys.cc process.cc
+  DEPS crypto util)
+add_subdirectory(dds)

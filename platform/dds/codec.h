@@ -1,0 +1,221 @@
+// The codec between DDS wire samples (the C structs idlc generates from
+// idl/swarmproof.idl) and the core's messages (lib/sync/messages.h) or the
+// daemon's own plain structs below.
+//
+// Decoding is where untrusted bytes become typed messages, so it refuses,
+// with a one-line reason, every sample that breaks a bound or a size the
+// core relies on: a hash of a length other than 32 or 64, a proof whose
+// hashes differ in length, a path longer than kMaxPathLength, a position that
+// is NaN or infinite, an empty or oversize query, an index outside its tree,
+// a sensor string that is not UTF-8... It reads only what the lengths allow:
+// a sample whose lengths are garbled (a length above its IDL bound, a
+// non-zero length with no buffer) is refused before any buffer is read. It
+// does not verify proofs: that is the core's job, with the tree.
+//
+// Encoding produces samples that borrow the message's bytes (no copy of
+// digests, paths or tree files): an Encoded<Wire> is valid only while the
+// message it came from is alive and unchanged. Encoding checks its output
+// with the decoder's checks, so what it produces always decodes; a message
+// the decoder would refuse is refused at encoding instead.
+#ifndef SWARMPROOF_PLATFORM_DDS_CODEC_H_
+#define SWARMPROOF_PLATFORM_DDS_CODEC_H_
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "crypto/digest.h"
+#include "mission/announcement.h"
+#include "robot/controller.h"
+#include "platform/dds/entities.h"
+#include "platform/dds/topics.h"
+#include "sync/messages.h"
+#include "util/result.h"
+
+namespace swarmproof::dds {
+
+// Bounds from the IDL that the codec enforces.
+inline constexpr size_t kMaxHashLength = 64;           // typedef sequence<octet, 64> Hash
+inline constexpr size_t kMaxSensorLength = 256;        // string<256> sensor
+inline constexpr size_t kMaxTreeFileBytes = 33554560;  // sequence<octet, 33554560> tree
+inline constexpr size_t kSignatureLength = 64;         // Ed25519
+inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
+static_assert(kMaxHashLength == kMaxDigestSize);
+static_assert(sizeof(swarmproof_wire_SensorEvent::sensor) == kMaxSensorLength + 1);
+
+// What a daemon reports about itself (wire type RobotStatus). `root` is empty
+// while the daemon has no mission yet.
+struct StatusReport {
+  RobotId robot = 0;
+  uint64_t mission_version = 0;
+  Digest root;
+  uint64_t index = 0;  // operations [0, index) are done
+  uint64_t size = 0;   // operations in the mission
+  Position position;
+  uint64_t proofs_sent = 0;
+  uint64_t proofs_received = 0;
+  uint64_t proofs_rejected = 0;
+  uint64_t paper_bytes_sent = 0;
+  uint64_t bytes_sent = 0;
+  uint64_t operations_performed = 0;
+  uint64_t messages_received = 0;  // from other robots, before any check
+  uint64_t finished_ms = 0;        // when this robot performed the last operation (0: it did not)
+};
+
+// From the bridge: where robot `robot` is at simulation tick `tick`.
+struct Pose {
+  RobotId robot = 0;
+  uint64_t tick = 0;
+  Position position;
+  double theta = 0;  // heading, rad
+};
+
+// From the bridge: what robot `robot` senses at tick `tick`.
+struct SensorEvent {
+  RobotId robot = 0;
+  uint64_t tick = 0;
+  std::string sensor;  // UTF-8, no NUL, at most kMaxSensorLength bytes
+};
+
+// To the bridge: robot `robot`'s wheel command and action, answering tick
+// `tick` (lib/robot/controller.h's Control).
+struct MotionCommand {
+  RobotId robot = 0;
+  uint64_t tick = 0;
+  double v = 0;      // forward speed, m/s
+  double omega = 0;  // turn rate, rad/s
+  WorldAction action = WorldAction::kNone;
+  std::string colour;  // for kTake; at most kMaxColourLength bytes
+  Position point;      // for kStop
+};
+
+// From the bridge: what robot `robot` senses at tick `tick`.
+struct PerceptionReport {
+  RobotId robot = 0;
+  uint64_t tick = 0;
+  uint64_t time_ms = 0;
+  Sense sense;
+};
+
+// From the bridge: the world's clock and what happened, for `swarmctl run`.
+struct WorldStatusReport {
+  uint64_t tick = 0;
+  uint64_t time_ms = 0;
+  uint32_t robots = 0;
+  uint32_t robots_answering = 0;
+  uint32_t deliveries = 0;
+  uint32_t stopped = 0;
+  bool time_cap_reached = false;
+};
+
+// The operator's signed mission travels as the core's MissionAnnouncement
+// (lib/mission/announcement.h). `signature` is empty for an unsigned
+// announcement (robots refuse it) or kSignatureLength bytes.
+using swarmproof::MissionAnnouncement;
+
+// A wire sample ready for Writer<Wire>::Write, borrowing the bytes of the
+// message it was encoded from. Move-only: a ProofReply's path hashes live in
+// `path_hashes_`, whose heap buffer the sample points to and which a move
+// keeps in place.
+// Storage a Perception sample's sequences point into.
+struct PerceptionStorage {
+  std::vector<swarmproof_wire_SensedObstacle> obstacles;
+  std::vector<swarmproof_wire_SensedTask> tasks;
+};
+
+template <typename Wire>
+class Encoded {
+ public:
+  Encoded(Encoded&&) noexcept = default;
+  Encoded& operator=(Encoded&&) noexcept = default;
+  Encoded(const Encoded&) = delete;
+  Encoded& operator=(const Encoded&) = delete;
+
+  const Wire& sample() const { return sample_; }
+
+ private:
+  Encoded() = default;
+  friend struct EncodeAccess;
+  Wire sample_{};
+  std::vector<swarmproof_wire_Hash> path_hashes_;
+  PerceptionStorage perception_;
+};
+
+// Decoding: a copy of the sample's contents that owns its memory, or why the
+// sample is refused.
+Result<Beacon> Decode(const swarmproof_wire_Beacon& sample);
+Result<ProofQuery> Decode(const swarmproof_wire_ProofQuery& sample);
+Result<ProofReply> Decode(const swarmproof_wire_ProofReply& sample);
+Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& sample);
+Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& sample);
+Result<Pose> Decode(const swarmproof_wire_Pose& sample);
+Result<SensorEvent> Decode(const swarmproof_wire_SensorEvent& sample);
+Result<MotionCommand> Decode(const swarmproof_wire_MotionCommand& sample);
+Result<PerceptionReport> Decode(const swarmproof_wire_Perception& sample);
+Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& sample);
+
+// Encoding. The rvalue overloads are deleted: the sample would borrow from a
+// temporary.
+Result<Encoded<swarmproof_wire_Beacon>> Encode(const Beacon& message);
+Result<Encoded<swarmproof_wire_ProofQuery>> Encode(const ProofQuery& message);
+Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& message);
+Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnouncement& message);
+Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& message);
+Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& message);
+Result<Encoded<swarmproof_wire_SensorEvent>> Encode(const SensorEvent& message);
+Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& message);
+Result<Encoded<swarmproof_wire_Perception>> Encode(const PerceptionReport& message);
+Result<Encoded<swarmproof_wire_WorldStatus>> Encode(const WorldStatusReport& message);
+void Encode(const Beacon&&) = delete;
+void Encode(const ProofQuery&&) = delete;
+void Encode(const ProofReply&&) = delete;
+void Encode(const MissionAnnouncement&&) = delete;
+void Encode(const StatusReport&&) = delete;
+
+// True iff `text` is well-formed UTF-8 (no overlong forms, surrogates or
+// code points above U+10FFFF).
+bool IsValidUtf8(std::string_view text);
+
+// Encodes and writes one message.
+template <typename Wire, typename Message>
+Status EncodeAndWrite(Writer<Wire>& writer, const Message& message) {
+  Result<Encoded<Wire>> encoded = Encode(message);
+  if (!encoded.ok()) return Error{encoded.error()};
+  return writer.Write(encoded->sample());
+}
+
+// What TakeDecoded returns: the samples that decoded, and how many did not,
+// with the last reason.
+template <typename Message>
+struct DecodedBatch {
+  std::vector<Message> messages;
+  size_t refused = 0;
+  std::string last_refusal;
+};
+
+// Takes up to `max` samples (zero-copy) and decodes each.
+// REQUIRES: max >= 1
+template <typename Wire>
+auto TakeDecoded(Reader<Wire>& reader, size_t max)
+    -> Result<DecodedBatch<std::decay_t<decltype(Decode(std::declval<const Wire&>()).value())>>> {
+  using Message = std::decay_t<decltype(Decode(std::declval<const Wire&>()).value())>;
+  DecodedBatch<Message> batch;
+  Result<size_t> taken = reader.TakeEach(max, [&batch](const Wire& sample) {
+    Result<Message> decoded = Decode(sample);
+    if (decoded.ok()) {
+      batch.messages.push_back(std::move(decoded).value());
+    } else {
+      ++batch.refused;
+      batch.last_refusal = decoded.error();
+    }
+  });
+  if (!taken.ok()) return Error{taken.error()};
+  return batch;
+}
+
+}  // namespace swarmproof::dds
+
+#endif  // SWARMPROOF_PLATFORM_DDS_CODEC_H_

@@ -1,0 +1,79 @@
+// NetworkConfig: which network a swarmd's DDS domain may use, and the Cyclone
+// DDS configuration fragment that enforces it.
+//
+// The default is loopback only: interface "lo", no multicast, unicast
+// discovery of the peers on 127.0.0.1. With no configuration at all Cyclone
+// would pick the first multicast-capable non-loopback interface and multicast
+// on it, so every domain this code creates is built from CycloneConfigXml()
+// (see Domain in platform/dds/entities.h), and another interface is used only when
+// the caller sets one here.
+//
+// Running robots on a real WiFi or LAN interface, one swarmd per robot:
+//   - with multicast (simplest, when the network passes it): set
+//       interface = "wlan0" (the name `ip link` shows, or the interface's
+//       address), multicast = true, peers = {}
+//     Discovery then multicasts on that interface only.
+//   - without multicast (many WiFi access points drop or rate-limit it): set
+//       interface = "wlan0", multicast = false,
+//       peers = {"192.168.1.11", "192.168.1.12", ...}
+//     listing every robot's address (a robot may list itself). Each host runs
+//     at most max_participants DDS participants; raise it for more daemons
+//     per host (ports are 7400 + 250 x domain + 10 + 2 x index, so at most
+//     120 fit in one domain's port range).
+//   - lease_ms shortens how long a crashed robot is still believed present
+//     (Cyclone's default lease is 10 s).
+// All robots must use the same domain id.
+//
+// Invariant: CycloneConfigXml() never returns XML built from a string it did
+// not validate; it refuses, with the reason, rather than escape.
+#ifndef SWARMPROOF_PLATFORM_DDS_CONFIG_H_
+#define SWARMPROOF_PLATFORM_DDS_CONFIG_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "util/result.h"
+
+namespace swarmproof::dds {
+
+// The loopback peer list, which NetworkConfig defaults to. With multicast on,
+// this exact list counts as "no peers given" (see CycloneConfigXml).
+inline const std::vector<std::string>& LoopbackPeers() {
+  static const std::vector<std::string> peers = {"127.0.0.1"};
+  return peers;
+}
+
+struct NetworkConfig {
+  // A network interface name ("lo", "wlan0") or the address of one.
+  std::string interface = "lo";
+  // Multicast discovery and data on `interface`. Off by default: loopback
+  // traffic stays unicast to 127.0.0.1.
+  bool multicast = false;
+  // Unicast discovery addresses (IP or host name, optionally ":port").
+  std::vector<std::string> peers = LoopbackPeers();
+  // Cyclone's MaxAutoParticipantIndex: how many participants one host may run
+  // in this domain. Cyclone's own default (9) allows only about 10 processes.
+  int max_participants = 120;
+  // Participant lease duration; Cyclone's default (10 s) when unset.
+  std::optional<int> lease_ms;
+};
+
+// The Cyclone XML fragment (children of <Domain>, no wrapper) for `config`,
+// as dds_create_domain() accepts it. For the defaults:
+//   <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
+//   <AllowMulticast>false</AllowMulticast></General><Discovery>
+//   <ParticipantIndex>auto</ParticipantIndex>
+//   <MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
+//   <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+// With multicast = true, AllowMulticast is true and Peers is written only when
+// peers differs from LoopbackPeers().
+// Refuses an empty interface, an interface or peer with a character outside
+// [A-Za-z0-9._:%@-] (peers may also use [ and ] for IPv6), no multicast and
+// no peers, max_participants outside [1, 120] and lease_ms outside
+// [100, 3600000].
+Result<std::string> CycloneConfigXml(const NetworkConfig& config);
+
+}  // namespace swarmproof::dds
+
+#endif  // SWARMPROOF_PLATFORM_DDS_CONFIG_H_

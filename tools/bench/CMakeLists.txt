@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+# Table 1's costs (G, P, V, memory) against the SHA-256 limit.
+swarmproof_component(NAME swarmproof_bench KIND EXECUTABLE
+  SRCS merkle_bench.cc
+  DEPS mission sync merkle crypto util
+  EXTERNAL benchmark::benchmark)
+# Proof query round trip over DDS between two processes; run it through
+# tools/bench/dds_rtt.sh, which compares it with ddsperf.
+swarmproof_component(NAME swarmproof_dds_bench KIND EXECUTABLE
+  SRCS dds_rtt_bench.cc
+  DEPS dds sync mission merkle crypto util
+  EXTERNAL CLI11::CLI11 nlohmann_json::nlohmann_json)
