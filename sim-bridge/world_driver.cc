@@ -132,7 +132,7 @@ dds::PerceptionReport WorldDriver::Perceive(size_t index) const {
 }
 
 Status WorldDriver::ApplyAction(size_t index, const dds::MotionCommand& c) {
-  // The same rules as RunSwarm's tick (sim/world_actions.h).
+  // The same rules as RunSwarm's tick (robot/world_actions.h).
   const bool was_stopped = world_.stopped(index);
   Status s = ApplyWorldAction(world_, index, c.action, c.colour, c.point.x, c.point.y);
   if (c.action == WorldAction::kStop && s.ok() && !was_stopped) {

@@ -25,11 +25,18 @@ function(swarmproof_allocate_domains out count)
 endfunction()
 
 # swarmproof_test(<name> SRCS <file>... DEPS <component>... [DOMAINS <n>]
-#                 [PROPERTIES <ctest properties>...])
+#                 [UNIT] [PROPERTIES <ctest properties>...])
 # A GoogleTest binary, one ctest entry per test case. DOMAINS gives it a block
-# of n DDS domain ids (tests/support/test_domain.h).
+# of n DDS domain ids (tests/support/test_domain.h). UNIT marks a test of the
+# core alone (label "unit", target unit_tests): tools/test.sh also builds and
+# runs those with assert() on.
+set_property(GLOBAL PROPERTY SWARMPROOF_UNIT_TESTS "")
 function(swarmproof_test name)
-  cmake_parse_arguments(T "" "DOMAINS" "SRCS;DEPS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(T "UNIT" "DOMAINS" "SRCS;DEPS;PROPERTIES" ${ARGN})
+  if(T_UNIT)
+    set_property(GLOBAL APPEND PROPERTY SWARMPROOF_UNIT_TESTS ${name})
+    list(APPEND T_PROPERTIES LABELS unit)
+  endif()
   add_executable(${name} ${T_SRCS})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   foreach(dep IN LISTS T_DEPS)
@@ -50,31 +57,34 @@ function(swarmproof_test name)
 endfunction()
 
 # ---- lib/, unit by unit
-swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util)
-swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto)
-swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle)
-swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle)
-swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission)
-swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS mission)
-swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission)
-swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission)
-swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission)
-swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world)
-swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world)
-swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world)
-swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world)
-swarmproof_test(world_world_test SRCS world/world_test.cc DEPS world)
-swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world)
-swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync)
-swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync adversary)
-swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync)
-swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot)
-swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim)
-swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim)
-swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit)
+swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util UNIT)
+swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto UNIT)
+swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle UNIT)
+swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle UNIT)
+swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission UNIT)
+swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS mission UNIT)
+swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission UNIT)
+swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission UNIT)
+swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission UNIT)
+swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
+swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world UNIT)
+swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world UNIT)
+swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world UNIT)
+swarmproof_test(world_world_test SRCS world/world_test.cc DEPS world UNIT)
+swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world UNIT)
+swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync UNIT)
+swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync adversary UNIT)
+swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)
+swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot UNIT)
+swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
+swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
+swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit UNIT)
 target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${SWARMPROOF_SOURCE_ROOT}/missions")
-swarmproof_test(audit_alphabet_test SRCS audit/alphabet_test.cc DEPS audit)
-swarmproof_test(audit_token_mission_sim_test SRCS audit/token_mission_sim_test.cc DEPS audit sim)
+swarmproof_test(audit_alphabet_test SRCS audit/alphabet_test.cc DEPS audit UNIT)
+swarmproof_test(audit_token_mission_sim_test SRCS audit/token_mission_sim_test.cc DEPS audit sim UNIT)
+
+get_property(unit_tests GLOBAL PROPERTY SWARMPROOF_UNIT_TESTS)
+add_custom_target(unit_tests DEPENDS ${unit_tests})
 
 # The layering rules themselves (cmake/swarmproof.cmake): the real tree
 # passes, and each kind of wrong arrow planted in a copy is refused.
@@ -82,6 +92,11 @@ add_test(NAME layering_check_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering_test.py
                  ${SWARMPROOF_SOURCE_ROOT}/tools/check-layering.py ${PROJECT_BINARY_DIR}/components.json
                  ${SWARMPROOF_SOURCE_ROOT})
+
+# docs/architecture.md's drawing of the components is the build's own.
+add_test(NAME architecture_doc_test
+         COMMAND ${Python3_EXECUTABLE} ${SWARMPROOF_SOURCE_ROOT}/tools/architecture-graph.py
+                 ${PROJECT_BINARY_DIR}/components.json --check ${SWARMPROOF_SOURCE_ROOT}/docs/architecture.md)
 
 # ---- platform/: the codec in memory, and real DDS on loopback
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
@@ -181,8 +196,10 @@ set_tests_properties(lossy_lan_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150)
 # ---- tools/: the statistics of tools/agreement.py against hand-worked
 # values, and tools/plot-figures.py on a quick real `swarmctl experiment`
 # (skips without Debian's matplotlib).
+# Debian's own interpreter: python3-scipy and python3-matplotlib are its modules.
+find_program(SWARMPROOF_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME agreement_stats_test
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py
+         COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py
                  ${SWARMPROOF_SOURCE_ROOT}/tools)
 add_test(NAME plot_figures_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>

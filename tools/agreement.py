@@ -11,16 +11,18 @@ per-seed differences and completion rates. The verdict for a metric is
 "agree" when neither Welch's test nor the Mann-Whitney test rejects equality
 at --alpha.
 
-  python3 tools/agreement.py [--seeds 30] [--robots 8] [--mission missions/foraging-4.json]
+  /usr/bin/python3 tools/agreement.py [--seeds 30] [--robots 8] [--mission missions/foraging-4.json]
                              [--modes lockstep,sequential] [--json] [--out DIR]
 
 Modes: `lockstep` is `swarmctl run --lockstep` (robots act in parallel within
 a tick); `sequential` is `swarmctl run --sequential` (the bridge serves robots
 one by one within a tick, as the runner steps them). DDS domains --domain-base
-.. + --domains - 1 (60..79) are used in turn, one run at a time.
+.. + --domains - 1 (211..230, outside the test suite's 1..199 and the
+round-trip benchmark's 200..210) are used in turn, one run at a time.
 
-Statistics use only the standard library (tests/tools/agreement_stats_test.py
-checks them against values worked out by hand).
+Statistics come from Debian's python3-scipy, so run it with /usr/bin/python3
+(tests/tools/agreement_stats_test.py checks them against values worked out by
+hand).
 """
 import argparse
 import csv
@@ -30,6 +32,11 @@ import os
 import subprocess
 import sys
 import time
+
+try:
+    from scipy import stats
+except ImportError:  # Debian's python3-scipy, for /usr/bin/python3 (tools/install-deps.sh)
+    sys.exit("agreement.py: needs Debian's python3-scipy; run it with /usr/bin/python3")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -50,76 +57,22 @@ def sample_sd(xs):
     return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
 
 
-def _beta_continued_fraction(a, b, x):
-    """The continued fraction of I_x(a, b), evaluated by the modified Lentz
-    method; converges fast for x < (a + 1) / (a + b + 2)."""
-    tiny = 1e-300
-    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 1000):
-        # Even step, then odd step of the fraction.
-        for coeff in (m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
-                      -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))):
-            d = 1.0 + coeff * d
-            d = 1.0 / (d if abs(d) > tiny else tiny)
-            c = 1.0 + coeff / c
-            c = c if abs(c) > tiny else tiny
-            h *= d * c
-        if abs(d * c - 1.0) < 1e-15:
-            return h
-    raise ArithmeticError("incomplete beta: no convergence for a=%g b=%g x=%g" % (a, b, x))
-
-
-def incomplete_beta(a, b, x):
-    """The regularized incomplete beta function I_x(a, b), a, b > 0."""
-    if not (a > 0 and b > 0):
-        raise ValueError("incomplete beta needs a, b > 0")
-    if x <= 0:
-        return 0.0
-    if x >= 1:
-        return 1.0
-    log_front = (math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
-    front = math.exp(log_front)
-    if x < (a + 1.0) / (a + b + 2.0):
-        return front * _beta_continued_fraction(a, b, x) / a
-    return 1.0 - front * _beta_continued_fraction(b, a, 1.0 - x) / b
-
-
 def t_two_sided_p(t, df):
     """P(|T| >= |t|) for Student's t with df degrees of freedom (df > 0, real)."""
     if math.isinf(t):
         return 0.0
-    return incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
+    return float(2.0 * stats.t.sf(abs(t), df))
 
 
 def t_cdf(t, df):
-    tail = 0.5 * t_two_sided_p(t, df)
-    return 1.0 - tail if t > 0 else tail
+    return float(stats.t.cdf(t, df))
 
 
 def t_quantile(p, df):
-    """The t with t_cdf(t, df) = p, by bisection (p in (0, 1))."""
+    """The t with t_cdf(t, df) = p (p in (0, 1))."""
     if not 0 < p < 1:
         raise ValueError("quantile needs 0 < p < 1")
-    if p < 0.5:
-        return -t_quantile(1 - p, df)
-    lo, hi = 0.0, 1.0
-    while t_cdf(hi, df) < p:
-        hi *= 2.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if t_cdf(mid, df) < p:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo < 1e-12 * max(1.0, hi):
-            break
-    return 0.5 * (lo + hi)
-
-
-def normal_two_sided_p(z):
-    return math.erfc(abs(z) / math.sqrt(2.0))
+    return float(stats.t.ppf(p, df))
 
 
 def summary(xs, confidence=0.95):
@@ -136,87 +89,37 @@ def summary(xs, confidence=0.95):
 
 
 def welch_t_test(xs, ys):
-    """Welch's unequal-variance t-test: t, Welch-Satterthwaite df, two-sided p."""
+    """Welch's unequal-variance t-test (scipy): t, Welch-Satterthwaite df, two-sided p."""
     if len(xs) < 2 or len(ys) < 2:
         return None
     vx, vy = sample_sd(xs) ** 2 / len(xs), sample_sd(ys) ** 2 / len(ys)
     diff = mean(xs) - mean(ys)
     if vx + vy == 0:
-        # Two constant samples: equal or certainly different.
+        # Two constant samples: equal or certainly different (scipy says nan).
         return {"t": 0.0 if diff == 0 else math.copysign(math.inf, diff), "df": None, "p": 1.0 if diff == 0 else 0.0}
-    t = diff / math.sqrt(vx + vy)
+    r = stats.ttest_ind(xs, ys, equal_var=False)
     df = (vx + vy) ** 2 / (vx ** 2 / (len(xs) - 1) + vy ** 2 / (len(ys) - 1))
-    return {"t": t, "df": df, "p": t_two_sided_p(t, df)}
-
-
-def average_ranks(values):
-    """Ranks from 1, ties sharing the mean of the ranks they span."""
-    order = sorted(range(len(values)), key=lambda i: values[i])
-    ranks = [0.0] * len(values)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
-            j += 1
-        for k in range(i, j + 1):
-            ranks[order[k]] = (i + j) / 2.0 + 1.0
-        i = j + 1
-    return ranks
+    return {"t": float(r.statistic), "df": df, "p": float(r.pvalue)}
 
 
 def mann_whitney_u(xs, ys):
-    """Mann-Whitney U of xs against ys, two-sided p by the normal
+    """Mann-Whitney U of xs against ys (scipy), two-sided p by the normal
     approximation with the tie correction and a continuity correction of 1/2."""
-    n1, n2 = len(xs), len(ys)
-    if n1 == 0 or n2 == 0:
+    if len(xs) == 0 or len(ys) == 0:
         return None
-    ranks = average_ranks(list(xs) + list(ys))
-    u = sum(ranks[:n1]) - n1 * (n1 + 1) / 2.0
-    big_n = n1 + n2
-    counts = {}
-    for v in list(xs) + list(ys):
-        counts[v] = counts.get(v, 0) + 1
-    ties = sum(c ** 3 - c for c in counts.values())
-    var = n1 * n2 / 12.0 * ((big_n + 1) - ties / (big_n * (big_n - 1))) if big_n > 1 else 0.0
-    mu = n1 * n2 / 2.0
-    if var <= 0:
-        return {"U": u, "z": 0.0, "p": 1.0}
-    z = max(0.0, abs(u - mu) - 0.5) / math.sqrt(var)
-    return {"U": u, "z": math.copysign(z, u - mu), "p": normal_two_sided_p(z)}
-
-
-def kolmogorov_q(lam):
-    """Q_KS(lambda) = 2 sum_{j>=1} (-1)^(j-1) exp(-2 j^2 lambda^2), the
-    limiting P(sqrt(n) D > lambda)."""
-    if lam < 0.2:
-        return 1.0  # the alternating series converges slowly here; 1 - Q(0.2) is about 5e-13
-    total = 0.0
-    for j in range(1, 200):
-        term = math.exp(-2.0 * j * j * lam * lam)
-        total += term if j % 2 == 1 else -term
-        if term < 1e-16:
-            break
-    return min(1.0, max(0.0, 2.0 * total))
+    if len(set(xs) | set(ys)) == 1:
+        return {"U": len(xs) * len(ys) / 2.0, "p": 1.0}  # one shared value: nothing to tell apart
+    r = stats.mannwhitneyu(xs, ys, alternative="two-sided", use_continuity=True, method="asymptotic")
+    return {"U": float(r.statistic), "p": float(r.pvalue)}
 
 
 def ks_two_sample(xs, ys):
-    """The two-sample Kolmogorov-Smirnov D and its asymptotic p (with the
-    small-sample correction lambda = (sqrt(m) + 0.12 + 0.11 / sqrt(m)) D,
-    m = n1 n2 / (n1 + n2)); ties make it conservative."""
+    """The two-sample Kolmogorov-Smirnov D and its two-sided p (scipy: exact
+    for samples of this size)."""
     if not xs or not ys:
         return None
-    a, b = sorted(xs), sorted(ys)
-    i = j = 0
-    d = 0.0
-    while i < len(a) and j < len(b):
-        v = min(a[i], b[j])
-        while i < len(a) and a[i] == v:
-            i += 1
-        while j < len(b) and b[j] == v:
-            j += 1
-        d = max(d, abs(i / len(a) - j / len(b)))
-    en = math.sqrt(len(a) * len(b) / (len(a) + len(b)))
-    return {"D": d, "p": kolmogorov_q((en + 0.12 + 0.11 / en) * d)}
+    r = stats.ks_2samp(xs, ys)
+    return {"D": float(r.statistic), "p": float(r.pvalue)}
 
 
 def pearson(xs, ys):
@@ -437,7 +340,7 @@ def main():
     ap.add_argument("--alpha", type=float, default=0.05)
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"), help="where swarmctl, swarmd, sim-bridge are")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "agreement"), help="run records and agreement.json")
-    ap.add_argument("--domain-base", type=int, default=60)
+    ap.add_argument("--domain-base", type=int, default=211)
     ap.add_argument("--domains", type=int, default=20, help="DDS domains domain-base .. + domains - 1, in turn")
     ap.add_argument("--timeout-s", type=int, default=900, help="wall-time limit of one DDS run")
     ap.add_argument("--json", action="store_true", help="print the result as JSON instead of the table")

@@ -5,5 +5,6 @@
 # Extra arguments go to `swarmctl run` (e.g. --mission missions/foraging-8.json --robots 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/build.sh
+# Only the three programs the main job runs: the test command builds the rest.
+bash tools/build.sh --target swarmctl --target swarmd --target sim-bridge
 exec build/bin/swarmctl run --mission missions/maze.json --robots 16 --seed 1 "$@"

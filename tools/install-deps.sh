@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev                # mission, proof and record files
   python3                           # test helpers and plots
   python3-matplotlib                # tools/plot-figures.py (with /usr/bin/python3)
+  python3-scipy                     # tools/agreement.py's statistics (with /usr/bin/python3)
   jq                                # the DDS round-trip benchmark script
   iproute2 nftables                 # the lossy-LAN test: namespaces, packet loss
   clang-14 libclang-rt-14-dev llvm-14   # tools/fuzz.sh: libFuzzer, ASan/UBSan, llvm-symbolizer

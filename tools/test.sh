@@ -1,26 +1,45 @@
 #!/usr/bin/env bash
 # README's test command: sets up, builds, and runs the whole default test suite:
-# ctest in build/, then the fuzz harnesses' smoke run (docs/fuzzing.md).
+# ctest in build/; the core's unit tests again with assert() on
+# (build-asserts/, docs/architecture.md); the fuzz harnesses' smoke run
+# (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
-# The sanitizer build of the fuzz harnesses runs at the lowest priority
-# beside ctest, whose multi-process tests mostly wait on DDS: that hides
-# most of its minute, and the suite stays under 10 minutes on 2 cores.
-mkdir -p build-fuzz
+# Two builds run at the lowest priority beside ctest, whose multi-process tests
+# mostly wait on DDS: the sanitizer build of the fuzz harnesses, and the
+# core's unit tests with assert() on. That hides most of their time, and the
+# suite stays well inside CI's time on 2 cores.
+mkdir -p build-fuzz build-asserts
 nice -n 19 bash tools/fuzz.sh --build >build-fuzz/background-build.log 2>&1 &
 fuzz_build=$!
+(nice -n 19 cmake -S . -B build-asserts -DSWARMPROOF_ASSERTS=ON -DSWARMPROOF_WERROR=ON -DSWARMPROOF_BUILD_BENCH=OFF &&
+  nice -n 19 cmake --build build-asserts --target unit_tests -j "$(nproc)") >build-asserts/background-build.log 2>&1 &
+asserts_build=$!
 ctest_status=0
 (cd build && ctest --output-on-failure -j "$(nproc)" --timeout 300) || ctest_status=$?
 fuzz_status=0
 wait "$fuzz_build" || fuzz_status=$?
-cat build-fuzz/background-build.log
+asserts_status=0
+wait "$asserts_build" || asserts_status=$?
 if [ "$ctest_status" -ne 0 ]; then
   echo "test.sh: ctest failed (exit $ctest_status)" >&2
   exit "$ctest_status"
 fi
 if [ "$fuzz_status" -ne 0 ]; then
+  cat build-fuzz/background-build.log
   echo "test.sh: the fuzz harnesses did not build (exit $fuzz_status)" >&2
   exit "$fuzz_status"
 fi
+if [ "$asserts_status" -ne 0 ]; then
+  tail -n 60 build-asserts/background-build.log
+  echo "test.sh: the unit tests with assert() on did not build (exit $asserts_status)" >&2
+  exit "$asserts_status"
+fi
+echo "test.sh: the core's unit tests with assert() on (build-asserts/)"
+(cd build-asserts && ctest --output-on-failure -L unit -j "$(nproc)" --timeout 300) || {
+  status=$?
+  echo "test.sh: a unit test failed with assert() on (exit $status)" >&2
+  exit "$status"
+}
 bash tools/fuzz.sh --smoke

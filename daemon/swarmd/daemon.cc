@@ -8,12 +8,6 @@
 namespace swarmproof {
 namespace {
 
-template <typename T>
-Result<T> Check(Result<T> r, const std::string& what) {
-  if (!r.ok()) return Error{what + ": " + r.error()};
-  return r;
-}
-
 std::string Short(const Digest& d) { return d.empty() ? "-" : d.hex().substr(0, 12); }
 
 }  // namespace

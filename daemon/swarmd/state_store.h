@@ -1,6 +1,6 @@
 // StateStore: swarmd's durable state, one directory per robot:
 //   mission.ann  the operator's signed announcement the robot accepted
-//   state.bin    the robot's MissionState (robot/mission_state.h)
+//   state.bin    the robot's MissionState (sync/mission_state.h)
 // Both are replaced atomically (write, fsync, rename, fsync the directory),
 // state.bin on every change, so a robot killed at any moment restarts with
 // every operation it had. A file that fails its checks is moved aside (to

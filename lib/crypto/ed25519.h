@@ -1,7 +1,7 @@
 // Ed25519 signatures (RFC 8032) through OpenSSL: how the operator's mission
 // announcements are signed and how robots check them. Signing and verifying
 // are deterministic computations; generating a key needs randomness and so
-// lives in the shells (tools/common/keys.h).
+// lives in the platform layer (platform/keys.h).
 #ifndef SWARMPROOF_CRYPTO_ED25519_H_
 #define SWARMPROOF_CRYPTO_ED25519_H_
 

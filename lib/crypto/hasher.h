@@ -2,7 +2,8 @@
 // interface that is cheap enough to call once per Merkle node.
 //
 // OpenSSL 3's one-shot calls fetch the algorithm on every call, which costs
-// more than hashing a 65-byte node (see shared/notes/hashing.md). A Hasher
+// more than hashing a 65-byte node (measured: about 360 ns against 130 ns with
+// a reused context, for one 64-byte message with SHA-NI). A Hasher
 // fetches once and reuses one context; for SHA-256 messages that fit in two
 // compression blocks it pads the message itself and drives the compression
 // function directly. The two lengths every tree hashes by the million, 65

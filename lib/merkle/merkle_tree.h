@@ -12,8 +12,8 @@
 // Invariants: size() >= 1; every stored interior node equals
 // NodeHash(left child, right child) under the tree's scheme.
 //
-// Building is the costly operation (2n - 1 hashes; see
-// shared/notes/hashing.md): leaves are hashed straight into the node storage,
+// Building is the costly operation (2n - 1 hashes, two SHA-256 blocks each;
+// docs/table1.md measures it): leaves are hashed straight into the node storage,
 // which is never zero-filled and comes in huge pages when large (PageAllocator),
 // and a parallel build starts its threads once; they claim pair-aligned
 // chunks of leaves in turn and hash each chunk's subtree, so they need no

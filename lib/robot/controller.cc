@@ -228,4 +228,14 @@ Control Controller::MazeStep(uint64_t now_ms, const Sense& s, Robot& robot) {
   return Wander(now_ms, p);
 }
 
+Status CheckSwarmCanComplete(const Mission& mission, uint64_t robots) {
+  if (robots == 0) return Error{"a swarm needs at least one robot"};
+  if (mission.kind == MissionKind::kMaze && robots < mission.operations.size()) {
+    return Error{"a maze of " + std::to_string(mission.operations.size()) + " walls needs at least " +
+                 std::to_string(mission.operations.size()) + " robots (each robot stops at the one wall it builds); " +
+                 "got " + std::to_string(robots)};
+  }
+  return OkStatus();
+}
+
 }  // namespace swarmproof

@@ -37,6 +37,7 @@
 #include "mission/mission.h"
 #include "world/kinematics.h"
 #include "util/rng.h"
+#include "util/result.h"
 #include "world/world.h"
 
 namespace swarmproof {
@@ -117,6 +118,13 @@ class Controller {
   uint64_t checked_index_ = UINT64_MAX;
   std::vector<std::string> checked_;
 };
+
+// Whether a swarm of `robots` running these controllers can complete
+// `mission` at all. A maze robot stops for good at the one wall it builds
+// (the paper's FSM), so a maze of w walls needs at least w robots: with fewer
+// it can never finish, and the commands that run swarms refuse it up front
+// with this reason rather than run to their time cap.
+Status CheckSwarmCanComplete(const Mission& mission, uint64_t robots);
 
 }  // namespace swarmproof
 

@@ -3,7 +3,7 @@
 // it is read.
 //
 // Two costs of std::allocator dominate building a large tree on these
-// machines, and this allocator removes both (see shared/notes/hashing.md):
+// machines (virtual, where a page fault is dear), and this allocator removes both:
 //   - value-initialisation: vector<uint8_t>::resize() zero-fills, touching
 //     every page once before the real writes touch it again. construct() here
 //     default-initialises, so resize() leaves trivial elements indeterminate.

@@ -32,7 +32,7 @@ def true_evidence():
 
 
 def read_state(path):
-    """The records of a state file (lib/robot/mission_state.h), checksum checked."""
+    """The records of a state file (lib/sync/mission_state.h), checksum checked."""
     with open(path, "rb") as f:
         data = f.read()
     assert data[:8] == b"SWPSTATE", "not a state file"

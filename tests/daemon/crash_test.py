@@ -47,7 +47,7 @@ N = len(COLOURS)
 
 def read_state_index(path):
     """The index i a state file holds, or None when there is none or it is
-    not a whole file (bad magic or checksum: layout in robot/mission_state.h)."""
+    not a whole file (bad magic or checksum: layout in sync/mission_state.h)."""
     try:
         with open(path, "rb") as f:
             b = f.read()

@@ -1,4 +1,4 @@
-// libFuzzer target: swarmd's mission state file (lib/robot/mission_state.h),
+// libFuzzer target: swarmd's mission state file (lib/sync/mission_state.h),
 // which a robot reads back after a restart, decoded against each fixture
 // tree (fixtures.h), as it is and with its checksum made right
 // (checksum.h). Invariants: nothing crashes; every refusal is one line; a

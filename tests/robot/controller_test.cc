@@ -178,5 +178,25 @@ TEST(ControllerTest, WanderTurnsAwayFromAnObstacleAhead) {
   EXPECT_GT(c.motion.v, 0);
 }
 
+TEST(CheckSwarmCanCompleteTest, AMazeNeedsARobotPerWall) {
+  Mission maze;
+  maze.kind = MissionKind::kMaze;
+  for (int k = 0; k < 16; ++k) maze.operations.push_back({"(" + std::to_string(k) + ",0)", "stop", std::nullopt});
+  EXPECT_TRUE(CheckSwarmCanComplete(maze, 16).ok());
+  EXPECT_TRUE(CheckSwarmCanComplete(maze, 28).ok());
+  const Status small = CheckSwarmCanComplete(maze, 15);
+  ASSERT_FALSE(small.ok());
+  EXPECT_EQ(small.error(),
+            "a maze of 16 walls needs at least 16 robots (each robot stops at the one wall it builds); got 15");
+  EXPECT_FALSE(CheckSwarmCanComplete(maze, 0).ok());
+
+  // A foraging robot performs any number of operations: one is enough.
+  Mission foraging;
+  foraging.kind = MissionKind::kForaging;
+  for (int k = 0; k < 8; ++k) foraging.operations.push_back({"c" + std::to_string(k), "carry to target", std::nullopt});
+  EXPECT_TRUE(CheckSwarmCanComplete(foraging, 1).ok());
+  EXPECT_FALSE(CheckSwarmCanComplete(foraging, 0).ok());
+}
+
 }  // namespace
 }  // namespace swarmproof

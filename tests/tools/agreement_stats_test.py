@@ -1,11 +1,13 @@
-"""The statistics of tools/agreement.py against values worked out by hand
-(closed forms of the t distribution for 1 and 2 degrees of freedom, small
-samples whose Welch, Mann-Whitney and Kolmogorov-Smirnov statistics can be
-computed on paper), and against a numerical integral of the t density.
-No DDS, no binaries.
+"""The statistics of tools/agreement.py (Debian's scipy underneath) against
+values worked out by hand (closed forms of the t distribution for 1 and 2
+degrees of freedom, small samples whose Welch, Mann-Whitney and
+Kolmogorov-Smirnov statistics can be computed on paper or by enumerating
+every split), and against a numerical integral of the t density. No DDS, no
+binaries. Runs with /usr/bin/python3 (python3-scipy).
 
 Usage: agreement_stats_test.py [TOOLS_DIR]
 """
+import itertools
 import math
 import os
 import sys
@@ -27,25 +29,6 @@ def simpson(f, a, b, steps=20000):
     for k in range(1, steps):
         s += (4 if k % 2 else 2) * f(a + k * h)
     return s * h / 3
-
-
-class IncompleteBetaTest(unittest.TestCase):
-    def test_closed_forms(self):
-        for x in (0.01, 0.2, 0.5, 0.77, 0.999):
-            self.assertAlmostEqual(ag.incomplete_beta(1, 1, x), x, places=12)
-            self.assertAlmostEqual(ag.incomplete_beta(3, 1, x), x ** 3, places=12)
-            self.assertAlmostEqual(ag.incomplete_beta(1, 4, x), 1 - (1 - x) ** 4, places=12)
-            # I_x(2, 2) = 3x^2 - 2x^3.
-            self.assertAlmostEqual(ag.incomplete_beta(2, 2, x), 3 * x * x - 2 * x ** 3, places=12)
-
-    def test_symmetry_and_ends(self):
-        for a, b, x in ((0.5, 7.3, 0.1), (12.0, 0.5, 0.93), (2.2, 3.1, 0.6)):
-            self.assertAlmostEqual(ag.incomplete_beta(a, b, x), 1 - ag.incomplete_beta(b, a, 1 - x), places=12)
-        self.assertAlmostEqual(ag.incomplete_beta(6.5, 6.5, 0.5), 0.5, places=12)
-        self.assertEqual(ag.incomplete_beta(2, 3, 0), 0.0)
-        self.assertEqual(ag.incomplete_beta(2, 3, 1), 1.0)
-        with self.assertRaises(ValueError):
-            ag.incomplete_beta(0, 1, 0.5)
 
 
 class StudentTTest(unittest.TestCase):
@@ -92,9 +75,6 @@ class SampleTests(unittest.TestCase):
         self.assertEqual(ag.welch_t_test([5, 5, 5], [6, 6])["p"], 0.0)
         self.assertIsNone(ag.welch_t_test([1], [1, 2]))
 
-    def test_ranks(self):
-        self.assertEqual(ag.average_ranks([10, 20, 20, 5, 20]), [2.0, 4.0, 4.0, 1.0, 4.0])
-
     def test_mann_whitney_by_hand(self):
         # No ties: U = 0, mu = 4.5, var = 3 * 3 * 7 / 12 = 5.25, z = (4.5 - 0.5) / sqrt(5.25).
         m = ag.mann_whitney_u([1, 2, 3], [4, 5, 6])
@@ -111,15 +91,23 @@ class SampleTests(unittest.TestCase):
 
     def test_kolmogorov_smirnov_by_hand(self):
         # F1 - F2 reaches 1 - 1/3 at x = 3.
-        k = ag.ks_two_sample([1, 2, 3], [2.5, 3.5, 4.5])
+        xs, ys = [1, 2, 3], [2.5, 3.5, 4.5]
+        k = ag.ks_two_sample(xs, ys)
         self.assertAlmostEqual(k["D"], 2 / 3, places=12)
-        en = math.sqrt(1.5)
-        self.assertAlmostEqual(k["p"], ag.kolmogorov_q((en + 0.12 + 0.11 / en) * 2 / 3), places=12)
+        # The exact p: of the 20 ways to split the six values 3 + 3, those
+        # whose D is at least 2/3 (by enumeration, here): 12 of 20.
+        values = sorted(xs + ys)
+        at_least = 0
+        splits = list(itertools.combinations(range(6), 3))
+        for left in splits:
+            a = [values[i] for i in left]
+            b = [values[i] for i in range(6) if i not in left]
+            d = max(abs(sum(v <= x for v in a) / 3 - sum(v <= x for v in b) / 3) for x in values)
+            at_least += d >= 2 / 3 - 1e-12
+        self.assertEqual((at_least, len(splits)), (12, 20))
+        self.assertAlmostEqual(k["p"], at_least / len(splits), places=12)
         self.assertEqual(ag.ks_two_sample([1, 2], [1, 2])["D"], 0.0)
-        # Q(1) = 2 (e^-2 - e^-8 + e^-18 - ...); Q(1.3581) is the familiar 5 %.
-        self.assertAlmostEqual(ag.kolmogorov_q(1.0), 2 * (math.exp(-2) - math.exp(-8) + math.exp(-18)), places=9)
-        self.assertAlmostEqual(ag.kolmogorov_q(1.3581), 0.05, places=4)
-        self.assertEqual(ag.kolmogorov_q(0.0), 1.0)
+        self.assertIsNone(ag.ks_two_sample([], [1.0]))
 
     def test_verdicts(self):
         same = [60 + (k * 37) % 41 for k in range(30)]

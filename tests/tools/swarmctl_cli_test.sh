@@ -145,5 +145,13 @@ check "bad token refused" 1 "$swarmctl" mission encode "$work/badtoken.json" -o 
 expect_grep "bad token reason" "is not a 128-bit token" "$work/err"
 if [ "$(wc -l <"$work/err")" -ne 1 ]; then failed=$((failed + 1)); echo "FAIL: bad token: error is not one line"; fi
 
+# A maze needs a robot per wall (each stops at the one it builds): a swarm
+# too small to finish is refused before anything starts or is written.
+check "run maze too few robots" 1 "$swarmctl" run --mission "$missions/maze.json" --robots 15 --domain 231 --out "$work/run-small"
+expect_grep "run maze too few reason" "maze.json: a maze of 16 walls needs at least 16 robots" "$work/err"
+if [ -e "$work/run-small" ]; then failed=$((failed + 1)); echo "FAIL: run maze too few robots wrote $work/run-small"; fi
+check "experiment maze too few robots" 1 "$swarmctl" experiment maze --mission "$missions/maze.json" --robots 8-16 --runs 1 --out "$work/exp-small" --quiet
+expect_grep "experiment maze too few reason" "needs at least 16 robots (each robot stops at the one wall it builds); got 8" "$work/err"
+
 echo "swarmctl_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

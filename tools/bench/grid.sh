@@ -20,7 +20,7 @@
 # the timing.
 #
 # It builds nothing: it runs the swarmctl in --build (default build/, the
-# project's optimised RelWithDebInfo build). The CSVs go to --out.
+# project's one default build, -O2). The CSVs go to --out.
 #
 # Usage: tools/bench/grid.sh [--build DIR] [--out DIR] [--runs N]
 #          [--threads N] [--goal-s S] [--profile] [--profile-only]

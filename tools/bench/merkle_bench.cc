@@ -79,7 +79,11 @@ constexpr double kGoalBytesPerLeaf = 2 * 32.0;
 constexpr size_t kProveIndices = size_t{1} << 16;
 constexpr size_t kVerifyProofs = size_t{1} << 10;
 
-// Set once in main, before any benchmark runs.
+// Measured in main before any benchmark runs; the benchmarks' own
+// ratio_to_limit counters use it. The summary measures it again after them
+// and judges against the lower of the two: a limit measured while the machine
+// was busy is too high and flatters every ratio (a one-thread build "below
+// its limit" is the symptom).
 double g_block_ns = 0.0;
 
 // Best time per 64-byte block of bulk SHA-256 through EVP with the digest
@@ -348,25 +352,43 @@ double CounterOf(const Measured& m, const std::string& name) {
   return it == m.counters.end() ? std::nan("") : it->second;
 }
 
+// The load averages (1, 5, 15 minutes) as text, or "unknown".
+std::string LoadAverage() {
+  double load[3];
+  if (getloadavg(load, 3) != 3) return "unknown";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f %.2f %.2f", load[0], load[1], load[2]);
+  return text;
+}
+
+// A ratio to the limit, marked where it is below 1: faster than the limit is
+// impossible for one thread, so the limit was measured under load.
+std::string Ratio(double ratio, bool one_thread) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%5.2fx%s", ratio, one_thread && ratio < 1.0 ? " (below the limit?)" : "");
+  return text;
+}
+
 void PrintSummary(const CollectingReporter& reporter) {
   std::printf("\nGoals (block_ns = %.2f; informational)\n", g_block_ns);
   if (const Measured* h = reporter.Find(kNodeHashName)) {
-    std::printf("one node hash  %8.1f ns  limit %8.1f ns  ratio %5.2fx  (no goal: the floor under G and V)\n",
-                CounterOf(*h, "ns_per_call"), kBlocksPerHash * g_block_ns, CounterOf(*h, "ratio_to_limit"));
+    const double ns = CounterOf(*h, "ns_per_call");
+    std::printf("one node hash  %8.1f ns  limit %8.1f ns  ratio %s  (no goal: the floor under G and V)\n", ns,
+                kBlocksPerHash * g_block_ns, Ratio(ns / (kBlocksPerHash * g_block_ns), true).c_str());
   }
   for (const uint64_t n : kMissionSizes) {
     std::printf("n = %llu\n", static_cast<unsigned long long>(n));
     const double limit_ms = (2.0 * static_cast<double>(n) - 1.0) * kBlocksPerHash * g_block_ns * 1e-6;
     if (const Measured* g1 = reporter.Find(BuildName(n, 1))) {
-      const double ratio = CounterOf(*g1, "ratio_to_limit");
-      std::printf("  G 1 thread   %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <= %.1fx  %s  (%.0f page faults)\n",
-                  g1->real_ns_per_iter * 1e-6, limit_ms, ratio, kGoalBuildRatio1Thread,
+      const double ratio = g1->real_ns_per_iter * 1e-6 / limit_ms;
+      std::printf("  G 1 thread   %10.3f ms  limit %8.3f ms  ratio %s  goal <= %.1fx  %s  (%.0f page faults)\n",
+                  g1->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, true).c_str(), kGoalBuildRatio1Thread,
                   Verdict(ratio <= kGoalBuildRatio1Thread), CounterOf(*g1, "faults_per_iter"));
     }
     if (const Measured* g2 = reporter.Find(BuildName(n, 2))) {
-      const double ratio = CounterOf(*g2, "ratio_to_limit");
-      std::printf("  G 2 threads  %10.3f ms  limit %8.3f ms  ratio %5.2fx  goal <  %.1fx  %s  (%.0f page faults)\n",
-                  g2->real_ns_per_iter * 1e-6, limit_ms, ratio, kGoalBuildRatio2Threads,
+      const double ratio = g2->real_ns_per_iter * 1e-6 / limit_ms;
+      std::printf("  G 2 threads  %10.3f ms  limit %8.3f ms  ratio %s  goal <  %.1fx  %s  (%.0f page faults)\n",
+                  g2->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, false).c_str(), kGoalBuildRatio2Threads,
                   n >= kLargeMission ? Verdict(ratio < kGoalBuildRatio2Threads) : "(not judged below 65536)",
                   CounterOf(*g2, "faults_per_iter"));
     }
@@ -380,11 +402,12 @@ void PrintSummary(const CollectingReporter& reporter) {
                   CounterOf(*p, "ns_per_call"));
     }
     if (const Measured* v = reporter.Find(VerifyName(n))) {
-      const double ratio = CounterOf(*v, "ratio_to_limit");
       const double path_length = CounterOf(*v, "path_length");
-      std::printf("  V            %10.1f ns  limit %8.1f ns  ratio %5.2fx  goal <  %.1fx  %s\n",
-                  CounterOf(*v, "ns_per_call"), (path_length + 1.0) * kBlocksPerHash * g_block_ns, ratio,
-                  kGoalVerifyRatio, Verdict(ratio < kGoalVerifyRatio));
+      const double limit_ns = (path_length + 1.0) * kBlocksPerHash * g_block_ns;
+      const double ratio = CounterOf(*v, "ns_per_call") / limit_ns;
+      std::printf("  V            %10.1f ns  limit %8.1f ns  ratio %s  goal <  %.1fx  %s\n",
+                  CounterOf(*v, "ns_per_call"), limit_ns, Ratio(ratio, true).c_str(), kGoalVerifyRatio,
+                  Verdict(ratio < kGoalVerifyRatio));
     }
     if (const Measured* g1 = reporter.Find(BuildName(n, 1))) {
       const double bytes = CounterOf(*g1, "bytes_per_leaf");
@@ -400,8 +423,10 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
+  const std::string load_before = LoadAverage();
   g_block_ns = MeasureBlockNs();
-  std::printf("SHA-256 bulk: block_ns = %.2f ns per 64-byte block (best of 5 passes over 64 MiB)\n", g_block_ns);
+  std::printf("SHA-256 bulk: block_ns = %.2f ns per 64-byte block (best of 5 passes over 64 MiB); load average %s\n",
+              g_block_ns, load_before.c_str());
   std::fflush(stdout);
 
   RegisterBenchmarks();
@@ -410,6 +435,13 @@ int main(int argc, char** argv) {
   CollectingReporter reporter(static_cast<benchmark::ConsoleReporter::OutputOptions>(options));
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::fflush(stdout);
+  const std::string load_after = LoadAverage();
+  const double block_ns_before = g_block_ns;
+  const double block_ns_after = MeasureBlockNs();
+  g_block_ns = std::min(block_ns_before, block_ns_after);
+  std::printf("\nSHA-256 limit: block_ns %.2f before the benchmarks, %.2f after; the summary judges against the lower "
+              "(the table's ratio_to_limit used the first)\nload average (1, 5, 15 min): %s before, %s after\n",
+              block_ns_before, block_ns_after, load_before.c_str(), load_after.c_str());
   PrintSummary(reporter);
   benchmark::Shutdown();
   return 0;

@@ -17,6 +17,7 @@
 
 #include "platform/file_io.h"
 #include "metrics/communication.h"
+#include "robot/controller.h"
 #include "sim/swarm_sim.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/experiment_stats.h"
@@ -85,7 +86,13 @@ int RunExperiment(const ExperimentOptions& o) {
       return 1;
     }
     auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(*m));
-    for (uint64_t r : *robot_counts) configs.push_back({*m, tree, tree->size(), r});
+    for (uint64_t r : *robot_counts) {
+      if (auto s = CheckSwarmCanComplete(*m, r); !s.ok()) {
+        PrintError(o.maze_path + ": " + s.error());
+        return 1;
+      }
+      configs.push_back({*m, tree, tree->size(), r});
+    }
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);

@@ -26,6 +26,7 @@
 #include "metrics/equitability.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
+#include "robot/controller.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
 #include "tools/swarmctl/run_picture.h"
@@ -139,6 +140,10 @@ int RunSwarm(const RunOptions& o) {
   }
   if (o.robots == 0 || o.robots > 100) {
     PrintError("--robots must be 1..100");
+    return 1;
+  }
+  if (auto s = CheckSwarmCanComplete(*mission, o.robots); !s.ok()) {
+    PrintError(o.mission_path + ": " + s.error());
     return 1;
   }
   const std::string kind = mission->kind == MissionKind::kMaze ? "maze" : "foraging";
