@@ -13,7 +13,9 @@ bash tools/build.sh
 mkdir -p build-fuzz build-asserts
 nice -n 19 bash tools/fuzz.sh --build >build-fuzz/background-build.log 2>&1 &
 fuzz_build=$!
-(nice -n 19 cmake -S . -B build-asserts -DSWARMPROOF_ASSERTS=ON -DSWARMPROOF_WERROR=ON -DSWARMPROOF_BUILD_BENCH=OFF &&
+# -O1: it compiles faster, and these tests are about the checks, not speed.
+(nice -n 19 cmake -S . -B build-asserts -DSWARMPROOF_ASSERTS=ON -DSWARMPROOF_WERROR=ON -DSWARMPROOF_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1 &&
   nice -n 19 cmake --build build-asserts --target unit_tests -j "$(nproc)") >build-asserts/background-build.log 2>&1 &
 asserts_build=$!
 ctest_status=0
