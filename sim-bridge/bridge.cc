@@ -10,8 +10,8 @@
 #include <limits>
 #include <thread>
 
+#include "platform/dds/contract.h"
 #include "platform/file_io.h"
-#include "sim-bridge/bridge_topics.h"
 #include "sim-bridge/checkpoint.h"
 #include "sim-bridge/rate_limit.h"
 #include "sim-bridge/record.h"
@@ -189,8 +189,7 @@ Status Bridge::Open() {
   perception_topic_.emplace(std::move(perception_topic).value());
   command_topic_.emplace(std::move(command_topic).value());
   status_topic_.emplace(std::move(status_topic).value());
-  auto status_writer = dds::Writer<swarmproof_wire_WorldStatus>::Create(*status_topic_, StatusPartitions(),
-                                                                       WorldStatusQos());
+  auto status_writer = dds::ContractWriter(*status_topic_);
   if (!status_writer.ok()) return Error{status_writer.error()};
   status_writer_.emplace(std::move(status_writer).value());
   auto waitset = dds::WaitSet::Create(p);
@@ -206,12 +205,10 @@ Status Bridge::Open() {
     link->id = static_cast<RobotId>(i + 1);
     link->index = i;
     link->last_heard = now;
-    auto writer = dds::Writer<swarmproof_wire_Perception>::Create(*perception_topic_, RobotPartitions(link->id),
-                                                                 PerceptionQos());
+    auto writer = dds::ContractWriter(*perception_topic_, dds::Place{.robot = link->id});
     if (!writer.ok()) return Error{"robot " + std::to_string(link->id) + ": " + writer.error()};
     link->perception.emplace(std::move(writer).value());
-    auto reader = dds::Reader<swarmproof_wire_MotionCommand>::Create(*command_topic_, RobotPartitions(link->id),
-                                                                    MotionCommandQos());
+    auto reader = dds::ContractReader(*command_topic_, dds::Place{.robot = link->id});
     if (!reader.ok()) return Error{"robot " + std::to_string(link->id) + ": " + reader.error()};
     link->commands.emplace(std::move(reader).value());
     if (Status s = waitset_->Attach(*link->commands); !s.ok()) return Error{s.error()};

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "platform/dds/contract.h"
+
 namespace swarmproof {
 namespace {
 
@@ -63,23 +65,25 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(perception_topic_, dds::Topic<swarmproof_wire_Perception>::Create(p), "perception topic"));
   SWARMD_TRY(mk(command_topic_, dds::Topic<swarmproof_wire_MotionCommand>::Create(p), "command topic"));
 
-  const std::vector<std::string> own = {dds::CellPartition(cell_.x, cell_.y)};
-  const std::vector<std::string> around = dds::NeighbourhoodPartitions(cell_.x, cell_.y);
-  const std::vector<std::string> mine = {dds::RobotPartition(options_.id)};
-  using dds::Qos;
-  SWARMD_TRY(mk(beacon_writer_, dds::Writer<swarmproof_wire_Beacon>::Create(*beacon_topic_, own, Qos::BestEffortLatest()), "beacon writer"));
-  SWARMD_TRY(mk(query_writer_, dds::Writer<swarmproof_wire_ProofQuery>::Create(*query_topic_, own, Qos::Reliable(64)), "query writer"));
-  SWARMD_TRY(mk(reply_writer_, dds::Writer<swarmproof_wire_ProofReply>::Create(*reply_topic_, own, Qos::Reliable(256)), "reply writer"));
-  SWARMD_TRY(mk(mission_writer_, dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(*mission_topic_, {dds::kMissionPartition}, Qos::ReliableTransientLocal()), "mission writer"));
-  SWARMD_TRY(mk(status_writer_, dds::Writer<swarmproof_wire_RobotStatus>::Create(*status_topic_, {dds::kStatusPartition}, Qos::BestEffortLatest()), "status writer"));
-  SWARMD_TRY(mk(beacon_reader_, dds::Reader<swarmproof_wire_Beacon>::Create(*beacon_topic_, around, Qos::BestEffortLatest()), "beacon reader"));
-  SWARMD_TRY(mk(query_reader_, dds::Reader<swarmproof_wire_ProofQuery>::Create(*query_topic_, around, Qos::Reliable(64)), "query reader"));
-  SWARMD_TRY(mk(reply_reader_, dds::Reader<swarmproof_wire_ProofReply>::Create(*reply_topic_, around, Qos::Reliable(256)), "reply reader"));
-  SWARMD_TRY(mk(mission_reader_, dds::Reader<swarmproof_wire_MissionAnnouncement>::Create(*mission_topic_, {dds::kMissionPartition}, Qos::ReliableTransientLocal()), "mission reader"));
-  SWARMD_TRY(mk(pose_reader_, dds::Reader<swarmproof_wire_Pose>::Create(*pose_topic_, mine, Qos::BestEffortLatest()), "pose reader"));
-  SWARMD_TRY(mk(sensor_reader_, dds::Reader<swarmproof_wire_SensorEvent>::Create(*sensor_topic_, mine, Qos::Reliable(256)), "sensor reader"));
-  SWARMD_TRY(mk(perception_reader_, dds::Reader<swarmproof_wire_Perception>::Create(*perception_topic_, mine, Qos::Reliable(8)), "perception reader"));
-  SWARMD_TRY(mk(command_writer_, dds::Writer<swarmproof_wire_MotionCommand>::Create(*command_topic_, mine, Qos::Reliable(8)), "command writer"));
+  // Partitions and QoS by contract (platform/dds/topics.h): cell types in
+  // our cell (writers) and the 3 x 3 around it (readers), the bridge's and
+  // swarmctl's inputs in our robot partition.
+  const dds::Place here{cell_.x, cell_.y, options_.id};
+  using dds::ContractReader;
+  using dds::ContractWriter;
+  SWARMD_TRY(mk(beacon_writer_, ContractWriter(*beacon_topic_, here), "beacon writer"));
+  SWARMD_TRY(mk(query_writer_, ContractWriter(*query_topic_, here), "query writer"));
+  SWARMD_TRY(mk(reply_writer_, ContractWriter(*reply_topic_, here), "reply writer"));
+  SWARMD_TRY(mk(mission_writer_, ContractWriter(*mission_topic_, here), "mission writer"));
+  SWARMD_TRY(mk(status_writer_, ContractWriter(*status_topic_, here), "status writer"));
+  SWARMD_TRY(mk(beacon_reader_, ContractReader(*beacon_topic_, here), "beacon reader"));
+  SWARMD_TRY(mk(query_reader_, ContractReader(*query_topic_, here), "query reader"));
+  SWARMD_TRY(mk(reply_reader_, ContractReader(*reply_topic_, here), "reply reader"));
+  SWARMD_TRY(mk(mission_reader_, ContractReader(*mission_topic_, here), "mission reader"));
+  SWARMD_TRY(mk(pose_reader_, ContractReader(*pose_topic_, here), "pose reader"));
+  SWARMD_TRY(mk(sensor_reader_, ContractReader(*sensor_topic_, here), "sensor reader"));
+  SWARMD_TRY(mk(perception_reader_, ContractReader(*perception_topic_, here), "perception reader"));
+  SWARMD_TRY(mk(command_writer_, ContractWriter(*command_topic_, here), "command writer"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
   SWARMD_TRY(waitset_->Attach(*beacon_reader_));
@@ -239,11 +243,13 @@ void Daemon::MoveTo(const Position& p) {
   if (c == cell_) return;
   cell_ = c;
   // Cyclone 0.10 cannot change partitions in place: the wrappers recreate.
-  const std::vector<std::string> own = {dds::CellPartition(c.x, c.y)};
-  const std::vector<std::string> around = dds::NeighbourhoodPartitions(c.x, c.y);
-  for (Status s : {beacon_writer_->Repartition(own), query_writer_->Repartition(own), reply_writer_->Repartition(own),
-                   beacon_reader_->Repartition(around), query_reader_->Repartition(around),
-                   reply_reader_->Repartition(around)}) {
+  const dds::Place here{c.x, c.y, options_.id};
+  for (Status s : {beacon_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_Beacon>(here)),
+                   query_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_ProofQuery>(here)),
+                   reply_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_ProofReply>(here)),
+                   beacon_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_Beacon>(here)),
+                   query_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_ProofQuery>(here)),
+                   reply_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_ProofReply>(here))}) {
     if (!s.ok()) spdlog::warn("moving to cell ({}, {}): {}", c.x, c.y, s.error());
   }
   spdlog::debug("moved to cell ({}, {})", c.x, c.y);

@@ -67,6 +67,15 @@ Result<Participant> Domain::AddParticipant() const {
 
 // ---- Qos
 
+Qos Qos::Of(const QosSpec& spec) {
+  switch (spec.preset) {
+    case QosSpec::Preset::kBestEffortLatest: return BestEffortLatest();
+    case QosSpec::Preset::kReliable: return Reliable(spec.depth);
+    case QosSpec::Preset::kReliableTransientLocal: return ReliableTransientLocal();
+  }
+  return BestEffortLatest();  // not reached: every preset is handled above
+}
+
 Qos Qos::BestEffortLatest() {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);

@@ -3,6 +3,9 @@
 // writers and readers in named partitions with the three QoS presets the
 // protocol uses, and a wait set over several readers.
 //
+// (Programs make their writers and readers by contract, platform/dds/
+// contract.h; the presets here are for tests of the wrappers themselves.)
+//
 //   Domain d = Domain::CreateOrDie(domain_id);         // loopback by default
 //   auto topic = Topic<swarmproof_wire_Beacon>::Create(d.participant());
 //   auto writer = Writer<swarmproof_wire_Beacon>::Create(*topic, {"cell.1.1"}, Qos::BestEffortLatest());
@@ -128,9 +131,13 @@ class Domain {
 
 // QoS presets for writers and readers; the same preset must be used on both
 // sides (a reliable reader does not match a best-effort writer, a
-// transient-local reader does not match a volatile writer). Copyable.
+// transient-local reader does not match a volatile writer), which is why the
+// programs take them from each type's contract (platform/dds/topics.h,
+// platform/dds/contract.h) rather than from here. Copyable.
 class Qos {
  public:
+  // The preset `spec` names, with its depth.
+  static Qos Of(const QosSpec& spec);
   // Beacons: best effort, volatile, keep the last sample per instance (per
   // sender for keyed types): a late beacon is worthless, a newer one is due.
   static Qos BestEffortLatest();

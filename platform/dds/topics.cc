@@ -18,4 +18,30 @@ std::vector<std::string> NeighbourhoodPartitions(int64_t x, int64_t y) {
 
 std::string RobotPartition(RobotId robot) { return "robot." + std::to_string(robot); }
 
+std::vector<std::string> WriterPartitions(PartitionRule rule, const Place& place) {
+  switch (rule) {
+    case PartitionRule::kCell: return {CellPartition(place.cell_x, place.cell_y)};
+    case PartitionRule::kRobot: return {RobotPartition(place.robot)};
+    case PartitionRule::kMission: return {kMissionPartition};
+    case PartitionRule::kStatus: return {kStatusPartition};
+  }
+  return {};
+}
+
+std::vector<std::string> ReaderPartitions(PartitionRule rule, const Place& place) {
+  if (rule == PartitionRule::kCell) return NeighbourhoodPartitions(place.cell_x, place.cell_y);
+  // Every other rule is symmetric: both sides in the same one partition.
+  return WriterPartitions(rule, place);
+}
+
+std::string_view PartitionRuleName(PartitionRule rule) {
+  switch (rule) {
+    case PartitionRule::kCell: return "cell";
+    case PartitionRule::kRobot: return "robot";
+    case PartitionRule::kMission: return "mission";
+    case PartitionRule::kStatus: return "status";
+  }
+  return "?";
+}
+
 }  // namespace swarmproof::dds

@@ -26,8 +26,8 @@
 #include <nlohmann/json.hpp>
 
 #include "platform/dds/codec.h"
+#include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
-#include "sim-bridge/bridge_topics.h"
 
 extern char** environ;
 
@@ -147,16 +147,13 @@ class RobotPlayers {
         perception_topic_(Must(dds::Topic<swarmproof_wire_Perception>::Create(domain_.participant()))),
         command_topic_(Must(dds::Topic<swarmproof_wire_MotionCommand>::Create(domain_.participant()))),
         status_topic_(Must(dds::Topic<swarmproof_wire_WorldStatus>::Create(domain_.participant()))),
-        status_reader_(Must(dds::Reader<swarmproof_wire_WorldStatus>::Create(status_topic_, StatusPartitions(),
-                                                                              WorldStatusQos()))) {
+        status_reader_(Must(dds::ContractReader(status_topic_))) {
     for (size_t i = 1; i <= robots; ++i) {
       const auto id = static_cast<RobotId>(i);
       perceptions_.push_back(std::make_unique<dds::Reader<swarmproof_wire_Perception>>(
-          Must(dds::Reader<swarmproof_wire_Perception>::Create(perception_topic_, RobotPartitions(id),
-                                                               PerceptionQos()))));
+          Must(dds::ContractReader(perception_topic_, dds::Place{.robot = id}))));
       commands_.push_back(std::make_unique<dds::Writer<swarmproof_wire_MotionCommand>>(
-          Must(dds::Writer<swarmproof_wire_MotionCommand>::Create(command_topic_, RobotPartitions(id),
-                                                                  MotionCommandQos()))));
+          Must(dds::ContractWriter(command_topic_, dds::Place{.robot = id}))));
     }
   }
 

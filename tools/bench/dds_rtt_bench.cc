@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "platform/dds/codec.h"
+#include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/topics.h"
 #include "mission/mission_tree.h"
@@ -179,12 +180,9 @@ int RunProver(const Options& o) {
   dds::Domain domain = OrDie(dds::Domain::Create(o.domain), kRole, "domain");
   auto query_topic = OrDie(dds::Topic<swarmproof_wire_ProofQuery>::Create(domain.participant()), kRole, "query topic");
   auto reply_topic = OrDie(dds::Topic<swarmproof_wire_ProofReply>::Create(domain.participant()), kRole, "reply topic");
-  auto query_reader = OrDie(dds::Reader<swarmproof_wire_ProofQuery>::Create(
-                                query_topic, dds::NeighbourhoodPartitions(0, 0), dds::Qos::Reliable(64)),
-                            kRole, "query reader");
-  auto reply_writer = OrDie(dds::Writer<swarmproof_wire_ProofReply>::Create(reply_topic, {dds::CellPartition(0, 0)},
-                                                                            dds::Qos::Reliable(256)),
-                            kRole, "reply writer");
+  // Both sides in cell (0, 0), with swarmd's QoS and partitions.
+  auto query_reader = OrDie(dds::ContractReader(query_topic, dds::Place{}), kRole, "query reader");
+  auto reply_writer = OrDie(dds::ContractWriter(reply_topic, dds::Place{}), kRole, "reply writer");
   dds::WaitSet waitset = OrDie(dds::WaitSet::Create(domain.participant()), kRole, "wait set");
   OrDie(waitset.Attach(query_reader), kRole, "attach");
 
@@ -336,12 +334,8 @@ int RunVerifier(Options o) {
   dds::Domain domain = std::move(domain_r).value();
   auto query_topic = OrDie(dds::Topic<swarmproof_wire_ProofQuery>::Create(domain.participant()), kRole, "query topic");
   auto reply_topic = OrDie(dds::Topic<swarmproof_wire_ProofReply>::Create(domain.participant()), kRole, "reply topic");
-  auto query_writer = OrDie(dds::Writer<swarmproof_wire_ProofQuery>::Create(query_topic, {dds::CellPartition(0, 0)},
-                                                                            dds::Qos::Reliable(64)),
-                            kRole, "query writer");
-  auto reply_reader = OrDie(dds::Reader<swarmproof_wire_ProofReply>::Create(
-                                reply_topic, dds::NeighbourhoodPartitions(0, 0), dds::Qos::Reliable(256)),
-                            kRole, "reply reader");
+  auto query_writer = OrDie(dds::ContractWriter(query_topic, dds::Place{}), kRole, "query writer");
+  auto reply_reader = OrDie(dds::ContractReader(reply_topic, dds::Place{}), kRole, "reply reader");
   dds::WaitSet waitset = OrDie(dds::WaitSet::Create(domain.participant()), kRole, "wait set");
   OrDie(waitset.Attach(reply_reader), kRole, "attach");
 

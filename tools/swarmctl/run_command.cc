@@ -21,6 +21,7 @@
 #include "platform/keys.h"
 #include "platform/process.h"
 #include "platform/dds/codec.h"
+#include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
@@ -188,12 +189,9 @@ int RunSwarm(const RunOptions& o) {
     PrintError("cannot create DDS topics");
     return 1;
   }
-  auto status_reader = dds::Reader<swarmproof_wire_RobotStatus>::Create(*status_topic, {dds::kStatusPartition},
-                                                                        dds::Qos::BestEffortLatest());
-  auto world_reader = dds::Reader<swarmproof_wire_WorldStatus>::Create(*world_topic, {dds::kStatusPartition},
-                                                                       dds::Qos::BestEffortLatest());
-  auto mission_writer = dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(
-      *mission_topic, {dds::kMissionPartition}, dds::Qos::ReliableTransientLocal());
+  auto status_reader = dds::ContractReader(*status_topic);
+  auto world_reader = dds::ContractReader(*world_topic);
+  auto mission_writer = dds::ContractWriter(*mission_topic);
   if (!status_reader.ok() || !world_reader.ok() || !mission_writer.ok()) {
     PrintError("cannot create DDS readers and writers");
     return 1;

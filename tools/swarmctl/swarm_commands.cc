@@ -14,6 +14,7 @@
 #include "platform/file_io.h"
 #include "platform/keys.h"
 #include "platform/dds/codec.h"
+#include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
@@ -102,8 +103,7 @@ int RunPush(const PushOptions& o) {
     PrintError(topic.error());
     return 1;
   }
-  auto writer = dds::Writer<swarmproof_wire_MissionAnnouncement>::Create(*topic, {dds::kMissionPartition},
-                                                                          dds::Qos::ReliableTransientLocal());
+  auto writer = dds::ContractWriter(*topic);
   if (!writer.ok()) {
     PrintError(writer.error());
     return 1;
@@ -189,8 +189,7 @@ int RunStatus(const StatusOptions& o) {
     PrintError(topic.error());
     return 1;
   }
-  auto reader =
-      dds::Reader<swarmproof_wire_RobotStatus>::Create(*topic, {dds::kStatusPartition}, dds::Qos::BestEffortLatest());
+  auto reader = dds::ContractReader(*topic);
   if (!reader.ok()) {
     PrintError(reader.error());
     return 1;
@@ -246,7 +245,7 @@ struct InjectOptions {
 };
 
 template <typename Wire, typename Message>
-int InjectAll(const InjectOptions& o, const std::vector<Message>& messages, dds::Qos qos) {
+int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
@@ -257,7 +256,8 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages, dds:
     PrintError(topic.error());
     return 1;
   }
-  auto writer = dds::Writer<Wire>::Create(*topic, {dds::RobotPartition(o.robot)}, qos);
+  // In the robot's own partition, as the bridge would write.
+  auto writer = dds::ContractWriter(*topic, dds::Place{.robot = o.robot});
   if (!writer.ok()) {
     PrintError(writer.error());
     return 1;
@@ -314,7 +314,7 @@ void RegisterSwarmCommands(CLI::App& app) {
   sensor->callback([io] {
     std::vector<dds::SensorEvent> events;
     for (const auto& r : io->readings) events.push_back({io->robot, 0, r});
-    ExitCode() = InjectAll<swarmproof_wire_SensorEvent>(*io, events, dds::Qos::Reliable(256));
+    ExitCode() = InjectAll<swarmproof_wire_SensorEvent>(*io, events);
   });
   auto ipo = std::make_shared<InjectOptions>();
   CLI::App* pose = inject->add_subcommand("pose", "Send a robot its pose");
@@ -326,7 +326,7 @@ void RegisterSwarmCommands(CLI::App& app) {
   ipo->net.Add(pose);
   pose->callback([ipo] {
     const dds::Pose p{ipo->robot, 0, {ipo->x, ipo->y}, ipo->theta};
-    ExitCode() = InjectAll<swarmproof_wire_Pose>(*ipo, std::vector<dds::Pose>(3, p), dds::Qos::BestEffortLatest());
+    ExitCode() = InjectAll<swarmproof_wire_Pose>(*ipo, std::vector<dds::Pose>(3, p));
   });
 }
 

@@ -1,0 +1,181 @@
+// The DDS contract table (platform/dds/topics.h) and the endpoints made from
+// it (platform/dds/contract.h): every topic type of the IDL has one row, the
+// QoS made from a row is what the row says, transient-local only for the
+// mission, and over real DDS a writer and a reader of every type made by
+// contract match where their partitions meet and only there.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "platform/dds/contract.h"
+#include "platform/dds/entities.h"
+#include "platform/dds/topics.h"
+#include "tests/support/test_domain.h"
+
+namespace swarmproof::dds {
+namespace {
+
+using std::chrono::milliseconds;
+
+using AllWireTypes =
+    std::tuple<swarmproof_wire_Beacon, swarmproof_wire_ProofQuery, swarmproof_wire_ProofReply,
+               swarmproof_wire_MissionAnnouncement, swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
+               swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
+               swarmproof_wire_WorldStatus>;
+
+template <typename T>
+T Must(Result<T> result) {
+  if (!result.ok()) {
+    ADD_FAILURE() << result.error();
+    std::abort();
+  }
+  return std::move(result).value();
+}
+
+// The struct names of the IDL that are topics: every struct that no other
+// struct uses as a member (SensedObstacle and SensedTask are parts of a
+// Perception).
+std::set<std::string> IdlTopicTypes() {
+  std::ifstream in(SWARMPROOF_IDL_FILE);
+  EXPECT_TRUE(in) << SWARMPROOF_IDL_FILE;
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string idl = text.str();
+  // Comments may name types; only declarations count.
+  idl = std::regex_replace(idl, std::regex("//[^\n]*"), "");
+  std::set<std::string> structs;
+  const std::regex declaration(R"(struct\s+(\w+)\s*\{)");
+  for (auto it = std::sregex_iterator(idl.begin(), idl.end(), declaration); it != std::sregex_iterator(); ++it) {
+    structs.insert((*it)[1]);
+  }
+  std::set<std::string> topics;
+  for (const std::string& s : structs) {
+    const std::regex used_as_member("[<\\s]" + s + R"(\s*[>,]|\n\s*)" + s + R"(\s+\w+\s*;)");
+    if (!std::regex_search(idl, used_as_member)) topics.insert("swarmproof_" + s);
+  }
+  return topics;
+}
+
+TEST(ContractTest, EveryTopicTypeOfTheIdlHasExactlyOneRow) {
+  const std::set<std::string> idl = IdlTopicTypes();
+  ASSERT_GE(idl.size(), 10u) << "the IDL parse found too few types";
+  EXPECT_EQ(idl.count("swarmproof_SensedObstacle"), 0u);
+  std::multiset<std::string> rows;
+  for (const WireContract& c : kWireContracts) rows.insert(c.topic_name);
+  EXPECT_EQ(std::set<std::string>(rows.begin(), rows.end()), idl);
+  for (const std::string& name : rows) EXPECT_EQ(rows.count(name), 1u) << name << " has more than one row";
+  EXPECT_EQ(std::tuple_size_v<AllWireTypes>, std::size(kWireContracts));
+}
+
+TEST(ContractTest, EachTypesTraitsCarryTheRowOfItsTopic) {
+  std::apply(
+      [](auto... wire) {
+        auto check = [](auto w) {
+          using T = decltype(w);
+          const WireContract& c = WireTraits<T>::kContract;
+          EXPECT_STREQ(c.topic_name, WireTraits<T>::kTopicName);
+          const auto row = std::find_if(std::begin(kWireContracts), std::end(kWireContracts),
+                                        [&](const WireContract& r) { return std::string(r.topic_name) == c.topic_name; });
+          ASSERT_NE(row, std::end(kWireContracts)) << c.topic_name << " is not in kWireContracts";
+          EXPECT_EQ(row->qos, c.qos) << c.topic_name;
+          EXPECT_EQ(row->partitions, c.partitions) << c.topic_name;
+        };
+        (check(wire), ...);
+      },
+      AllWireTypes{});
+}
+
+TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForTheMission) {
+  for (const WireContract& c : kWireContracts) {
+    SCOPED_TRACE(c.topic_name);
+    const Qos qos = Qos::Of(c.qos);
+    dds_reliability_kind_t reliability;
+    dds_duration_t blocking;
+    ASSERT_TRUE(dds_qget_reliability(qos.get(), &reliability, &blocking));
+    dds_durability_kind_t durability;
+    ASSERT_TRUE(dds_qget_durability(qos.get(), &durability));
+    dds_history_kind_t history;
+    int32_t depth = 0;
+    ASSERT_TRUE(dds_qget_history(qos.get(), &history, &depth));
+
+    EXPECT_EQ(reliability == DDS_RELIABILITY_BEST_EFFORT, c.qos.preset == QosSpec::Preset::kBestEffortLatest);
+    EXPECT_EQ(history, DDS_HISTORY_KEEP_LAST);
+    EXPECT_EQ(depth, c.qos.depth);
+    EXPECT_GE(depth, 1);
+    // Documented in topics.h: the mission is the one thing a late joiner
+    // must still get; any other old sample is worthless or harmful.
+    const bool mission = std::string(c.topic_name) == "swarmproof_MissionAnnouncement";
+    EXPECT_EQ(durability == DDS_DURABILITY_TRANSIENT_LOCAL, mission);
+    EXPECT_EQ(c.partitions == PartitionRule::kMission, mission);
+  }
+}
+
+TEST(ContractTest, PartitionRules) {
+  const Place p{1, -2, 7};
+  EXPECT_EQ(WriterPartitions(PartitionRule::kCell, p), std::vector<std::string>{"cell.1.-2"});
+  const std::vector<std::string> around = ReaderPartitions(PartitionRule::kCell, p);
+  EXPECT_EQ(around.size(), 9u);
+  EXPECT_EQ(around.front(), "cell.1.-2");  // own cell first
+  EXPECT_EQ(std::count(around.begin(), around.end(), "cell.0.-3"), 1);
+  EXPECT_EQ(std::count(around.begin(), around.end(), "cell.3.-2"), 0);
+  EXPECT_EQ(WriterPartitions(PartitionRule::kRobot, p), std::vector<std::string>{"robot.7"});
+  EXPECT_EQ(WriterPartitions(PartitionRule::kMission, p), std::vector<std::string>{kMissionPartition});
+  EXPECT_EQ(WriterPartitions(PartitionRule::kStatus, p), std::vector<std::string>{kStatusPartition});
+  for (PartitionRule rule : {PartitionRule::kRobot, PartitionRule::kMission, PartitionRule::kStatus}) {
+    EXPECT_EQ(ReaderPartitions(rule, p), WriterPartitions(rule, p)) << PartitionRuleName(rule);
+  }
+}
+
+// Over DDS: for each type, a writer made by contract at `here` matches a
+// reader made by contract at `here` and at a place one cell away (another
+// robot for kRobot), and a reader two cells away (and another robot) only
+// where the rule is global (kMission, kStatus).
+template <typename T>
+void CheckMatching(const Domain& domain) {
+  const WireContract& c = WireTraits<T>::kContract;
+  SCOPED_TRACE(c.topic_name);
+  auto topic = Must(Topic<T>::Create(domain.participant()));
+  const Place here{1, 1, 3};
+  const Place diagonal{2, 2, 3};
+  const Place far{3, 1, 4};
+  auto far_reader = Must(ContractReader(topic, far));
+  auto near_reader = Must(ContractReader(topic, diagonal));
+  auto reader = Must(ContractReader(topic, here));
+  auto writer = Must(ContractWriter(topic, here));
+  EXPECT_TRUE(WaitForMatched(reader, 1, milliseconds(5000)));
+  EXPECT_TRUE(WaitForMatched(near_reader, 1, milliseconds(5000)));
+  const bool global = c.partitions == PartitionRule::kMission || c.partitions == PartitionRule::kStatus;
+  if (global) {
+    EXPECT_TRUE(WaitForMatched(far_reader, 1, milliseconds(5000)));
+    EXPECT_TRUE(WaitForMatched(writer, 3, milliseconds(5000)));
+  } else {
+    // The other two matched already, so discovery is done; give a mistaken
+    // match a moment to show anyway.
+    EXPECT_TRUE(WaitForMatched(writer, 2, milliseconds(5000)));
+    std::this_thread::sleep_for(milliseconds(100));
+    EXPECT_EQ(Must(far_reader.MatchedCount()), 0u);
+    EXPECT_EQ(Must(writer.MatchedCount()), 2u);
+  }
+  if (c.partitions == PartitionRule::kRobot) {
+    // One robot away on the same robot id still matches: the rule is the
+    // robot, not the cell.
+    EXPECT_EQ(WriterPartitions<T>(here), WriterPartitions<T>(diagonal));
+  }
+}
+
+TEST(ContractTest, WriterAndReaderOfEveryTypeMatchWhereTheirPartitionsMeetAndOnlyThere) {
+  Domain domain = Must(Domain::Create(TestDomain(0)));
+  std::apply([&](auto... wire) { (CheckMatching<decltype(wire)>(domain), ...); }, AllWireTypes{});
+}
+
+}  // namespace
+}  // namespace swarmproof::dds
