@@ -2,6 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+
 #include "merkle/test_util.h"
 
 namespace swarmproof {
@@ -167,6 +174,209 @@ TEST(InclusionProofTest, InteriorNodeAsLeafSucceedsOnlyWithoutDomainSeparation) 
     const bool accepted = VerifyInclusion(f.th, forged_leaf, forged, f.tree.root()).ok();
     EXPECT_EQ(accepted, scheme == TreeScheme::kPaper) << TreeSchemeName(scheme);
   }
+}
+
+// ---- Named mutations of a valid proof (the idea of transparency-dev/merkle's
+// corrupted inclusion probes): every proof of trees of several sizes, each
+// mutated in each of the ways below, must fail, with the reason where the
+// API reports one; the unmutated proof, the control, must pass.
+
+// What a verifier is handed.
+struct Probe {
+  Digest leaf;
+  InclusionProof proof;
+  Digest root;
+};
+
+// The sides of the siblings on leaf m's path in a tree of n leaves (1: the
+// sibling is on the left), bottom up.
+std::vector<int> PathShape(uint64_t m, uint64_t n) {
+  std::vector<int> sides;
+  for (uint64_t count = n; count > 1; count = (count + 1) / 2, m >>= 1) {
+    if ((m ^ 1) < count) sides.push_back(static_cast<int>(m & 1));
+  }
+  return sides;
+}
+
+struct Mutation {
+  const char* name;
+  // The mutated probe, or nullopt where the mutation does not apply (it
+  // would leave the probe as it is, e.g. swapping hashes of a 1-hash path).
+  std::function<std::optional<Probe>(const Probe& valid, TreeHasher& th, const std::vector<Digest>& leaves)> apply;
+  // A part of the reason VerifyInclusion must give; nullptr where the
+  // reason depends on the case.
+  const char* reason;
+  // Size changes verify where they leave the path's shape as it is (RFC 9162
+  // takes the size from a trusted tree head; MissionTree::Verify binds its
+  // own): for these, failure is required exactly where the shape changes.
+  bool fails_unless_same_shape = false;
+};
+
+constexpr const char* kWrongLength = "needs";
+constexpr const char* kOutside = "outside a tree";
+constexpr const char* kWrongRoot = "leads to root";
+
+std::vector<Mutation> Mutations() {
+  using Leaves = std::vector<Digest>;
+  auto with = [](const Probe& v, auto change) -> std::optional<Probe> {
+    Probe p = v;
+    if (!change(p)) return std::nullopt;
+    return p;
+  };
+  return {
+      {"index + 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return ++p.proof.index, true; }); }, nullptr},
+      {"index - 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return --p.proof.index, true; }); },  // from 0: wraps to 2^64 - 1
+       nullptr},
+      {"index = size", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.index = p.proof.size, true; }); }, kOutside},
+      {"index = 2^64 - 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.index = ~uint64_t{0}, true; }); }, kOutside},
+      {"size + 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return ++p.proof.size, true; }); }, nullptr, true},
+      {"size - 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return --p.proof.size, true; }); }, nullptr, true},
+      // Doubling adds a level under every leaf: always a length mismatch.
+      {"size doubled", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.size *= 2, true; }); }, kWrongLength},
+      {"size 0", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.size = 0, true; }); }, "tree size is 0"},
+      {"path truncated", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return !p.proof.path.empty() && (p.proof.path.pop_back(), true); }); },
+       kWrongLength},
+      {"first path hash dropped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           return !p.proof.path.empty() && (p.proof.path.erase(p.proof.path.begin()), true);
+         }); }, kWrongLength},
+      {"path extended with an extra hash", [with](const Probe& v, TreeHasher&, const Leaves& leaves) {
+         return with(v, [&](Probe& p) { return p.proof.path.push_back(leaves[0]), true; }); }, kWrongLength},
+      {"path extended with the root", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.path.push_back(p.root), true; }); }, kWrongLength},
+      {"root prepended to the path", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.path.insert(p.proof.path.begin(), p.root), true; }); },
+       kWrongLength},
+      {"empty path when size > 1", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.proof.size > 1 && (p.proof.path.clear(), true); }); }, kWrongLength},
+      {"first two path hashes swapped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           auto& path = p.proof.path;
+           return path.size() >= 2 && !(path[0] == path[1]) && (std::swap(path[0], path[1]), true);
+         }); }, kWrongRoot},
+      {"first and last path hashes swapped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           auto& path = p.proof.path;
+           return path.size() >= 3 && !(path.front() == path.back()) && (std::swap(path.front(), path.back()), true);
+         }); }, kWrongRoot},
+      {"first path hash flipped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           return !p.proof.path.empty() && (p.proof.path.front() = FlipBit(p.proof.path.front(), 3), true);
+         }); }, kWrongRoot},
+      {"last path hash flipped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           return !p.proof.path.empty() && (p.proof.path.back() = FlipBit(p.proof.path.back(), 255), true);
+         }); }, kWrongRoot},
+      {"path hash of 16 bytes", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) {
+           return !p.proof.path.empty() &&
+                  (p.proof.path.back() = Digest(std::span<const uint8_t>(p.proof.path.back().data(), 16)), true);
+         }); }, "path element has"},
+      {"leaf hash flipped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.leaf = FlipBit(p.leaf, 0), true; }); }, kWrongRoot},
+      {"leaf hash of 16 bytes", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.leaf = Digest(std::span<const uint8_t>(p.leaf.data(), 16)), true; }); },
+       "leaf hash has"},
+      // In a tree of one leaf the root is the leaf: nothing changes there.
+      {"leaf replaced by the root", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return !(p.leaf == p.root) && (p.leaf = p.root, true); }); }, kWrongRoot},
+      {"another leaf's hash", [with](const Probe& v, TreeHasher&, const Leaves& leaves) {
+         return with(v, [&](Probe& p) {
+           return leaves.size() > 1 && (p.leaf = leaves[(p.proof.index + 1) % leaves.size()], true);
+         }); }, kWrongRoot},
+      {"root flipped", [with](const Probe& v, TreeHasher&, const Leaves&) {
+         return with(v, [](Probe& p) { return p.root = FlipBit(p.root, 7), true; }); }, kWrongRoot},
+      // The second-preimage forgery: the leaf's parent presented as a leaf
+      // of the tree one level up (its two children as 64 bytes of leaf
+      // data), at index m / 2 of ceil(n / 2), with the path above it. Only
+      // RFC 9162's leaf prefix stops it (the paper scheme accepts it, see
+      // InteriorNodeMutationIsAWellFormedForgery).
+      {"interior node given as leaf", [with](const Probe& v, TreeHasher& th, const Leaves& leaves) {
+         return with(v, [&](Probe& p) {
+           const uint64_t m = p.proof.index, n = p.proof.size;
+           if ((m ^ 1) >= n) return false;  // no sibling at the bottom: no parent of two leaves
+           const uint64_t left = m & ~uint64_t{1};
+           const std::vector<uint8_t> data = Concatenate({leaves[left], leaves[left + 1]});
+           p.leaf = th.LeafHash(data);
+           p.proof.index = m / 2;
+           p.proof.size = (n + 1) / 2;
+           p.proof.path.erase(p.proof.path.begin());
+           return true;
+         }); }, kWrongRoot},
+  };
+}
+
+const size_t kMutationSizes[] = {1, 2, 3, 5, 7, 8, 16, 17, 100};
+
+TEST(InclusionProofMutationTest, EveryNamedMutationOfEveryProofFailsAndTheControlPasses) {
+  const std::vector<Mutation> mutations = Mutations();
+  std::map<std::string, size_t> applied, verified_same_shape;
+  for (size_t n : kMutationSizes) {
+    Fixture f(n);
+    for (uint64_t m = 0; m < n; ++m) {
+      const Probe valid{f.leaves[m], f.Proof(m), f.tree.root()};
+      const Status control = VerifyInclusion(f.th, valid.leaf, valid.proof, valid.root);
+      ASSERT_TRUE(control.ok()) << "control, leaf " << m << " of " << n << ": " << control.error();
+      for (const Mutation& mutation : mutations) {
+        const std::optional<Probe> probe = mutation.apply(valid, f.th, f.leaves);
+        if (!probe) continue;
+        ++applied[mutation.name];
+        const Status s = VerifyInclusion(f.th, probe->leaf, probe->proof, probe->root);
+        const std::string where = std::string(mutation.name) + ", leaf " + std::to_string(m) + " of " + std::to_string(n);
+        if (mutation.fails_unless_same_shape) {
+          const bool same_shape = probe->proof.index < probe->proof.size &&
+                                  PathShape(probe->proof.index, probe->proof.size) == PathShape(m, n);
+          EXPECT_EQ(s.ok(), same_shape) << where;
+          if (s.ok()) ++verified_same_shape[mutation.name];
+          continue;
+        }
+        if (!s.ok() && mutation.reason != nullptr) {
+          EXPECT_NE(s.error().find(mutation.reason), std::string::npos) << where << ": " << s.error();
+        }
+        EXPECT_FALSE(s.ok()) << where;
+      }
+    }
+  }
+  // Every mutation was really tried, on many proofs (159 proofs in all).
+  for (const Mutation& mutation : mutations) EXPECT_GE(applied[mutation.name], 100u) << mutation.name;
+  // Both outcomes of a size change occur: most proofs keep their shape at
+  // size +- 1 (only the right edge of a tree changes), which is exactly why
+  // a verifier must bind the size itself.
+  for (const char* name : {"size + 1", "size - 1"}) {
+    EXPECT_GT(verified_same_shape[name], 0u) << name;
+    EXPECT_LT(verified_same_shape[name], applied[name]) << name;
+  }
+}
+
+// The forgery above is well formed: with no domain separation (the paper's
+// scheme) it verifies, so under rfc9162 it fails for the prefix alone.
+TEST(InclusionProofMutationTest, InteriorNodeMutationIsAWellFormedForgery) {
+  const std::vector<Mutation> mutations = Mutations();
+  const auto forgery = std::find_if(mutations.begin(), mutations.end(), [](const Mutation& x) {
+    return std::string(x.name) == "interior node given as leaf";
+  });
+  ASSERT_NE(forgery, mutations.end());
+  size_t tried = 0;
+  for (size_t n : kMutationSizes) {
+    Fixture f(n, TreeScheme::kPaper);
+    for (uint64_t m = 0; m < n; ++m) {
+      const std::optional<Probe> probe = forgery->apply({f.leaves[m], f.Proof(m), f.tree.root()}, f.th, f.leaves);
+      if (!probe) continue;
+      ++tried;
+      const Status s = VerifyInclusion(f.th, probe->leaf, probe->proof, probe->root);
+      EXPECT_TRUE(s.ok()) << "leaf " << m << " of " << n << ": " << s.error();
+    }
+  }
+  EXPECT_GE(tried, 100u);
 }
 
 }  // namespace
