@@ -77,6 +77,10 @@ struct Bridge::Link {
   bool heard_since_tick = false;
   // Tracker: the newest pose, once the tracker has reported one.
   std::optional<TrackerPose> pose;
+  // Reused for this robot's every Perception: Perceive then allocates
+  // nothing in steady state (one per robot, not one for all, so that the
+  // colour a robot carries keeps its buffer from tick to tick).
+  dds::PerceptionReport scratch;
   RobotCounters counters;
   RateLimiter refusal_log;
   RateLimiter action_log;
@@ -629,10 +633,10 @@ void Bridge::Forward(const dds::MotionCommand& c) {
 
 void Bridge::Publish(size_t index) {
   Link& link = *links_[index];
-  driver_.Perceive(index, &scratch_);
-  if (Status s = dds::EncodeAndWrite(*link.perception, scratch_); !s.ok()) {
+  driver_.Perceive(index, &link.scratch);
+  if (Status s = dds::EncodeAndWrite(*link.perception, link.scratch); !s.ok()) {
     if (link.publish_log.Allow(NowMs())) {
-      spdlog::warn("robot {}: cannot publish Perception({}): {}", link.id, scratch_.tick, s.error());
+      spdlog::warn("robot {}: cannot publish Perception({}): {}", link.id, link.scratch.tick, s.error());
     }
   }
 }

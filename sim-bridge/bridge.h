@@ -198,7 +198,6 @@ class Bridge {
   std::optional<UdpSocket> command_socket_;
   TrackerCounters tracker_;
 
-  dds::PerceptionReport scratch_;  // reused: Perceive allocates nothing then
   bool world_changed_ = false;     // an action changed the world since the last checkpoint
   std::vector<uint64_t> resumed_at_ticks_;
   RateLimiter checkpoint_log_;

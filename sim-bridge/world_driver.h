@@ -90,7 +90,13 @@ class WorldDriver {
 
   // Robot `index`'s Perception now: the world's Sense, what it carries,
   // whether it is stopped, the target cell's centre and the cell size, at
-  // tick world().tick(), time_ms = tick * tick_ms. REQUIRES: index < robots()
+  // tick world().tick(), time_ms = tick * tick_ms. With colour names that
+  // fit the small-string buffer (the paper's), it allocates nothing into a
+  // reused report, whether kept per robot or shared. Longer names (a token
+  // mission's COLOUR#TOKEN): into a report kept per robot, as the bridge
+  // does, only the first time each of its slots holds one; into a shared
+  // report, whenever it passes from a robot carrying nothing to a carrier.
+  // REQUIRES: index < robots()
   void Perceive(size_t index, dds::PerceptionReport* out) const;
   dds::PerceptionReport Perceive(size_t index) const;
 

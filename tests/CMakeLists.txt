@@ -49,6 +49,10 @@ function(swarmproof_test name)
   endif()
 endfunction()
 
+# ---- Test support: the allocation counter (support/limit_malloc.h), which
+# replaces operator new and delete in every test binary that lists its .cc.
+swarmproof_test(support_limit_malloc_test SRCS support/limit_malloc_test.cc support/limit_malloc.cc)
+
 # ---- lib/, unit by unit
 swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util)
 swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto)
@@ -63,10 +67,10 @@ swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS wor
 swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world)
 swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world)
 swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world)
-swarmproof_test(world_world_test SRCS world/world_test.cc DEPS world)
+swarmproof_test(world_world_test SRCS world/world_test.cc support/limit_malloc.cc DEPS world)
 swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world)
 swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync)
-swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync adversary)
+swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc support/limit_malloc.cc DEPS sync adversary)
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync)
 swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim)
@@ -141,7 +145,7 @@ endforeach()
 
 # ---- sim-bridge/: its pure parts in memory, then the real binary over DDS.
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
-swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc DEPS bridge sim)
+swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc support/limit_malloc.cc DEPS bridge sim)
 swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge)
 swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge DOMAINS 6
                 PROPERTIES TIMEOUT 120)

@@ -6,6 +6,8 @@
 #ifndef SWARMPROOF_ROBOT_WORLD_ACTIONS_H_
 #define SWARMPROOF_ROBOT_WORLD_ACTIONS_H_
 
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include "robot/controller.h"
@@ -18,11 +20,25 @@ namespace swarmproof {
 // (World::StopAt then puts it exactly at the centre).
 inline constexpr double kStopToleranceM = 0.05;
 
-// Fills `out` with what `robot` senses now, reusing its storage.
+// Fills `out` with what `robot` senses now, reusing its storage: with `out`
+// kept per robot, allocation-free in steady state (World::Sense's claim, and
+// the colour held reuses its buffer while the robot keeps carrying).
 // REQUIRES: robot < w.robot_count()
 inline void SenseOf(const world::World& w, size_t robot, Sense* out) {
   w.Sense(robot, &out->perception);
-  out->carrying = w.carried(robot);
+  // The colour held is assigned in place: a robot that keeps carrying keeps
+  // its string's buffer, so a colour beyond the small-string buffer (a token
+  // mission's COLOUR#TOKEN) costs no allocation per tick.
+  if (const std::optional<size_t> task = w.carried_task(robot)) {
+    const std::string& colour = w.tasks()[*task].colour;
+    if (out->carrying) {
+      out->carrying->assign(colour);
+    } else {
+      out->carrying.emplace(colour);
+    }
+  } else {
+    out->carrying.reset();
+  }
   out->stopped = w.stopped(robot);
   out->target_centre = w.arena().CellCentre(w.arena().target());
   out->cell_size_m = w.arena().cell_side_m();

@@ -23,6 +23,12 @@
 // resumes from a checkpoint, or starts afresh): every timer then starts over,
 // as after Reset(), so that no deadline, suspension or token bucket measured
 // on the old clock holds the robot up on the new one. Thread-safety: none.
+//
+// Allocation: in steady state (nothing to ask any peer for, no query
+// outstanding) Tick, given a SyncOutput that is reused (cleared, its capacity
+// kept), allocates nothing: a beacon fits the capacity and its digest is
+// inline. A tick that sends a query or suspends a peer also emits an event
+// whose text may allocate. (tests/sync/sync_engine_test.cc asserts it.)
 #ifndef SWARMPROOF_SYNC_SYNC_ENGINE_H_
 #define SWARMPROOF_SYNC_SYNC_ENGINE_H_
 

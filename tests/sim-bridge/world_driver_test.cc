@@ -13,6 +13,7 @@
 #include "mission/mission_tree.h"
 #include "robot/robot.h"
 #include "sim/swarm_sim.h"
+#include "tests/support/limit_malloc.h"
 
 namespace swarmproof::bridge {
 namespace {
@@ -266,6 +267,78 @@ TEST(WorldDriverTest, MazeRobotMovesAndStopsAsInTheInProcessRunner) {
   ExpectSameAsInProcess(Maze(), 4, 600, &trace);
   ASSERT_FALSE(trace.stopped.empty());
   EXPECT_EQ(trace.stopped.back(), 1) << "the comparison covers a stop";
+}
+
+// world_driver.h: Perceive into a report kept for the robot allocates
+// nothing in steady state, and into one report shared by all robots too with
+// the paper's (small-string) colours. Asserted after a warm-up, for 16 robots
+// driving circles, four of them carrying a task and one hidden.
+enum class Reports { kOnePerRobot, kOneForAll };
+
+size_t PerceiveAllocations(const std::vector<std::string>& colours, Reports reports, size_t* carried_seen) {
+  WorldSetup setup;
+  setup.robots = 16;
+  setup.seed = 3;
+  const world::Cell cells[] = {{0, 0}, {4, 4}, {0, 4}, {4, 0}};
+  for (size_t k = 0; k < colours.size(); ++k) setup.tasks.push_back({colours[k], cells[k]});
+  WorldDriver d = Must(WorldDriver::Create(setup));
+  for (size_t k = 0; k < colours.size(); ++k) {
+    const world::Cell c = cells[k];
+    EXPECT_TRUE(d.SetPose(k, {0.5 * static_cast<double>(c.x) + 0.25, 0.5 * static_cast<double>(c.y) + 0.25, 0}).ok());
+    EXPECT_TRUE(d.ApplyAction(k, Action(WorldAction::kTake, colours[k])).ok()) << colours[k];
+  }
+  d.SetVisible(15, false);
+  for (size_t i = 0; i < d.robots(); ++i) d.SetMotion(i, 0.15, 0.4 * (static_cast<double>(i % 5) - 2.0));
+  std::vector<dds::PerceptionReport> scratch(reports == Reports::kOnePerRobot ? d.robots() : 1);
+  auto tick = [&] {
+    for (size_t i = 0; i < d.robots(); ++i) {
+      dds::PerceptionReport& r = scratch[reports == Reports::kOnePerRobot ? i : 0];
+      d.Perceive(i, &r);
+      if (r.sense.carrying) ++*carried_seen;
+    }
+    d.Step();
+  };
+  for (int t = 0; t < 200; ++t) tick();
+  *carried_seen = 0;
+  testing::AllocationCounter counter;
+  for (int t = 0; t < 2000; ++t) tick();
+  return counter.allocations();
+}
+
+// Token missions' colours: "green#" and a 22-character token, beyond the
+// small-string buffer.
+const std::vector<std::string> kLongColours = {"green#Q2hlY2tpbmcgdGhlIGNsYWlt", "magenta#VGhlIHNlY29uZCB0b2tlbg",
+                                               "blue#QSB0aGlyZCB0b2tlbiBoZXJl", "yellow#QW5kIGEgZm91cnRoIG9uZQ"};
+const std::vector<std::string> kPaperColours = {"green", "magenta", "blue", "yellow"};
+
+TEST(WorldDriverAllocationTest, TheCounterCountsInThisBinary) {
+  std::vector<int> v;
+  testing::AllocationCounter counter;
+  v.push_back(1);
+  testing::Escape(v.data());
+  EXPECT_EQ(counter.allocations(), 1u);
+}
+
+TEST(WorldDriverAllocationTest, PerceiveIntoAReportPerRobotAllocatesNothing) {
+  size_t carried = 0;
+  EXPECT_EQ(PerceiveAllocations(kPaperColours, Reports::kOnePerRobot, &carried), 0u);
+  EXPECT_EQ(carried, 4u * 2000u);
+}
+
+// Long colours: the colour carried keeps its buffer (it cost one allocation
+// per Perceive of a carrier, 8,000 here, before SenseOf assigned it in
+// place); what remains is a visible-task slot of a report holding a long
+// colour for the first time, once per slot at most.
+TEST(WorldDriverAllocationTest, PerceiveIntoAReportPerRobotAllocatesOnlyToGrowASlotWithLongColours) {
+  size_t carried = 0;
+  EXPECT_LE(PerceiveAllocations(kLongColours, Reports::kOnePerRobot, &carried), 16 * world::kVisibleTaskCapacity);
+  EXPECT_EQ(carried, 4u * 2000u);
+}
+
+TEST(WorldDriverAllocationTest, PerceiveIntoOneReportForAllAllocatesNothingWithThePapersColours) {
+  size_t carried = 0;
+  EXPECT_EQ(PerceiveAllocations(kPaperColours, Reports::kOneForAll, &carried), 0u);
+  EXPECT_EQ(carried, 4u * 2000u);
 }
 
 }  // namespace

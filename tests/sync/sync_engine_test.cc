@@ -6,6 +6,7 @@
 #include <random>
 
 #include "metrics/communication.h"
+#include "tests/support/limit_malloc.h"
 
 namespace swarmproof {
 namespace {
@@ -369,6 +370,56 @@ TEST(SyncEngineTest, BeaconsArePeriodicAndOnChange) {
   EXPECT_EQ(a.engine.counters().beacons_sent, 6u);  // at once on change
   const auto& last = std::get<Beacon>(out.messages.back());
   EXPECT_EQ(last.index, 1u);
+}
+
+// ---- Allocation in steady state (sync_engine.h): a robot with nothing to
+// ask for, beaconing and hearing peers at its own index, ticked with a
+// reused SyncOutput (cleared, capacity kept), allocates nothing.
+
+TEST(SyncEngineAllocationTest, TheCounterCountsInThisBinary) {
+  std::vector<int> v;
+  testing::AllocationCounter counter;
+  v.push_back(1);
+  testing::Escape(v.data());
+  EXPECT_EQ(counter.allocations(), 1u);
+}
+
+TEST(SyncEngineAllocationTest, TickInSteadyStateAllocatesNothing) {
+  const size_t n = 20;
+  auto tree = MakeTree(n);
+  const auto ev = Evidence(n);
+  Node robot(1, tree, {0.5, 0.5});
+  robot.CompleteUpTo(7, ev);
+  SyncOutput out;
+  uint64_t now = 0;
+  // Peers in range on the same mission, at our index and below: heard, with
+  // nothing to ask them for.
+  auto hear_peers = [&] {
+    robot.engine.Receive(Beacon{2, tree->root(), 7, {0.6, 0.5}}, now, robot.position, robot.state, robot.hasher, &out);
+    robot.engine.Receive(Beacon{3, tree->root(), 4, {0.5, 0.7}}, now, robot.position, robot.state, robot.hasher, &out);
+  };
+  auto tick = [&] {
+    out.messages.clear();
+    out.events.clear();
+    robot.engine.Tick(now, robot.position, robot.state, &out);
+    now += 100;
+  };
+  for (int t = 0; t < 50; ++t) {
+    if (t % 10 == 0) hear_peers();
+    tick();
+  }
+  ASSERT_EQ(robot.engine.peer_count(), 2u);
+  const uint64_t beacons_before = robot.engine.counters().beacons_sent;
+  size_t allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    for (int t = 0; t < 2000; ++t) tick();
+    allocations = counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  // It did work: one beacon a second, and no query.
+  EXPECT_EQ(robot.engine.counters().beacons_sent - beacons_before, 200u);
+  EXPECT_FALSE(robot.engine.querying());
 }
 
 }  // namespace

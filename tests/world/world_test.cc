@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/limit_malloc.h"
+
 namespace swarmproof::world {
 namespace {
 
@@ -684,6 +686,67 @@ TEST(WorldStopAtTest, OnlyOneRobotStopsAtAPoint) {
   ASSERT_TRUE(w.SetPose(1, Pose{1.29, 0.75, 0}).ok());
   EXPECT_FALSE(w.StopAt(1, 1.25, 0.75, 0.05).ok()) << "the point is taken";
   EXPECT_FALSE(w.stopped(1));
+}
+
+// ---------------------------------------------------------------- allocation
+// world.h: "Step is O(R^2) with no allocation; Sense(robot, out) ... reusing
+// `out`, allocates nothing". Asserted after a warm-up, over a long run of the
+// paper's 16 robots driving circles of different radii, so that walls,
+// robots and tasks are all sensed.
+
+std::vector<MotionCommand> Circles(size_t robots) {
+  std::vector<MotionCommand> m(robots);
+  for (size_t i = 0; i < robots; ++i) m[i] = {0.15, 0.4 * (static_cast<double>(i % 5) - 2.0)};
+  return m;
+}
+
+World PaperForagingWorld() {
+  const std::vector<std::string> colours = {"green", "magenta", "blue", "yellow", "red", "cyan", "lime", "orange"};
+  auto w = World::Create(WorldConfig{}, 16, colours, 7);
+  if (!w.ok()) ADD_FAILURE() << w.error();
+  return std::move(w).value();
+}
+
+TEST(WorldAllocationTest, TheCounterCountsInThisBinary) {
+  std::vector<int> v;
+  testing::AllocationCounter counter;
+  v.push_back(1);
+  testing::Escape(v.data());
+  EXPECT_EQ(counter.allocations(), 1u);
+}
+
+TEST(WorldAllocationTest, StepAndSenseIntoReusedPerceptionsAllocateNothing) {
+  World w = PaperForagingWorld();
+  const std::vector<MotionCommand> motions = Circles(w.robot_count());
+  std::vector<Perception> seen(w.robot_count());  // one per robot, as the in-process runner keeps them
+  Perception shared;                              // and one for all, as the bridge does
+  auto tick = [&] {
+    w.Step(motions);
+    for (size_t i = 0; i < w.robot_count(); ++i) {
+      w.Sense(i, &seen[i]);
+      w.Sense(i, &shared);
+    }
+  };
+  for (int t = 0; t < 200; ++t) tick();
+  size_t obstacles = 0, robots = 0, tasks = 0;
+  size_t allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    for (int t = 0; t < 3000; ++t) {
+      tick();
+      for (const Perception& p : seen) {
+        obstacles += p.obstacles.size();
+        tasks += p.tasks.size();
+        for (const Obstacle& o : p.obstacles) robots += o.kind == ObstacleKind::kRobot ? 1 : 0;
+      }
+    }
+    allocations = counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  // The run went through every branch of Sense.
+  EXPECT_GT(robots, 0u);
+  EXPECT_GT(obstacles, robots);
+  EXPECT_GT(tasks, 0u);
 }
 
 }  // namespace
