@@ -90,7 +90,7 @@ add_test(NAME layering_check_test
 # ---- platform/: the codec in memory, and real DDS on loopback
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
 swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DOMAINS 1)
-target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_IDL_FILE="${SWARMPROOF_SOURCE_ROOT}/idl/swarmproof.idl")
+target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
 swarmproof_test(dds_wire_size_test SRCS platform/dds/wire_size_test.cc DEPS dds DOMAINS 1)
 add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
 target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)

@@ -9,7 +9,7 @@
 //   ProofQuery           verifier -> prover            kCell                 Reliable(64)
 //   ProofReply           prover -> verifier            kCell                 Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
-//   Pose                 tracker/swarmctl -> robot N   kRobot                BestEffortLatest
+//   Pose                 swarmctl inject -> robot N    kRobot                BestEffortLatest
 //   SensorEvent          swarmctl -> robot N           kRobot                Reliable(256)
 //   Perception           bridge -> robot N             kRobot                Reliable(8)
 //   MotionCommand        robot N -> bridge             kRobot                Reliable(8)
@@ -30,8 +30,10 @@
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement is
 // the only transient-local type (a late joiner must get the mission; for
-// every other type an old sample is worthless or harmful); every endpoint of
-// the programs is made from this table (platform/dds/contract.h).
+// every other type an old sample is worthless or harmful); the programs
+// (daemon/, sim-bridge/, tools/) make every endpoint from this table
+// (platform/dds/contract.h) and name no preset or partition themselves; only
+// the tests of the wrappers do.
 //
 // This is the only header that includes the generated C header; include it
 // rather than <swarmproof.h>.

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -44,12 +45,16 @@ T Must(Result<T> result) {
 // The struct names of the IDL that are topics: every struct that no other
 // struct uses as a member (SensedObstacle and SensedTask are parts of a
 // Perception).
-std::set<std::string> IdlTopicTypes() {
-  std::ifstream in(SWARMPROOF_IDL_FILE);
-  EXPECT_TRUE(in) << SWARMPROOF_IDL_FILE;
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
   std::stringstream text;
   text << in.rdbuf();
-  std::string idl = text.str();
+  return text.str();
+}
+
+std::set<std::string> IdlTopicTypes() {
+  std::string idl = ReadFile(SWARMPROOF_SOURCE_DIR "/idl/swarmproof.idl");
   // Comments may name types; only declarations count.
   idl = std::regex_replace(idl, std::regex("//[^\n]*"), "");
   std::set<std::string> structs;
@@ -133,6 +138,28 @@ TEST(ContractTest, PartitionRules) {
   for (PartitionRule rule : {PartitionRule::kRobot, PartitionRule::kMission, PartitionRule::kStatus}) {
     EXPECT_EQ(ReaderPartitions(rule, p), WriterPartitions(rule, p)) << PartitionRuleName(rule);
   }
+}
+
+// The table is the one home only if nobody writes a contract by hand: the
+// programs' sources name no QoS preset, no partition and no plain
+// Writer/Reader::Create.
+TEST(ContractTest, NoProgramStatesQosOrPartitionsByHand) {
+  const std::regex by_hand(
+      R"(Qos::|CellPartition\(|NeighbourhoodPartitions\(|RobotPartition\(|kMissionPartition|kStatusPartition|)"
+      R"((Writer|Reader)<[^>]*>::Create\()");
+  size_t files = 0;
+  for (const char* folder : {"daemon", "sim-bridge", "tools", "tests/tampered-robot"}) {
+    for (const auto& entry :
+         std::filesystem::recursive_directory_iterator(std::filesystem::path(SWARMPROOF_SOURCE_DIR) / folder)) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".cc" && ext != ".h")) continue;
+      ++files;
+      const std::string text = ReadFile(entry.path());
+      std::smatch found;
+      EXPECT_FALSE(std::regex_search(text, found, by_hand)) << entry.path() << " states " << found.str(0);
+    }
+  }
+  EXPECT_GT(files, 20u);
 }
 
 // Over DDS: for each type, a writer made by contract at `here` matches a
