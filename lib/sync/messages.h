@@ -67,8 +67,10 @@ RobotId SenderOf(const PeerMessage& m);
 const Position& PositionOf(const PeerMessage& m);
 
 // Bytes the message occupies on the wire (its XCDR1 encoding as the IDL
-// types define it), so that the in-process runner counts what the daemon
-// would write.
+// types define it: the 4-byte encapsulation header and the payload, what
+// Cyclone's serialised sample holds), so that the in-process runner counts
+// what the daemon would write. tests/platform/dds/wire_size_test.cc checks
+// it against Cyclone's serialiser.
 size_t WireSize(const PeerMessage& m);
 
 }  // namespace swarmproof
