@@ -2,6 +2,6 @@
 # the operating system, below them and above lib/: files, processes, keys on
 # disk, and (dds/) Cyclone DDS.
 swarmproof_component(NAME platform KIND STATIC
-  SRCS file_io.cc keys.cc process.cc
+  SRCS file_io.cc file_system.cc keys.cc process.cc
   DEPS crypto util)
 add_subdirectory(dds)

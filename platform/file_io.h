@@ -1,5 +1,10 @@
 // File I/O for the shells (swarmctl, swarmd, sim-bridge). The core in lib/
-// never touches files; these helpers move bytes between files and it.
+// never touches files; these helpers move bytes between files and it, through
+// a FileSystem (platform/file_system.h): the operating system's unless a
+// test passes another.
+//
+// Errors carry the FileSystem's codes: kNotFound, kIoError, and kCorruption
+// for a file larger than the caller's bound.
 #ifndef SWARMPROOF_PLATFORM_FILE_IO_H_
 #define SWARMPROOF_PLATFORM_FILE_IO_H_
 
@@ -8,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/file_system.h"
 #include "util/result.h"
 
 namespace swarmproof {
@@ -17,11 +23,20 @@ namespace swarmproof {
 Result<std::vector<uint8_t>> ReadFileBytes(const std::string& path, size_t max_bytes = size_t{1} << 30);
 Result<std::string> ReadFileText(const std::string& path, size_t max_bytes = size_t{1} << 30);
 
-// Replaces `path` atomically: writes a temporary file beside it, fsyncs it,
-// renames it over `path` and fsyncs the directory, so a crash at any moment
-// leaves either the old or the new content, never a mix.
+// Replaces `path` atomically and durably: writes a temporary file beside it,
+// fsyncs it, renames it over `path` and fsyncs the directory, so a crash at
+// any moment leaves either the old or the new content, never a mix, and once
+// it returns OK the new content survives a crash. On an error the temporary
+// file is removed (as far as the file system still lets it) and `path` holds
+// the old or, if the error came from the directory's fsync, the new content.
+Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::span<const uint8_t> bytes);
 Status WriteFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
 Status WriteFileAtomic(const std::string& path, const std::string& text);
+
+// Creates the directory `path` and any missing parents, each followed by an
+// fsync of the directory that holds it, so that a crash cannot lose a
+// directory (and every file written durably in it) once this returned OK.
+Status CreateDirDurably(FileSystem& fs, const std::string& path);
 
 }  // namespace swarmproof
 

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <thread>
 
@@ -111,31 +110,30 @@ Result<std::unique_ptr<Bridge>> Bridge::Create(BridgeOptions options) {
 Status Bridge::ResumeFromCheckpoint() {
   const std::string& path = options_.checkpoint_path;
   if (path.empty()) return OkStatus();
-  std::error_code ec;
-  const bool exists = std::filesystem::exists(path, ec);
+  FileSystem& fs = *options_.fs;
   if (options_.resume == Resume::kNo) {
-    if (exists) spdlog::warn("{} exists and will be overwritten: --resume carries on from it", path);
+    const Result<bool> exists = fs.Exists(path);
+    if (exists.ok() && *exists) spdlog::warn("{} exists and will be overwritten: --resume carries on from it", path);
     return OkStatus();
   }
-  if (!exists) {
-    if (options_.resume == Resume::kRequired) return Error{"cannot resume: no checkpoint at " + path};
+  auto refuse = [&](const std::string& why) -> Status {
+    if (options_.resume == Resume::kRequired) return Error{"cannot resume from " + path + ": " + why};
+    const Status moved = fs.Rename(path, path + ".corrupt");
+    spdlog::error("checkpoint {} refused: {}; {}; starting fresh", path, why,
+                  moved.ok() ? "moved aside to " + path + ".corrupt" : "could not move it aside (" + moved.error() + ")");
+    return OkStatus();
+  };
+  Result<std::optional<Checkpoint>> read = ReadCheckpointFile(fs, path);
+  // A file that could not be read may be sound: neither moved aside nor, by
+  // starting fresh, overwritten.
+  if (!read.ok() && !read.Is(ErrorCode::kCorruption)) return read.failure().Wrapped("cannot resume from " + path + ": ");
+  if (!read.ok()) return refuse(read.error());
+  if (!read->has_value()) {
+    if (options_.resume == Resume::kRequired) return Error::NotFound("cannot resume: no checkpoint at " + path);
     spdlog::info("no checkpoint at {}: starting fresh", path);
     return OkStatus();
   }
-  // A checkpoint holds the world, a few counters and the trajectories: a
-  // generous bound, so a wrong path cannot make us read a disk image.
-  constexpr size_t kMaxCheckpointBytes = size_t{1} << 30;
-  auto refuse = [&](const std::string& why) -> Status {
-    if (options_.resume == Resume::kRequired) return Error{"cannot resume from " + path + ": " + why};
-    std::filesystem::rename(path, path + ".corrupt", ec);
-    spdlog::error("checkpoint {} refused: {}; {}; starting fresh", path, why,
-                  ec ? "could not move it aside (" + ec.message() + ")" : "moved aside to " + path + ".corrupt");
-    return OkStatus();
-  };
-  Result<std::vector<uint8_t>> bytes = ReadFileBytes(path, kMaxCheckpointBytes);
-  if (!bytes.ok()) return refuse(bytes.error());
-  Result<Checkpoint> c = DecodeCheckpoint(*bytes);
-  if (!c.ok()) return refuse(c.error());
+  Checkpoint* c = &**read;
   if (c->robots.size() != links_.size()) {
     return refuse("it is of " + std::to_string(c->robots.size()) + " robots, this bridge has " +
                   std::to_string(links_.size()));
@@ -169,7 +167,7 @@ Status Bridge::WriteCheckpoint() {
   for (const auto& link : links_) c.robots.push_back(link->counters);
   c.tracker = tracker_;
   c.resumed_at_ticks = resumed_at_ticks_;
-  if (Status s = WriteFileAtomic(options_.checkpoint_path, EncodeCheckpoint(c)); !s.ok()) return s;
+  if (Status s = WriteCheckpointFile(*options_.fs, options_.checkpoint_path, c); !s.ok()) return s;
   world_changed_ = false;
   spdlog::debug("checkpoint at tick {}", driver_.world().tick());
   return OkStatus();
@@ -714,7 +712,9 @@ Status Bridge::WriteRecord(const std::string& stopped_by) const {
   facts.stopped_by = stopped_by;
   facts.resumed_at_ticks = resumed_at_ticks_;
   facts.wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
-  return WriteFileAtomic(options_.record_path, BuildRecord(facts).dump() + "\n");
+  const std::string text = BuildRecord(facts).dump() + "\n";
+  return WriteFileAtomic(*options_.fs, options_.record_path,
+                         std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
 }  // namespace swarmproof::bridge

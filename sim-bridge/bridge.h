@@ -71,6 +71,7 @@
 #include "platform/dds/codec.h"
 #include "platform/dds/config.h"
 #include "platform/dds/entities.h"
+#include "platform/file_system.h"
 #include "sim-bridge/rate_limit.h"
 #include "sim-bridge/tracker_line.h"
 #include "sim-bridge/udp.h"
@@ -111,6 +112,10 @@ struct BridgeOptions {
   Resume resume = Resume::kNo;
   HostPort tracker_listen{"127.0.0.1", 7900};
   HostPort command_to{"127.0.0.1", 7901};
+  // Where the checkpoint and the record are read and written: the operating
+  // system's, unless a test passes another. REQUIRES: not null, outlives the
+  // bridge.
+  FileSystem* fs = FileSystem::Default();
 };
 
 // Per robot counters, for logs and the record.

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "crypto/checksum.h"
+#include "platform/file_io.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::bridge {
@@ -68,21 +69,21 @@ std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c) {
 Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
   if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error{"not a sim-bridge checkpoint (bad magic or too short)"};
+    return Error::Corruption("not a sim-bridge checkpoint (bad magic or too short)");
   }
-  if (!HasValidChecksum(bytes)) return Error{"checkpoint checksum does not match: truncated or corrupt"};
+  if (!HasValidChecksum(bytes)) return Error::Corruption("checkpoint checksum does not match: truncated or corrupt");
   ByteReader in(bytes.first(bytes.size() - kChecksumSize));
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
-    return Error{"checkpoint format version " + std::to_string(v) + " is not supported (this build reads " +
-                 std::to_string(kVersion) + ")"};
+    return Error::Corruption("checkpoint format version " + std::to_string(v) + " is not supported (this build reads " +
+                 std::to_string(kVersion) + ")");
   }
   Checkpoint c;
   const auto world = in.Blob();
   c.world.assign(world.begin(), world.end());
   const uint32_t robots = in.U32();
   const uint64_t stops = in.U64();
-  if (!in.ok() || stops > in.remaining() / kStopBytes) return Error{"the checkpoint's stop list is longer than the file"};
+  if (!in.ok() || stops > in.remaining() / kStopBytes) return Error::Corruption("the checkpoint's stop list is longer than the file");
   for (uint64_t k = 0; k < stops; ++k) {
     StopEvent s;
     s.tick = in.U64();
@@ -93,12 +94,12 @@ Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
   }
   // Each robot takes at least its empty trajectory, its flag and counters.
   if (!in.Has(0) || robots > in.remaining() / (8 + 1 + 8 * kCounters)) {
-    return Error{"the checkpoint's robot list is longer than the file"};
+    return Error::Corruption("the checkpoint's robot list is longer than the file");
   }
   for (uint32_t i = 0; i < robots; ++i) {
     const uint64_t points = in.U64();
     if (!in.ok() || points > in.remaining() / kPointBytes) {
-      return Error{"the checkpoint's trajectory of robot " + std::to_string(i + 1) + " is longer than the file"};
+      return Error::Corruption("the checkpoint's trajectory of robot " + std::to_string(i + 1) + " is longer than the file");
     }
     std::vector<TrajectoryPoint> trajectory;
     trajectory.reserve(static_cast<size_t>(points));
@@ -111,13 +112,13 @@ Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
     }
     c.driver.trajectories.push_back(std::move(trajectory));
     const uint8_t visible = in.U8();
-    if (visible > 1) return Error{"the checkpoint's visibility of robot " + std::to_string(i + 1) + " is malformed"};
+    if (visible > 1) return Error::Corruption("the checkpoint's visibility of robot " + std::to_string(i + 1) + " is malformed");
     c.driver.visible.push_back(visible);
     c.robots.push_back(ReadCounters(in));
   }
   const uint8_t sampled = in.U8();
   const uint64_t sampled_at = in.U64();
-  if (sampled > 1) return Error{"the checkpoint's sample time is malformed"};
+  if (sampled > 1) return Error::Corruption("the checkpoint's sample time is malformed");
   if (sampled) c.driver.sampled_at_ms = sampled_at;
   TrackerCounters& t = c.tracker;
   for (uint64_t* v : {&t.lines_ok, &t.lines_bad, &t.lines_stale, &t.datagrams, &t.commands_forwarded,
@@ -125,11 +126,27 @@ Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
     *v = in.U64();
   }
   const uint64_t resumes = in.U64();
-  if (!in.ok() || resumes > in.remaining() / 8) return Error{"the checkpoint's resume list is longer than the file"};
+  if (!in.ok() || resumes > in.remaining() / 8) return Error::Corruption("the checkpoint's resume list is longer than the file");
   for (uint64_t k = 0; k < resumes; ++k) c.resumed_at_ticks.push_back(in.U64());
-  if (!in.ok()) return Error{"the checkpoint ends early"};
-  if (in.remaining() != 0) return Error{"the checkpoint has trailing bytes"};
+  if (!in.ok()) return Error::Corruption("the checkpoint ends early");
+  if (in.remaining() != 0) return Error::Corruption("the checkpoint has trailing bytes");
   return c;
+}
+
+Status WriteCheckpointFile(FileSystem& fs, const std::string& path, const Checkpoint& c) {
+  return WriteFileAtomic(fs, path, EncodeCheckpoint(c));
+}
+
+Result<std::optional<Checkpoint>> ReadCheckpointFile(FileSystem& fs, const std::string& path) {
+  // A checkpoint holds the world, a few counters and the trajectories: a
+  // generous bound, so a wrong path cannot make us read a disk image.
+  constexpr size_t kMaxCheckpointBytes = size_t{1} << 30;
+  auto bytes = fs.ReadFile(path, kMaxCheckpointBytes);
+  if (bytes.Is(ErrorCode::kNotFound)) return std::optional<Checkpoint>();
+  if (!bytes.ok()) return bytes.failure();
+  auto c = DecodeCheckpoint(*bytes);
+  if (!c.ok()) return c.failure();
+  return std::optional<Checkpoint>(std::move(c).value());
 }
 
 }  // namespace swarmproof::bridge

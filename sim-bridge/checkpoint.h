@@ -29,8 +29,10 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "platform/file_system.h"
 #include "sim-bridge/bridge.h"
 #include "sim-bridge/world_driver.h"
 #include "util/result.h"
@@ -46,9 +48,17 @@ struct Checkpoint {
 };
 
 std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c);
-// REQUIRES: nothing; refuses, saying why, anything that is not a whole,
-// intact checkpoint of this format.
+// REQUIRES: nothing; refuses (kCorruption), saying why, anything that is
+// not a whole, intact checkpoint of this format.
 Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes);
+
+// The checkpoint file at `path`: written atomically and durably
+// (WriteFileAtomic), so that a crash leaves the previous checkpoint or this
+// one; read back as nullopt when there is none, else decoded. Errors:
+// kCorruption (refused by DecodeCheckpoint, or far too large), kIoError (the
+// file could not be read: it may be sound, so it must not be moved aside).
+Status WriteCheckpointFile(FileSystem& fs, const std::string& path, const Checkpoint& c);
+Result<std::optional<Checkpoint>> ReadCheckpointFile(FileSystem& fs, const std::string& path);
 
 }  // namespace swarmproof::bridge
 

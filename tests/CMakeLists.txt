@@ -56,8 +56,12 @@ function(swarmproof_test name)
   endif()
 endfunction()
 
+# Test-only support code (tests/support/).
+add_subdirectory(support)
+
 # ---- lib/, unit by unit
 swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util UNIT)
+swarmproof_test(util_result_test SRCS util/result_test.cc DEPS util UNIT)
 swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto UNIT)
 swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle UNIT)
 swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle UNIT)
@@ -98,7 +102,10 @@ add_test(NAME architecture_doc_test
          COMMAND ${Python3_EXECUTABLE} ${SWARMPROOF_SOURCE_ROOT}/tools/architecture-graph.py
                  ${PROJECT_BINARY_DIR}/components.json --check ${SWARMPROOF_SOURCE_ROOT}/docs/architecture.md)
 
-# ---- platform/: the codec in memory, and real DDS on loopback
+# ---- platform/: files on the real file system and on the fault-injecting
+# one, the codec in memory, and real DDS on loopback
+swarmproof_test(platform_file_system_test SRCS platform/file_system_test.cc DEPS platform)
+swarmproof_test(platform_file_io_test SRCS platform/file_io_test.cc DEPS platform fault_fs)
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
 add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
 target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)
@@ -110,6 +117,11 @@ add_dependencies(dds_loopback_test dds_loopback_peer)
 # the samples its malformed mode writes, against the codec.
 add_subdirectory(tampered-robot)
 swarmproof_test(adversary_malformed_samples_test SRCS adversary/malformed_samples_test.cc DEPS malformed_samples)
+
+# ---- swarmd's units in-process: the state directory on the fault-injecting
+# file system, and the daemon's restore from it over DDS on loopback.
+swarmproof_test(daemon_state_store_test SRCS daemon/state_store_test.cc DEPS swarmd fault_fs)
+swarmproof_test(daemon_restore_test SRCS daemon/daemon_restore_test.cc DEPS swarmd fault_fs DOMAINS 1)
 
 # ---- The operator's CLI, end to end, with the real binary.
 add_test(NAME swarmctl_cli_test
@@ -154,7 +166,7 @@ endforeach()
 # ---- sim-bridge/: its pure parts in memory, then the real binary over DDS.
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc DEPS bridge sim)
-swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge)
+swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge fault_fs)
 swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge DOMAINS 6
                 PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")

@@ -30,10 +30,10 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
   if (options.tampering) options.robot = options.tampering->Configure(std::move(options.robot));
   auto domain = dds::Domain::Create(options.domain, options.network);
   if (!domain.ok()) return Error{"DDS domain " + std::to_string(options.domain) + ": " + domain.error()};
-  auto store = StateStore::Open(options.state_dir);
-  if (!store.ok()) return Error{store.error()};
+  auto store = StateStore::Open(options.state_dir, options.fs);
+  if (!store.ok()) return store.failure();
   std::unique_ptr<Daemon> d(new Daemon(std::move(options), std::move(domain).value(), std::move(store).value()));
-  if (auto s = d->Init(); !s.ok()) return Error{s.error()};
+  if (auto s = d->Init(); !s.ok()) return s.failure();
   return d;
 }
 
@@ -84,28 +84,36 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
 #undef SWARMD_TRY
   if (options_.link_faults.any()) link_faults_.emplace(options_.link_faults);
-  Restore();
-  return OkStatus();
+  return Restore();
 }
 
-void Daemon::Restore() {
+Status Daemon::Restore() {
+  // Only a file that failed its checks was moved aside and may be rebuilt;
+  // anything else (an I/O error) leaves the directory as it is, for a later
+  // start to read.
+  auto unreadable = [](const Error& e) {
+    return e.Wrapped("", " (" + std::string(ErrorCodeName(e.code)) +
+                             "): not starting, so as to overwrite nothing in the state directory");
+  };
   auto ann = store_.LoadAnnouncement();
+  if (!ann.ok() && !ann.Is(ErrorCode::kCorruption)) return unreadable(ann.failure());
   if (!ann.ok()) {
     spdlog::error("{}; starting without a mission", ann.error());
-    return;
+    return OkStatus();
   }
   if (!ann->has_value()) {
     spdlog::info("no mission held yet; waiting for the operator's announcement");
-    return;
+    return OkStatus();
   }
   auto verdict = CheckAnnouncement(**ann, options_.operator_key, std::nullopt);
   if (!verdict.ok()) {
     spdlog::error("held announcement refused on restart: {}; starting without a mission", verdict.error());
     store_.Quarantine("mission.ann");
-    return;
+    return OkStatus();
   }
   std::optional<MissionState> state;
   auto loaded = store_.LoadState(verdict->tree);
+  if (!loaded.ok() && !loaded.Is(ErrorCode::kCorruption)) return unreadable(loaded.failure());
   if (!loaded.ok()) {
     spdlog::error("{}; starting the mission clean, peers will prove what was lost", loaded.error());
   } else if (loaded->has_value()) {
@@ -116,6 +124,7 @@ void Daemon::Restore() {
   spdlog::info("resumed mission {} version {}: i = {}/{}", Short(held_->root), held_->version, robot_.state().index(),
                robot_.state().size());
   if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+  return OkStatus();
 }
 
 uint64_t Daemon::NowMs() const {

@@ -36,6 +36,7 @@
 #include "crypto/ed25519.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/entities.h"
+#include "platform/file_system.h"
 #include "robot/robot.h"
 #include "daemon/swarmd/state_store.h"
 #include "daemon/swarmd/tampering.h"
@@ -50,6 +51,9 @@ struct DaemonOptions {
   dds::NetworkConfig network;
   Ed25519PublicKey operator_key{};
   std::string state_dir;
+  // Where state_dir is: the operating system's file system, unless a test
+  // passes another. REQUIRES: not null, outlives the daemon.
+  FileSystem* fs = FileSystem::Default();
   Position start_position;
   double cell_size_m = 1.0;  // REQUIRES: >= sync.comm_range_m
   uint64_t tick_ms = 100;
@@ -72,7 +76,11 @@ class Daemon {
  private:
   explicit Daemon(DaemonOptions options, dds::Domain domain, StateStore store);
   Status Init();
-  void Restore();
+  // Takes back the held mission and state. A corrupt file is reported and
+  // the robot starts without it (peers prove what was lost); a file that
+  // cannot be read fails the start, touching nothing, since running on would
+  // overwrite what may still be good on disk.
+  Status Restore();
   void Iterate(uint64_t now_ms);
   void TakeAnnouncements();
   void TakeInputs(RobotInput* in);

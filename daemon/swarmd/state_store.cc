@@ -1,11 +1,5 @@
 #include "daemon/swarmd/state_store.h"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <system_error>
-
 #include "platform/file_io.h"
 
 namespace swarmproof {
@@ -17,51 +11,63 @@ constexpr size_t kMaxFile = size_t{64} << 20;
 
 }  // namespace
 
-Result<StateStore> StateStore::Open(const std::string& dir) {
-  if (dir.empty()) return StateStore("");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Error{dir + ": cannot create the state directory: " + ec.message()};
-  return StateStore(dir);
+Result<StateStore> StateStore::Open(const std::string& dir, FileSystem* fs) {
+  if (dir.empty()) return StateStore("", fs);
+  if (Status s = CreateDirDurably(*fs, dir); !s.ok()) {
+    return s.failure().Wrapped(dir + ": cannot create the state directory: ");
+  }
+  return StateStore(dir, fs);
 }
 
 void StateStore::Quarantine(const std::string& name) {
-  std::error_code ec;
-  std::filesystem::rename(Path(name), Path(name) + ".corrupt", ec);
+  // Best effort: a file left in place is refused again on the next start.
+  (void)fs_->Rename(Path(name), Path(name) + ".corrupt");
+}
+
+Result<std::optional<std::vector<uint8_t>>> StateStore::Read(const std::string& name) {
+  if (!enabled()) return std::optional<std::vector<uint8_t>>();
+  auto bytes = fs_->ReadFile(Path(name), kMaxFile);
+  if (bytes.Is(ErrorCode::kNotFound)) return std::optional<std::vector<uint8_t>>();
+  if (!bytes.ok()) {
+    // Too large to be a file this store wrote: as corrupt as a bad checksum.
+    if (bytes.Is(ErrorCode::kCorruption)) Quarantine(name);
+    return bytes.failure().Wrapped(Path(name) + ": ", bytes.Is(ErrorCode::kCorruption) ? " (moved aside)" : "");
+  }
+  return std::optional<std::vector<uint8_t>>(std::move(bytes).value());
 }
 
 Result<std::optional<MissionAnnouncement>> StateStore::LoadAnnouncement() {
-  if (!enabled() || !std::filesystem::exists(Path(kAnnouncement))) return std::optional<MissionAnnouncement>();
-  auto bytes = ReadFileBytes(Path(kAnnouncement), kMaxFile);
-  if (!bytes.ok()) return Error{Path(kAnnouncement) + ": " + bytes.error()};
-  auto a = DecodeAnnouncement(*bytes);
+  auto bytes = Read(kAnnouncement);
+  if (!bytes.ok()) return bytes.failure();
+  if (!bytes->has_value()) return std::optional<MissionAnnouncement>();
+  auto a = DecodeAnnouncement(**bytes);
   if (!a.ok()) {
     Quarantine(kAnnouncement);
-    return Error{Path(kAnnouncement) + ": " + a.error() + " (moved aside)"};
+    return a.failure().Wrapped(Path(kAnnouncement) + ": ", " (moved aside)");
   }
   return std::optional<MissionAnnouncement>(std::move(a).value());
 }
 
 Result<std::optional<MissionState>> StateStore::LoadState(std::shared_ptr<const MissionTree> tree) {
-  if (!enabled() || !std::filesystem::exists(Path(kState))) return std::optional<MissionState>();
-  auto bytes = ReadFileBytes(Path(kState), kMaxFile);
-  if (!bytes.ok()) return Error{Path(kState) + ": " + bytes.error()};
-  auto s = DecodeMissionState(std::move(tree), *bytes);
+  auto bytes = Read(kState);
+  if (!bytes.ok()) return bytes.failure();
+  if (!bytes->has_value()) return std::optional<MissionState>();
+  auto s = DecodeMissionState(std::move(tree), **bytes);
   if (!s.ok()) {
     Quarantine(kState);
-    return Error{Path(kState) + ": " + s.error() + " (moved aside)"};
+    return s.failure().Wrapped(Path(kState) + ": ", " (moved aside)");
   }
   return std::optional<MissionState>(std::move(s).value());
 }
 
 Status StateStore::SaveAnnouncement(const MissionAnnouncement& a) {
   if (!enabled()) return OkStatus();
-  return WriteFileAtomic(Path(kAnnouncement), EncodeAnnouncement(a));
+  return WriteFileAtomic(*fs_, Path(kAnnouncement), EncodeAnnouncement(a));
 }
 
 Status StateStore::SaveState(const MissionState& s) {
   if (!enabled()) return OkStatus();
-  return WriteFileAtomic(Path(kState), EncodeMissionState(s));
+  return WriteFileAtomic(*fs_, Path(kState), EncodeMissionState(s));
 }
 
 }  // namespace swarmproof

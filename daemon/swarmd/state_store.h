@@ -3,16 +3,23 @@
 //   state.bin    the robot's MissionState (sync/mission_state.h)
 // Both are replaced atomically (write, fsync, rename, fsync the directory),
 // state.bin on every change, so a robot killed at any moment restarts with
-// every operation it had. A file that fails its checks is moved aside (to
-// NAME.corrupt) and reported, never trusted and never fatal.
+// every operation it had. A file that fails its checks (kCorruption) is moved
+// aside (to NAME.corrupt) and reported, never trusted and never fatal. A file
+// that cannot be read (kIoError) is left exactly where it is: the fault may
+// be the disk's, not the file's, and the caller must not overwrite it.
+//
+// All file access goes through a FileSystem (platform/file_system.h), the
+// operating system's unless a test passes another.
 #ifndef SWARMPROOF_DAEMON_SWARMD_STATE_STORE_H_
 #define SWARMPROOF_DAEMON_SWARMD_STATE_STORE_H_
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mission/announcement.h"
+#include "platform/file_system.h"
 #include "sync/mission_state.h"
 #include "util/result.h"
 
@@ -20,14 +27,16 @@ namespace swarmproof {
 
 class StateStore {
  public:
-  // Creates the directory if needed. An empty dir means: keep nothing.
-  static Result<StateStore> Open(const std::string& dir);
+  // Creates the directory (durably) if needed. An empty dir means: keep
+  // nothing. REQUIRES: fs outlives the store.
+  static Result<StateStore> Open(const std::string& dir, FileSystem* fs = FileSystem::Default());
 
   bool enabled() const { return !dir_.empty(); }
   const std::string& dir() const { return dir_; }
 
-  // nullopt when there is none. Errors say why a file was refused (it has
-  // then been moved aside).
+  // nullopt when there is none. Errors say why a file was refused: with
+  // kCorruption it has been moved aside; with any other code (kIoError) it
+  // could not be read and has not been touched.
   Result<std::optional<MissionAnnouncement>> LoadAnnouncement();
   Result<std::optional<MissionState>> LoadState(std::shared_ptr<const MissionTree> tree);
 
@@ -37,9 +46,11 @@ class StateStore {
   void Quarantine(const std::string& name);
 
  private:
-  explicit StateStore(std::string dir) : dir_(std::move(dir)) {}
+  StateStore(std::string dir, FileSystem* fs) : dir_(std::move(dir)), fs_(fs) {}
+  Result<std::optional<std::vector<uint8_t>>> Read(const std::string& name);
   std::string Path(const std::string& name) const { return dir_ + "/" + name; }
   std::string dir_;
+  FileSystem* fs_;
 };
 
 }  // namespace swarmproof

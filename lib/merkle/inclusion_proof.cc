@@ -17,16 +17,16 @@ size_t InclusionPathLength(uint64_t index, uint64_t size) {
 
 Result<Digest> RootFromInclusionProof(TreeHasher& hasher, const Digest& leaf_hash, const InclusionProof& proof) {
   const size_t h = hasher.digest_size();
-  if (proof.size == 0) return Error{"tree size is 0"};
+  if (proof.size == 0) return Error::InvalidArgument("tree size is 0");
   if (proof.index >= proof.size) {
-    return Error{"index " + std::to_string(proof.index) + " is outside a tree of " + std::to_string(proof.size) +
-                 " leaves"};
+    return Error::InvalidArgument("index " + std::to_string(proof.index) + " is outside a tree of " + std::to_string(proof.size) +
+                 " leaves");
   }
-  if (leaf_hash.size() != h) return Error{"leaf hash has " + std::to_string(leaf_hash.size()) + " bytes, expected " + std::to_string(h)};
+  if (leaf_hash.size() != h) return Error::InvalidArgument("leaf hash has " + std::to_string(leaf_hash.size()) + " bytes, expected " + std::to_string(h));
   const size_t expected = InclusionPathLength(proof.index, proof.size);
   if (proof.path.size() != expected) {
-    return Error{"path has " + std::to_string(proof.path.size()) + " hashes, index " + std::to_string(proof.index) +
-                 " of a tree of " + std::to_string(proof.size) + " needs " + std::to_string(expected)};
+    return Error::InvalidArgument("path has " + std::to_string(proof.path.size()) + " hashes, index " + std::to_string(proof.index) +
+                 " of a tree of " + std::to_string(proof.size) + " needs " + std::to_string(expected));
   }
   // RFC 9162 section 2.1.3.2, steps 1 to 5.
   uint64_t fn = proof.index;
@@ -34,8 +34,8 @@ Result<Digest> RootFromInclusionProof(TreeHasher& hasher, const Digest& leaf_has
   uint8_t r[kMaxDigestSize];
   std::copy(leaf_hash.data(), leaf_hash.data() + h, r);
   for (const Digest& p : proof.path) {
-    if (p.size() != h) return Error{"path element has " + std::to_string(p.size()) + " bytes, expected " + std::to_string(h)};
-    if (sn == 0) return Error{"path is longer than the tree is deep"};
+    if (p.size() != h) return Error::InvalidArgument("path element has " + std::to_string(p.size()) + " bytes, expected " + std::to_string(h));
+    if (sn == 0) return Error::InvalidArgument("path is longer than the tree is deep");
     if ((fn & 1) != 0 || fn == sn) {
       hasher.NodeHash(p.data(), r, r);
       while ((fn & 1) == 0 && fn != 0) {
@@ -48,14 +48,14 @@ Result<Digest> RootFromInclusionProof(TreeHasher& hasher, const Digest& leaf_has
     fn >>= 1;
     sn >>= 1;
   }
-  if (sn != 0) return Error{"path is shorter than the tree is deep"};
+  if (sn != 0) return Error::InvalidArgument("path is shorter than the tree is deep");
   return Digest(std::span<const uint8_t>(r, h));
 }
 
 Status VerifyInclusion(TreeHasher& hasher, const Digest& leaf_hash, const InclusionProof& proof, const Digest& root) {
   auto computed = RootFromInclusionProof(hasher, leaf_hash, proof);
-  if (!computed.ok()) return Error{computed.error()};
-  if (!(*computed == root)) return Error{"proof leads to root " + computed->hex().substr(0, 16) + "..., not the mission root " + root.hex().substr(0, 16) + "..."};
+  if (!computed.ok()) return computed.failure();
+  if (!(*computed == root)) return Error::Mismatch("proof leads to root " + computed->hex().substr(0, 16) + "..., not the mission root " + root.hex().substr(0, 16) + "...");
   return OkStatus();
 }
 

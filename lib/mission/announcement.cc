@@ -31,7 +31,7 @@ Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree
   a.root = tree.root();
   a.tree_file = EncodeTreeFile(tree);
   auto sig = Ed25519Sign(key, AnnouncementSignedBytes(version, a.root, a.tree_file));
-  if (!sig.ok()) return Error{sig.error()};
+  if (!sig.ok()) return sig.failure();
   a.signature = std::move(sig).value();
   return a;
 }
@@ -39,21 +39,21 @@ Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree
 Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, const Ed25519PublicKey& operator_key,
                                               const std::optional<HeldMission>& held) {
   if (!Ed25519Verify(operator_key, AnnouncementSignedBytes(a.version, a.root, a.tree_file), a.signature)) {
-    return Error{"signature is not the operator's (unsigned, wrongly signed, or altered in transit)"};
+    return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
   }
   if (held) {
     if (a.version < held->version) {
-      return Error{"version " + std::to_string(a.version) + " is older than the held version " +
-                   std::to_string(held->version)};
+      return Error::InvalidArgument("version " + std::to_string(a.version) + " is older than the held version " +
+                   std::to_string(held->version));
     }
     if (a.version == held->version) {
       if (a.root == held->root) return AnnouncementVerdict{AnnouncementVerdict::Kind::kAlreadyHeld, nullptr};
-      return Error{"version " + std::to_string(a.version) + " is held with another root; a new mission needs a new version"};
+      return Error::Mismatch("version " + std::to_string(a.version) + " is held with another root; a new mission needs a new version");
     }
   }
   auto tree = DecodeTreeFile(a.tree_file);
-  if (!tree.ok()) return Error{"tree: " + tree.error()};
-  if (!(tree->root() == a.root)) return Error{"tree does not hash to the announced root"};
+  if (!tree.ok()) return tree.failure().Wrapped("tree: ");
+  if (!(tree->root() == a.root)) return Error::Mismatch("tree does not hash to the announced root");
   return AnnouncementVerdict{AnnouncementVerdict::Kind::kNew, std::make_shared<const MissionTree>(std::move(tree).value())};
 }
 
@@ -82,22 +82,22 @@ Result<MissionAnnouncement> DecodeAnnouncement(std::span<const uint8_t> b) {
     return v;
   };
   if (!need(sizeof kFileMagic) || std::memcmp(b.data(), kFileMagic, sizeof kFileMagic) != 0) {
-    return Error{"not a swarmproof announcement file"};
+    return Error::Corruption("not a swarmproof announcement file");
   }
   pos = sizeof kFileMagic;
   MissionAnnouncement a;
-  if (!need(9)) return Error{"announcement file is truncated"};
+  if (!need(9)) return Error::Corruption("announcement file is truncated");
   a.version = get64();
   const size_t root_len = b[pos++];
-  if (root_len > kMaxDigestSize || !need(root_len + 1)) return Error{"announcement file is truncated or malformed"};
+  if (root_len > kMaxDigestSize || !need(root_len + 1)) return Error::Corruption("announcement file is truncated or malformed");
   a.root = Digest(b.subspan(pos, root_len));
   pos += root_len;
   const size_t sig_len = b[pos++];
-  if (!need(sig_len + 8)) return Error{"announcement file is truncated"};
+  if (!need(sig_len + 8)) return Error::Corruption("announcement file is truncated");
   a.signature.assign(b.begin() + pos, b.begin() + pos + sig_len);
   pos += sig_len;
   const uint64_t tree_len = get64();
-  if (tree_len != b.size() - pos) return Error{"announcement file is truncated or padded"};
+  if (tree_len != b.size() - pos) return Error::Corruption("announcement file is truncated or padded");
   a.tree_file.assign(b.begin() + pos, b.end());
   return a;
 }

@@ -43,9 +43,9 @@ Result<json> ParseStrictJson(std::string_view text) {
     // reader needs.
     std::string what = e.what();
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    return Error{"not valid JSON: " + what};
+    return Error::InvalidArgument("not valid JSON: " + what);
   }
-  if (!duplicate.empty()) return Error{"field \"" + duplicate + "\" appears twice in one object"};
+  if (!duplicate.empty()) return Error::InvalidArgument("field \"" + duplicate + "\" appears twice in one object");
   return doc;
 }
 
@@ -53,15 +53,15 @@ Status CheckKnownFields(const json& obj, std::string_view where, std::initialize
   for (const auto& [key, value] : obj.items()) {
     bool found = false;
     for (auto k : known) found = found || key == k;
-    if (!found) return Error{"unknown field \"" + key + "\" in " + std::string(where)};
+    if (!found) return Error::InvalidArgument("unknown field \"" + key + "\" in " + std::string(where));
   }
   return OkStatus();
 }
 
 Result<std::string> GetString(const json& obj, const std::string& key, std::string_view where) {
   const auto it = obj.find(key);
-  if (it == obj.end()) return Error{std::string(where) + " lacks \"" + key + "\""};
-  if (!it->is_string()) return Error{"\"" + key + "\" in " + std::string(where) + " must be a string"};
+  if (it == obj.end()) return Error::InvalidArgument(std::string(where) + " lacks \"" + key + "\"");
+  if (!it->is_string()) return Error::InvalidArgument("\"" + key + "\" in " + std::string(where) + " must be a string");
   return it->get<std::string>();
 }
 
@@ -71,22 +71,22 @@ Result<std::string> GetStringOr(const json& obj, const std::string& key, std::st
 }
 
 Status ParseOperations(const json& ops, Mission* m) {
-  if (!ops.is_array()) return Error{"\"operations\" must be an array"};
+  if (!ops.is_array()) return Error::InvalidArgument("\"operations\" must be an array");
   for (size_t i = 0; i < ops.size(); ++i) {
     const json& o = ops[i];
     const std::string where = "operation " + std::to_string(i);
-    if (!o.is_object()) return Error{where + " must be an object"};
+    if (!o.is_object()) return Error::InvalidArgument(where + " must be an object");
     if (auto s = CheckKnownFields(o, where, {"sensor", "action", "location"}); !s.ok()) return s;
     Operation op;
     auto sensor = GetString(o, "sensor", where);
-    if (!sensor.ok()) return Error{sensor.error()};
+    if (!sensor.ok()) return Error::InvalidArgument(sensor.error());
     auto action = GetString(o, "action", where);
-    if (!action.ok()) return Error{action.error()};
+    if (!action.ok()) return Error::InvalidArgument(action.error());
     op.sensor = *sensor;
     op.action = *action;
     if (o.contains("location")) {
       auto loc = GetString(o, "location", where);
-      if (!loc.ok()) return Error{loc.error()};
+      if (!loc.ok()) return Error::InvalidArgument(loc.error());
       op.location = *loc;
     }
     m->operations.push_back(std::move(op));
@@ -99,27 +99,27 @@ Status ParseOperations(const json& ops, Mission* m) {
 // reading ambiguous.
 Result<std::vector<std::string>> ParseTokens(const json& tokens, const json& colours) {
   if (!tokens.is_array()) {
-    return Error{"\"tokens\" must be a list of tokens, one per colour (swarmctl mission tokens writes them)"};
+    return Error::InvalidArgument("\"tokens\" must be a list of tokens, one per colour (swarmctl mission tokens writes them)");
   }
   if (tokens.size() != colours.size()) {
-    return Error{"\"tokens\" has " + std::to_string(tokens.size()) + " entries for " + std::to_string(colours.size()) +
-                 " colours"};
+    return Error::InvalidArgument("\"tokens\" has " + std::to_string(tokens.size()) + " entries for " + std::to_string(colours.size()) +
+                 " colours");
   }
   std::vector<std::string> out;
   std::set<std::string> seen;
   for (size_t k = 0; k < tokens.size(); ++k) {
     const std::string where = "token " + std::to_string(k);
-    if (!tokens[k].is_string()) return Error{where + " must be a string"};
+    if (!tokens[k].is_string()) return Error::InvalidArgument(where + " must be a string");
     const std::string& t = tokens[k].get_ref<const std::string&>();
     if (!DecodeMissionToken(t)) {
-      return Error{where + " \"" + t + "\" is not a 128-bit token (" + std::to_string(kMissionTokenChars) +
-                   " base64url characters)"};
+      return Error::InvalidArgument(where + " \"" + t + "\" is not a 128-bit token (" + std::to_string(kMissionTokenChars) +
+                   " base64url characters)");
     }
-    if (!seen.insert(t).second) return Error{where + " repeats an earlier token"};
+    if (!seen.insert(t).second) return Error::InvalidArgument(where + " repeats an earlier token");
     const std::string& colour = colours[k].get_ref<const std::string&>();
     if (colour.find(kTokenSeparator) != std::string::npos) {
-      return Error{"colour \"" + colour + "\" holds '" + std::string(1, kTokenSeparator) +
-                   "', which separates colour and token"};
+      return Error::InvalidArgument("colour \"" + colour + "\" holds '" + std::string(1, kTokenSeparator) +
+                   "', which separates colour and token");
     }
     out.push_back(t);
   }
@@ -127,21 +127,21 @@ Result<std::vector<std::string>> ParseTokens(const json& tokens, const json& col
 }
 
 Status ParseForaging(const json& f, Mission* m) {
-  if (!f.is_object()) return Error{"\"foraging\" must be an object"};
+  if (!f.is_object()) return Error::InvalidArgument("\"foraging\" must be an object");
   if (auto s = CheckKnownFields(f, "\"foraging\"", {"colours", "colors", "action", "tokens"}); !s.ok()) return s;
-  if (f.contains("colours") && f.contains("colors")) return Error{"\"foraging\" has both \"colours\" and \"colors\""};
+  if (f.contains("colours") && f.contains("colors")) return Error::InvalidArgument("\"foraging\" has both \"colours\" and \"colors\"");
   const std::string key = f.contains("colors") ? "colors" : "colours";
-  if (!f.contains(key)) return Error{"\"foraging\" lacks \"colours\""};
+  if (!f.contains(key)) return Error::InvalidArgument("\"foraging\" lacks \"colours\"");
   const json& colours = f[key];
-  if (!colours.is_array()) return Error{"\"" + key + "\" must be an array of strings"};
+  if (!colours.is_array()) return Error::InvalidArgument("\"" + key + "\" must be an array of strings");
   auto action = GetStringOr(f, "action", "\"foraging\"", "carry to target");
-  if (!action.ok()) return Error{action.error()};
+  if (!action.ok()) return Error::InvalidArgument(action.error());
   for (const json& c : colours) {
-    if (!c.is_string()) return Error{"\"" + key + "\" must be an array of strings"};
+    if (!c.is_string()) return Error::InvalidArgument("\"" + key + "\" must be an array of strings");
   }
   if (f.contains("tokens")) {
     auto tokens = ParseTokens(f["tokens"], colours);
-    if (!tokens.ok()) return Error{tokens.error()};
+    if (!tokens.ok()) return Error::InvalidArgument(tokens.error());
     m->tokens = std::move(tokens).value();
   }
   for (size_t k = 0; k < colours.size(); ++k) {
@@ -160,43 +160,43 @@ Result<std::string> ParseMazeRow(const json& row, size_t r) {
   auto add = [&](char c) -> Status {
     if (c == ' ' || c == '\t' || c == ',') return OkStatus();
     if (c != '0' && c != '1' && c != '@' && c != '*') {
-      return Error{where + " has '" + std::string(1, c) + "': cells are 0 (empty), 1 (wall), @ (entrance), * (exit)"};
+      return Error::InvalidArgument(where + " has '" + std::string(1, c) + "': cells are 0 (empty), 1 (wall), @ (entrance), * (exit)");
     }
     out.push_back(c);
     return OkStatus();
   };
   if (row.is_string()) {
     for (char c : row.get<std::string>()) {
-      if (auto s = add(c); !s.ok()) return Error{s.error()};
+      if (auto s = add(c); !s.ok()) return Error::InvalidArgument(s.error());
     }
   } else if (row.is_array()) {
     for (const json& cell : row) {
       std::string text;
       if (cell.is_string()) text = cell.get<std::string>();
       else if (cell.is_number_integer()) text = std::to_string(cell.get<long long>());
-      else return Error{where + " holds something that is not a cell"};
-      if (text.size() != 1) return Error{where + " has cell \"" + text + "\": cells are 0, 1, @ or *"};
-      if (auto s = add(text[0]); !s.ok()) return Error{s.error()};
+      else return Error::InvalidArgument(where + " holds something that is not a cell");
+      if (text.size() != 1) return Error::InvalidArgument(where + " has cell \"" + text + "\": cells are 0, 1, @ or *");
+      if (auto s = add(text[0]); !s.ok()) return Error::InvalidArgument(s.error());
     }
   } else {
-    return Error{where + " must be a string or an array"};
+    return Error::InvalidArgument(where + " must be a string or an array");
   }
   return out;
 }
 
 Status ParseMaze(const json& mz, Mission* m) {
-  if (!mz.is_object()) return Error{"\"maze\" must be an object"};
+  if (!mz.is_object()) return Error::InvalidArgument("\"maze\" must be an object");
   if (auto s = CheckKnownFields(mz, "\"maze\"", {"matrix", "order", "action", "sensor"}); !s.ok()) return s;
   if (!mz.contains("matrix") || !mz["matrix"].is_array() || mz["matrix"].empty()) {
-    return Error{"\"maze\" needs \"matrix\", a non-empty array of rows"};
+    return Error::InvalidArgument("\"maze\" needs \"matrix\", a non-empty array of rows");
   }
   for (size_t r = 0; r < mz["matrix"].size(); ++r) {
     auto row = ParseMazeRow(mz["matrix"][r], r);
-    if (!row.ok()) return Error{row.error()};
-    if (row->empty()) return Error{"maze row " + std::to_string(r) + " is empty"};
+    if (!row.ok()) return Error::InvalidArgument(row.error());
+    if (row->empty()) return Error::InvalidArgument("maze row " + std::to_string(r) + " is empty");
     if (!m->maze_rows.empty() && row->size() != m->maze_rows[0].size()) {
-      return Error{"maze row " + std::to_string(r) + " has " + std::to_string(row->size()) + " cells, row 0 has " +
-                   std::to_string(m->maze_rows[0].size())};
+      return Error::InvalidArgument("maze row " + std::to_string(r) + " has " + std::to_string(row->size()) + " cells, row 0 has " +
+                   std::to_string(m->maze_rows[0].size()));
     }
     m->maze_rows.push_back(*row);
   }
@@ -211,32 +211,32 @@ Status ParseMaze(const json& mz, Mission* m) {
       if (c == '1') walls.insert({x, rows - 1 - r});
     }
   }
-  if (counts['@'] != 1) return Error{"maze needs exactly one entrance '@', it has " + std::to_string(counts['@'])};
-  if (counts['*'] != 1) return Error{"maze needs exactly one exit '*', it has " + std::to_string(counts['*'])};
-  if (walls.empty()) return Error{"maze has no wall cell '1': the mission would be empty"};
+  if (counts['@'] != 1) return Error::InvalidArgument("maze needs exactly one entrance '@', it has " + std::to_string(counts['@']));
+  if (counts['*'] != 1) return Error::InvalidArgument("maze needs exactly one exit '*', it has " + std::to_string(counts['*']));
+  if (walls.empty()) return Error::InvalidArgument("maze has no wall cell '1': the mission would be empty");
 
   if (!mz.contains("order") || !mz["order"].is_array()) {
-    return Error{"\"maze\" needs \"order\", the wall cells [x, y] in building order"};
+    return Error::InvalidArgument("\"maze\" needs \"order\", the wall cells [x, y] in building order");
   }
   std::set<std::pair<int, int>> seen;
   for (const json& cell : mz["order"]) {
     if (!cell.is_array() || cell.size() != 2 || !cell[0].is_number_integer() || !cell[1].is_number_integer()) {
-      return Error{"each entry of \"order\" must be [x, y] with integer x and y"};
+      return Error::InvalidArgument("each entry of \"order\" must be [x, y] with integer x and y");
     }
     const int x = cell[0].get<int>(), y = cell[1].get<int>();
     const std::string name = "(" + std::to_string(x) + "," + std::to_string(y) + ")";
-    if (!walls.count({x, y})) return Error{"\"order\" lists " + name + ", which is not a wall cell of the matrix"};
-    if (!seen.insert({x, y}).second) return Error{"\"order\" lists " + name + " twice"};
+    if (!walls.count({x, y})) return Error::InvalidArgument("\"order\" lists " + name + ", which is not a wall cell of the matrix");
+    if (!seen.insert({x, y}).second) return Error::InvalidArgument("\"order\" lists " + name + " twice");
     m->wall_order.push_back({x, y});
   }
   if (seen.size() != walls.size()) {
-    return Error{"\"order\" lists " + std::to_string(seen.size()) + " of the matrix's " + std::to_string(walls.size()) +
-                 " wall cells"};
+    return Error::InvalidArgument("\"order\" lists " + std::to_string(seen.size()) + " of the matrix's " + std::to_string(walls.size()) +
+                 " wall cells");
   }
   auto action = GetStringOr(mz, "action", "\"maze\"", "stop");
-  if (!action.ok()) return Error{action.error()};
+  if (!action.ok()) return Error::InvalidArgument(action.error());
   auto format = GetStringOr(mz, "sensor", "\"maze\"", "({x},{y})");
-  if (!format.ok()) return Error{format.error()};
+  if (!format.ok()) return Error::InvalidArgument(format.error());
   for (const MazeCell& c : m->wall_order) m->operations.push_back({FormatCellReading(*format, c.x, c.y), *action, std::nullopt});
   m->cell_reading = *format;
   m->kind = MissionKind::kMaze;
@@ -274,35 +274,35 @@ Mission PaperForagingMission(size_t n) {
 
 Result<Mission> ParseMission(std::string_view json_text) {
   auto doc = ParseStrictJson(json_text);
-  if (!doc.ok()) return Error{doc.error()};
+  if (!doc.ok()) return Error::InvalidArgument(doc.error());
   const json& j = *doc;
-  if (!j.is_object()) return Error{"a mission must be a JSON object"};
+  if (!j.is_object()) return Error::InvalidArgument("a mission must be a JSON object");
   if (auto s = CheckKnownFields(j, "the mission", {"name", "scheme", "hash", "operations", "foraging", "maze"});
       !s.ok()) {
-    return Error{s.error()};
+    return Error::InvalidArgument(s.error());
   }
   Mission m;
   auto name = GetStringOr(j, "name", "the mission", "");
-  if (!name.ok()) return Error{name.error()};
+  if (!name.ok()) return Error::InvalidArgument(name.error());
   m.name = *name;
   auto scheme = GetStringOr(j, "scheme", "the mission", "rfc9162");
-  if (!scheme.ok()) return Error{scheme.error()};
+  if (!scheme.ok()) return Error::InvalidArgument(scheme.error());
   auto parsed_scheme = ParseTreeScheme(*scheme);
-  if (!parsed_scheme) return Error{"unknown scheme \"" + *scheme + "\" (known: rfc9162, paper)"};
+  if (!parsed_scheme) return Error::InvalidArgument("unknown scheme \"" + *scheme + "\" (known: rfc9162, paper)");
   m.scheme = *parsed_scheme;
   auto hash = GetStringOr(j, "hash", "the mission", "sha256");
-  if (!hash.ok()) return Error{hash.error()};
+  if (!hash.ok()) return Error::InvalidArgument(hash.error());
   auto parsed_hash = ParseHashAlgorithm(*hash);
-  if (!parsed_hash) return Error{"unknown hash \"" + *hash + "\" (known: sha256, sha3-256, sha512)"};
+  if (!parsed_hash) return Error::InvalidArgument("unknown hash \"" + *hash + "\" (known: sha256, sha3-256, sha512)");
   m.hash = *parsed_hash;
 
   const int forms = int(j.contains("operations")) + int(j.contains("foraging")) + int(j.contains("maze"));
-  if (forms != 1) return Error{"a mission needs exactly one of \"operations\", \"foraging\" or \"maze\""};
+  if (forms != 1) return Error::InvalidArgument("a mission needs exactly one of \"operations\", \"foraging\" or \"maze\"");
   Status s = j.contains("operations") ? ParseOperations(j["operations"], &m)
              : j.contains("foraging") ? ParseForaging(j["foraging"], &m)
                                       : ParseMaze(j["maze"], &m);
-  if (!s.ok()) return Error{s.error()};
-  if (m.operations.empty()) return Error{"the mission has no operations"};
+  if (!s.ok()) return Error::InvalidArgument(s.error());
+  if (m.operations.empty()) return Error::InvalidArgument("the mission has no operations");
   return m;
 }
 

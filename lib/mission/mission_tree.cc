@@ -43,8 +43,8 @@ OperationProof MissionTree::Prove(uint64_t index, const OperationHashes& evidenc
 
 Status MissionTree::Verify(TreeHasher& hasher, const OperationProof& proof) const {
   if (proof.inclusion.size != size()) {
-    return Error{"proof is for a tree of " + std::to_string(proof.inclusion.size) + " operations, the mission has " +
-                 std::to_string(size())};
+    return Error::Mismatch("proof is for a tree of " + std::to_string(proof.inclusion.size) + " operations, the mission has " +
+                           std::to_string(size()));
   }
   return VerifyOperationProof(hasher, proof, root());
 }
@@ -53,7 +53,8 @@ Status VerifyOperationProof(TreeHasher& hasher, const OperationProof& proof, con
   const size_t h = hasher.digest_size();
   const OperationHashes& e = proof.evidence;
   if (e.h_s.size() != h || e.h_a.size() != h || (e.h_l && e.h_l->size() != h)) {
-    return Error{"evidence hashes are not " + std::to_string(h) + "-byte " + std::string(HashAlgorithmName(hasher.algorithm())) + " digests"};
+    return Error::InvalidArgument("evidence hashes are not " + std::to_string(h) + "-byte " +
+                                  std::string(HashAlgorithmName(hasher.algorithm())) + " digests");
   }
   return VerifyInclusion(hasher, OperationLeafHash(hasher, e), proof.inclusion, root);
 }

@@ -33,37 +33,37 @@ std::vector<uint8_t> EncodeTreeFile(const MissionTree& tree) {
 
 Result<MissionTree> DecodeTreeFile(std::span<const uint8_t> bytes, unsigned threads) {
   if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error{"not a swarmproof tree file (bad magic or too short)"};
+    return Error::Corruption("not a swarmproof tree file (bad magic or too short)");
   }
-  if (bytes[8] != kFormatVersion) return Error{"tree file format version " + std::to_string(bytes[8]) + " is not supported"};
+  if (bytes[8] != kFormatVersion) return Error::Corruption("tree file format version " + std::to_string(bytes[8]) + " is not supported");
   const auto scheme = TreeSchemeFromByte(bytes[9]);
-  if (!scheme) return Error{"tree file names unknown scheme " + std::to_string(bytes[9])};
+  if (!scheme) return Error::Corruption("tree file names unknown scheme " + std::to_string(bytes[9]));
   const auto algorithm = HashAlgorithmFromByte(bytes[10]);
-  if (!algorithm) return Error{"tree file names unknown hash algorithm " + std::to_string(bytes[10])};
+  if (!algorithm) return Error::Corruption("tree file names unknown hash algorithm " + std::to_string(bytes[10]));
   // Zero as the format says, so that one tree has exactly one file.
   for (size_t i = 11; i < 16; ++i) {
-    if (bytes[i] != 0) return Error{"tree file has a non-zero reserved header byte at offset " + std::to_string(i)};
+    if (bytes[i] != 0) return Error::Corruption("tree file has a non-zero reserved header byte at offset " + std::to_string(i));
   }
   uint64_t n = 0;
   for (int i = 0; i < 8; ++i) n |= uint64_t{bytes[16 + i]} << (8 * i);
-  if (n == 0) return Error{"tree file holds no operations"};
-  if (n > kMaxTreeFileOperations) return Error{"tree file claims " + std::to_string(n) + " operations, more than the limit"};
+  if (n == 0) return Error::Corruption("tree file holds no operations");
+  if (n > kMaxTreeFileOperations) return Error::Corruption("tree file claims " + std::to_string(n) + " operations, more than the limit");
   const size_t h = DigestSize(*algorithm);
   const size_t expected = kHeaderSize + h + n * h + kChecksumSize;
   if (bytes.size() != expected) {
-    return Error{"tree file has " + std::to_string(bytes.size()) + " bytes, its header implies " +
-                 std::to_string(expected) + " (truncated or padded)"};
+    return Error::Corruption("tree file has " + std::to_string(bytes.size()) + " bytes, its header implies " +
+                 std::to_string(expected) + " (truncated or padded)");
   }
   uint8_t sum[32];
   Hasher sha(HashAlgorithm::kSha256);
   sha.Hash({bytes.first(bytes.size() - kChecksumSize)}, sum);
   if (std::memcmp(sum, bytes.data() + bytes.size() - kChecksumSize, kChecksumSize) != 0) {
-    return Error{"tree file checksum does not match: the file is corrupt"};
+    return Error::Corruption("tree file checksum does not match: the file is corrupt");
   }
   const Digest stated_root(bytes.subspan(kHeaderSize, h));
   const auto leaves = bytes.subspan(kHeaderSize + h, n * h);
   MissionTree tree = MissionTree::FromLeafHashes(*scheme, *algorithm, std::vector<uint8_t>(leaves.begin(), leaves.end()), threads);
-  if (!(tree.root() == stated_root)) return Error{"tree file's leaves do not hash to its stated root"};
+  if (!(tree.root() == stated_root)) return Error::Corruption("tree file's leaves do not hash to its stated root");
   return tree;
 }
 

@@ -49,9 +49,9 @@ class Reader {
 }  // namespace
 
 Status MissionState::Complete(TreeHasher& hasher, const OperationHashes& evidence, Origin origin, RobotId from) {
-  if (done()) return Error{"the mission is already complete"};
+  if (done()) return Error::InvalidArgument("the mission is already complete");
   if (!tree_->Matches(hasher, index(), evidence)) {
-    return Error{"evidence is not operation " + std::to_string(index())};
+    return Error::Mismatch("evidence is not operation " + std::to_string(index()));
   }
   records_.push_back({evidence, origin, from});
   if (origin == Origin::kPerformed) ++performed_;
@@ -82,44 +82,44 @@ std::vector<uint8_t> EncodeMissionState(const MissionState& state) {
 Result<MissionState> DecodeMissionState(std::shared_ptr<const MissionTree> tree, std::span<const uint8_t> bytes) {
   const size_t h = DigestSize(tree->algorithm());
   if (bytes.size() < 16 + h + 8 + kChecksum || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error{"not a swarmproof state file (bad magic or too short)"};
+    return Error::Corruption("not a swarmproof state file (bad magic or too short)");
   }
   uint8_t sum[32];
   Hasher sha(HashAlgorithm::kSha256);
   sha.Hash({bytes.first(bytes.size() - kChecksum)}, sum);
   if (std::memcmp(sum, bytes.data() + bytes.size() - kChecksum, kChecksum) != 0) {
-    return Error{"state file checksum does not match: truncated or corrupt"};
+    return Error::Corruption("state file checksum does not match: truncated or corrupt");
   }
   Reader r(bytes.first(bytes.size() - kChecksum));
   r.Take(8);
-  if (r.U8() != kVersion) return Error{"state file format version is not supported"};
-  if (r.U8() != static_cast<uint8_t>(tree->algorithm())) return Error{"state file uses another hash algorithm than the mission"};
+  if (r.U8() != kVersion) return Error::Corruption("state file format version is not supported");
+  if (r.U8() != static_cast<uint8_t>(tree->algorithm())) return Error::Corruption("state file uses another hash algorithm than the mission");
   // Zero as the format says, so that one state has exactly one file.
   for (int i = 0; i < 6; ++i) {
-    if (r.U8() != 0) return Error{"state file has a non-zero reserved header byte"};
+    if (r.U8() != 0) return Error::Corruption("state file has a non-zero reserved header byte");
   }
-  if (!(r.Take(h) == tree->root())) return Error{"state file belongs to another mission (root differs)"};
+  if (!(r.Take(h) == tree->root())) return Error::Corruption("state file belongs to another mission (root differs)");
   const uint64_t count = r.U64();
-  if (count > tree->size()) return Error{"state file claims more operations than the mission has"};
+  if (count > tree->size()) return Error::Corruption("state file claims more operations than the mission has");
   MissionState state(tree);
   TreeHasher th(tree->scheme(), tree->algorithm());
   for (uint64_t k = 0; k < count; ++k) {
-    if (!r.Has(6)) return Error{"state file ends inside record " + std::to_string(k)};
+    if (!r.Has(6)) return Error::Corruption("state file ends inside record " + std::to_string(k));
     const uint8_t origin = r.U8();
     const RobotId from = r.U32();
     const uint8_t has_l = r.U8();
-    if (origin != 1 && origin != 2) return Error{"state file record " + std::to_string(k) + " has a bad origin"};
-    if (has_l > 1) return Error{"state file record " + std::to_string(k) + " is malformed"};
-    if (!r.Has(h * (2 + has_l))) return Error{"state file ends inside record " + std::to_string(k)};
+    if (origin != 1 && origin != 2) return Error::Corruption("state file record " + std::to_string(k) + " has a bad origin");
+    if (has_l > 1) return Error::Corruption("state file record " + std::to_string(k) + " is malformed");
+    if (!r.Has(h * (2 + has_l))) return Error::Corruption("state file ends inside record " + std::to_string(k));
     OperationHashes e;
     e.h_s = r.Take(h);
     e.h_a = r.Take(h);
     if (has_l) e.h_l = r.Take(h);
     if (auto s = state.Complete(th, e, static_cast<Origin>(origin), from); !s.ok()) {
-      return Error{"state file record " + std::to_string(k) + " does not match the mission: " + s.error()};
+      return Error::Corruption("state file record " + std::to_string(k) + " does not match the mission: " + s.error());
     }
   }
-  if (r.Has(1)) return Error{"state file has trailing bytes"};
+  if (r.Has(1)) return Error::Corruption("state file has trailing bytes");
   return state;
 }
 

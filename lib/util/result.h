@@ -1,19 +1,51 @@
-// Result<T>: a value or a one-line error message, for operations on untrusted
-// input (files, proofs, peer messages) where failure is ordinary and must be
-// reported, never thrown across the core's boundary.
+// Result<T>: a value or an Error, for operations on untrusted input (files,
+// proofs, peer messages) where failure is ordinary and must be reported,
+// never thrown across the core's boundary.
+//
+// An Error is a one-line message for people and a code for programs: the
+// code says what kind of failure it was, so that a caller can act on the
+// difference (a state file that is corrupt is rebuilt; one that could not be
+// read is left alone) without parsing the message. Error{"..."} without a
+// code is kUnspecified: a failure no caller needs to tell from others.
 //
 // Invariant: exactly one of value() and error() is meaningful; ok() tells which.
 #ifndef SWARMPROOF_UTIL_RESULT_H_
 #define SWARMPROOF_UTIL_RESULT_H_
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
 namespace swarmproof {
 
+enum class ErrorCode {
+  kUnspecified,
+  kInvalidArgument,  // the input is not what the operation accepts (a mission file's JSON, an option)
+  kCorruption,       // stored bytes fail their checks (magic, checksum, lengths): truncated, torn or altered
+  kIoError,          // the operating system failed a file operation; the file itself may be fine
+  kNotFound,         // the file (or other named thing) does not exist
+  kMismatch,         // well formed, but does not match what it must (a proof and a root, a signature and a key)
+};
+
+// "corruption", "I/O error", ...: for logs and tests.
+inline std::string_view ErrorCodeName(ErrorCode code);
+
 struct Error {
   std::string message;
+  ErrorCode code = ErrorCode::kUnspecified;
+
+  static Error InvalidArgument(std::string m) { return {std::move(m), ErrorCode::kInvalidArgument}; }
+  static Error Corruption(std::string m) { return {std::move(m), ErrorCode::kCorruption}; }
+  static Error IoError(std::string m) { return {std::move(m), ErrorCode::kIoError}; }
+  static Error NotFound(std::string m) { return {std::move(m), ErrorCode::kNotFound}; }
+  static Error Mismatch(std::string m) { return {std::move(m), ErrorCode::kMismatch}; }
+
+  // The same failure told with more context around it: the code is kept,
+  // so that wrapping a message on its way up does not lose what it was.
+  Error Wrapped(std::string_view before, std::string_view after = {}) const {
+    return {std::string(before) + message + std::string(after), code};
+  }
 };
 
 template <typename T>
@@ -35,7 +67,10 @@ class [[nodiscard]] Result {
   T* operator->() { return &value(); }
 
   // REQUIRES: !ok()
-  const std::string& error() const { return std::get<Error>(v_).message; }
+  const std::string& error() const { return failure().message; }
+  ErrorCode code() const { return failure().code; }
+  const Error& failure() const { return std::get<Error>(v_); }
+  bool Is(ErrorCode c) const { return !ok() && code() == c; }
 
  private:
   std::variant<T, Error> v_;
@@ -45,6 +80,18 @@ class [[nodiscard]] Result {
 struct Ok {};
 using Status = Result<Ok>;
 inline Status OkStatus() { return Ok{}; }
+
+inline std::string_view ErrorCodeName(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kUnspecified: return "error";
+    case ErrorCode::kInvalidArgument: return "invalid argument";
+    case ErrorCode::kCorruption: return "corruption";
+    case ErrorCode::kIoError: return "I/O error";
+    case ErrorCode::kNotFound: return "not found";
+    case ErrorCode::kMismatch: return "mismatch";
+  }
+  return "error";
+}
 
 }  // namespace swarmproof
 

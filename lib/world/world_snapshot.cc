@@ -58,8 +58,8 @@ void WriteEvents(const std::vector<TaskEvent>& events, ByteWriter& out) {
 template <typename T>
 Status Same(const char* what, const T& snapshot, const T& here) {
   if (std::memcmp(&snapshot, &here, sizeof(T)) == 0) return OkStatus();
-  return Error{std::string("the snapshot is of another world: its ") + what + " is " + std::to_string(snapshot) +
-               ", this world's " + std::to_string(here)};
+  return Error::Mismatch(std::string("the snapshot is of another world: its ") + what + " is " + std::to_string(snapshot) +
+               ", this world's " + std::to_string(here));
 }
 
 Status CheckIdentity(ByteReader& in, const World& w) {
@@ -85,23 +85,23 @@ Status CheckIdentity(ByteReader& in, const World& w) {
   SNAPSHOT_SAME("task count", in.U64(), uint64_t{w.tasks().size()});
 #undef SNAPSHOT_SAME
   for (const Task& t : w.tasks()) {
-    if (!in.Has(kTaskIdentityMinBytes)) return Error{"the snapshot ends inside its task list"};
+    if (!in.Has(kTaskIdentityMinBytes)) return Error::Corruption("the snapshot ends inside its task list");
     const std::string colour = in.String();
     const Cell cell{in.I32(), in.I32()};
-    if (!in.ok()) return Error{"the snapshot ends inside its task list"};
+    if (!in.ok()) return Error::Corruption("the snapshot ends inside its task list");
     if (colour != t.colour || !(cell == t.cell)) {
-      return Error{"the snapshot is of another world: it has task " + colour + " at " + ToString(cell) +
-                   " where this world has " + t.colour + " at " + ToString(t.cell)};
+      return Error::Mismatch("the snapshot is of another world: it has task " + colour + " at " + ToString(cell) +
+                   " where this world has " + t.colour + " at " + ToString(t.cell));
     }
   }
-  if (!in.ok()) return Error{"the snapshot ends inside its identity"};
+  if (!in.ok()) return Error::Corruption("the snapshot ends inside its identity");
   return OkStatus();
 }
 
 Result<std::vector<TaskEvent>> ReadEvents(ByteReader& in, const char* what, const World& w, uint64_t tick) {
   const uint64_t count = in.U64();
   if (!in.ok() || count > in.remaining() / kEventBytes) {
-    return Error{std::string("the snapshot's ") + what + " list is longer than the snapshot"};
+    return Error::Corruption(std::string("the snapshot's ") + what + " list is longer than the snapshot");
   }
   std::vector<TaskEvent> events;
   events.reserve(static_cast<size_t>(count));
@@ -112,10 +112,10 @@ Result<std::vector<TaskEvent>> ReadEvents(ByteReader& in, const char* what, cons
     const uint64_t robot = in.U64();
     const uint64_t task = in.U64();
     const std::string where = std::string(what) + " " + std::to_string(k);
-    if (robot >= w.robot_count()) return Error{"the snapshot's " + where + " names no robot"};
-    if (task >= w.tasks().size()) return Error{"the snapshot's " + where + " names no task"};
-    if (e.tick > tick) return Error{"the snapshot's " + where + " is after the snapshot's tick"};
-    if (e.tick < last) return Error{std::string("the snapshot's ") + what + " are out of order"};
+    if (robot >= w.robot_count()) return Error::Corruption("the snapshot's " + where + " names no robot");
+    if (task >= w.tasks().size()) return Error::Corruption("the snapshot's " + where + " names no task");
+    if (e.tick > tick) return Error::Corruption("the snapshot's " + where + " is after the snapshot's tick");
+    if (e.tick < last) return Error::Corruption(std::string("the snapshot's ") + what + " are out of order");
     last = e.tick;
     e.robot = static_cast<size_t>(robot);
     e.task = static_cast<size_t>(task);
@@ -155,14 +155,14 @@ std::vector<uint8_t> EncodeWorldSnapshot(const World& w) {
 Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error{"not a world snapshot (bad magic or too short)"};
+    return Error::Corruption("not a world snapshot (bad magic or too short)");
   }
-  if (!HasValidChecksum(bytes)) return Error{"world snapshot checksum does not match: truncated or corrupt"};
+  if (!HasValidChecksum(bytes)) return Error::Corruption("world snapshot checksum does not match: truncated or corrupt");
   ByteReader in(bytes.first(bytes.size() - kChecksumSize));
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
-    return Error{"world snapshot format version " + std::to_string(v) + " is not supported (this build reads " +
-                 std::to_string(kVersion) + ")"};
+    return Error::Corruption("world snapshot format version " + std::to_string(v) + " is not supported (this build reads " +
+                 std::to_string(kVersion) + ")");
   }
   if (Status s = CheckIdentity(in, *w); !s.ok()) return s;
 
@@ -170,8 +170,8 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   const size_t tasks = w->tasks().size();
   const uint64_t tick = in.U64();
   const uint64_t blocked = in.U64();
-  if (!in.Has(robots * kRobotBytes + tasks * kTaskStateBytes)) return Error{"the snapshot ends inside its state"};
-  if (tick > UINT64_MAX / w->config().tick_ms) return Error{"the snapshot's tick is out of range"};
+  if (!in.Has(robots * kRobotBytes + tasks * kTaskStateBytes)) return Error::Corruption("the snapshot ends inside its state");
+  if (tick > UINT64_MAX / w->config().tick_ms) return Error::Corruption("the snapshot's tick is out of range");
   const double lo = w->radius_;
   const double hi = w->arena_.side_m() - w->radius_;
   std::vector<Pose> poses(robots);
@@ -186,39 +186,39 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
     carried[i] = in.I32();
     const std::string who = "robot " + std::to_string(i);
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
-      return Error{"the snapshot's " + who + " has a pose that is not finite"};
+      return Error::Corruption("the snapshot's " + who + " has a pose that is not finite");
     }
-    if (p.x < lo || p.x > hi || p.y < lo || p.y > hi) return Error{"the snapshot puts " + who + " into a wall"};
-    if (!(std::abs(p.theta) <= std::numbers::pi)) return Error{"the snapshot's " + who + " has a heading out of [-pi, pi]"};
-    if (stopped[i] > 1) return Error{"the snapshot's " + who + " has a malformed stopped flag"};
+    if (p.x < lo || p.x > hi || p.y < lo || p.y > hi) return Error::Corruption("the snapshot puts " + who + " into a wall");
+    if (!(std::abs(p.theta) <= std::numbers::pi)) return Error::Corruption("the snapshot's " + who + " has a heading out of [-pi, pi]");
+    if (stopped[i] > 1) return Error::Corruption("the snapshot's " + who + " has a malformed stopped flag");
     if (carried[i] < -1 || carried[i] >= static_cast<int64_t>(tasks)) {
-      return Error{"the snapshot's " + who + " carries a task that does not exist"};
+      return Error::Corruption("the snapshot's " + who + " carries a task that does not exist");
     }
   }
   std::vector<std::optional<uint64_t>> delivered(tasks);
   for (size_t t = 0; t < tasks; ++t) {
     const uint8_t flag = in.U8();
     const uint64_t at = in.U64();
-    if (flag > 1 || (flag == 0 && at != 0)) return Error{"the snapshot's task " + std::to_string(t) + " is malformed"};
-    if (flag == 1 && at > tick) return Error{"the snapshot's task " + std::to_string(t) + " is delivered after its tick"};
+    if (flag > 1 || (flag == 0 && at != 0)) return Error::Corruption("the snapshot's task " + std::to_string(t) + " is malformed");
+    if (flag == 1 && at > tick) return Error::Corruption("the snapshot's task " + std::to_string(t) + " is delivered after its tick");
     if (flag == 1) delivered[t] = at;
   }
   auto takes = ReadEvents(in, "takes", *w, tick);
-  if (!takes.ok()) return Error{takes.error()};
+  if (!takes.ok()) return takes.failure();
   auto deliveries = ReadEvents(in, "deliveries", *w, tick);
-  if (!deliveries.ok()) return Error{deliveries.error()};
-  if (!in.ok()) return Error{"the snapshot ends inside its state"};
-  if (in.remaining() != 0) return Error{"the snapshot has trailing bytes"};
+  if (!deliveries.ok()) return deliveries.failure();
+  if (!in.ok()) return Error::Corruption("the snapshot ends inside its state");
+  if (in.remaining() != 0) return Error::Corruption("the snapshot has trailing bytes");
   // Every delivered task was delivered once, at its delivery tick, and
   // nothing else was.
   std::vector<uint8_t> seen(tasks, 0);
   for (const TaskEvent& d : *deliveries) {
     if (seen[d.task]++ || delivered[d.task] != d.tick) {
-      return Error{"the snapshot's deliveries do not match its tasks' delivery ticks"};
+      return Error::Corruption("the snapshot's deliveries do not match its tasks' delivery ticks");
     }
   }
   for (size_t t = 0; t < tasks; ++t) {
-    if (delivered[t] && !seen[t]) return Error{"the snapshot's deliveries do not match its tasks' delivery ticks"};
+    if (delivered[t] && !seen[t]) return Error::Corruption("the snapshot's deliveries do not match its tasks' delivery ticks");
   }
 
   w->tick_ = tick;

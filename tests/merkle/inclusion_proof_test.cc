@@ -47,12 +47,13 @@ TEST(InclusionProofTest, EverySingleBitChangeOfRootOrPathFails) {
       InclusionProof p = f.Proof(m);
       const Digest root = f.tree.root();
       for (size_t bit = 0; bit < 256; ++bit) {
-        ASSERT_FALSE(VerifyInclusion(f.th, f.leaves[m], p, FlipBit(root, bit)).ok());
-        ASSERT_FALSE(VerifyInclusion(f.th, FlipBit(f.leaves[m], bit), p, root).ok());
+        ASSERT_TRUE(VerifyInclusion(f.th, f.leaves[m], p, FlipBit(root, bit)).Is(ErrorCode::kMismatch));
+        ASSERT_TRUE(VerifyInclusion(f.th, FlipBit(f.leaves[m], bit), p, root).Is(ErrorCode::kMismatch));
         for (size_t e = 0; e < p.path.size(); ++e) {
           const Digest saved = p.path[e];
           p.path[e] = FlipBit(saved, bit);
-          ASSERT_FALSE(VerifyInclusion(f.th, f.leaves[m], p, root).ok()) << n << " " << m << " " << e << " " << bit;
+          ASSERT_TRUE(VerifyInclusion(f.th, f.leaves[m], p, root).Is(ErrorCode::kMismatch))
+              << n << " " << m << " " << e << " " << bit;
           p.path[e] = saved;
         }
       }
@@ -116,6 +117,8 @@ TEST(InclusionProofTest, WrongLengthPathsFailWithAReason) {
   auto s = VerifyInclusion(f.th, f.leaves[4], p, f.tree.root());
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("needs"), std::string::npos) << s.error();
+  // Malformed, not merely wrong: no root was computed to compare.
+  EXPECT_EQ(s.code(), ErrorCode::kInvalidArgument);
   p.path.pop_back();
   p.path.pop_back();
   EXPECT_FALSE(VerifyInclusion(f.th, f.leaves[4], p, f.tree.root()).ok());
@@ -135,8 +138,9 @@ TEST(InclusionProofTest, DegenerateClaimsFail) {
   p = f.Proof(1);
   p.path[0] = Digest(std::span<const uint8_t>(f.leaves[0].data(), 16));  // short digest
   EXPECT_FALSE(VerifyInclusion(f.th, f.leaves[1], p, f.tree.root()).ok());
+  EXPECT_TRUE(VerifyInclusion(f.th, f.leaves[1], p, f.tree.root()).Is(ErrorCode::kInvalidArgument));
   // A proof taken from another leaf does not prove this one.
-  EXPECT_FALSE(VerifyInclusion(f.th, f.leaves[2], f.Proof(1), f.tree.root()).ok());
+  EXPECT_TRUE(VerifyInclusion(f.th, f.leaves[2], f.Proof(1), f.tree.root()).Is(ErrorCode::kMismatch));
 }
 
 // Found by tests/fuzz (inclusion_proof): the level count (count + 1) / 2

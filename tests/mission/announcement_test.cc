@@ -62,10 +62,12 @@ TEST(AnnouncementTest, AcceptsTheOperatorsSignedMission) {
 
 TEST(AnnouncementTest, RefusesEveryForgery) {
   Fixture f;
-  auto refused = [&](MissionAnnouncement a, std::optional<HeldMission> held, const char* why) {
+  auto refused = [&](MissionAnnouncement a, std::optional<HeldMission> held, const char* why,
+                     ErrorCode code = ErrorCode::kMismatch) {
     auto v = CheckAnnouncement(a, f.pub, held);
     ASSERT_FALSE(v.ok()) << why;
     EXPECT_EQ(v.error().find('\n'), std::string::npos);
+    EXPECT_EQ(v.code(), code) << why << ": " << v.error();
   };
   MissionAnnouncement a = f.ann;
   a.signature.clear();
@@ -85,7 +87,7 @@ TEST(AnnouncementTest, RefusesEveryForgery) {
   a = f.ann;
   a.tree_file = EncodeTreeFile(Tree(10, "evil"));
   refused(a, std::nullopt, "tree swapped");
-  refused(f.ann, HeldMission{5, f.tree.root()}, "older than held");
+  refused(f.ann, HeldMission{5, f.tree.root()}, "older than held", ErrorCode::kInvalidArgument);
   refused(*SignAnnouncement(3, Tree(4, "y"), f.key), HeldMission{3, f.tree.root()}, "same version, other root");
   // Signed by the operator, but root and tree disagree.
   MissionAnnouncement inconsistent;
@@ -104,7 +106,12 @@ TEST(AnnouncementTest, FileRoundTripsAndTruncationsAreRefused) {
   EXPECT_TRUE(CheckAnnouncement(*back, f.pub, std::nullopt).ok());
   for (size_t len = 0; len < bytes.size(); ++len) {
     auto r = DecodeAnnouncement(std::span<const uint8_t>(bytes.data(), len));
-    EXPECT_TRUE(!r.ok() || !CheckAnnouncement(*r, f.pub, std::nullopt).ok()) << len;
+    if (!r.ok()) {
+      EXPECT_EQ(r.code(), ErrorCode::kCorruption) << len << ": " << r.error();
+      continue;
+    }
+    // What the format cannot tell (a shorter signature), the signature does.
+    EXPECT_TRUE(CheckAnnouncement(*r, f.pub, std::nullopt).Is(ErrorCode::kMismatch)) << len;
   }
 }
 

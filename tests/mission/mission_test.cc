@@ -122,6 +122,7 @@ TEST(MissionTest, MalformedMissionsAreRefusedWithAReason) {
     ASSERT_FALSE(m.ok()) << c.text;
     EXPECT_NE(m.error().find(c.reason), std::string::npos) << c.text << " -> " << m.error();
     EXPECT_EQ(m.error().find('\n'), std::string::npos) << "errors are one line: " << m.error();
+    EXPECT_EQ(m.code(), ErrorCode::kInvalidArgument) << c.text;
   }
 }
 
@@ -214,6 +215,7 @@ TEST(MissionTest, BadTokensAreRefusedWithAReason) {
     ASSERT_FALSE(m.ok()) << c.text;
     EXPECT_NE(m.error().find(c.reason), std::string::npos) << c.text << " -> " << m.error();
     EXPECT_EQ(m.error().find('\n'), std::string::npos) << "errors are one line: " << m.error();
+    EXPECT_EQ(m.code(), ErrorCode::kInvalidArgument) << c.text;
   }
 }
 

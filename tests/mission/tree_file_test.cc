@@ -40,11 +40,12 @@ TEST(TreeFileTest, EveryTruncationIsRefused) {
   const auto bytes = EncodeTreeFile(MissionTree::Encode(Sample(7)));
   for (size_t len = 0; len < bytes.size(); ++len) {
     auto r = DecodeTreeFile(std::span<const uint8_t>(bytes.data(), len));
-    EXPECT_FALSE(r.ok()) << "length " << len;
+    ASSERT_FALSE(r.ok()) << "length " << len;
+    EXPECT_EQ(r.code(), ErrorCode::kCorruption) << "length " << len << ": " << r.error();
   }
   std::vector<uint8_t> padded = bytes;
   padded.push_back(0);
-  EXPECT_FALSE(DecodeTreeFile(padded).ok());
+  EXPECT_TRUE(DecodeTreeFile(padded).Is(ErrorCode::kCorruption));
 }
 
 TEST(TreeFileTest, EverySingleBitFlipIsRefused) {
@@ -53,7 +54,8 @@ TEST(TreeFileTest, EverySingleBitFlipIsRefused) {
     std::vector<uint8_t> bad = bytes;
     bad[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
     auto r = DecodeTreeFile(bad);
-    EXPECT_FALSE(r.ok()) << "bit " << bit;
+    ASSERT_FALSE(r.ok()) << "bit " << bit;
+    EXPECT_EQ(r.code(), ErrorCode::kCorruption) << "bit " << bit << ": " << r.error();
   }
 }
 

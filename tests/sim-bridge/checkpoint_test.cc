@@ -1,12 +1,18 @@
 // The sim-bridge's checkpoint in memory: the file format round-trips and
-// refuses every truncation and bit flip, and WorldDriver::Restore puts a
-// driver back exactly where the checkpointed one was, refusing memory that
-// does not fit the world.
+// refuses every truncation and bit flip (as kCorruption), and
+// WorldDriver::Restore puts a driver back exactly where the checkpointed one
+// was, refusing memory that does not fit the world. The checkpoint file on
+// the fault-injecting file system: a missing file is no checkpoint, an
+// unreadable one an I/O error, and a power loss at any step of writing one
+// leaves the previous checkpoint or the new one, whole.
 #include "sim-bridge/checkpoint.h"
 
 #include <gtest/gtest.h>
 
 #include "crypto/hasher.h"
+#include "platform/file_io.h"
+#include "tests/support/crash_sweep.h"
+#include "tests/support/fault_injecting_file_system.h"
 #include "world/world_snapshot.h"
 
 namespace swarmproof::bridge {
@@ -110,13 +116,13 @@ TEST(CheckpointTest, RoundTripsAndRestoresTheDriverExactly) {
 TEST(CheckpointTest, EveryTruncationAndBitFlipIsRefused) {
   const std::vector<uint8_t> good = EncodeCheckpoint(Of(Busy()));
   for (size_t n = 0; n < good.size(); ++n) {
-    ASSERT_FALSE(DecodeCheckpoint(std::span<const uint8_t>(good.data(), n)).ok()) << "cut at " << n;
+    ASSERT_TRUE(DecodeCheckpoint(std::span<const uint8_t>(good.data(), n)).Is(ErrorCode::kCorruption)) << "cut at " << n;
   }
   std::vector<uint8_t> bad = good;
   for (size_t at = 0; at < bad.size(); ++at) {
     for (int bit = 0; bit < 8; ++bit) {
       bad[at] ^= static_cast<uint8_t>(1u << bit);
-      ASSERT_FALSE(DecodeCheckpoint(bad).ok()) << "byte " << at << " bit " << bit;
+      ASSERT_TRUE(DecodeCheckpoint(bad).Is(ErrorCode::kCorruption)) << "byte " << at << " bit " << bit;
       bad[at] ^= static_cast<uint8_t>(1u << bit);
     }
   }
@@ -173,6 +179,51 @@ TEST(CheckpointTest, MemoryThatDoesNotFitTheWorldIsRefusedAndChangesNothing) {
   EXPECT_EQ(world::EncodeWorldSnapshot(d.world()), before);
   EXPECT_TRUE(d.stops().empty());
   EXPECT_TRUE(d.Restore(c.world, c.driver).ok());
+}
+
+TEST(CheckpointFileTest, NoneIsNulloptAndUnreadableIsAnIoError) {
+  testing::FaultInjectingFileSystem fs;
+  auto none = ReadCheckpointFile(fs, "c.ckpt");
+  ASSERT_TRUE(none.ok()) << none.error();
+  EXPECT_FALSE(none->has_value());
+  ASSERT_TRUE(WriteCheckpointFile(fs, "c.ckpt", Of(Busy())).ok());
+  auto back = ReadCheckpointFile(fs, "c.ckpt");
+  ASSERT_TRUE(back.ok() && back->has_value());
+  EXPECT_EQ(EncodeCheckpoint(**back), EncodeCheckpoint(Of(Busy())));
+  fs.FailReadsOf("c.ckpt");
+  EXPECT_EQ(ReadCheckpointFile(fs, "c.ckpt").code(), ErrorCode::kIoError);
+  const std::vector<uint8_t> whole = EncodeCheckpoint(Of(Busy()));
+  ASSERT_TRUE(WriteFileAtomic(fs, "cut.ckpt", std::span<const uint8_t>(whole.data(), whole.size() / 2)).ok());
+  auto cut = ReadCheckpointFile(fs, "cut.ckpt");
+  EXPECT_EQ(cut.code(), ErrorCode::kCorruption);
+  EXPECT_EQ(cut.error(), "checkpoint checksum does not match: truncated or corrupt");
+}
+
+TEST(CheckpointFileTest, APowerLossAtAnyStepOfWritingLeavesTheOldOrTheNewCheckpoint) {
+  const Checkpoint old_c = Of(Busy());
+  Checkpoint new_c = Of(Busy());
+  new_c.resumed_at_ticks.push_back(30);
+  new_c.robots[0].answers = 31;
+  const std::vector<uint8_t> old_bytes = EncodeCheckpoint(old_c), new_bytes = EncodeCheckpoint(new_c);
+  auto counts = testing::SweepCrashes(
+      [&](testing::FaultInjectingFileSystem& fs) {
+        ASSERT_TRUE(fs.CreateDir("run").ok());
+        ASSERT_TRUE(WriteCheckpointFile(fs, "run/c.ckpt", old_c).ok());
+      },
+      [&](testing::FaultInjectingFileSystem& fs) { return WriteCheckpointFile(fs, "run/c.ckpt", new_c); },
+      [&](testing::FaultInjectingFileSystem& fs, const testing::CrashPoint& at) {
+        // What `sim-bridge --resume` reads.
+        auto read = ReadCheckpointFile(fs, "run/c.ckpt");
+        ASSERT_TRUE(read.ok()) << "refused: " << read.error() << ": " << at.Describe();
+        ASSERT_TRUE(read->has_value()) << "no checkpoint at all: " << at.Describe();
+        const std::vector<uint8_t> got = EncodeCheckpoint(**read);
+        if (at.write_succeeded) {
+          EXPECT_EQ(got, new_bytes) << "a checkpoint written OK was lost: " << at.Describe();
+        } else {
+          EXPECT_TRUE(got == old_bytes || got == new_bytes) << at.Describe();
+        }
+      });
+  EXPECT_EQ(counts.steps, 5u);
 }
 
 }  // namespace

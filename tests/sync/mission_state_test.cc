@@ -66,12 +66,16 @@ TEST(MissionStateTest, EveryTruncationAndBitFlipIsRefused) {
   Fixture f(6, true);
   const auto bytes = EncodeMissionState(Filled(f, 4));
   for (size_t len = 0; len < bytes.size(); ++len) {
-    EXPECT_FALSE(DecodeMissionState(f.tree, std::span<const uint8_t>(bytes.data(), len)).ok()) << len;
+    auto r = DecodeMissionState(f.tree, std::span<const uint8_t>(bytes.data(), len));
+    ASSERT_FALSE(r.ok()) << len;
+    EXPECT_EQ(r.code(), ErrorCode::kCorruption) << len << ": " << r.error();
   }
   for (size_t bit = 0; bit < bytes.size() * 8; ++bit) {
     auto bad = bytes;
     bad[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
-    EXPECT_FALSE(DecodeMissionState(f.tree, bad).ok()) << bit;
+    auto r = DecodeMissionState(f.tree, bad);
+    ASSERT_FALSE(r.ok()) << bit;
+    EXPECT_EQ(r.code(), ErrorCode::kCorruption) << bit << ": " << r.error();
   }
 }
 
@@ -109,6 +113,8 @@ TEST(MissionStateTest, StateOfAnotherMissionIsRefused) {
   auto r = DecodeMissionState(g.tree, EncodeMissionState(Filled(f, 2)));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("another mission"), std::string::npos) << r.error();
+  // Refused like any other bad file: swarmd moves it aside and rebuilds.
+  EXPECT_EQ(r.code(), ErrorCode::kCorruption);
 }
 
 }  // namespace

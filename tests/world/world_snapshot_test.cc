@@ -171,6 +171,7 @@ TEST(WorldSnapshotTest, EveryTruncationAndEveryBitFlipIsRefusedAndChangesNothing
   for (size_t n = 0; n < good.size(); ++n) {
     const Status s = RestoreWorldSnapshot(std::span<const uint8_t>(good.data(), n), &target);
     ASSERT_FALSE(s.ok()) << "a snapshot cut at " << n << " of " << good.size() << " bytes was accepted";
+    EXPECT_EQ(s.code(), ErrorCode::kCorruption) << n << ": " << s.error();
   }
   std::vector<uint8_t> bad = good;
   for (size_t at = 0; at < bad.size(); ++at) {
@@ -178,6 +179,7 @@ TEST(WorldSnapshotTest, EveryTruncationAndEveryBitFlipIsRefusedAndChangesNothing
       bad[at] ^= static_cast<uint8_t>(1u << bit);
       const Status s = RestoreWorldSnapshot(bad, &target);
       ASSERT_FALSE(s.ok()) << "byte " << at << " bit " << bit;
+      EXPECT_EQ(s.code(), ErrorCode::kCorruption) << "byte " << at << " bit " << bit << ": " << s.error();
       bad[at] ^= static_cast<uint8_t>(1u << bit);
     }
   }
@@ -204,6 +206,7 @@ TEST(WorldSnapshotTest, ContentsThatBreakTheWorldsInvariantsAreRefusedEvenWithAV
     const Status s = RestoreWorldSnapshot(Rechecksum(std::move(b)), &target);
     ASSERT_FALSE(s.ok()) << reason;
     EXPECT_NE(s.error().find(reason), std::string::npos) << s.error();
+    EXPECT_EQ(s.code(), ErrorCode::kCorruption) << reason;
   };
   {
     auto b = good;
@@ -260,6 +263,8 @@ TEST(WorldSnapshotTest, ASnapshotOfAnotherWorldIsRefusedWithTheDifference) {
   const std::vector<uint8_t> snapshot = EncodeWorldSnapshot(w);
   World fewer = MakeWorld(1, 4);
   EXPECT_NE(RestoreWorldSnapshot(snapshot, &fewer).error().find("robot count is 5, this world's 4"), std::string::npos);
+  // Sound bytes of a world that is not this one: not corruption.
+  EXPECT_EQ(RestoreWorldSnapshot(snapshot, &fewer).code(), ErrorCode::kMismatch);
   WorldConfig fast;
   fast.tick_ms = 50;
   World other_tick = MakeWorld(1, 5, fast);
@@ -268,6 +273,7 @@ TEST(WorldSnapshotTest, ASnapshotOfAnotherWorldIsRefusedWithTheDifference) {
   World other_tasks = MakeWorld(1, 5, {}, {{"red", {0, 0}}, {"green", {4, 1}}, {"blue", {1, 3}}, {"cyan", {4, 4}}});
   EXPECT_NE(RestoreWorldSnapshot(snapshot, &other_tasks).error().find("cyan at (3,4) where this world has cyan at (4,4)"),
             std::string::npos);
+  EXPECT_EQ(RestoreWorldSnapshot(snapshot, &other_tasks).code(), ErrorCode::kMismatch);
   // A longer time cap is no other world: a resumed run may go on for longer.
   WorldConfig longer;
   longer.time_cap_s = 9000;
