@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon/swarmd/state_store.h"
+#include "platform/file_io.h"
 #include "support/test_domain.h"
 #include "tests/support/fault_injecting_file_system.h"
 
