@@ -50,9 +50,9 @@ class FileSystem {
   // whole process.
   static FileSystem* Default();
 
-  // The whole file. Files larger than max_bytes are refused (kCorruption:
-  // the caller's bound is what a sound file of its kind can be) rather than
-  // read.
+  // The whole file ("-": standard input, for the POSIX one). Files larger
+  // than max_bytes are refused (kCorruption: the caller's bound is what a
+  // sound file of its kind can be) rather than read.
   virtual Result<std::vector<uint8_t>> ReadFile(const std::string& path, size_t max_bytes) = 0;
   // Creates `path`, or truncates it if it exists; mode 0644 less the umask.
   virtual Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) = 0;

@@ -91,6 +91,9 @@ enum class Resume {
               // refused file is reported and moved aside to FILE.corrupt)
               // start fresh
 };
+// In either resuming mode a checkpoint that cannot be read (an I/O error,
+// not a refusal) is an error: exit, leaving it in place, since starting
+// fresh would overwrite a file that may be sound.
 
 struct BridgeOptions {
   uint32_t domain = 0;
