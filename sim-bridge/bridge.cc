@@ -103,7 +103,7 @@ Result<std::unique_ptr<Bridge>> Bridge::Create(BridgeOptions options) {
   if (!driver.ok()) return Error{driver.error()};
   std::unique_ptr<Bridge> bridge(new Bridge(std::move(options), std::move(driver).value()));
   if (Status s = bridge->Open(); !s.ok()) return Error{s.error()};
-  if (Status s = bridge->ResumeFromCheckpoint(); !s.ok()) return Error{s.error()};
+  if (Status s = bridge->ResumeFromCheckpoint(); !s.ok()) return s.failure();
   return bridge;
 }
 

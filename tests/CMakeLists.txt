@@ -167,6 +167,7 @@ endforeach()
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc DEPS bridge sim)
 swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge fault_fs)
+swarmproof_test(sim_bridge_bridge_resume_test SRCS sim-bridge/bridge_resume_test.cc DEPS bridge fault_fs DOMAINS 1)
 swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge DOMAINS 6
                 PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
