@@ -76,7 +76,7 @@ Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
     return Error::Corruption("checkpoint format version " + std::to_string(v) + " is not supported (this build reads " +
-                 std::to_string(kVersion) + ")");
+                             std::to_string(kVersion) + ")");
   }
   Checkpoint c;
   const auto world = in.Blob();

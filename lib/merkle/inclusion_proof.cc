@@ -20,13 +20,13 @@ Result<Digest> RootFromInclusionProof(TreeHasher& hasher, const Digest& leaf_has
   if (proof.size == 0) return Error::InvalidArgument("tree size is 0");
   if (proof.index >= proof.size) {
     return Error::InvalidArgument("index " + std::to_string(proof.index) + " is outside a tree of " + std::to_string(proof.size) +
-                 " leaves");
+                                  " leaves");
   }
   if (leaf_hash.size() != h) return Error::InvalidArgument("leaf hash has " + std::to_string(leaf_hash.size()) + " bytes, expected " + std::to_string(h));
   const size_t expected = InclusionPathLength(proof.index, proof.size);
   if (proof.path.size() != expected) {
     return Error::InvalidArgument("path has " + std::to_string(proof.path.size()) + " hashes, index " + std::to_string(proof.index) +
-                 " of a tree of " + std::to_string(proof.size) + " needs " + std::to_string(expected));
+                                  " of a tree of " + std::to_string(proof.size) + " needs " + std::to_string(expected));
   }
   // RFC 9162 section 2.1.3.2, steps 1 to 5.
   uint64_t fn = proof.index;

@@ -44,7 +44,7 @@ Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, cons
   if (held) {
     if (a.version < held->version) {
       return Error::InvalidArgument("version " + std::to_string(a.version) + " is older than the held version " +
-                   std::to_string(held->version));
+                                    std::to_string(held->version));
     }
     if (a.version == held->version) {
       if (a.root == held->root) return AnnouncementVerdict{AnnouncementVerdict::Kind::kAlreadyHeld, nullptr};

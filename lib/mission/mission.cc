@@ -103,7 +103,7 @@ Result<std::vector<std::string>> ParseTokens(const json& tokens, const json& col
   }
   if (tokens.size() != colours.size()) {
     return Error::InvalidArgument("\"tokens\" has " + std::to_string(tokens.size()) + " entries for " + std::to_string(colours.size()) +
-                 " colours");
+                                  " colours");
   }
   std::vector<std::string> out;
   std::set<std::string> seen;
@@ -113,13 +113,13 @@ Result<std::vector<std::string>> ParseTokens(const json& tokens, const json& col
     const std::string& t = tokens[k].get_ref<const std::string&>();
     if (!DecodeMissionToken(t)) {
       return Error::InvalidArgument(where + " \"" + t + "\" is not a 128-bit token (" + std::to_string(kMissionTokenChars) +
-                   " base64url characters)");
+                                    " base64url characters)");
     }
     if (!seen.insert(t).second) return Error::InvalidArgument(where + " repeats an earlier token");
     const std::string& colour = colours[k].get_ref<const std::string&>();
     if (colour.find(kTokenSeparator) != std::string::npos) {
       return Error::InvalidArgument("colour \"" + colour + "\" holds '" + std::string(1, kTokenSeparator) +
-                   "', which separates colour and token");
+                                    "', which separates colour and token");
     }
     out.push_back(t);
   }
@@ -196,7 +196,7 @@ Status ParseMaze(const json& mz, Mission* m) {
     if (row->empty()) return Error::InvalidArgument("maze row " + std::to_string(r) + " is empty");
     if (!m->maze_rows.empty() && row->size() != m->maze_rows[0].size()) {
       return Error::InvalidArgument("maze row " + std::to_string(r) + " has " + std::to_string(row->size()) + " cells, row 0 has " +
-                   std::to_string(m->maze_rows[0].size()));
+                                    std::to_string(m->maze_rows[0].size()));
     }
     m->maze_rows.push_back(*row);
   }
@@ -231,7 +231,7 @@ Status ParseMaze(const json& mz, Mission* m) {
   }
   if (seen.size() != walls.size()) {
     return Error::InvalidArgument("\"order\" lists " + std::to_string(seen.size()) + " of the matrix's " + std::to_string(walls.size()) +
-                 " wall cells");
+                                  " wall cells");
   }
   auto action = GetStringOr(mz, "action", "\"maze\"", "stop");
   if (!action.ok()) return Error::InvalidArgument(action.error());

@@ -52,7 +52,7 @@ Result<MissionTree> DecodeTreeFile(std::span<const uint8_t> bytes, unsigned thre
   const size_t expected = kHeaderSize + h + n * h + kChecksumSize;
   if (bytes.size() != expected) {
     return Error::Corruption("tree file has " + std::to_string(bytes.size()) + " bytes, its header implies " +
-                 std::to_string(expected) + " (truncated or padded)");
+                             std::to_string(expected) + " (truncated or padded)");
   }
   uint8_t sum[32];
   Hasher sha(HashAlgorithm::kSha256);

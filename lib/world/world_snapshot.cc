@@ -59,7 +59,7 @@ template <typename T>
 Status Same(const char* what, const T& snapshot, const T& here) {
   if (std::memcmp(&snapshot, &here, sizeof(T)) == 0) return OkStatus();
   return Error::Mismatch(std::string("the snapshot is of another world: its ") + what + " is " + std::to_string(snapshot) +
-               ", this world's " + std::to_string(here));
+                         ", this world's " + std::to_string(here));
 }
 
 Status CheckIdentity(ByteReader& in, const World& w) {
@@ -91,7 +91,7 @@ Status CheckIdentity(ByteReader& in, const World& w) {
     if (!in.ok()) return Error::Corruption("the snapshot ends inside its task list");
     if (colour != t.colour || !(cell == t.cell)) {
       return Error::Mismatch("the snapshot is of another world: it has task " + colour + " at " + ToString(cell) +
-                   " where this world has " + t.colour + " at " + ToString(t.cell));
+                             " where this world has " + t.colour + " at " + ToString(t.cell));
     }
   }
   if (!in.ok()) return Error::Corruption("the snapshot ends inside its identity");
@@ -162,7 +162,7 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   (void)in.Bytes(sizeof kMagic);
   if (const uint32_t v = in.U32(); v != kVersion) {
     return Error::Corruption("world snapshot format version " + std::to_string(v) + " is not supported (this build reads " +
-                 std::to_string(kVersion) + ")");
+                             std::to_string(kVersion) + ")");
   }
   if (Status s = CheckIdentity(in, *w); !s.ok()) return s;
 

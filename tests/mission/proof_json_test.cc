@@ -70,7 +70,7 @@ TEST(ProofJsonTest, MalformedDocumentsAreRefused) {
       with("h_s", "00"), with("h_a", "zz"), with("root", 5), with("path", "abc"), with("path", {"00"}),
       with("path", nlohmann::json::array({good["path"][0], 7})), without("path"), without("h_s"), without("size"),
       with("path", std::vector<std::string>(65, good["path"][0].get<std::string>()))};
-  for (const auto& text : bad) EXPECT_FALSE(ParseProofDocument(text).ok()) << text;
+  for (const auto& text : bad) EXPECT_TRUE(ParseProofDocument(text).Is(ErrorCode::kInvalidArgument)) << text;
 }
 
 TEST(ProofJsonTest, AnUnknownFieldIsRefusedByName) {

@@ -19,22 +19,22 @@ void WarnIfPaperScheme(TreeScheme scheme) {
 
 Result<Mission> LoadMission(const std::string& path) {
   auto text = ReadFileText(path, size_t{256} << 20);
-  if (!text.ok()) return Error{path + ": " + text.error()};
+  if (!text.ok()) return text.failure().Wrapped(path + ": ");
   auto mission = ParseMission(*text);
-  if (!mission.ok()) return Error{path + ": " + mission.error()};
+  if (!mission.ok()) return mission.failure().Wrapped(path + ": ");
   return mission;
 }
 
 Result<LoadedMission> LoadTreeOrMission(const std::string& path) {
   auto bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return Error{path + ": " + bytes.error()};
+  if (!bytes.ok()) return bytes.failure().Wrapped(path + ": ");
   if (bytes->size() >= 8 && std::memcmp(bytes->data(), "SWPTREE\n", 8) == 0) {
     auto tree = DecodeTreeFile(*bytes, 0);
-    if (!tree.ok()) return Error{path + ": " + tree.error()};
+    if (!tree.ok()) return tree.failure().Wrapped(path + ": ");
     return LoadedMission{std::nullopt, std::move(tree).value()};
   }
   auto mission = ParseMission(std::string(bytes->begin(), bytes->end()));
-  if (!mission.ok()) return Error{path + ": " + mission.error()};
+  if (!mission.ok()) return mission.failure().Wrapped(path + ": ");
   MissionTree tree = MissionTree::Encode(*mission, 0);
   return LoadedMission{std::move(mission).value(), std::move(tree)};
 }
