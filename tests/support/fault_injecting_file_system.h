@@ -56,11 +56,12 @@ class FaultInjectingFileSystem final : public FileSystem {
   void CrashAtStep(uint64_t step) { crash_at_ = step; }
   bool crashed() const { return crashed_; }
 
-  // REQUIRES: crashed(), or not: a power loss at any moment. Lifts the crash.
+  // How many states a power loss now may leave (crashed or not: the power
+  // may go at any moment).
   uint64_t PowerLossOutcomes() const;
-  // REQUIRES: outcome < PowerLossOutcomes(). Afterwards everything is
-  // durable, files written before are closed for good, steps() is 0 and no
-  // crash is set.
+  // REQUIRES: outcome < PowerLossOutcomes(). The machine comes back up:
+  // everything is durable, files opened before are dead for good, steps()
+  // is 0 and no crash is set.
   void PowerLoss(uint64_t outcome);
   // What the outcome chose, for a failure message.
   std::string DescribeOutcome(uint64_t outcome) const;
