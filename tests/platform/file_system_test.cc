@@ -92,14 +92,16 @@ TEST_F(FileSystemTest, CreateDirMakesOneLevelAndAcceptsAnExistingDirectory) {
   EXPECT_NE(s.error().find("exists and is not a directory"), std::string::npos) << s.error();
 }
 
-TEST_F(FileSystemTest, AFileInAReadOnlyDirectoryCannotBeCreated) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes anywhere";
-  ASSERT_TRUE(fs_.CreateDir(Path("ro")).ok());
-  std::filesystem::permissions(Path("ro"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  auto f = fs_.NewWritableFile(Path("ro/f"));
+TEST_F(FileSystemTest, AFileWhereADirectoryIsCannotBeCreatedOrRenamedOver) {
+  ASSERT_TRUE(fs_.CreateDir(Path("d")).ok());
+  auto f = fs_.NewWritableFile(Path("d"));
   EXPECT_EQ(f.code(), ErrorCode::kIoError);
-  EXPECT_NE(f.error().find("cannot create " + Path("ro/f") + ": Permission denied"), std::string::npos) << f.error();
-  std::filesystem::permissions(Path("ro"), std::filesystem::perms::owner_all);
+  EXPECT_EQ(f.error(), "cannot create " + Path("d") + ": Is a directory");
+  ASSERT_TRUE(Write(Path("f"), "x").ok());
+  const Status s = fs_.Rename(Path("f"), Path("d"));
+  EXPECT_EQ(s.code(), ErrorCode::kIoError);
+  EXPECT_EQ(s.error(), "cannot rename " + Path("f") + " to " + Path("d") + ": Is a directory");
+  EXPECT_EQ(Read(Path("f")), "x") << "a failed rename moved nothing";
 }
 
 }  // namespace
