@@ -252,45 +252,36 @@ void Daemon::Iterate(uint64_t wall_ms) {
       spdlog::warn("dropped {} garbled perception(s): {}", batch->refused, batch->last_refusal);
     }
     for (auto& p : batch->messages) {
-      if (p.robot != options_.id) continue;
-      if (bridge_clock_ && p.time_ms < bridge_now_ms_) {
-        // One bridge's Perceptions arrive in order, so an earlier time is
-        // another bridge's. After a silence, or once it has kept on, it is a
-        // restarted bridge (resumed from a checkpoint some ticks back, or
-        // fresh), whose clock is the world's from now on; else a stray.
-        const uint64_t silence_ms = wall_ms - last_perception_wall_ms_;
-        if (silence_ms < kBridgeRestartSilenceMs && ++perceptions_behind_ < kBridgeRestartPerceptions) continue;
-        spdlog::warn("the bridge's clock went back from {} ms to {} ms (tick {}) after {} ms without a Perception: "
-                     "a restarted bridge; following it",
-                     bridge_now_ms_, p.time_ms, p.tick, silence_ms);
-        bridge_now_ms_ = p.time_ms;
-      }
-      perceptions_behind_ = 0;
-      perceptions.push_back(std::move(p));
+      if (p.robot == options_.id) perceptions.push_back(std::move(p));
     }
   }
-  if (!perceptions.empty()) last_perception_wall_ms_ = wall_ms;
-  if (!perceptions.empty() && !bridge_clock_) {
-    bridge_clock_ = true;
-    spdlog::info("bridge's clock from now on (tick {})", perceptions.front().tick);
+  std::optional<dds::PerceptionReport> perception;
+  if (!perceptions.empty()) {
+    std::vector<uint64_t> times;
+    times.reserve(perceptions.size());
+    for (const auto& p : perceptions) times.push_back(p.time_ms);
+    const BridgeClock::Taken taken = clock_.Take(times, wall_ms);
+    for (const BridgeClock::Restart& r : taken.restarts) {
+      spdlog::warn("the bridge's clock went back from {} ms to {} ms (tick {}) after {} ms without a Perception: "
+                   "a restarted bridge; following it",
+                   r.from_ms, r.to_ms, perceptions[r.index].tick, r.silence_ms);
+    }
+    if (taken.first) spdlog::info("bridge's clock from now on (tick {})", perceptions[taken.accepted.front()].tick);
+    if (taken.newest) perception = std::move(perceptions[*taken.newest]);
   }
-  // Behind the bridge (real-time mode): only the newest tick matters.
-  if (perceptions.size() > 1) perceptions.erase(perceptions.begin(), perceptions.end() - 1);
 
   RobotInput in;
   TakeInputs(&in);
-  const dds::PerceptionReport* perception = perceptions.empty() ? nullptr : &perceptions.front();
-  if (perception != nullptr) {
-    bridge_now_ms_ = perception->time_ms;
+  if (perception) {
     MoveTo({perception->sense.perception.pose.x, perception->sense.perception.pose.y});
     in.position = position_;
     in.sense = &perception->sense;
   }
-  in.now_ms = bridge_clock_ ? bridge_now_ms_ : wall_ms;
+  in.now_ms = clock_.Now(wall_ms);
   RobotOutput out;
   if (options_.tampering) options_.tampering->Step(robot_, in, &out);
   else robot_.Step(in, &out);
-  if (perception != nullptr) AnswerPerception(*perception, out);
+  if (perception) AnswerPerception(*perception, out);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
     return;

@@ -15,12 +15,8 @@
 // tick t is one controller step at the tick's time, answered by a
 // MotionCommand of tick t (in lockstep the bridge waits for it); messages
 // from peers arriving between ticks are handled at once, at the last tick's
-// time. A bridge's clock only goes forward, but a restarted bridge's may
-// start behind (resumed from a checkpoint, or fresh): an earlier time is
-// followed after kBridgeRestartSilenceMs without a Perception, or at the
-// kBridgeRestartPerceptions-th earlier one in a row (robot time then repeats
-// some ticks, which the controllers and the sync engine tolerate, as at the
-// switch from the wall clock); until then it is dropped as a stray.
+// time. Which Perceptions are stepped on, and which clock is followed when a
+// restarted bridge's starts behind, is robot/bridge_clock.h's policy.
 //
 // Thread-safety: one thread runs the daemon; Stop() may be called from a
 // signal handler's thread.
@@ -36,6 +32,7 @@
 #include "crypto/ed25519.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/entities.h"
+#include "robot/bridge_clock.h"
 #include "robot/robot.h"
 #include "daemon/swarmd/state_store.h"
 #include "daemon/swarmd/tampering.h"
@@ -97,12 +94,7 @@ class Daemon {
   std::chrono::steady_clock::time_point start_;
   uint64_t last_status_ms_ = 0;
   uint64_t garbled_ = 0;
-  bool bridge_clock_ = false;     // a Perception has arrived: time is the bridge's
-  uint64_t bridge_now_ms_ = 0;
-  uint64_t last_perception_wall_ms_ = 0;
-  uint32_t perceptions_behind_ = 0;  // earlier than the bridge's clock, in a row
-  static constexpr uint64_t kBridgeRestartSilenceMs = 500;
-  static constexpr uint32_t kBridgeRestartPerceptions = 3;
+  BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
 
