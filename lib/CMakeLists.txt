@@ -8,7 +8,8 @@
 #   metrics   AC, AC_ul, I_e
 #   world     the kinematic world (arena, robots, tasks), stepped by its caller
 #   sync      peer messages, a robot's mission state, the prover/verifier engine
-#   robot     the controllers (the paper's FSMs) and the robot step function
+#   robot     the controllers (the paper's FSMs), the robot step function, swarmd's clock policy
+#   lockstep  the sim-bridge's bookkeeping of which robots answer which tick
 #   adversary tampered robots, for tests and the attack experiments
 #   sim       the in-process swarm runner
 #   audit     the captured-robot attacker (exhaustive search of a tree)
@@ -20,6 +21,7 @@ add_subdirectory(metrics)
 add_subdirectory(world)
 add_subdirectory(sync)
 add_subdirectory(robot)
+add_subdirectory(lockstep)
 add_subdirectory(adversary)
 add_subdirectory(sim)
 add_subdirectory(audit)

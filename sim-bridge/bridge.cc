@@ -64,16 +64,15 @@ struct Bridge::Link {
   size_t index = 0;
   std::optional<dds::Writer<swarmproof_wire_Perception>> perception;
   std::optional<dds::Reader<swarmproof_wire_MotionCommand>> commands;
-  bool answering = true;
-  // Lockstep: the answer to the tick being served.
+  // Whether it answers, and which of its commands count, is answers_'s.
+  // Lockstep: the answer to the tick being served (the one answers_ counted).
   std::optional<dds::MotionCommand> answer;
   // Realtime and tracker: the command with the highest tick so far (its
   // motion is used every tick), the actions not applied yet (arrival order),
-  // when the robot was last heard and whether since the last tick.
+  // and whether the robot was heard since the last tick.
   std::optional<dds::MotionCommand> latest;
   std::vector<dds::MotionCommand> pending;
   std::optional<uint64_t> last_action_tick;
-  Clock::time_point last_heard;
   bool heard_since_tick = false;
   // Tracker: the newest pose, once the tracker has reported one.
   std::optional<TrackerPose> pose;
@@ -83,7 +82,10 @@ struct Bridge::Link {
   RateLimiter publish_log;
 };
 
-Bridge::Bridge(BridgeOptions options, WorldDriver driver) : options_(std::move(options)), driver_(std::move(driver)) {}
+Bridge::Bridge(BridgeOptions options, WorldDriver driver)
+    : options_(std::move(options)),
+      driver_(std::move(driver)),
+      answers_(driver_.robots(), options_.answer_timeout_ms) {}
 
 Bridge::~Bridge() = default;
 
@@ -200,12 +202,10 @@ Status Bridge::Open() {
   // One writer and one reader per robot: a writer in robot N's partition
   // reaches robot N only, and a reader per partition tells us for sure which
   // robot a command came from.
-  const auto now = Clock::now();
   for (size_t i = 0; i < driver_.robots(); ++i) {
     auto link = std::make_unique<Link>();
     link->id = static_cast<RobotId>(i + 1);
     link->index = i;
-    link->last_heard = now;
     auto writer = dds::Writer<swarmproof_wire_Perception>::Create(*perception_topic_, RobotPartitions(link->id),
                                                                  PerceptionQos());
     if (!writer.ok()) return Error{"robot " + std::to_string(link->id) + ": " + writer.error()};
@@ -272,7 +272,7 @@ void Bridge::WaitForRobots() {
     if (now >= deadline) {
       spdlog::warn("after {} ms, {} of {} robots are not matched ({}): they start as not answering", waited_ms,
                    missing.size(), links_.size(), fmt::join(missing, ", "));
-      for (RobotId id : missing) links_[id - 1]->answering = false;
+      for (RobotId id : missing) answers_.MarkSilent(id - 1);
       return;
     }
     if (now >= next_log) {
@@ -367,8 +367,7 @@ void Bridge::RunLockstep() {
       served = Serve(all);
     }
     if (!served) return;  // stopped mid-tick: the tick is not done
-    answering_last_tick_ = 0;
-    for (const auto& link : links_) answering_last_tick_ += link->answer ? 1 : 0;
+    answering_last_tick_ = static_cast<uint32_t>(answers_.answered_count());
     driver_.Step();
     CheckpointIfDue();
   }
@@ -380,25 +379,21 @@ bool Bridge::Serve(const std::vector<size_t>& group) {
     links_[i]->answer.reset();
     Publish(i);
   }
-  const auto deadline = Clock::now() + milliseconds(options_.answer_timeout_ms);
+  answers_.Begin(t, group, NowMs());
   while (true) {
-    DrainLockstep(t);
-    bool waiting = false;
-    for (size_t i : group) waiting = waiting || (links_[i]->answering && !links_[i]->answer);
-    if (!waiting) break;
+    DrainLockstep();
+    if (!answers_.Waiting()) break;
     if (stop_.load(std::memory_order_relaxed)) return false;
-    const auto now = Clock::now();
-    if (now >= deadline) {
-      for (size_t i : group) {
-        if (links_[i]->answering && !links_[i]->answer) {
-          ++links_[i]->counters.timeouts;
-          MarkNotAnswering(i, "no answer to tick " + std::to_string(t) + " within " +
-                                  std::to_string(options_.answer_timeout_ms) + " ms");
-        }
+    const uint64_t now = NowMs();
+    if (answers_.PastDeadline(now)) {
+      for (size_t i : answers_.Expire()) {
+        ++links_[i]->counters.timeouts;
+        StoppedAnswering(i, "no answer to tick " + std::to_string(t) + " within " +
+                                std::to_string(options_.answer_timeout_ms) + " ms");
       }
       break;
     }
-    const auto left = std::chrono::duration_cast<milliseconds>(deadline - now) + milliseconds(1);
+    const milliseconds left(answers_.deadline_ms() - now + 1);
     if (auto woke = waitset_->Wait(std::min(left, kMaxBlock)); !woke.ok()) {
       spdlog::error("waiting for commands: {}", woke.error());
       std::this_thread::sleep_for(milliseconds(1));  // never spin on a broken wait set
@@ -415,15 +410,13 @@ bool Bridge::Serve(const std::vector<size_t>& group) {
   return true;
 }
 
-// The commands robot `link` sent that may count at `tick`: decoded, signed
-// by the robot whose partition carried them, and not for a future tick.
-// Refusals are counted and logged (rate-limited).
-std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t tick, uint64_t now_ms) {
-  std::vector<dds::MotionCommand> out;
+// The commands robot `link` sent that decoded; samples the codec refused are
+// counted and logged (rate-limited). Which of them count is answers_'s.
+std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms) {
   auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
   if (!batch.ok()) {
     if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
-    return out;
+    return {};
   }
   if (batch->refused > 0) {
     link.counters.refused += batch->refused;
@@ -431,31 +424,40 @@ std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t tick, 
       spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
     }
   }
-  for (dds::MotionCommand& c : batch->messages) {
-    if (c.robot != link.id) {
+  return std::move(batch->messages);
+}
+
+// Counts a command answers_ did not take (foreign or ahead); true if it did.
+bool Bridge::Screened(Link& link, const dds::MotionCommand& c, const LockstepTracker::Taken& taken, uint64_t tick,
+                      uint64_t now_ms) {
+  switch (taken.verdict) {
+    case LockstepTracker::Verdict::kForeign:
       ++link.counters.refused;
       if (link.refusal_log.Allow(now_ms)) {
         spdlog::warn("robot {}'s partition carried a command signed robot {}: refused", link.id, c.robot);
       }
-      continue;
-    }
-    if (c.tick > tick) {
+      return false;
+    case LockstepTracker::Verdict::kAhead:
       ++link.counters.ahead;
       spdlog::debug("robot {}: command for tick {} while at tick {}: ignored", link.id, c.tick, tick);
-      continue;
-    }
-    out.push_back(std::move(c));
+      return false;
+    case LockstepTracker::Verdict::kAnswer:
+    case LockstepTracker::Verdict::kStale:
+      break;
   }
-  return out;
+  if (taken.came_back) AnswersAgain(link.index, c.tick);
+  return true;
 }
 
-void Bridge::DrainLockstep(uint64_t tick) {
+void Bridge::DrainLockstep() {
   const uint64_t now_ms = NowMs();
+  const uint64_t tick = driver_.world().tick();
   for (auto& link_ptr : links_) {
     Link& link = *link_ptr;
-    for (dds::MotionCommand& c : TakeCommands(link, tick, now_ms)) {
-      if (!link.answering) MarkAnswering(link.index, c.tick);
-      if (c.tick == tick && !link.answer) {
+    for (dds::MotionCommand& c : TakeCommands(link, now_ms)) {
+      const LockstepTracker::Taken taken = answers_.Take(link.index, c.robot, c.tick);
+      if (!Screened(link, c, taken, tick, now_ms)) continue;
+      if (taken.verdict == LockstepTracker::Verdict::kAnswer) {
         ++link.counters.answers;
         link.answer = std::move(c);
       } else {
@@ -473,7 +475,7 @@ void Bridge::RunRealtime() {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double, std::milli>(driver_.world().config().tick_ms / options_.speed));
   auto start = Clock::now();
-  for (auto& link : links_) link->last_heard = start;
+  answers_.HeardAll(MsSinceStart(start));
   uint64_t k = 0;
   RateLimiter behind_log(1, 10000);
   auto publish_all = [&] {
@@ -502,20 +504,20 @@ void Bridge::RunRealtime() {
     if (stop_.load(std::memory_order_relaxed)) return;
     const auto now = Clock::now();
     const uint64_t t = driver_.world().tick();
+    for (size_t i : answers_.ExpireSilent(MsSinceStart(now))) {
+      ++links_[i]->counters.timeouts;
+      StoppedAnswering(i, "no command for " + std::to_string(options_.answer_timeout_ms) + " ms");
+    }
     answering_last_tick_ = 0;
     for (size_t i = 0; i < links_.size(); ++i) {
       Link& link = *links_[i];
-      if (link.answering && now - link.last_heard > milliseconds(options_.answer_timeout_ms)) {
-        ++link.counters.timeouts;
-        MarkNotAnswering(i, "no command for " + std::to_string(options_.answer_timeout_ms) + " ms");
-      }
       answering_last_tick_ += link.heard_since_tick ? 1 : 0;
       link.heard_since_tick = false;
       for (const dds::MotionCommand& c : link.pending) ApplyAction(i, c);
       link.pending.clear();
       // A robot that stopped answering stands still rather than carrying on
       // with its last command.
-      if (tracker || !link.answering || !link.latest) {
+      if (tracker || !answers_.answering(i) || !link.latest) {
         driver_.SetMotion(i, 0, 0);
       } else {
         driver_.SetMotion(i, link.latest->v, link.latest->omega);
@@ -542,12 +544,12 @@ void Bridge::RunRealtime() {
 
 void Bridge::DrainRealtime(Clock::time_point now) {
   const uint64_t tick = driver_.world().tick();
-  const auto now_ms = static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(now - started_).count());
+  const uint64_t now_ms = MsSinceStart(now);
   for (auto& link_ptr : links_) {
     Link& link = *link_ptr;
-    for (dds::MotionCommand& c : TakeCommands(link, tick, now_ms)) {
-      if (!link.answering) MarkAnswering(link.index, c.tick);
-      link.last_heard = now;
+    for (dds::MotionCommand& c : TakeCommands(link, now_ms)) {
+      const LockstepTracker::Taken taken = answers_.TakeHeard(link.index, c.robot, c.tick, tick, now_ms);
+      if (!Screened(link, c, taken, tick, now_ms)) continue;
       link.heard_since_tick = true;
       ++link.counters.answers;
       if (options_.mode == Mode::kTracker) Forward(c);
@@ -653,9 +655,9 @@ void Bridge::PublishStatus() {
   if (Status s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("WorldStatus: {}", s.error());
 }
 
-void Bridge::MarkNotAnswering(size_t index, const std::string& why) {
+void Bridge::StoppedAnswering(size_t index, const std::string& why) {
+  // answers_ has marked it; this is what the bridge does about it.
   Link& link = *links_[index];
-  link.answering = false;
   link.latest.reset();
   spdlog::warn("robot {} stopped answering at tick {} ({}): it stands still and is not waited for until it answers "
                "again",
@@ -664,9 +666,8 @@ void Bridge::MarkNotAnswering(size_t index, const std::string& why) {
   if (options_.mode == Mode::kTracker) Forward(ZeroCommand(link.id, driver_.world().tick()));
 }
 
-void Bridge::MarkAnswering(size_t index, uint64_t tick) {
+void Bridge::AnswersAgain(size_t index, uint64_t tick) {
   Link& link = *links_[index];
-  link.answering = true;
   ++link.counters.comebacks;
   spdlog::info("robot {} answers again at tick {} (its command for tick {}): waited for from now on", link.id,
                driver_.world().tick(), tick);
@@ -701,8 +702,10 @@ void Bridge::ApplyAction(size_t index, const dds::MotionCommand& c) {
   }
 }
 
-uint64_t Bridge::NowMs() const {
-  return static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(Clock::now() - started_).count());
+uint64_t Bridge::NowMs() const { return MsSinceStart(Clock::now()); }
+
+uint64_t Bridge::MsSinceStart(Clock::time_point t) const {
+  return static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(t - started_).count());
 }
 
 Status Bridge::WriteRecord(const std::string& stopped_by) const {

@@ -41,6 +41,9 @@
 //   5. Actions are applied in robot order (take, release, drop, stop at the
 //      point with World::StopAt's 0.05 m tolerance), then World::Step with
 //      the commands; t + 1. One answer per robot and tick: the first counts.
+//   Steps 3 and 4 (which robots answer, which commands count) are decided by
+//   LockstepTracker (lib/lockstep/lockstep_tracker.h), on the bridge's
+//   milliseconds since Run() started; the bridge moves the samples and logs.
 //
 // Checkpoints (--checkpoint, sim-bridge/checkpoint.h): written after a
 // tick's Step and before the next Perception, every checkpoint_every ticks,
@@ -68,6 +71,7 @@
 #include <string>
 #include <vector>
 
+#include "lockstep/lockstep_tracker.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/config.h"
 #include "platform/dds/entities.h"
@@ -160,14 +164,18 @@ class Bridge {
   // Lockstep: publish to, wait for and apply the actions of the robots in
   // `group` (all robots, or one in sequential mode). False if stopped.
   bool Serve(const std::vector<size_t>& group);
-  std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t tick, uint64_t now_ms);
-  void DrainLockstep(uint64_t tick);
+  std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t now_ms);
+  bool Screened(Link& link, const dds::MotionCommand& command, const LockstepTracker::Taken& taken, uint64_t tick,
+                uint64_t now_ms);
+  void DrainLockstep();
   void DrainRealtime(Clock::time_point now);
   void DrainTracker();
   void Publish(size_t index);
   void PublishStatus();
-  void MarkNotAnswering(size_t index, const std::string& why);
-  void MarkAnswering(size_t index, uint64_t tick);
+  // What the bridge does when answers_ says robot `index` stopped answering,
+  // or answers again (its command for `tick`).
+  void StoppedAnswering(size_t index, const std::string& why);
+  void AnswersAgain(size_t index, uint64_t tick);
   void ApplyAction(size_t index, const dds::MotionCommand& command);
   void Forward(const dds::MotionCommand& command);
   Status WriteRecord(const std::string& stopped_by) const;
@@ -177,11 +185,13 @@ class Bridge {
   // After a Step: a checkpoint if one is due (see checkpoint.h).
   void CheckpointIfDue();
   Status WriteCheckpoint();
-  // Milliseconds since Run() started, for the rate limiters.
+  // Milliseconds since Run() started: the rate limiters' and answers_' time.
   uint64_t NowMs() const;
+  uint64_t MsSinceStart(Clock::time_point t) const;
 
   BridgeOptions options_;
   WorldDriver driver_;
+  LockstepTracker answers_;  // which robots answer, which commands count
   std::atomic<bool> stop_{false};
 
   // DDS, in dependency order: the domain outlives the topics, which outlive

@@ -77,6 +77,7 @@ swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync ad
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)
 swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot UNIT)
 swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS robot UNIT)
+swarmproof_test(lockstep_lockstep_tracker_test SRCS lockstep/lockstep_tracker_test.cc DEPS lockstep UNIT)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
 swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
 swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit UNIT)
