@@ -72,6 +72,7 @@ swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world U
 swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world UNIT)
 swarmproof_test(world_world_test SRCS world/world_test.cc DEPS world UNIT)
 swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world UNIT)
+swarmproof_test(metrics_accepted_by_finish_test SRCS metrics/accepted_by_finish_test.cc DEPS metrics UNIT)
 swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync UNIT)
 swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc DEPS sync adversary UNIT)
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)
@@ -145,7 +146,7 @@ endforeach()
 
 # ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
 # processes over DDS.
-foreach(job IN ITEMS foraging4 maze16)
+foreach(job IN ITEMS foraging4 maze16 runjson)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_run_${job}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py

@@ -292,6 +292,14 @@ void Daemon::Iterate(uint64_t wall_ms) {
   for (uint64_t k : out.performed) {
     if (k + 1 == robot_.state().size()) finished_ms_ = in.now_ms;
   }
+  // One time per proof accepted (each kLearned is one proofs_accepted), so
+  // that swarmctl run can count AC at F_t on the bridge's clock; past the
+  // wire's bound only the count goes on (codec.h, StatusReport).
+  for (const SyncEvent& e : out.sync.events) {
+    if (e.kind == SyncEvent::Kind::kLearned && accepted_at_ms_.size() < dds::kMaxAcceptedTimes) {
+      accepted_at_ms_.push_back(in.now_ms);
+    }
+  }
   LogEvents(out);
   Publish(out);
   if (options_.tampering) {
@@ -385,6 +393,7 @@ void Daemon::PublishStatus() {
     r.operations_performed = st.performed();
     r.messages_received = c.messages_received;
     r.finished_ms = finished_ms_;
+    r.accepted_at_ms = accepted_at_ms_;
   }
   if (auto s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
 }

@@ -28,6 +28,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "crypto/ed25519.h"
 #include "platform/dds/codec.h"
@@ -96,6 +97,7 @@ class Daemon {
   uint64_t garbled_ = 0;
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
+  std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
 
   // Declared after domain_ so that they are destroyed before it.

@@ -160,6 +160,16 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
   if (s.index > s.size) {
     return Error{"RobotStatus: index " + std::to_string(s.index) + " is above size " + std::to_string(s.size)};
   }
+  if (Status st = CheckSequence(kType, "accepted_at_ms", s.accepted_at_ms._length, s.accepted_at_ms._buffer,
+                                kMaxAcceptedTimes);
+      !st.ok()) {
+    return st;
+  }
+  // A time per accepted proof: more times than proofs is a lie.
+  if (s.accepted_at_ms._length > s.proofs_received) {
+    return Error{"RobotStatus: " + std::to_string(s.accepted_at_ms._length) + " acceptance times for " +
+                 std::to_string(s.proofs_received) + " proofs received"};
+  }
   return CheckPosition(kType, s.x, s.y);
 }
 
@@ -336,6 +346,10 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.operations_performed = s.operations_performed;
   m.messages_received = s.messages_received;
   m.finished_ms = s.finished_ms;
+  // Cyclone delivers an empty sequence with no buffer.
+  if (s.accepted_at_ms._length > 0) {
+    m.accepted_at_ms.assign(s.accepted_at_ms._buffer, s.accepted_at_ms._buffer + s.accepted_at_ms._length);
+  }
   return m;
 }
 
@@ -483,6 +497,13 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   s.operations_performed = m.operations_performed;
   s.messages_received = m.messages_received;
   s.finished_ms = m.finished_ms;
+  // Checked here too: the wire length is 32 bits.
+  if (m.accepted_at_ms.size() > kMaxAcceptedTimes) {
+    return Error{"RobotStatus: " + std::to_string(m.accepted_at_ms.size()) + " acceptance times, above " +
+                 std::to_string(kMaxAcceptedTimes)};
+  }
+  const auto times = static_cast<uint32_t>(m.accepted_at_ms.size());
+  s.accepted_at_ms = dds_sequence_unsigned_long_long{times, times, const_cast<uint64_t*>(m.accepted_at_ms.data()), false};
   return Checked(std::move(encoded));
 }
 

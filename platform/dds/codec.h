@@ -7,7 +7,8 @@
 // core relies on: a hash of a length other than 32 or 64, a proof whose
 // hashes differ in length, a path longer than kMaxPathLength, a position that
 // is NaN or infinite, an empty or oversize query, an index outside its tree,
-// a sensor string that is not UTF-8... It reads only what the lengths allow:
+// a sensor string that is not UTF-8, a status with more acceptance times
+// than accepted proofs... It reads only what the lengths allow:
 // a sample whose lengths are garbled (a length above its IDL bound, a
 // non-zero length with no buffer) is refused before any buffer is read. It
 // does not verify proofs: that is the core's job, with the tree.
@@ -43,6 +44,7 @@ inline constexpr size_t kMaxSensorLength = 256;        // string<256> sensor
 inline constexpr size_t kMaxTreeFileBytes = 33554560;  // sequence<octet, 33554560> tree
 inline constexpr size_t kSignatureLength = 64;         // Ed25519
 inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
+inline constexpr size_t kMaxAcceptedTimes = 256;       // sequence<unsigned long long, 256> accepted_at_ms
 static_assert(kMaxHashLength == kMaxDigestSize);
 static_assert(sizeof(swarmproof_wire_SensorEvent::sensor) == kMaxSensorLength + 1);
 
@@ -63,6 +65,10 @@ struct StatusReport {
   uint64_t operations_performed = 0;
   uint64_t messages_received = 0;  // from other robots, before any check
   uint64_t finished_ms = 0;        // when this robot performed the last operation (0: it did not)
+  // The robot's time of each proof it accepted, in the order accepted: all
+  // of them, or the first kMaxAcceptedTimes when proofs_received is larger.
+  // At most kMaxAcceptedTimes entries, and never more than proofs_received.
+  std::vector<uint64_t> accepted_at_ms;
 };
 
 // From the bridge: where robot `robot` is at simulation tick `tick`.

@@ -142,6 +142,8 @@ void WriteSamples(const fs::path& dir) {
   status.size = 16;
   status.position = {1.0, 1.5};
   status.proofs_sent = 4;
+  status.proofs_received = 3;
+  status.accepted_at_ms = {1200, 1200, 3400};
   WriteSample(dir, "RobotStatus", "robot_status", status);
   // A daemon with no mission yet reports an empty root, which Cyclone
   // delivers as a sequence with no buffer: Digest once memcpy'd from null.

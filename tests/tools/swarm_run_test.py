@@ -1,26 +1,35 @@
 """End-to-end: `swarmctl run` with real swarmd and sim-bridge processes over
-DDS on loopback completes the paper's missions.
+DDS on loopback completes the paper's missions, and counts AC at F_t exactly
+on the bridge's clock.
 
 Usage: swarm_run_test.py BIN_DIR MISSIONS_DIR DOMAIN CASE
-CASE is foraging4 (foraging, n = 4, 4 robots) or maze16 (the 16-wall maze,
-16 robots).
+CASE is foraging4 (foraging, n = 4, 4 robots), maze16 (the 16-wall maze,
+16 robots) or runjson (a run whose record cannot be written).
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 BIN_DIR, MISSIONS_DIR, DOMAIN, CASE = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
 del sys.argv[1:5]
 
 
+TICK_MS = 100  # the bridge's tick: in lockstep every robot time is a multiple of it
+
+
+def command(mission, robots, seed, out, *extra):
+    return [os.path.join(BIN_DIR, "swarmctl"), "run", "--mission", os.path.join(MISSIONS_DIR, mission),
+            "--robots", str(robots), "--seed", str(seed), "--domain", str(DOMAIN), "--out", out, "--json",
+            "--quiet", "--timeout-s", "400"] + list(extra)
+
+
 def run(mission, robots, seed, out):
-    cmd = [os.path.join(BIN_DIR, "swarmctl"), "run", "--mission", os.path.join(MISSIONS_DIR, mission),
-           "--robots", str(robots), "--seed", str(seed), "--domain", str(DOMAIN), "--out", out, "--json",
-           "--quiet", "--timeout-s", "400"]
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=480)
+    r = subprocess.run(command(mission, robots, seed, out), capture_output=True, text=True, timeout=480)
     try:
         record = json.loads(r.stdout)
     except ValueError:
@@ -51,9 +60,72 @@ class SwarmRunTest(unittest.TestCase):
         per_proof = rec["AC_ul_bytes"] // (n * (robots - 1))
         self.assertEqual(rec["AC_bytes"], rec["proofs_accepted_at_F_t"] * per_proof)
         self.assertGreater(rec["bytes_sent"], 0)
+        self.check_ac_at_finish(rec, n)
+
+    def check_ac_at_finish(self, rec, n):
+        """AC at F_t from the robots' own acceptance times, on the bridge's
+        clock: recounted here by the documented rule, to the proof."""
+        ft_ms = round(rec["F_t_s"] * 1000)
+        self.assertEqual(ft_ms % TICK_MS, 0, "F_t is a tick of the bridge's clock")
+        finishers = [r for r in rec["per_robot"] if r["finished_ms"] > 0]
+        self.assertEqual(min(r["finished_ms"] for r in finishers), ft_ms)
+        performer = min((r["finished_ms"], r["robot"]) for r in finishers)[1]
+        simulated_ms = round(rec["simulated_s"] * 1000)
+        by_finish = 0
+        for r in rec["per_robot"]:
+            times = r["accepted_at_ms"]
+            # Every acceptance has its time, each on the bridge's clock: one
+            # per operation the robot did not perform itself.
+            self.assertEqual(len(times), r["proofs_received"], r)
+            self.assertEqual(len(times), n - r["operations_performed"], r)
+            for t in times:
+                self.assertEqual(t % TICK_MS, 0, r)
+                self.assertLessEqual(t, simulated_ms, r)
+            self.assertEqual(times, sorted(times), "one bridge's clock only goes forward")
+            if r["robot"] == performer:
+                self.assertTrue(all(t <= ft_ms for t in times), "the performer accepts nothing after F_t")
+                by_finish += sum(1 for t in times if t <= ft_ms)
+            else:
+                by_finish += sum(1 for t in times if t < ft_ms)
+        self.assertEqual(rec["proofs_accepted_at_F_t"], by_finish)
+
+    def check_logs(self, out, rec):
+        """Smoke: each swarmd logged as many acceptances as it reports."""
+        for r in rec["per_robot"]:
+            with open(os.path.join(out, "swarmd-%d.log" % r["robot"])) as f:
+                logged = len(re.findall(r" proof of operation \d+ from robot \d+ accepted ", f.read()))
+            self.assertEqual(logged, r["proofs_received"], "robot %d's log" % r["robot"])
+
+    def run_unwritable_record(self, out):
+        """A run record that cannot be written is an error: one line, exit 1."""
+        p = subprocess.Popen(command("foraging-2.json", 1, 1, out, "--time-cap-s", "3"),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            # swarmctl run empties --out first, then writes the tree: from
+            # then on a directory in run.json's place is there to stay.
+            deadline = time.monotonic() + 60
+            while not os.path.exists(os.path.join(out, "mission.tree")):
+                self.assertIsNone(p.poll(), "swarmctl run ended before writing the tree")
+                self.assertLess(time.monotonic(), deadline)
+                time.sleep(0.02)
+            os.makedirs(os.path.join(out, "run.json", "in-the-way"))
+            stdout, stderr = p.communicate(timeout=240)
+        finally:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        self.assertEqual(p.returncode, 1, stdout + stderr)
+        lines = [l for l in stderr.splitlines() if "run record" in l]
+        self.assertEqual(len(lines), 1, stderr)
+        self.assertTrue(lines[0].startswith("swarmctl: cannot write the run record: "), lines[0])
+        self.assertIn("run.json", lines[0])
+        self.assertEqual(stdout, "", "no record printed as if it had been written")
 
     def test_case(self):
         with tempfile.TemporaryDirectory(prefix="swarm-run-") as out:
+            if CASE == "runjson":
+                self.run_unwritable_record(out)
+                return
             if CASE == "foraging4":
                 rc, rec = run("foraging-4.json", 4, 3, out)
                 self.check_common(rc, rec, 4, 4)
@@ -61,6 +133,7 @@ class SwarmRunTest(unittest.TestCase):
                 rc, rec = run("maze.json", 16, 2, out)
                 self.check_common(rc, rec, 16, 16)
                 self.assertAlmostEqual(rec["I_e"], 1.0, places=9)
+            self.check_logs(out, rec)
             self.assertTrue(os.path.exists(os.path.join(out, "run.svg")))
             with open(os.path.join(out, "world.json")) as f:
                 world = json.load(f)

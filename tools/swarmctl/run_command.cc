@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -22,6 +21,7 @@
 #include "platform/process.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/entities.h"
+#include "metrics/accepted_by_finish.h"
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
 #include "mission/announcement.h"
@@ -79,54 +79,6 @@ struct Observed {
   dds::WorldStatusReport world;
   bool world_heard = false;
 };
-
-// The paper's AC is counted at F_t, as the in-process runner does: proofs
-// accepted by the time the last operation was performed. swarmd reports only
-// running totals, so this reads the robots' logs, which this command wrote
-// and whose stamps all come from this machine's one clock: every acceptance
-// the performer logged (once it holds all n it can accept nothing more), and
-// every other robot's acceptance stamped strictly before the performer
-// logged the last operation. Within one tick the order of robots acting in
-// parallel is a matter of scheduling, so the count is exact up to
-// acceptances in the tick of F_t itself.
-// Returns nullopt when the logs do not hold what is needed or disagree with
-// the robots' own totals (`accepted_total`).
-std::optional<uint64_t> AcceptedByFinish(const std::string& dir, size_t robots, RobotId performer, uint64_t n,
-                                         uint64_t accepted_total) {
-  constexpr size_t kStampLength = 23;  // "YYYY-MM-DD HH:MM:SS.mmm": fixed width, so text order is time order
-  auto stamp_of = [](const std::string& line) -> std::optional<std::string> {
-    if (line.size() < kStampLength || line[4] != '-' || line[10] != ' ' || line[19] != '.') return std::nullopt;
-    return line.substr(0, kStampLength);
-  };
-  auto is_acceptance = [](const std::string& line) {
-    return line.find(" info proof of operation ") != std::string::npos &&
-           line.find(" accepted (i = ") != std::string::npos;
-  };
-  const std::string last_line = " info performed operation " + std::to_string(n - 1) + " (";
-  std::vector<std::vector<std::string>> stamps(robots + 1);  // of acceptances, per robot
-  std::optional<std::string> finish_stamp;
-  for (size_t r = 1; r <= robots; ++r) {
-    std::ifstream in(dir + "/swarmd-" + std::to_string(r) + ".log");
-    if (!in) return std::nullopt;
-    for (std::string line; std::getline(in, line);) {
-      const bool acceptance = is_acceptance(line);
-      const bool finish = r == performer && line.find(last_line) != std::string::npos;
-      if (!acceptance && !finish) continue;
-      auto stamp = stamp_of(line);
-      if (!stamp) return std::nullopt;
-      if (acceptance) stamps[r].push_back(*stamp);
-      if (finish) finish_stamp = stamp;
-    }
-  }
-  if (!finish_stamp) return std::nullopt;
-  uint64_t before = 0, logged = 0;
-  for (size_t r = 1; r <= robots; ++r) {
-    logged += stamps[r].size();
-    for (const std::string& s : stamps[r]) before += (r == performer || s < *finish_stamp) ? 1 : 0;
-  }
-  if (logged != accepted_total) return std::nullopt;
-  return before;
-}
 
 int RunSwarm(const RunOptions& o) {
   auto mission = LoadMission(o.mission_path);
@@ -320,15 +272,17 @@ int RunSwarm(const RunOptions& o) {
   const size_t h = DigestSize(tree.algorithm());
   const uint64_t proof_bytes = PaperProofBytes(n, h);
   uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0;
-  RobotId performer = 0;
+  size_t performer = 0;  // in `acceptances`
   std::vector<uint64_t> performed;
+  std::vector<AcceptedProofs> acceptances;
   json per_robot = json::array();
   bool every_robot_all = seen.robots.size() == o.robots;
   for (const auto& [id, r] : seen.robots) {
     if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) {
       finish_ms = r.finished_ms;
-      performer = id;
+      performer = acceptances.size();
     }
+    acceptances.push_back({r.proofs_received, r.accepted_at_ms});
     accepted += r.proofs_received;
     sent += r.proofs_sent;
     sent_paper += r.paper_bytes_sent;
@@ -338,15 +292,20 @@ int RunSwarm(const RunOptions& o) {
     every_robot_all = every_robot_all && r.index == n;
     per_robot.push_back({{"robot", id}, {"index", r.index}, {"operations_performed", r.operations_performed},
                          {"proofs_sent", r.proofs_sent}, {"proofs_received", r.proofs_received},
-                         {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent}});
+                         {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent},
+                         {"finished_ms", r.finished_ms}, {"accepted_at_ms", r.accepted_at_ms}});
   }
   const double ie = ShannonEquitability(performed);
   const uint64_t ac_end = accepted * proof_bytes;
   const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
   const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
-  // AC at F_t when it can be told; otherwise over the whole run, and said so.
+  // AC at F_t, counted on the bridge's clock from the times each robot
+  // reports (metrics/accepted_by_finish.h), when they are all there: not
+  // when a robot accepted more proofs than the status has room for, or went
+  // unheard. Otherwise over the whole run, and said so.
   const std::optional<uint64_t> by_finish =
-      finished ? AcceptedByFinish(dir, o.robots, performer, n, accepted) : std::nullopt;
+      finished && seen.robots.size() == o.robots ? ProofsAcceptedByFinish(acceptances, performer, finish_ms)
+                                                 : std::nullopt;
   const bool at_finish = by_finish.has_value();
   const uint64_t accepted_at_finish = by_finish.value_or(0);
   const uint64_t ac = at_finish ? accepted_at_finish * proof_bytes : ac_end;
@@ -379,7 +338,10 @@ int RunSwarm(const RunOptions& o) {
               {"proofs_rejected", rejected},
               {"I_e", std::isnan(ie) ? json(nullptr) : json(ie)},
               {"per_robot", per_robot}};
-  (void)WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n");
+  if (auto s = WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n"); !s.ok()) {
+    PrintError("cannot write the run record: " + s.error());
+    return 1;
+  }
   std::string picture_note;
   if (auto world = ReadFileText(dir + "/world.json"); world.ok()) {
     auto svg = RenderRunSvg(*mission, json::parse(*world, nullptr, false), record);

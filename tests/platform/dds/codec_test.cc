@@ -196,6 +196,7 @@ TEST(DdsCodecTest, StatusRoundTrip) {
   s.bytes_sent = 5678;
   s.operations_performed = 5;
   s.messages_received = 17;
+  s.accepted_at_ms = {0, 100, 100, 2500, 1200};  // a restarted bridge may go back
   for (bool has_mission : {true, false}) {
     if (!has_mission) {
       s = StatusReport();
@@ -213,6 +214,7 @@ TEST(DdsCodecTest, StatusRoundTrip) {
     EXPECT_EQ(decoded->position, s.position);
     EXPECT_EQ(decoded->proofs_sent, s.proofs_sent);
     EXPECT_EQ(decoded->proofs_received, s.proofs_received);
+    EXPECT_EQ(decoded->accepted_at_ms, s.accepted_at_ms);
     EXPECT_EQ(decoded->proofs_rejected, s.proofs_rejected);
     EXPECT_EQ(decoded->paper_bytes_sent, s.paper_bytes_sent);
     EXPECT_EQ(decoded->bytes_sent, s.bytes_sent);
@@ -528,6 +530,36 @@ TEST(DdsCodecTest, GarbledStatusAndBridgeMessagesRefused) {
   s = status->sample();
   s.x = kNaN;
   ExpectRefused(s, "position");
+
+  // The acceptance times: within the IDL's bound, with a buffer, and never
+  // more of them than proofs received.
+  report.proofs_received = kMaxAcceptedTimes + 10;
+  report.accepted_at_ms.assign(kMaxAcceptedTimes, 700);
+  auto full = Encode(report);
+  ASSERT_TRUE(full.ok()) << full.error();
+  ASSERT_TRUE(Decode(full->sample()).ok());
+  s = full->sample();
+  s.accepted_at_ms._length = kMaxAcceptedTimes + 1;
+  ExpectRefused(s, "bound");
+  s = full->sample();
+  s.accepted_at_ms._length = std::numeric_limits<uint32_t>::max();
+  ExpectRefused(s, "bound");
+  s = full->sample();
+  s.accepted_at_ms._buffer = nullptr;
+  ExpectRefused(s, "no buffer");
+  s = full->sample();
+  s.proofs_received = kMaxAcceptedTimes - 1;
+  ExpectRefused(s, "acceptance times");
+  swarmproof_wire_RobotStatus none{};
+  none.accepted_at_ms._length = 1;  // one time, no proof
+  none.accepted_at_ms._buffer = s.accepted_at_ms._buffer;
+  ExpectRefused(none, "acceptance times");
+  // And the encoder refuses what the decoder would.
+  report.accepted_at_ms.push_back(800);
+  EXPECT_FALSE(Encode(report).ok());
+  report.accepted_at_ms.assign(3, 100);
+  report.proofs_received = 2;
+  EXPECT_FALSE(Encode(report).ok());
 
   swarmproof_wire_Pose pose{};
   pose.theta = kNaN;
