@@ -79,10 +79,13 @@ swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world U
 swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world UNIT)
 swarmproof_test(world_world_test SRCS world/world_test.cc support/limit_malloc.cc DEPS world UNIT)
 swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world UNIT)
+swarmproof_test(metrics_accepted_by_finish_test SRCS metrics/accepted_by_finish_test.cc DEPS metrics UNIT)
 swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync UNIT)
 swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc support/limit_malloc.cc DEPS sync adversary UNIT)
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)
 swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot UNIT)
+swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS robot UNIT)
+swarmproof_test(lockstep_lockstep_tracker_test SRCS lockstep/lockstep_tracker_test.cc DEPS lockstep UNIT)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
 swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
 swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit UNIT)
@@ -161,7 +164,7 @@ endforeach()
 
 # ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
 # processes over DDS.
-foreach(job IN ITEMS foraging4 maze16)
+foreach(job IN ITEMS foraging4 maze16 runjson)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_run_${job}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py
