@@ -28,6 +28,7 @@
 #include "platform/dds/codec.h"
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
+#include "tests/support/must.h"
 
 extern char** environ;
 
@@ -35,15 +36,6 @@ namespace swarmproof::bridge::testing {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-template <typename T>
-T Must(Result<T> result) {
-  if (!result.ok()) {
-    ADD_FAILURE() << result.error();
-    std::abort();  // nothing after this makes sense
-  }
-  return std::move(result).value();
-}
 
 // A fresh directory under the system temp dir, removed at the end unless
 // the test failed (then its logs are worth keeping).

@@ -14,18 +14,10 @@
 #include "robot/robot.h"
 #include "sim/swarm_sim.h"
 #include "tests/support/limit_malloc.h"
+#include "tests/support/must.h"
 
 namespace swarmproof::bridge {
 namespace {
-
-template <typename T>
-T Must(Result<T> r) {
-  if (!r.ok()) {
-    ADD_FAILURE() << r.error();
-    std::abort();
-  }
-  return std::move(r).value();
-}
 
 WorldSetup TwoTasks(size_t robots = 2) {
   WorldSetup s;
@@ -312,11 +304,7 @@ const std::vector<std::string> kLongColours = {"green#Q2hlY2tpbmcgdGhlIGNsYWlt",
 const std::vector<std::string> kPaperColours = {"green", "magenta", "blue", "yellow"};
 
 TEST(WorldDriverAllocationTest, TheCounterCountsInThisBinary) {
-  std::vector<int> v;
-  testing::AllocationCounter counter;
-  v.push_back(1);
-  testing::Escape(v.data());
-  EXPECT_EQ(counter.allocations(), 1u);
+  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(WorldDriverAllocationTest, PerceiveIntoAReportPerRobotAllocatesNothing) {

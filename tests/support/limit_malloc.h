@@ -21,6 +21,7 @@
 #define SWARMPROOF_TESTS_SUPPORT_LIMIT_MALLOC_H_
 
 #include <cstddef>
+#include <vector>
 
 namespace swarmproof::testing {
 
@@ -44,6 +45,20 @@ class AllocationCounter {
 // Keeps the compiler from proving `p` unused, so that a new/delete pair
 // around it cannot be elided (C++14 allows eliding them).
 void Escape(const void* p);
+
+// What a counter sees of one push_back into an empty std::vector: 1 in a
+// binary whose SRCS list limit_malloc.cc, 0 where the replacement is not in
+// effect. Each binary that asserts an allocation claim checks this first, so
+// that a 0 elsewhere in it means "allocates nothing", not "counts nothing".
+// Inline: in limit_malloc.cc, beside the replacement operators, gcc would see
+// the vector's delete meet its own malloc and warn.
+inline size_t CountedAllocationsOfOnePushBack() {
+  std::vector<int> v;
+  AllocationCounter counter;
+  v.push_back(1);
+  Escape(v.data());
+  return counter.allocations();
+}
 
 }  // namespace swarmproof::testing
 

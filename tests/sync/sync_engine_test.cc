@@ -377,11 +377,7 @@ TEST(SyncEngineTest, BeaconsArePeriodicAndOnChange) {
 // reused SyncOutput (cleared, capacity kept), allocates nothing.
 
 TEST(SyncEngineAllocationTest, TheCounterCountsInThisBinary) {
-  std::vector<int> v;
-  testing::AllocationCounter counter;
-  v.push_back(1);
-  testing::Escape(v.data());
-  EXPECT_EQ(counter.allocations(), 1u);
+  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(SyncEngineAllocationTest, TickInSteadyStateAllocatesNothing) {

@@ -708,11 +708,7 @@ World PaperForagingWorld() {
 }
 
 TEST(WorldAllocationTest, TheCounterCountsInThisBinary) {
-  std::vector<int> v;
-  testing::AllocationCounter counter;
-  v.push_back(1);
-  testing::Escape(v.data());
-  EXPECT_EQ(counter.allocations(), 1u);
+  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(WorldAllocationTest, StepAndSenseIntoReusedPerceptionsAllocateNothing) {

@@ -21,6 +21,7 @@
 #include "platform/dds/entities.h"
 #include "platform/dds/topics.h"
 #include "tests/support/test_domain.h"
+#include "tests/support/must.h"
 
 namespace swarmproof::dds {
 namespace {
@@ -32,15 +33,6 @@ using AllWireTypes =
                swarmproof_wire_MissionAnnouncement, swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
                swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
                swarmproof_wire_WorldStatus>;
-
-template <typename T>
-T Must(Result<T> result) {
-  if (!result.ok()) {
-    ADD_FAILURE() << result.error();
-    std::abort();
-  }
-  return std::move(result).value();
-}
 
 // The struct names of the IDL that are topics: every struct that no other
 // struct uses as a member (SensedObstacle and SensedTask are parts of a

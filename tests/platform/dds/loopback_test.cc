@@ -18,6 +18,7 @@
 #include "platform/dds/config.h"
 #include "platform/dds/entities.h"
 #include "tests/support/test_domain.h"
+#include "tests/support/must.h"
 
 extern char** environ;
 
@@ -42,15 +43,6 @@ Beacon MakeBeacon(RobotId from, uint64_t index) {
   b.index = index;
   b.position = {1.5, 1.5};
   return b;
-}
-
-template <typename T>
-T Must(Result<T> result) {
-  if (!result.ok()) {
-    ADD_FAILURE() << result.error();
-    std::abort();  // nothing after this makes sense; keep the log readable
-  }
-  return std::move(result).value();
 }
 
 // Writes `make()` every 50 ms while polling `reader` every 5 ms, until a

@@ -25,6 +25,7 @@
 #include "platform/dds/entities.h"
 #include "sync/messages.h"
 #include "tests/support/test_domain.h"
+#include "tests/support/must.h"
 
 namespace swarmproof::dds {
 namespace {
@@ -33,15 +34,6 @@ using std::chrono::milliseconds;
 
 constexpr uint32_t kXcdr1 = 1;          // Cyclone's CDR_ENC_VERSION_1
 constexpr size_t kEncapsulationHeader = 4;
-
-template <typename T>
-T Must(Result<T> result) {
-  if (!result.ok()) {
-    ADD_FAILURE() << result.error();
-    std::abort();
-  }
-  return std::move(result).value();
-}
 
 Digest MakeDigest(size_t size, uint8_t seed) {
   std::vector<uint8_t> bytes(size);
