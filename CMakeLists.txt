@@ -22,7 +22,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # tools/test.sh builds the core's unit tests that way too. For a debugger,
 # configure with -DCMAKE_BUILD_TYPE=RelWithDebInfo or Debug.
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (default Release: -O2, no debug info)" FORCE)
 endif()
 option(SWARMPROOF_ASSERTS "Keep assert() checks on whatever the build type" OFF)
 if(SWARMPROOF_ASSERTS)

@@ -361,20 +361,25 @@ std::string LoadAverage() {
   return text;
 }
 
-// A ratio to the limit, marked where it is below 1: faster than the limit is
-// impossible for one thread, so the limit was measured under load.
-std::string Ratio(double ratio, bool one_thread) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%5.2fx%s", ratio, one_thread && ratio < 1.0 ? " (below the limit?)" : "");
+// A ratio to the limit, marked where it is below `floor`: one thread cannot
+// hash a tree faster per node than it hashes a single node (the node-hash
+// ratio, below 1 because its two-block fast path beats bulk EVP), so a lower
+// figure means the limit was measured while the machine was busy.
+std::string Ratio(double ratio, double floor) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%5.2fx%s", ratio,
+                ratio < 0.95 * floor ? " (below one node hash's ratio: limit measured under load?)" : "");
   return text;
 }
 
 void PrintSummary(const CollectingReporter& reporter) {
   std::printf("\nGoals (block_ns = %.2f; informational)\n", g_block_ns);
+  double floor = 0.0;  // one node hash's ratio: no one-thread figure can be lower
   if (const Measured* h = reporter.Find(kNodeHashName)) {
     const double ns = CounterOf(*h, "ns_per_call");
+    floor = ns / (kBlocksPerHash * g_block_ns);
     std::printf("one node hash  %8.1f ns  limit %8.1f ns  ratio %s  (no goal: the floor under G and V)\n", ns,
-                kBlocksPerHash * g_block_ns, Ratio(ns / (kBlocksPerHash * g_block_ns), true).c_str());
+                kBlocksPerHash * g_block_ns, Ratio(floor, 0.0).c_str());
   }
   for (const uint64_t n : kMissionSizes) {
     std::printf("n = %llu\n", static_cast<unsigned long long>(n));
@@ -382,13 +387,13 @@ void PrintSummary(const CollectingReporter& reporter) {
     if (const Measured* g1 = reporter.Find(BuildName(n, 1))) {
       const double ratio = g1->real_ns_per_iter * 1e-6 / limit_ms;
       std::printf("  G 1 thread   %10.3f ms  limit %8.3f ms  ratio %s  goal <= %.1fx  %s  (%.0f page faults)\n",
-                  g1->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, true).c_str(), kGoalBuildRatio1Thread,
+                  g1->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, floor).c_str(), kGoalBuildRatio1Thread,
                   Verdict(ratio <= kGoalBuildRatio1Thread), CounterOf(*g1, "faults_per_iter"));
     }
     if (const Measured* g2 = reporter.Find(BuildName(n, 2))) {
       const double ratio = g2->real_ns_per_iter * 1e-6 / limit_ms;
       std::printf("  G 2 threads  %10.3f ms  limit %8.3f ms  ratio %s  goal <  %.1fx  %s  (%.0f page faults)\n",
-                  g2->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, false).c_str(), kGoalBuildRatio2Threads,
+                  g2->real_ns_per_iter * 1e-6, limit_ms, Ratio(ratio, 0.0).c_str(), kGoalBuildRatio2Threads,
                   n >= kLargeMission ? Verdict(ratio < kGoalBuildRatio2Threads) : "(not judged below 65536)",
                   CounterOf(*g2, "faults_per_iter"));
     }
@@ -406,7 +411,7 @@ void PrintSummary(const CollectingReporter& reporter) {
       const double limit_ns = (path_length + 1.0) * kBlocksPerHash * g_block_ns;
       const double ratio = CounterOf(*v, "ns_per_call") / limit_ns;
       std::printf("  V            %10.1f ns  limit %8.1f ns  ratio %s  goal <  %.1fx  %s\n",
-                  CounterOf(*v, "ns_per_call"), limit_ns, Ratio(ratio, true).c_str(), kGoalVerifyRatio,
+                  CounterOf(*v, "ns_per_call"), limit_ns, Ratio(ratio, floor).c_str(), kGoalVerifyRatio,
                   Verdict(ratio < kGoalVerifyRatio));
     }
     if (const Measured* g1 = reporter.Find(BuildName(n, 1))) {
