@@ -3,8 +3,37 @@
 # ctest in build/; the core's unit tests again with assert() on
 # (build-asserts/, docs/architecture.md); the fuzz harnesses' smoke run
 # (docs/fuzzing.md).
+#
+#   tools/test.sh               the default run (README's test command)
+#   tools/test.sh --under-load  the same beside a CPU hog on every core (one
+#                               busy loop per core at nice 0), again and again
+#                               until it passes three times in a row (at most
+#                               --attempts N, default 5): tests that wait must
+#                               wait on progress, not on a quiet machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--under-load" ]; then
+  attempts=5
+  if [ "${2:-}" = "--attempts" ]; then attempts=${3:?--attempts needs a number}; fi
+  [[ $attempts =~ ^[1-9][0-9]*$ ]] || { echo "test.sh: --attempts wants a positive integer" >&2; exit 2; }
+  hogs=()
+  trap 'kill "${hogs[@]}" 2>/dev/null || true' EXIT
+  for _ in $(seq "$(nproc)"); do
+    (while :; do :; done) &
+    hogs+=($!)
+  done
+  streak=0
+  for attempt in $(seq "$attempts"); do
+    echo "test.sh --under-load: attempt $attempt of $attempts (passed $streak in a row; load $(cut -d' ' -f1-3 /proc/loadavg))"
+    if bash "$0"; then streak=$((streak + 1)); else streak=0; fi
+    if [ "$streak" -ge 3 ]; then
+      echo "test.sh --under-load: passed three times in a row under load"
+      exit 0
+    fi
+  done
+  echo "test.sh --under-load: no three passes in a row in $attempts attempts" >&2
+  exit 1
+fi
 bash tools/build.sh
 # Two builds run at the lowest priority beside ctest, whose multi-process tests
 # mostly wait on DDS: the sanitizer build of the fuzz harnesses, and the
