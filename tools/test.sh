@@ -25,7 +25,9 @@ if [ "${1:-}" = "--under-load" ]; then
   streak=0
   for attempt in $(seq "$attempts"); do
     echo "test.sh --under-load: attempt $attempt of $attempts (passed $streak in a row; load $(cut -d' ' -f1-3 /proc/loadavg))"
-    if bash "$0"; then streak=$((streak + 1)); else streak=0; fi
+    # The background builds run at the hogs' priority: at nice 19 beside
+    # them they would get almost no CPU at all.
+    if SWARMPROOF_TEST_NICE=0 bash "$0"; then streak=$((streak + 1)); else streak=0; fi
     if [ "$streak" -ge 3 ]; then
       echo "test.sh --under-load: passed three times in a row under load"
       exit 0
@@ -39,13 +41,14 @@ bash tools/build.sh
 # mostly wait on DDS: the sanitizer build of the fuzz harnesses, and the
 # core's unit tests with assert() on. That hides most of their time, and the
 # suite stays well inside CI's time on 2 cores.
+nice_level=${SWARMPROOF_TEST_NICE:-19}
 mkdir -p build-fuzz build-asserts
-nice -n 19 bash tools/fuzz.sh --build >build-fuzz/background-build.log 2>&1 &
+nice -n "$nice_level" bash tools/fuzz.sh --build >build-fuzz/background-build.log 2>&1 &
 fuzz_build=$!
 # -O1: it compiles faster, and these tests are about the checks, not speed.
-(nice -n 19 cmake -S . -B build-asserts -DSWARMPROOF_ASSERTS=ON -DSWARMPROOF_WERROR=ON -DSWARMPROOF_BUILD_BENCH=OFF \
+(nice -n "$nice_level" cmake -S . -B build-asserts -DSWARMPROOF_ASSERTS=ON -DSWARMPROOF_WERROR=ON -DSWARMPROOF_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1 &&
-  nice -n 19 cmake --build build-asserts --target unit_tests -j "$(nproc)") >build-asserts/background-build.log 2>&1 &
+  nice -n "$nice_level" cmake --build build-asserts --target unit_tests -j "$(nproc)") >build-asserts/background-build.log 2>&1 &
 asserts_build=$!
 ctest_status=0
 (cd build && ctest --output-on-failure -j "$(nproc)" --timeout 300) || ctest_status=$?
