@@ -23,17 +23,23 @@ if [ "${1:-}" = "--under-load" ]; then
     hogs+=($!)
   done
   streak=0
+  passes=0
   for attempt in $(seq "$attempts"); do
     echo "test.sh --under-load: attempt $attempt of $attempts (passed $streak in a row; load $(cut -d' ' -f1-3 /proc/loadavg))"
     # The background builds run at the hogs' priority: at nice 19 beside
     # them they would get almost no CPU at all.
-    if SWARMPROOF_TEST_NICE=0 bash "$0"; then streak=$((streak + 1)); else streak=0; fi
+    if SWARMPROOF_TEST_NICE=0 bash "$0"; then
+      streak=$((streak + 1))
+      passes=$((passes + 1))
+    else
+      streak=0
+    fi
     if [ "$streak" -ge 3 ]; then
       echo "test.sh --under-load: passed three times in a row under load"
       exit 0
     fi
   done
-  echo "test.sh --under-load: no three passes in a row in $attempts attempts" >&2
+  echo "test.sh --under-load: $passes of $attempts attempts passed, never three in a row" >&2
   exit 1
 fi
 bash tools/build.sh
