@@ -2,7 +2,8 @@
 # component per folder, each naming what it builds on (cmake/swarmproof.cmake
 # refuses any other include). From the bottom up:
 #   util      Result, byte fields, the seeded RNG, page-backed buffers
-#   crypto    digests, hashers, Ed25519, file checksums
+#   crypto    digests, hashers, Ed25519, X25519, HKDF and ChaCha20-Poly1305, file checksums
+#   trust     credentials, revocations, and the seals on every DDS sample
 #   merkle    RFC 9162 trees and inclusion proofs
 #   mission   missions, their trees, tree and proof files, announcements
 #   metrics   AC, AC_ul, I_e
@@ -15,6 +16,7 @@
 #   audit     the captured-robot attacker (exhaustive search of a tree)
 add_subdirectory(util)
 add_subdirectory(crypto)
+add_subdirectory(trust)
 add_subdirectory(merkle)
 add_subdirectory(mission)
 add_subdirectory(metrics)

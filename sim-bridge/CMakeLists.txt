@@ -3,7 +3,7 @@
 # the process; main.cc is only the command line.
 swarmproof_component(NAME bridge KIND STATIC
   SRCS tracker_line.cc udp.cc world_driver.cc record.cc checkpoint.cc bridge.cc
-  DEPS dds platform lockstep robot sync mission world crypto util
+  DEPS dds platform trust lockstep robot sync mission world crypto util
   EXTERNAL nlohmann_json::nlohmann_json spdlog::spdlog)
 add_executable(sim-bridge main.cc)
 target_link_libraries(sim-bridge PRIVATE swarmproof_bridge CLI11::CLI11)

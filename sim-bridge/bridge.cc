@@ -1,3 +1,4 @@
+#include "platform/credentials.h"
 #include "sim-bridge/bridge.h"
 
 #include <spdlog/spdlog.h>
@@ -88,7 +89,9 @@ struct Bridge::Link {
 Bridge::Bridge(BridgeOptions options, WorldDriver driver)
     : options_(std::move(options)),
       driver_(std::move(driver)),
-      answers_(driver_.robots(), options_.answer_timeout_ms) {}
+      answers_(driver_.robots(), options_.answer_timeout_ms),
+      sealer_(options_.identity, options_.domain, NewSession()),
+      keyring_(options_.operator_key, options_.domain, options_.identity) {}
 
 Bridge::~Bridge() = default;
 
@@ -97,6 +100,10 @@ Result<std::unique_ptr<Bridge>> Bridge::Create(BridgeOptions options) {
     return Error{"--domain must be 0.." + std::to_string(dds::Domain::kMaxDomainId)};
   }
   if (!(options.speed > 0) || !std::isfinite(options.speed)) return Error{"--speed must be a positive number"};
+  if (auto s = CheckIdentity(options.identity); !s.ok()) return s.failure();
+  if (options.identity.credential.role != Role::kBridge) {
+    return Error{"the credential is " + options.identity.credential.Describe() + "'s, not a bridge's"};
+  }
   if (options.answer_timeout_ms == 0) return Error{"--answer-timeout-ms must be at least 1"};
   if (options.record_every == 0) return Error{"--record-every must be at least 1"};
   if (options.status_every == 0) return Error{"the status period must be at least 1 tick"};
@@ -199,6 +206,26 @@ Status Bridge::Open() {
   auto waitset = dds::WaitSet::Create(p);
   if (!waitset.ok()) return Error{waitset.error()};
   waitset_.emplace(std::move(waitset).value());
+  {
+    auto ct = dds::Topic<swarmproof_wire_Credential>::Create(p);
+    auto rt = dds::Topic<swarmproof_wire_Revocation>::Create(p);
+    if (!ct.ok()) return Error{ct.error()};
+    if (!rt.ok()) return Error{rt.error()};
+    credential_topic_.emplace(std::move(ct).value());
+    revocation_topic_.emplace(std::move(rt).value());
+    auto cw = dds::ContractWriter(*credential_topic_);
+    auto cr = dds::ContractReader(*credential_topic_);
+    auto rr = dds::ContractReader(*revocation_topic_);
+    if (!cw.ok()) return Error{cw.error()};
+    if (!cr.ok()) return Error{cr.error()};
+    if (!rr.ok()) return Error{rr.error()};
+    credential_writer_.emplace(std::move(cw).value());
+    credential_reader_.emplace(std::move(cr).value());
+    revocation_reader_.emplace(std::move(rr).value());
+    if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
+    // Ours, for the robots (kept by the transient-local writer for late joiners).
+    if (Status s = dds::WriteCredential(*credential_writer_, options_.identity.credential); !s.ok()) return s;
+  }
 
   // One writer and one reader per robot: a writer in robot N's partition
   // reaches robot N only, and a reader per partition tells us for sure which
@@ -255,16 +282,19 @@ void Bridge::WaitForRobots() {
   std::vector<RobotId> missing;
   while (true) {
     missing.clear();
+    TakeTrust();
     for (const auto& link : links_) {
       const auto readers = link->perception->MatchedCount();
       const auto writers = link->commands->MatchedCount();
-      const bool matched = readers.ok() && *readers >= 1 && writers.ok() && *writers >= 1;
+      // Matched, and its credential believed: perceptions are sealed to it.
+      const bool matched = readers.ok() && *readers >= 1 && writers.ok() && *writers >= 1 &&
+                           keyring_.Find(Role::kRobot, link->id) != nullptr;
       if (!matched) missing.push_back(link->id);
     }
     const auto now = Clock::now();
     const auto waited_ms = std::chrono::duration_cast<milliseconds>(now - start).count();
     if (missing.empty()) {
-      spdlog::info("all {} robots are matched (after {} ms)", links_.size(), waited_ms);
+      spdlog::info("all {} robots are matched and enrolled (after {} ms)", links_.size(), waited_ms);
       return;
     }
     if (stop_.load(std::memory_order_relaxed)) return;
@@ -412,18 +442,49 @@ bool Bridge::Serve(const std::vector<size_t>& group) {
 // The commands robot `link` sent that decoded; samples the codec refused are
 // counted and logged (rate-limited). Which of them count is answers_'s.
 std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms) {
-  auto batch = dds::TakeDecoded(*link.commands, kTakeBatch);
+  const dds::Receiver me{0, options_.identity.credential.serial, UnixNowMs()};
+  auto batch = dds::TakeOpened(*link.commands, kTakeBatch, keyring_, me);
   if (!batch.ok()) {
     if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
     return {};
   }
-  if (batch->refused > 0) {
-    link.counters.refused += batch->refused;
+  if (batch->garbled + batch->refused > 0) {
+    link.counters.refused += batch->garbled + batch->refused;
+    trust_refused_ += batch->refused;
     if (link.refusal_log.Allow(now_ms)) {
-      spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->refused, batch->last_refusal);
+      spdlog::warn("robot {}: {} command(s) refused: {}", link.id, batch->garbled + batch->refused,
+                   batch->refused > 0 ? batch->last_refusal : batch->last_garbled);
     }
   }
-  return std::move(batch->messages);
+  std::vector<dds::MotionCommand> out;
+  out.reserve(batch->messages.size());
+  for (auto& o : batch->messages) out.push_back(std::move(o.message));
+  return out;
+}
+
+void Bridge::TakeTrust() {
+  const uint64_t now = UnixNowMs();
+  auto refuse = [&](const std::string& why) {
+    ++trust_refused_;
+    if (trust_log_.Allow(NowMs())) spdlog::warn("{}", why);
+  };
+  Result<size_t> c = credential_reader_->TakeEach(64, [&](const swarmproof_wire_Credential& sample) {
+    auto cred = dds::Decode(sample);
+    if (!cred.ok()) return refuse("dropped a garbled credential: " + cred.error());
+    auto admitted = keyring_.Admit(*cred, now);
+    if (!admitted.ok()) return refuse("refused a credential: " + admitted.error());
+    if (*admitted) spdlog::info("believing {} from now on", cred->Describe());
+  });
+  if (!c.ok()) spdlog::warn("{}", c.error());
+  Result<size_t> r = revocation_reader_->TakeEach(4, [&](const swarmproof_wire_Revocation& sample) {
+    auto rev = dds::Decode(sample);
+    if (!rev.ok()) return refuse("dropped a garbled revocation: " + rev.error());
+    auto applied = keyring_.Revoke(*rev);
+    if (!applied.ok()) return refuse("refused a revocation: " + applied.error());
+    if (*applied) spdlog::warn("operator's revocation version {}: {} serial(s) no longer believed", rev->version,
+                               rev->serials.size());
+  });
+  if (!r.ok()) spdlog::warn("{}", r.error());
 }
 
 // Counts a command answers_ did not take (foreign or ahead); true if it did.
@@ -634,7 +695,17 @@ void Bridge::Forward(const dds::MotionCommand& c) {
 void Bridge::Publish(size_t index) {
   Link& link = *links_[index];
   driver_.Perceive(index, &link.scratch);
-  if (Status s = dds::EncodeAndWrite(*link.perception, link.scratch); !s.ok()) {
+  const Credential* robot = keyring_.Find(Role::kRobot, link.id);
+  if (robot == nullptr) {
+    TakeTrust();
+    robot = keyring_.Find(Role::kRobot, link.id);
+  }
+  if (robot == nullptr) {
+    // Not enrolled, or not heard from yet: nobody else may read its perception.
+    if (link.publish_log.Allow(NowMs())) spdlog::info("robot {}: no credential yet; not publishing to it", link.id);
+    return;
+  }
+  if (Status s = dds::WriteSealed(*link.perception, link.scratch, sealer_, *robot); !s.ok()) {
     if (link.publish_log.Allow(NowMs())) {
       spdlog::warn("robot {}: cannot publish Perception({}): {}", link.id, link.scratch.tick, s.error());
     }
@@ -651,7 +722,8 @@ void Bridge::PublishStatus() {
   r.deliveries = static_cast<uint32_t>(w.deliveries().size());
   r.stopped = static_cast<uint32_t>(driver_.stopped_count());
   r.time_cap_reached = w.time_ms() >= options_.time_cap_ms;
-  if (Status s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("WorldStatus: {}", s.error());
+  TakeTrust();
+  if (Status s = dds::WriteSealed(*status_writer_, r, sealer_); !s.ok()) spdlog::warn("WorldStatus: {}", s.error());
 }
 
 void Bridge::StoppedAnswering(size_t index, const std::string& why) {

@@ -74,12 +74,14 @@
 #include "lockstep/lockstep_tracker.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/config.h"
+#include "platform/dds/sealed_codec.h"
 #include "platform/dds/entities.h"
 #include "platform/file_system.h"
 #include "sim-bridge/rate_limit.h"
 #include "sim-bridge/tracker_line.h"
 #include "sim-bridge/udp.h"
 #include "sim-bridge/world_driver.h"
+#include "trust/seal.h"
 #include "util/result.h"
 
 namespace swarmproof::bridge {
@@ -101,6 +103,11 @@ enum class Resume {
 
 struct BridgeOptions {
   uint32_t domain = 0;
+  // The bridge's credential and keys (platform/credentials.h) and the
+  // operator whose credentials it believes: perceptions are boxed to each
+  // robot's credential, and only commands sealed by that robot count.
+  Identity identity;
+  Ed25519PublicKey operator_key{};
   dds::NetworkConfig network;
   WorldSetup world;
   std::string mission_kind = "foraging";  // for the record: what the world was set up for
@@ -130,7 +137,7 @@ struct RobotCounters {
   uint64_t answers = 0;    // commands used (lockstep: tick == current)
   uint64_t stale = 0;      // commands for an earlier tick, ignored
   uint64_t ahead = 0;      // commands for a later tick, ignored
-  uint64_t refused = 0;    // samples the codec refused, or with another robot's id
+  uint64_t refused = 0;    // samples the codec or the trust boundary refused, or with another robot's id
   uint64_t timeouts = 0;   // times it was marked not answering
   uint64_t comebacks = 0;  // times it answered again after that
   uint64_t action_failures = 0;  // actions the world refused
@@ -179,6 +186,8 @@ class Bridge {
   void DrainRealtime(Clock::time_point now);
   void DrainTracker();
   void Publish(size_t index);
+  // Believes the credentials and revocations the operator signed.
+  void TakeTrust();
   void PublishStatus();
   // What the bridge does when answers_ says robot `index` stopped answering,
   // or answers again (its command for `tick`).
@@ -209,6 +218,11 @@ class Bridge {
   std::optional<dds::Topic<swarmproof_wire_MotionCommand>> command_topic_;
   std::optional<dds::Topic<swarmproof_wire_WorldStatus>> status_topic_;
   std::optional<dds::Writer<swarmproof_wire_WorldStatus>> status_writer_;
+  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
+  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
+  std::optional<dds::Writer<swarmproof_wire_Credential>> credential_writer_;
+  std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
+  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
   std::optional<dds::WaitSet> waitset_;
   std::vector<std::unique_ptr<Link>> links_;
 
@@ -223,6 +237,10 @@ class Bridge {
   RateLimiter tracker_log_;
   RateLimiter forward_log_;
   Clock::time_point started_;
+  Sealer sealer_;
+  Keyring keyring_;
+  uint64_t trust_refused_ = 0;  // credentials, revocations and samples refused at the trust boundary
+  RateLimiter trust_log_;
 };
 
 }  // namespace swarmproof::bridge

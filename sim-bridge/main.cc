@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "platform/credentials.h"
 #include "sim-bridge/bridge.h"
 
 namespace {
@@ -52,6 +53,11 @@ int main(int argc, char** argv) {
       "record (tasks, deliveries, stops, trajectories) on exit, including on SIGINT/SIGTERM. --checkpoint and "
       "--resume let a bridge that died carry on where it was."};
   app.add_option("--domain", o.domain, "DDS domain id, 0..232 (the swarm's)")->required()->check(CLI::Range(0, 232));
+  std::string credential_dir;
+  app.add_option("--credential", credential_dir,
+                 "The bridge's credential directory (from `swarmctl enroll --role bridge`): only the enrolled bridge's "
+                 "perceptions are believed by the robots, and only enrolled robots' commands by the bridge")
+      ->required();
   app.add_option("--interface", o.network.interface, "Network interface for DDS; default lo")->capture_default_str();
   app.add_flag("--multicast", multicast, "Use multicast discovery on --interface (real LANs only)");
   app.add_option("--peer", peers, "Unicast discovery address (repeat for every host) instead of multicast");
@@ -203,6 +209,10 @@ int main(int argc, char** argv) {
       return fail(std::string(flag) + ": cannot write into directory " + dir);
     }
   }
+  auto loaded = swarmproof::LoadIdentity(credential_dir, swarmproof::UnixNowMs(), swarmproof::Role::kBridge);
+  if (!loaded.ok()) return fail(loaded.error());
+  o.identity = loaded->identity;
+  o.operator_key = loaded->operator_key;
   if (resume) o.resume = swarmproof::bridge::Resume::kRequired;
   if (resume_or_fresh) o.resume = swarmproof::bridge::Resume::kOrFresh;
 

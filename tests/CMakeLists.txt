@@ -66,6 +66,9 @@ swarmproof_test(support_limit_malloc_test SRCS support/limit_malloc_test.cc supp
 swarmproof_test(util_rng_test SRCS util/rng_test.cc DEPS util UNIT)
 swarmproof_test(util_result_test SRCS util/result_test.cc DEPS util UNIT)
 swarmproof_test(crypto_hasher_test SRCS crypto/hasher_test.cc DEPS crypto UNIT)
+swarmproof_test(crypto_aead_test SRCS crypto/aead_test.cc DEPS crypto UNIT)
+swarmproof_test(trust_credential_test SRCS trust/credential_test.cc DEPS trust UNIT)
+swarmproof_test(trust_seal_test SRCS trust/seal_test.cc DEPS trust UNIT)
 swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle UNIT)
 swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle UNIT)
 swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission UNIT)
@@ -130,7 +133,7 @@ swarmproof_test(adversary_malformed_samples_test SRCS adversary/malformed_sample
 # ---- swarmd's units in-process: the state directory on the fault-injecting
 # file system, and the daemon's restore from it over DDS on loopback.
 swarmproof_test(daemon_state_store_test SRCS daemon/state_store_test.cc DEPS swarmd fault_fs)
-swarmproof_test(daemon_restore_test SRCS daemon/daemon_restore_test.cc DEPS swarmd fault_fs DOMAINS 1)
+swarmproof_test(daemon_restore_test SRCS daemon/daemon_restore_test.cc DEPS swarmd fault_fs platform trust DOMAINS 1)
 
 # ---- The operator's CLI, end to end, with the real binary.
 add_test(NAME swarmctl_cli_test
@@ -176,12 +179,12 @@ endforeach()
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc support/limit_malloc.cc DEPS bridge sim)
 swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge fault_fs)
-swarmproof_test(sim_bridge_bridge_resume_test SRCS sim-bridge/bridge_resume_test.cc DEPS bridge fault_fs DOMAINS 1)
-swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge DOMAINS 6
+swarmproof_test(sim_bridge_bridge_resume_test SRCS sim-bridge/bridge_resume_test.cc DEPS bridge fault_fs platform trust DOMAINS 1)
+swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge platform trust DOMAINS 6
                 PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
 add_dependencies(sim_bridge_process_test sim-bridge)
-swarmproof_test(sim_bridge_checkpoint_process_test SRCS sim-bridge/checkpoint_process_test.cc DEPS bridge DOMAINS 3
+swarmproof_test(sim_bridge_checkpoint_process_test SRCS sim-bridge/checkpoint_process_test.cc DEPS bridge platform trust DOMAINS 3
                 PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_checkpoint_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
 add_dependencies(sim_bridge_checkpoint_process_test sim-bridge)

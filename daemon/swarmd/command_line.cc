@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "platform/credentials.h"
 #include "platform/keys.h"
 
 namespace swarmproof {
@@ -41,8 +42,12 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   auto& faults = o.link_faults;
   app.add_option("--id", o.id, "This robot's id")->required();
   app.add_option("--domain", o.domain, "DDS domain id, 0..232 (all robots of a swarm use the same)")->required();
-  app.add_option("--operator-key", cl->key_path, "The operator's public key (PEM, from `swarmctl keygen`)")
-      ->required()
+  app.add_option("--credential", cl->credential_dir,
+                 "This robot's credential directory (from `swarmctl enroll --role robot --id N`): its keys, and the "
+                 "operator's public key, the only one whose missions and credentials it believes")
+      ->required();
+  app.add_option("--operator-key", cl->key_path,
+                 "The operator's public key (PEM); if given, it must be the one in the credential directory")
       ->check(CLI::ExistingFile);
   app.add_option("--state-dir", o.state_dir, "Directory for the durable state (mission and progress); none: keep nothing");
   app.add_option("--position", cl->position, "Start position x,y in metres, until poses arrive from the bridge");
@@ -85,9 +90,17 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   spdlog::set_level(spdlog::level::from_str(cl.log_level));
   spdlog::flush_on(spdlog::level::trace);
 
-  auto key = ReadPublicKeyPem(cl.key_path);
-  if (!key.ok()) return Error{key.error()};
-  o.operator_key = *key;
+  auto loaded = LoadIdentity(cl.credential_dir, UnixNowMs(), Role::kRobot, o.id);
+  if (!loaded.ok()) return loaded.failure();
+  o.identity = loaded->identity;
+  o.operator_key = loaded->operator_key;
+  if (!cl.key_path.empty()) {
+    auto key = ReadPublicKeyPem(cl.key_path);
+    if (!key.ok()) return Error{key.error()};
+    if (*key != o.operator_key) {
+      return Error{"--operator-key " + cl.key_path + " is not the operator who enrolled " + cl.credential_dir};
+    }
+  }
   const auto xy = SplitCommas(cl.position);
   try {
     if (xy.size() != 2) throw std::invalid_argument("");

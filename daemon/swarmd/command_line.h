@@ -18,6 +18,7 @@ namespace swarmproof {
 struct DaemonCommandLine {
   DaemonOptions options;
   std::string key_path;
+  std::string credential_dir;
   std::string position = "0,0";
   std::string actions = "stop,carry to target";
   std::string log_level = "info";

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "platform/credentials.h"
 #include "platform/dds/contract.h"
 
 namespace swarmproof {
@@ -21,7 +22,9 @@ Daemon::Daemon(DaemonOptions options, dds::Domain domain, StateStore store)
       robot_(options_.robot),
       position_(options_.start_position),
       cell_(CellOf(position_, options_.cell_size_m)),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(std::chrono::steady_clock::now()),
+      sealer_(options_.identity, options_.domain, NewSession()),
+      keyring_(options_.operator_key, options_.domain, options_.identity) {}
 
 Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
   if (options.cell_size_m < options.robot.sync.comm_range_m) {
@@ -30,6 +33,11 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(DaemonOptions options) {
   }
   if (auto s = CheckLinkFaultConfig(options.link_faults); !s.ok()) return Error{"injected link faults: " + s.error()};
   if (options.tampering) options.robot = options.tampering->Configure(std::move(options.robot));
+  if (auto s = CheckIdentity(options.identity); !s.ok()) return s.failure();
+  if (options.identity.credential.role != Role::kRobot || options.identity.credential.id != options.id) {
+    return Error{"the credential is " + options.identity.credential.Describe() + ", not robot " +
+                 std::to_string(options.id) + "'s"};
+  }
   auto domain = dds::Domain::Create(options.domain, options.network);
   if (!domain.ok()) return Error{"DDS domain " + std::to_string(options.domain) + ": " + domain.error()};
   auto store = StateStore::Open(options.state_dir, options.fs);
@@ -58,6 +66,8 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(status_topic_, dds::Topic<swarmproof_wire_RobotStatus>::Create(p), "status topic"));
   SWARMD_TRY(mk(perception_topic_, dds::Topic<swarmproof_wire_Perception>::Create(p), "perception topic"));
   SWARMD_TRY(mk(command_topic_, dds::Topic<swarmproof_wire_MotionCommand>::Create(p), "command topic"));
+  SWARMD_TRY(mk(credential_topic_, dds::Topic<swarmproof_wire_Credential>::Create(p), "credential topic"));
+  SWARMD_TRY(mk(revocation_topic_, dds::Topic<swarmproof_wire_Revocation>::Create(p), "revocation topic"));
 
   // Partitions and QoS by contract (platform/dds/topics.h): cell types in
   // our cell (writers) and the 3 x 3 around it (readers), the bridge's and
@@ -78,6 +88,10 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(sensor_reader_, ContractReader(*sensor_topic_, here), "sensor reader"));
   SWARMD_TRY(mk(perception_reader_, ContractReader(*perception_topic_, here), "perception reader"));
   SWARMD_TRY(mk(command_writer_, ContractWriter(*command_topic_, here), "command writer"));
+  SWARMD_TRY(mk(credential_writer_, ContractWriter(*credential_topic_, here), "credential writer"));
+  SWARMD_TRY(mk(credential_reader_, ContractReader(*credential_topic_, here), "credential reader"));
+  SWARMD_TRY(mk(revocation_writer_, ContractWriter(*revocation_topic_, here), "revocation writer"));
+  SWARMD_TRY(mk(revocation_reader_, ContractReader(*revocation_topic_, here), "revocation reader"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
   SWARMD_TRY(waitset_->Attach(*beacon_reader_));
@@ -86,6 +100,12 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*mission_reader_));
   SWARMD_TRY(waitset_->Attach(*pose_reader_));
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
+  SWARMD_TRY(waitset_->Attach(*credential_reader_));
+  SWARMD_TRY(waitset_->Attach(*revocation_reader_));
+  // Our own credential, for every participant that will hear from us (kept
+  // by the transient-local writer for late joiners), and believed by us.
+  if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
+  SWARMD_TRY(dds::WriteCredential(*credential_writer_, options_.identity.credential));
 #undef SWARMD_TRY
   if (options_.link_faults.any()) link_faults_.emplace(options_.link_faults);
   return Restore();
@@ -207,36 +227,95 @@ void Daemon::TakeAnnouncements() {
   }
 }
 
-void Daemon::TakeInputs(RobotInput* in) {
-  auto warn_refused = [this](size_t refused, const std::string& why, const char* what) {
-    if (refused == 0) return;
-    garbled_ += refused;
-    spdlog::warn("dropped {} garbled {} sample(s): {}", refused, what, why);
-  };
-  if (auto poses = dds::TakeDecoded(*pose_reader_, 16); poses.ok()) {
-    warn_refused(poses->refused, poses->last_refusal, "pose");
-    for (const auto& p : poses->messages) {
-      if (p.robot == options_.id) MoveTo(p.position);
+dds::Receiver Daemon::Me() const {
+  return dds::Receiver{options_.id, options_.identity.credential.serial, UnixNowMs()};
+}
+
+template <typename Batch>
+void Daemon::CountDropped(const Batch& batch, const char* what) {
+  if (batch.garbled > 0) {
+    garbled_ += batch.garbled;
+    spdlog::warn("dropped {} garbled {} sample(s): {}", batch.garbled, what, batch.last_garbled);
+  }
+  if (batch.refused > 0) {
+    // Logged at the first and then every 100th, so that a flood of forgeries
+    // does not become a flood of log lines.
+    const uint64_t before = refused_;
+    refused_ += batch.refused;
+    if (before == 0 || before / 100 != refused_ / 100) {
+      spdlog::warn("dropped {} unauthenticated {} sample(s) ({} in all so far): {}", batch.refused, what, refused_,
+                   batch.last_refusal);
     }
+  }
+}
+
+void Daemon::TakeCredentials() {
+  const uint64_t now = UnixNowMs();
+  Result<size_t> taken = credential_reader_->TakeEach(64, [&](const swarmproof_wire_Credential& sample) {
+    auto c = dds::Decode(sample);
+    if (!c.ok()) {
+      ++garbled_;
+      spdlog::warn("dropped a garbled credential: {}", c.error());
+      return;
+    }
+    auto admitted = keyring_.Admit(*c, now);
+    if (!admitted.ok()) {
+      ++refused_;
+      spdlog::warn("refused a credential: {}", admitted.error());
+    } else if (*admitted) {
+      spdlog::info("believing {} from now on", c->Describe());
+    }
+  });
+  if (!taken.ok()) spdlog::warn("{}", taken.error());
+}
+
+void Daemon::TakeRevocations() {
+  Result<size_t> taken = revocation_reader_->TakeEach(4, [&](const swarmproof_wire_Revocation& sample) {
+    auto r = dds::Decode(sample);
+    if (!r.ok()) {
+      ++garbled_;
+      spdlog::warn("dropped a garbled revocation: {}", r.error());
+      return;
+    }
+    auto applied = keyring_.Revoke(*r);
+    if (!applied.ok()) {
+      ++refused_;
+      spdlog::warn("refused a revocation: {}", applied.error());
+      return;
+    }
+    if (!*applied) return;
+    std::string serials;
+    for (uint64_t s : r->serials) serials += (serials.empty() ? "" : ", ") + std::to_string(s);
+    spdlog::warn("operator's revocation version {}: no longer believing serial(s) {}", r->version,
+                 serials.empty() ? "none" : serials);
+    // Republished, as missions are, so that it outlives the operator's tool.
+    if (auto s = dds::WriteRevocation(*revocation_writer_, *r); !s.ok()) spdlog::warn("republishing: {}", s.error());
+  });
+  if (!taken.ok()) spdlog::warn("{}", taken.error());
+}
+
+void Daemon::TakeInputs(RobotInput* in) {
+  const dds::Receiver me = Me();
+  if (auto poses = dds::TakeOpened(*pose_reader_, 16, keyring_, me); poses.ok()) {
+    CountDropped(*poses, "pose");
+    for (const auto& p : poses->messages) MoveTo(p.message.position);
   }
   in->position = position_;
-  if (auto events = dds::TakeDecoded(*sensor_reader_, 256); events.ok()) {
-    warn_refused(events->refused, events->last_refusal, "sensor event");
-    for (auto& e : events->messages) {
-      if (e.robot == options_.id) in->sensed.push_back(std::move(e.sensor));
-    }
+  if (auto events = dds::TakeOpened(*sensor_reader_, 256, keyring_, me); events.ok()) {
+    CountDropped(*events, "sensor event");
+    for (auto& e : events->messages) in->sensed.push_back(std::move(e.message.sensor));
   }
-  if (auto b = dds::TakeDecoded(*beacon_reader_, 256); b.ok()) {
-    warn_refused(b->refused, b->last_refusal, "beacon");
-    for (auto& m : b->messages) in->received.emplace_back(std::move(m));
+  if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) {
+    CountDropped(*b, "beacon");
+    for (auto& m : b->messages) in->received.emplace_back(std::move(m.message));
   }
-  if (auto q = dds::TakeDecoded(*query_reader_, 256); q.ok()) {
-    warn_refused(q->refused, q->last_refusal, "query");
-    for (auto& m : q->messages) in->received.emplace_back(std::move(m));
+  if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) {
+    CountDropped(*q, "query");
+    for (auto& m : q->messages) in->received.emplace_back(std::move(m.message));
   }
-  if (auto r = dds::TakeDecoded(*reply_reader_, 1024); r.ok()) {
-    warn_refused(r->refused, r->last_refusal, "proof reply");
-    for (auto& m : r->messages) in->received.emplace_back(std::move(m));
+  if (auto r = dds::TakeOpened(*reply_reader_, 1024, keyring_, me); r.ok()) {
+    CountDropped(*r, "proof reply");
+    for (auto& m : r->messages) in->received.emplace_back(std::move(m.message));
   }
 }
 
@@ -259,18 +338,22 @@ void Daemon::MoveTo(const Position& p) {
 }
 
 void Daemon::Iterate(uint64_t wall_ms) {
+  TakeCredentials();
+  TakeRevocations();
   TakeAnnouncements();
+  // Time comes only from the enrolled bridge: a Perception that does not
+  // open is not stepped on.
   std::vector<dds::PerceptionReport> perceptions;
-  if (auto batch = dds::TakeDecoded(*perception_reader_, 16); batch.ok()) {
-    if (batch->refused > 0) {
-      garbled_ += batch->refused;
-      spdlog::warn("dropped {} garbled perception(s): {}", batch->refused, batch->last_refusal);
-    }
+  std::vector<uint64_t> bridge_serials;
+  if (auto batch = dds::TakeOpened(*perception_reader_, 16, keyring_, Me()); batch.ok()) {
+    CountDropped(*batch, "perception");
     for (auto& p : batch->messages) {
-      if (p.robot == options_.id) perceptions.push_back(std::move(p));
+      perceptions.push_back(std::move(p.message));
+      bridge_serials.push_back(p.sender.serial);
     }
   }
   std::optional<dds::PerceptionReport> perception;
+  uint64_t bridge_serial = 0;
   if (!perceptions.empty()) {
     std::vector<uint64_t> times;
     times.reserve(perceptions.size());
@@ -282,7 +365,14 @@ void Daemon::Iterate(uint64_t wall_ms) {
                    r.from_ms, r.to_ms, perceptions[r.index].tick, r.silence_ms);
     }
     if (taken.first) spdlog::info("bridge's clock from now on (tick {})", perceptions[taken.accepted.front()].tick);
-    if (taken.newest) perception = std::move(perceptions[*taken.newest]);
+    for (size_t i : taken.ahead) {
+      spdlog::warn("perception of tick {} refused: its clock, {} ms, is too far ahead of ours, {} ms",
+                   perceptions[i].tick, perceptions[i].time_ms, clock_.Now(wall_ms));
+    }
+    if (taken.newest) {
+      bridge_serial = bridge_serials[*taken.newest];
+      perception = std::move(perceptions[*taken.newest]);
+    }
   }
 
   RobotInput in;
@@ -296,7 +386,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
   RobotOutput out;
   if (options_.tampering) options_.tampering->Step(robot_, in, &out);
   else robot_.Step(in, &out);
-  if (perception) AnswerPerception(*perception, out);
+  if (perception) AnswerPerception(*perception, bridge_serial, out);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
     return;
@@ -323,7 +413,10 @@ void Daemon::Iterate(uint64_t wall_ms) {
   if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
 }
 
-void Daemon::AnswerPerception(const dds::PerceptionReport& p, const RobotOutput& out) {
+void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out) {
+  // To the bridge that sent the Perception, boxed so that only it reads the action.
+  const Credential* bridge = keyring_.BySerial(bridge_serial);
+  if (bridge == nullptr) return;  // revoked since
   dds::MotionCommand c;
   c.robot = options_.id;
   c.tick = p.tick;
@@ -335,7 +428,9 @@ void Daemon::AnswerPerception(const dds::PerceptionReport& p, const RobotOutput&
   if (c.action != WorldAction::kNone) {
     spdlog::debug("tick {}: action {} {}", p.tick, static_cast<int>(c.action), c.colour);
   }
-  if (auto s = dds::EncodeAndWrite(*command_writer_, c); !s.ok()) spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
+  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge); !s.ok()) {
+    spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
+  }
 }
 
 void Daemon::LogEvents(const RobotOutput& out) {
@@ -382,10 +477,26 @@ void Daemon::ReleaseDelayed() {
 
 void Daemon::WritePeer(const PeerMessage& m) {
   Status s = OkStatus();
-  if (const auto* b = std::get_if<Beacon>(&m)) s = dds::EncodeAndWrite(*beacon_writer_, *b);
-  else if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::EncodeAndWrite(*query_writer_, *q);
-  else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::EncodeAndWrite(*reply_writer_, *r);
-  if (!s.ok()) spdlog::warn("cannot send: {}", s.error());
+  if (const auto* b = std::get_if<Beacon>(&m)) {
+    s = dds::WriteSealed(*beacon_writer_, *b, sealer_);
+  } else {
+    // Queries and replies go to one robot, MACed under our link key with it.
+    const RobotId to = std::holds_alternative<ProofQuery>(m) ? std::get<ProofQuery>(m).to : std::get<ProofReply>(m).to;
+    const Credential* peer = keyring_.Find(Role::kRobot, to);
+    if (peer == nullptr) {
+      if (unsendable_++ == 0) spdlog::info("no credential of robot {} yet: not sending it anything", to);
+      return;
+    }
+    if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::WriteSealed(*query_writer_, *q, sealer_, *peer);
+    else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::WriteSealed(*reply_writer_, *r, sealer_, *peer);
+  }
+  if (!s.ok()) {
+    spdlog::warn("cannot send: {}", s.error());
+    return;
+  }
+  // The core counts the message; the seal is this shell's addition.
+  const size_t tag = std::holds_alternative<Beacon>(m) ? kEd25519SignatureSize : kAeadTagSize;
+  seal_bytes_sent_ += SealedWireSize(m, tag) - WireSize(m);
 }
 
 void Daemon::PublishStatus() {
@@ -404,13 +515,14 @@ void Daemon::PublishStatus() {
     r.proofs_received = c.proofs_accepted;
     r.proofs_rejected = c.proofs_rejected;
     r.paper_bytes_sent = c.paper_bytes_sent;
-    r.bytes_sent = c.wire_bytes_sent;
+    r.bytes_sent = c.wire_bytes_sent + seal_bytes_sent_;
     r.operations_performed = st.performed();
     r.messages_received = c.messages_received;
     r.finished_ms = finished_ms_;
     r.accepted_at_ms = accepted_at_ms_;
   }
-  if (auto s = dds::EncodeAndWrite(*status_writer_, r); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
+  r.samples_refused = refused_;
+  if (auto s = dds::WriteSealed(*status_writer_, r, sealer_); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
 }
 
 }  // namespace swarmproof

@@ -32,6 +32,7 @@
 
 #include "crypto/ed25519.h"
 #include "platform/dds/codec.h"
+#include "platform/dds/sealed_codec.h"
 #include "platform/dds/entities.h"
 #include "platform/file_system.h"
 #include "robot/bridge_clock.h"
@@ -40,6 +41,7 @@
 #include "daemon/swarmd/tampering.h"
 #include "sync/cells.h"
 #include "sync/link_faults.h"
+#include "trust/seal.h"
 
 namespace swarmproof {
 
@@ -48,6 +50,9 @@ struct DaemonOptions {
   uint32_t domain = 0;
   dds::NetworkConfig network;
   Ed25519PublicKey operator_key{};
+  // This robot's credential and keys (platform/credentials.h): what it seals
+  // everything it sends with, and opens what is sent to it with.
+  Identity identity;
   std::string state_dir;
   // Where state_dir is: the operating system's file system, unless a test
   // passes another. REQUIRES: not null, outlives the daemon.
@@ -81,6 +86,13 @@ class Daemon {
   Status Restore();
   void Iterate(uint64_t now_ms);
   void TakeAnnouncements();
+  // Believes the credentials and revocations the operator signed.
+  void TakeCredentials();
+  void TakeRevocations();
+  dds::Receiver Me() const;
+  // Counts and logs samples that did not pass the sealed codec.
+  template <typename Batch>
+  void CountDropped(const Batch& batch, const char* what);
   void TakeInputs(RobotInput* in);
   void MoveTo(const Position& p);
   void Publish(const RobotOutput& out);
@@ -89,7 +101,7 @@ class Daemon {
   void LogEvents(const RobotOutput& out);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
-  void AnswerPerception(const dds::PerceptionReport& p, const RobotOutput& out);
+  void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -107,6 +119,11 @@ class Daemon {
   uint64_t finished_ms_ = 0;
   std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
+  Sealer sealer_;
+  Keyring keyring_;
+  uint64_t refused_ = 0;      // samples that failed the trust boundary
+  uint64_t unsendable_ = 0;   // messages to robots whose credential is not known yet
+  uint64_t seal_bytes_sent_ = 0;  // what the seals added to the core's wire bytes
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;
@@ -131,6 +148,12 @@ class Daemon {
   std::optional<dds::Reader<swarmproof_wire_MissionAnnouncement>> mission_reader_;
   std::optional<dds::Reader<swarmproof_wire_Pose>> pose_reader_;
   std::optional<dds::Reader<swarmproof_wire_SensorEvent>> sensor_reader_;
+  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
+  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
+  std::optional<dds::Writer<swarmproof_wire_Credential>> credential_writer_;
+  std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
+  std::optional<dds::Writer<swarmproof_wire_Revocation>> revocation_writer_;
+  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
   std::optional<dds::WaitSet> waitset_;
 };
 

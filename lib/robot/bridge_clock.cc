@@ -17,6 +17,11 @@ BridgeClock::Taken BridgeClock::Take(std::span<const uint64_t> times_ms, uint64_
       out.restarts.push_back({i, now_ms_, t, silence_ms});
       now_ms_ = t;
     }
+    if (following_ && t > now_ms_ &&
+        t - now_ms_ > kAheadSlackMs + kMaxSpeedup * (wall_ms - last_accepted_wall_ms_)) {
+      out.ahead.push_back(i);
+      continue;
+    }
     behind_in_a_row_ = 0;
     out.accepted.push_back(i);
   }

@@ -14,6 +14,13 @@
 // times, which the controllers and the sync engine tolerate, as at the switch
 // from the wall clock.
 //
+// A Perception far ahead of the clock is refused too: the bridge's clock may
+// run at most kMaxSpeedup times as fast as the wall clock since the last
+// accepted Perception, plus kAheadSlackMs. Perceptions are authenticated
+// (only the enrolled bridge can send them), so this bounds what a faulty or
+// compromised bridge can do to a robot's clock, not an outsider (who cannot
+// send a Perception at all).
+//
 // Of the Perceptions of one iteration only the newest accepted is stepped
 // on: behind the bridge (real-time mode) older ticks no longer matter.
 //
@@ -36,6 +43,8 @@ class BridgeClock {
  public:
   static constexpr uint64_t kRestartSilenceMs = 500;
   static constexpr uint32_t kRestartPerceptions = 3;
+  static constexpr uint64_t kMaxSpeedup = 200;
+  static constexpr uint64_t kAheadSlackMs = 5000;
 
   // A Perception earlier than the clock, taken for a restarted bridge.
   struct Restart {
@@ -51,6 +60,7 @@ class BridgeClock {
     std::optional<size_t> newest;  // the one to step on: accepted.back(), if any
     bool first = false;            // the first Perception ever: the bridge's clock from now on
     std::vector<Restart> restarts;
+    std::vector<size_t> ahead;     // refused: too far ahead of the clock
   };
 
   // One iteration's Perceptions for this robot, given by their times in

@@ -29,8 +29,9 @@ const Position& PositionOf(const PeerMessage& m) {
   return std::visit([](const auto& v) -> const Position& { return v.position; }, m);
 }
 
-size_t WireSize(const PeerMessage& m) {
-  CdrSize c;
+namespace {
+
+void AddMessage(CdrSize& c, const PeerMessage& m) {
   if (const auto* b = std::get_if<Beacon>(&m)) {
     c.U32();
     c.Hash(b->root);
@@ -61,6 +62,23 @@ size_t WireSize(const PeerMessage& m) {
     c.F64();
     c.F64();
   }
+}
+
+}  // namespace
+
+size_t WireSize(const PeerMessage& m) {
+  CdrSize c;
+  AddMessage(c, m);
+  return c.total();
+}
+
+size_t SealedWireSize(const PeerMessage& m, size_t tag_bytes) {
+  CdrSize c;
+  AddMessage(c, m);
+  c.U64();  // signer
+  c.U64();  // session
+  c.U64();  // seq
+  c.Octets(tag_bytes);
   return c.total();
 }
 

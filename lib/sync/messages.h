@@ -66,12 +66,16 @@ using PeerMessage = std::variant<Beacon, ProofQuery, ProofReply>;
 RobotId SenderOf(const PeerMessage& m);
 const Position& PositionOf(const PeerMessage& m);
 
-// Bytes the message occupies on the wire (its XCDR1 encoding as the IDL
-// types define it: the 4-byte encapsulation header and the payload, what
-// Cyclone's serialised sample holds), so that the in-process runner counts
-// what the daemon would write. tests/platform/dds/wire_size_test.cc checks
-// it against Cyclone's serialiser.
+// Bytes the message occupies on the wire without its seal (its XCDR1
+// encoding as the IDL types define it, the 4-byte encapsulation header and
+// the payload, with an empty Seal left out): what the in-process runner,
+// which models a trusted bus, counts, and what the paper's messages weigh.
 size_t WireSize(const PeerMessage& m);
+
+// The same with its Seal (lib/trust/seal.h) of `tag_bytes` (64 signed, 16
+// MACed): what swarmd really writes. tests/platform/dds/wire_size_test.cc
+// checks both against Cyclone's serialiser.
+size_t SealedWireSize(const PeerMessage& m, size_t tag_bytes);
 
 }  // namespace swarmproof
 

@@ -1,7 +1,8 @@
 # The DDS layer: the wire types idlc generates from idl/swarmproof.idl, RAII
 # wrappers over Cyclone DDS's C API (entities.h), the topics, partitions and
 # QoS of every wire type (topics.h), and the codec between wire samples and
-# the core's messages. Everything here pins DDS to loopback unless the caller
+# the core's messages, and the sealed codec that seals and opens every sample
+# (the trust boundary, sealed_codec.h). Everything here pins DDS to loopback unless the caller
 # configures another interface (config.h).
 find_package(CycloneDDS 0.10 REQUIRED)
 
@@ -26,6 +27,6 @@ if(swarmproof_wire_options)
 endif()
 
 swarmproof_component(NAME dds KIND STATIC
-  SRCS config.cc entities.cc codec.cc topics.cc
-  DEPS robot sync mission crypto util
+  SRCS config.cc entities.cc codec.cc sealed_codec.cc topics.cc
+  DEPS trust robot sync mission crypto util
   EXTERNAL swarmproof_wire CycloneDDS::ddsc)

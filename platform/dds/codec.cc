@@ -175,7 +175,7 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
 
 Status Check(const swarmproof_wire_Pose& s) { return CheckFinite("Pose", "pose", {s.x, s.y, s.theta}); }
 
-Status Check(const swarmproof_wire_SensorEvent& s) {
+Status Check(const swarmproof_wire_SensorEventContent& s) {
   // A bounded string arrives as a char array: its end is the first NUL,
   // which must be inside the array.
   const void* end = std::memchr(s.sensor, '\0', sizeof s.sensor);
@@ -195,7 +195,7 @@ Status CheckBoundedString(std::string_view type, std::string_view field, const c
   return OkStatus();
 }
 
-Status Check(const swarmproof_wire_MotionCommand& s) {
+Status Check(const swarmproof_wire_MotionCommandContent& s) {
   if (Status st = CheckFinite("MotionCommand", "command", {s.v, s.omega, s.x, s.y}); !st.ok()) return st;
   if (s.action > static_cast<uint32_t>(WorldAction::kStop)) {
     return Error{"MotionCommand: action " + std::to_string(s.action) + " is unknown"};
@@ -203,7 +203,7 @@ Status Check(const swarmproof_wire_MotionCommand& s) {
   return CheckBoundedString("MotionCommand", "colour", s.colour, sizeof s.colour);
 }
 
-Status Check(const swarmproof_wire_Perception& s) {
+Status Check(const swarmproof_wire_PerceptionContent& s) {
   constexpr std::string_view kType = "Perception";
   if (Status st = CheckFinite(kType, "pose", {s.x, s.y, s.theta, s.target_x, s.target_y, s.cell_size}); !st.ok()) return st;
   if (!(s.cell_size > 0)) return Error{"Perception: cell size is not positive"};
@@ -345,6 +345,7 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.bytes_sent = s.bytes_sent;
   m.operations_performed = s.operations_performed;
   m.messages_received = s.messages_received;
+  m.samples_refused = s.samples_refused;
   m.finished_ms = s.finished_ms;
   // Cyclone delivers an empty sequence with no buffer.
   if (s.accepted_at_ms._length > 0) {
@@ -358,12 +359,12 @@ Result<Pose> Decode(const swarmproof_wire_Pose& s) {
   return Pose{s.robot, s.tick, {s.x, s.y}, s.theta};
 }
 
-Result<SensorEvent> Decode(const swarmproof_wire_SensorEvent& s) {
+Result<SensorEvent> Decode(const swarmproof_wire_SensorEventContent& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
   return SensorEvent{s.robot, s.tick, std::string(s.sensor)};  // NUL-terminated: checked
 }
 
-Result<PerceptionReport> Decode(const swarmproof_wire_Perception& s) {
+Result<PerceptionReport> Decode(const swarmproof_wire_PerceptionContent& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
   PerceptionReport m;
   m.robot = s.robot;
@@ -400,7 +401,7 @@ Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& s) {
   return WorldStatusReport{s.tick, s.time_ms, s.robots, s.robots_answering, s.deliveries, s.stopped, s.time_cap_reached};
 }
 
-Result<MotionCommand> Decode(const swarmproof_wire_MotionCommand& s) {
+Result<MotionCommand> Decode(const swarmproof_wire_MotionCommandContent& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
   return MotionCommand{s.robot, s.tick, s.v, s.omega, static_cast<WorldAction>(s.action), std::string(s.colour),
                        {s.x, s.y}};
@@ -496,6 +497,7 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   s.bytes_sent = m.bytes_sent;
   s.operations_performed = m.operations_performed;
   s.messages_received = m.messages_received;
+  s.samples_refused = m.samples_refused;
   s.finished_ms = m.finished_ms;
   // Checked here too: the wire length is 32 bits.
   if (m.accepted_at_ms.size() > kMaxAcceptedTimes) {
@@ -518,14 +520,14 @@ Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& m) {
   return Checked(std::move(encoded));
 }
 
-Result<Encoded<swarmproof_wire_SensorEvent>> Encode(const SensorEvent& m) {
+Result<Encoded<swarmproof_wire_SensorEventContent>> Encode(const SensorEvent& m) {
   // The wire's char array cannot tell these apart from a shorter string, so
   // they are refused here rather than silently truncated.
   if (m.sensor.size() > kMaxSensorLength) {
     return Error{"SensorEvent: sensor is " + Bytes(m.sensor.size()) + ", above " + Bytes(kMaxSensorLength)};
   }
   if (m.sensor.find('\0') != std::string::npos) return Error{"SensorEvent: sensor contains a NUL"};
-  auto encoded = EncodeAccess::Make<swarmproof_wire_SensorEvent>();
+  auto encoded = EncodeAccess::Make<swarmproof_wire_SensorEventContent>();
   auto& s = EncodeAccess::sample(encoded);
   s.robot = m.robot;
   s.tick = m.tick;
@@ -533,8 +535,8 @@ Result<Encoded<swarmproof_wire_SensorEvent>> Encode(const SensorEvent& m) {
   return Checked(std::move(encoded));
 }
 
-Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_MotionCommand>();
+Result<Encoded<swarmproof_wire_MotionCommandContent>> Encode(const MotionCommand& m) {
+  auto encoded = EncodeAccess::Make<swarmproof_wire_MotionCommandContent>();
   auto& s = EncodeAccess::sample(encoded);
   s.robot = m.robot;
   s.tick = m.tick;
@@ -550,8 +552,8 @@ Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& m) {
   return Checked(std::move(encoded));
 }
 
-Result<Encoded<swarmproof_wire_Perception>> Encode(const PerceptionReport& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_Perception>();
+Result<Encoded<swarmproof_wire_PerceptionContent>> Encode(const PerceptionReport& m) {
+  auto encoded = EncodeAccess::Make<swarmproof_wire_PerceptionContent>();
   auto& s = EncodeAccess::sample(encoded);
   const world::Perception& p = m.sense.perception;
   s.robot = m.robot;

@@ -46,7 +46,7 @@ inline constexpr size_t kSignatureLength = 64;         // Ed25519
 inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
 inline constexpr size_t kMaxAcceptedTimes = 256;       // sequence<unsigned long long, 256> accepted_at_ms
 static_assert(kMaxHashLength == kMaxDigestSize);
-static_assert(sizeof(swarmproof_wire_SensorEvent::sensor) == kMaxSensorLength + 1);
+static_assert(sizeof(swarmproof_wire_SensorEventContent::sensor) == kMaxSensorLength + 1);
 
 // What a daemon reports about itself (wire type RobotStatus). `root` is empty
 // while the daemon has no mission yet.
@@ -64,6 +64,7 @@ struct StatusReport {
   uint64_t bytes_sent = 0;
   uint64_t operations_performed = 0;
   uint64_t messages_received = 0;  // from other robots, before any check
+  uint64_t samples_refused = 0;    // that failed the trust boundary
   uint64_t finished_ms = 0;        // when this robot performed the last operation (0: it did not)
   // The robot's time of each proof it accepted, in the order accepted: all
   // of them, or the first kMaxAcceptedTimes when proofs_received is larger.
@@ -158,9 +159,9 @@ Result<ProofReply> Decode(const swarmproof_wire_ProofReply& sample);
 Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& sample);
 Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& sample);
 Result<Pose> Decode(const swarmproof_wire_Pose& sample);
-Result<SensorEvent> Decode(const swarmproof_wire_SensorEvent& sample);
-Result<MotionCommand> Decode(const swarmproof_wire_MotionCommand& sample);
-Result<PerceptionReport> Decode(const swarmproof_wire_Perception& sample);
+Result<SensorEvent> Decode(const swarmproof_wire_SensorEventContent& sample);
+Result<MotionCommand> Decode(const swarmproof_wire_MotionCommandContent& sample);
+Result<PerceptionReport> Decode(const swarmproof_wire_PerceptionContent& sample);
 Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& sample);
 
 // Encoding. The rvalue overloads are deleted: the sample would borrow from a
@@ -171,9 +172,9 @@ Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& message);
 Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnouncement& message);
 Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& message);
 Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& message);
-Result<Encoded<swarmproof_wire_SensorEvent>> Encode(const SensorEvent& message);
-Result<Encoded<swarmproof_wire_MotionCommand>> Encode(const MotionCommand& message);
-Result<Encoded<swarmproof_wire_Perception>> Encode(const PerceptionReport& message);
+Result<Encoded<swarmproof_wire_SensorEventContent>> Encode(const SensorEvent& message);
+Result<Encoded<swarmproof_wire_MotionCommandContent>> Encode(const MotionCommand& message);
+Result<Encoded<swarmproof_wire_PerceptionContent>> Encode(const PerceptionReport& message);
 Result<Encoded<swarmproof_wire_WorldStatus>> Encode(const WorldStatusReport& message);
 void Encode(const Beacon&&) = delete;
 void Encode(const ProofQuery&&) = delete;

@@ -9,8 +9,10 @@
 //   ProofQuery           verifier -> prover            kCell                 Reliable(64)
 //   ProofReply           prover -> verifier            kCell                 Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
-//   Pose                 swarmctl inject -> robot N    kRobot                BestEffortLatest
-//   SensorEvent          swarmctl -> robot N           kRobot                Reliable(256)
+//   Credential           every participant -> all      kMission              ReliableTransientLocal
+//   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
+//   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest
+//   SensorEvent          bridge (swarmctl inject) -> robot N  kRobot         Reliable(256)
 //   Perception           bridge -> robot N             kRobot                Reliable(8)
 //   MotionCommand        robot N -> bridge             kRobot                Reliable(8)
 //   RobotStatus          robot -> swarmctl             kStatus               BestEffortLatest
@@ -28,9 +30,11 @@
 //   kStatus   both sides in kStatusPartition.
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
-// travels as a topic has an entry in kWireContracts; MissionAnnouncement is
-// the only transient-local type (a late joiner must get the mission; for
-// every other type an old sample is worthless or harmful); the programs
+// travels as a topic has an entry in kWireContracts; MissionAnnouncement,
+// Credential and Revocation are the only transient-local types (a late
+// joiner must get the mission, the credentials of those it will hear from,
+// and what the operator revoked; for every other type an old sample is
+// worthless or harmful); the programs
 // (daemon/, sim-bridge/, tools/) make every endpoint from this table
 // (platform/dds/contract.h) and name no preset or partition themselves; only
 // the tests of the wrappers do.
@@ -109,6 +113,11 @@ SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(25
 // while its writer (the operator, or any robot holding it) lives.
 SWARMPROOF_WIRE_TRAITS(MissionAnnouncement, "swarmproof_MissionAnnouncement", QosSpec::ReliableTransientLocal(),
                        PartitionRule::kMission);
+// Credentials: each participant's own, for every participant that joins
+// later (keyed by serial: one per credential).
+SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+// Revocations: the newest list, republished by every robot that holds it.
+SWARMPROOF_WIRE_TRAITS(Revocation, "swarmproof_Revocation", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
 // Poses: only the newest matters.
 SWARMPROOF_WIRE_TRAITS(Pose, "swarmproof_Pose", QosSpec::BestEffortLatest(), PartitionRule::kRobot);
 // Sensor events: each reading counts, in order.
@@ -131,6 +140,7 @@ SWARMPROOF_WIRE_TRAITS(WorldStatus, "swarmproof_WorldStatus", QosSpec::BestEffor
 inline constexpr WireContract kWireContracts[] = {
     WireTraits<swarmproof_wire_Beacon>::kContract,        WireTraits<swarmproof_wire_ProofQuery>::kContract,
     WireTraits<swarmproof_wire_ProofReply>::kContract,    WireTraits<swarmproof_wire_MissionAnnouncement>::kContract,
+    WireTraits<swarmproof_wire_Credential>::kContract,    WireTraits<swarmproof_wire_Revocation>::kContract,
     WireTraits<swarmproof_wire_Pose>::kContract,          WireTraits<swarmproof_wire_SensorEvent>::kContract,
     WireTraits<swarmproof_wire_Perception>::kContract,    WireTraits<swarmproof_wire_MotionCommand>::kContract,
     WireTraits<swarmproof_wire_RobotStatus>::kContract,   WireTraits<swarmproof_wire_WorldStatus>::kContract,

@@ -103,8 +103,8 @@ class Run:
 
     def start_robot(self, r):
         self.incarnation[r] = self.incarnation.get(r, 0) + 1
-        args = [os.path.join(BIN_DIR, "swarmd"), "--id", str(r), "--domain", str(DOMAIN), "--operator-key",
-                self.path("operator.pub"), "--state-dir", self.path("state-%d" % r), "--controller", "foraging",
+        args = [os.path.join(BIN_DIR, "swarmd"), "--id", str(r), "--domain", str(DOMAIN), "--credential",
+                self.path("credentials", "robot-%d" % r), "--state-dir", self.path("state-%d" % r), "--controller", "foraging",
                 "--actions", "carry to target", "--seed", str(self.seed * 1000003 + r),
                 "--position", "%g,%g" % (0.3 + 0.35 * r, 1.25), "--log-level", "info"]
         with open(self.log_path(r), "w") as log:
@@ -124,7 +124,7 @@ class Run:
                 str(self.seed), "--mission-kind", "foraging", "--colours", ",".join(COLOURS), "--lockstep",
                 "--answer-timeout-ms", str(ANSWER_TIMEOUT_MS), "--wait-robots-ms", "5000",
                 "--checkpoint", self.path("world.ckpt"), "--checkpoint-every", str(CHECKPOINT_EVERY),
-                "--record", self.path("world.json")]
+                "--record", self.path("world.json"), "--credential", self.path("credentials", "bridge")]
         if resume:
             args.append("--resume")
         with open(self.bridge_log(), "w") as log:
@@ -175,6 +175,10 @@ class CrashTest(unittest.TestCase):
     def scenario(self, run, rng, seed, no_faults):
         ctx = "seed %d, logs in %s" % (seed, run.d)
         subprocess.run([run.ctl, "keygen", "-o", run.path("operator")], check=True, capture_output=True)
+        for name, role, rid in [("robot-%d" % r, "robot", r) for r in range(1, ROBOTS + 1)] + [("bridge", "bridge", None)]:
+            args = [run.ctl, "enroll", "--key", run.path("operator.key"), "--role", role, "--out",
+                    run.path("credentials", name), "--serial", str(rid or 1000)]
+            subprocess.run(args + (["--id", str(rid)] if rid else []), check=True, capture_output=True)
         tree = run.path("mission.tree")
         subprocess.run([run.ctl, "mission", "encode", os.path.join(MISSIONS_DIR, MISSION), "-o", tree], check=True,
                        capture_output=True)

@@ -10,6 +10,9 @@
 #include "daemon/swarmd/state_store.h"
 #include "platform/file_io.h"
 #include "support/test_domain.h"
+#include "platform/credentials.h"
+#include "platform/keys.h"
+#include "tests/support/must.h"
 #include "tests/support/fault_injecting_file_system.h"
 
 namespace swarmproof {
@@ -46,6 +49,18 @@ DaemonOptions Options(FaultInjectingFileSystem& fs) {
   o.id = 1;
   o.domain = TestDomain(0);
   o.operator_key = *Ed25519PublicKeyOf(Key());
+  // Robot 1, enrolled by the same operator.
+  o.identity.signing_key = Must(GenerateEd25519Key());
+  o.identity.agreement_key = Must(GenerateX25519Key());
+  Credential c;
+  c.role = Role::kRobot;
+  c.id = 1;
+  c.serial = 1;
+  c.signing_key = *Ed25519PublicKeyOf(o.identity.signing_key);
+  c.agreement_key = *X25519PublicKeyOf(o.identity.agreement_key);
+  c.not_before_ms = UnixNowMs() - 60'000;
+  c.not_after_ms = UnixNowMs() + 86'400'000;
+  o.identity.credential = Must(IssueCredential(c, Key()));
   o.state_dir = kDir;
   o.fs = &fs;
   return o;

@@ -237,7 +237,8 @@ class Run:
 
     def monitor(self):
         """`swarmctl status --json` in host 1, one line a second."""
-        p = self.spawn(self.lan.hosts[0], "status-monitor", [self.bin("swarmctl"), "status", "--json"] + self.net_args(),
+        p = self.spawn(self.lan.hosts[0], "status-monitor", [self.bin("swarmctl"), "status", "--json", "--operator-key", self.path("operator.pub")]
+                       + self.net_args(),
                        stdout=subprocess.PIPE)
 
         def read():
@@ -282,12 +283,16 @@ class Run:
         """Runs the mission; returns what was measured."""
         os.makedirs(self.dir, exist_ok=True)
         self.swarmctl(["keygen", "-o", self.path("operator")])
+        for r in list(range(1, ROBOTS + 1)) + [None]:
+            self.swarmctl(["enroll", "--key", self.path("operator.key"), "--out",
+                           self.path("credentials", "robot-%d" % r if r else "bridge"), "--serial", str(r or 1000)]
+                          + (["--role", "robot", "--id", str(r)] if r else ["--role", "bridge"]))
         tree = self.path("mission.tree")
         self.swarmctl(["mission", "encode", os.path.join(self.missions_dir, "foraging-4.json"), "-o", tree])
         root = json.loads(self.swarmctl(["mission", "show", tree, "--json"]).stdout)["root"]
         for r in range(1, ROBOTS + 1):
             self.spawn(self.lan.hosts[(r - 1) % HOSTS], "swarmd-%d" % r,
-                       [self.bin("swarmd"), "--id", str(r), "--operator-key", self.path("operator.pub"),
+                       [self.bin("swarmd"), "--id", str(r), "--credential", self.path("credentials", "robot-%d" % r),
                         "--state-dir", self.path("state-%d" % r), "--controller", "foraging", "--actions",
                         "carry to target", "--seed", str(SEED * 1000003 + r), "--log-level", "debug"]
                        + self.net_args() + self.swarmd_extra)
@@ -300,7 +305,8 @@ class Run:
         bridge = self.spawn(self.lan.hosts[0], "sim-bridge",
                             [self.bin("sim-bridge"), "--robots", str(ROBOTS), "--seed", str(SEED), "--mission-kind",
                              "foraging", "--colours", COLOURS, "--speed", str(SPEED), "--time-cap-s", str(TIME_CAP_S),
-                             "--record", self.path("world.json")] + self.net_args())
+                             "--record", self.path("world.json"), "--credential", self.path("credentials", "bridge")]
+                            + self.net_args())
         final = self.wait(lambda r: r["index"] == N, RUN_TIMEOUT_S, "every robot to reach i = n")
         self.stop(bridge)  # writes the record
         self.stop(pusher)

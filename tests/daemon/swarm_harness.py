@@ -21,6 +21,21 @@ class Swarm:
         self.procs = {}
         self.swarmctl(["keygen", "-o", self.path("operator")])
         self.swarmctl(["keygen", "-o", self.path("intruder")])
+        # The bridge role, for `swarmctl inject` (robots believe poses and
+        # sensor readings only from an enrolled bridge).
+        self.enroll("bridge", "bridge", serial=1000)
+
+    def enroll(self, name, role, robot_id=None, serial=None):
+        """Enrolls one participant into credentials/NAME (once); returns the directory."""
+        where = self.path("credentials", name)
+        if not os.path.exists(os.path.join(where, "credential")):
+            args = ["enroll", "--key", self.path("operator.key"), "--role", role, "--out", where]
+            if robot_id is not None:
+                args += ["--id", str(robot_id)]
+            if serial is not None:
+                args += ["--serial", str(serial)]
+            self.swarmctl(args)
+        return where
 
     def path(self, *parts):
         return os.path.join(self.dir, *parts)
@@ -40,7 +55,8 @@ class Swarm:
     def start(self, robot, x, y, comm_range=1.0, extra=(), program="swarmd"):
         state = self.path("state-%d" % robot)
         args = [os.path.join(self.bin_dir, program), "--id", str(robot), "--domain", str(self.domain),
-                "--operator-key", self.path("operator.pub"), "--state-dir", state,
+                "--credential", self.enroll("robot-%d" % robot, "robot", robot, serial=robot),
+                "--state-dir", state,
                 "--position", "%g,%g" % (x, y), "--comm-range", str(comm_range), "--log-level", "debug"]
         args += list(extra)
         with open(self.path("swarmd-%d.log" % robot), "a") as log:
@@ -58,10 +74,12 @@ class Swarm:
                               "--domain", str(self.domain), "--linger-ms", "1500"] + list(extra), check=False)
 
     def inject_sensor(self, robot, reading):
-        self.swarmctl(["inject", "sensor", "--domain", str(self.domain), "--robot", str(robot), reading])
+        self.swarmctl(["inject", "sensor", "--domain", str(self.domain), "--robot", str(robot), "--credential",
+                       self.path("credentials", "bridge"), reading])
 
     def status(self):
-        r = self.swarmctl(["status", "--once", "--json", "--domain", str(self.domain), "--listen-ms", "1200"])
+        r = self.swarmctl(["status", "--once", "--json", "--domain", str(self.domain), "--listen-ms", "1200",
+                           "--operator-key", self.path("operator.pub")])
         return {row["robot"]: row for row in json.loads(r.stdout)["robots"]}
 
     def wait_until(self, predicate, timeout=40, what="condition"):

@@ -110,7 +110,7 @@ void WriteSamples(const fs::path& dir) {
   const MissionAnnouncement announcement = SignAnnouncement(1, *f0.tree, FixtureOperatorKey()).value();
   WriteSample(dir, "MissionAnnouncement", "mission_announcement", announcement);
   WriteSample(dir, "Pose", "pose", dds::Pose{2, 100, {1.0, 1.5}, 0.5});
-  WriteSample(dir, "SensorEvent", "sensor_event", dds::SensorEvent{2, 100, "(1,0)"});
+  WriteSample(dir, "SensorEventContent", "sensor_event", dds::SensorEvent{2, 100, "(1,0)"});
   dds::PerceptionReport perception;
   perception.robot = 2;
   perception.tick = 100;
@@ -128,10 +128,10 @@ void WriteSamples(const fs::path& dir) {
   task.bearing_rad = 2.0;
   p.tasks.push_back(task);
   perception.sense.carrying = "magenta";
-  WriteSample(dir, "Perception", "perception", perception);
-  WriteSample(dir, "MotionCommand", "motion_command_take",
+  WriteSample(dir, "PerceptionContent", "perception", perception);
+  WriteSample(dir, "MotionCommandContent", "motion_command_take",
               dds::MotionCommand{2, 100, 0.15, 0.2, WorldAction::kTake, "green", {0, 0}});
-  WriteSample(dir, "MotionCommand", "motion_command_stop",
+  WriteSample(dir, "MotionCommandContent", "motion_command_stop",
               dds::MotionCommand{2, 100, 0, 0, WorldAction::kStop, "", {1.25, 0.75}});
   WriteSample(dir, "WorldStatus", "world_status", dds::WorldStatusReport{100, 10000, 16, 15, 3, 2, false});
   dds::StatusReport status;

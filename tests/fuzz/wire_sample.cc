@@ -197,8 +197,8 @@ bool DecodeAndCheck(const void* sample, bool must_refuse, const dds_topic_descri
 
 const WireType kWireTypes[] = {
     SWARMPROOF_WIRE_TYPE(Beacon),        SWARMPROOF_WIRE_TYPE(ProofQuery),  SWARMPROOF_WIRE_TYPE(ProofReply),
-    SWARMPROOF_WIRE_TYPE(MissionAnnouncement), SWARMPROOF_WIRE_TYPE(Pose), SWARMPROOF_WIRE_TYPE(SensorEvent),
-    SWARMPROOF_WIRE_TYPE(Perception),    SWARMPROOF_WIRE_TYPE(MotionCommand), SWARMPROOF_WIRE_TYPE(WorldStatus),
+    SWARMPROOF_WIRE_TYPE(MissionAnnouncement), SWARMPROOF_WIRE_TYPE(Pose), SWARMPROOF_WIRE_TYPE(SensorEventContent),
+    SWARMPROOF_WIRE_TYPE(PerceptionContent), SWARMPROOF_WIRE_TYPE(MotionCommandContent), SWARMPROOF_WIRE_TYPE(WorldStatus),
     SWARMPROOF_WIRE_TYPE(RobotStatus),
 };
 

@@ -156,5 +156,25 @@ TEST(BridgeClockTest, TheFirstBatchIsAcceptedWhole) {
   EXPECT_EQ(c.Now(0), 500u);
 }
 
+// A clock stamped far ahead (a faulty or compromised bridge) is refused; the
+// bound grows with the wall time since the last accepted Perception, so a
+// fast-forwarding bridge and a robot that stalled a while are still followed.
+TEST(BridgeClockTest, AClockFarAheadIsRefusedWithinTheSpeedBound) {
+  BridgeClock c = FollowingAt(10'000, 1000);
+  const uint64_t slack = BridgeClock::kAheadSlackMs;
+  BridgeClock::Taken far = c.Take(Times{10'000 + slack + 1}, 1000);
+  EXPECT_EQ(far.ahead, Indices{0});
+  EXPECT_TRUE(far.accepted.empty());
+  EXPECT_EQ(c.Now(1000), 10'000u);
+  BridgeClock::Taken ok = c.Take(Times{10'000 + slack}, 1000);
+  EXPECT_EQ(ok.accepted, Indices{0});
+  // One wall second later the bridge may be up to kMaxSpeedup seconds ahead.
+  const uint64_t now = 10'000 + slack;
+  BridgeClock::Taken fast = c.Take(Times{now + slack + BridgeClock::kMaxSpeedup * 1000}, 2000);
+  EXPECT_EQ(fast.accepted, Indices{0});
+  BridgeClock::Taken year = c.Take(Times{uint64_t{365} * 86'400'000}, 2100);
+  EXPECT_EQ(year.ahead, Indices{0});
+}
+
 }  // namespace
 }  // namespace swarmproof

@@ -9,6 +9,7 @@
 #include "platform/file_io.h"
 #include "sim-bridge/bridge.h"
 #include "support/test_domain.h"
+#include "tests/support/test_authority.h"
 #include "tests/support/fault_injecting_file_system.h"
 
 namespace swarmproof::bridge {
@@ -18,6 +19,8 @@ using testing::FaultInjectingFileSystem;
 
 BridgeOptions Options(FaultInjectingFileSystem& fs, Resume resume) {
   BridgeOptions o;
+  o.identity = swarmproof::testing::TestAuthority::Get().Enroll(Role::kBridge, 0, 1000);
+  o.operator_key = swarmproof::testing::TestAuthority::Get().public_key();
   o.domain = TestDomain(0);
   o.world.robots = 2;
   o.world.tasks = {{"red", {0, 0}}, {"green", {4, 4}}};

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -28,7 +29,9 @@
 #include "platform/dds/codec.h"
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
+#include "platform/dds/sealed_codec.h"
 #include "tests/support/must.h"
+#include "tests/support/test_authority.h"
 
 extern char** environ;
 
@@ -69,12 +72,16 @@ inline std::string ReadFile(const std::string& path) {
 }
 
 // The sim-bridge binary running as a child, killed if still running at the
-// end of the test.
+// end of the test. It runs with the test authority's bridge credential
+// unless `args` name one.
 class BridgeProcess {
  public:
   BridgeProcess(const std::vector<std::string>& args, const std::string& log_path) : log_path_(log_path) {
     std::vector<std::string> argv = {SWARMPROOF_SIM_BRIDGE};
     argv.insert(argv.end(), args.begin(), args.end());
+    if (std::find(args.begin(), args.end(), "--credential") == args.end()) {
+      argv.insert(argv.end(), {"--credential", swarmproof::testing::TestAuthority::Get().BridgeDir()});
+    }
     std::vector<char*> cargv;
     for (auto& a : argv) cargv.push_back(a.data());
     cargv.push_back(nullptr);
@@ -131,17 +138,28 @@ class BridgeProcess {
   std::string log_path_;
 };
 
-// Robots played by the test: robot ids 1..n on one participant.
+// Robots played by the test: robot ids 1..n on one participant, each
+// enrolled by the test authority, sealing what it sends and opening what the
+// bridge seals to it.
 class RobotPlayers {
  public:
   RobotPlayers(uint32_t domain, size_t robots)
-      : domain_(Must(dds::Domain::Create(domain))),
+      : domain_id_(domain),
+        domain_(Must(dds::Domain::Create(domain))),
         perception_topic_(Must(dds::Topic<swarmproof_wire_Perception>::Create(domain_.participant()))),
         command_topic_(Must(dds::Topic<swarmproof_wire_MotionCommand>::Create(domain_.participant()))),
         status_topic_(Must(dds::Topic<swarmproof_wire_WorldStatus>::Create(domain_.participant()))),
-        status_reader_(Must(dds::ContractReader(status_topic_))) {
+        credential_topic_(Must(dds::Topic<swarmproof_wire_Credential>::Create(domain_.participant()))),
+        status_reader_(Must(dds::ContractReader(status_topic_))),
+        credential_reader_(Must(dds::ContractReader(credential_topic_))),
+        credential_writer_(Must(dds::ContractWriter(credential_topic_))) {
+    auto& authority = swarmproof::testing::TestAuthority::Get();
     for (size_t i = 1; i <= robots; ++i) {
       const auto id = static_cast<RobotId>(i);
+      identities_.push_back(authority.Robot(id));
+      keyrings_.emplace_back(authority.public_key(), domain, identities_.back());
+      sealers_.emplace_back(identities_.back(), domain, NewSession());
+      EXPECT_TRUE(dds::WriteCredential(credential_writer_, identities_.back().credential).ok());
       perceptions_.push_back(std::make_unique<dds::Reader<swarmproof_wire_Perception>>(
           Must(dds::ContractReader(perception_topic_, dds::Place{.robot = id}))));
       commands_.push_back(std::make_unique<dds::Writer<swarmproof_wire_MotionCommand>>(
@@ -161,20 +179,36 @@ class RobotPlayers {
   }
 
   std::vector<dds::PerceptionReport> Take(RobotId robot) {
-    auto batch = Must(dds::TakeDecoded(*perceptions_[robot - 1], 64));
-    EXPECT_EQ(batch.refused, 0u) << batch.last_refusal;
-    return std::move(batch.messages);
+    PollCredentials();
+    const dds::Receiver me{robot, identities_[robot - 1].credential.serial, UnixNowMs()};
+    auto batch = Must(dds::TakeOpened(*perceptions_[robot - 1], 64, keyrings_[robot - 1], me));
+    EXPECT_EQ(batch.refused + batch.garbled, 0u) << batch.last_refusal << batch.last_garbled;
+    std::vector<dds::PerceptionReport> out;
+    for (auto& o : batch.messages) {
+      bridge_serial_ = o.sender.serial;
+      out.push_back(std::move(o.message));
+    }
+    return out;
   }
 
   std::vector<dds::WorldStatusReport> TakeStatus() {
-    return std::move(Must(dds::TakeDecoded(status_reader_, 64)).messages);
+    PollCredentials();
+    auto batch = Must(dds::TakeOpened(status_reader_, 64, keyrings_[0], dds::Receiver{1, 1, UnixNowMs()}));
+    std::vector<dds::WorldStatusReport> out;
+    for (auto& o : batch.messages) out.push_back(o.message);
+    return out;
   }
 
   void Answer(const dds::MotionCommand& command) { AnswerIn(command.robot, command); }
   // Writes `command` in robot `partition_robot`'s partition, whatever its id
   // says (to forge one).
+  // Sealed by robot `partition_robot`, to the bridge whose perceptions it heard.
   void AnswerIn(RobotId partition_robot, const dds::MotionCommand& command) {
-    Status s = dds::EncodeAndWrite(*commands_[partition_robot - 1], command);
+    PollCredentials();
+    const Credential* bridge = keyrings_[partition_robot - 1].BySerial(bridge_serial_);
+    if (bridge == nullptr) bridge = keyrings_[partition_robot - 1].Find(Role::kBridge, 0);
+    ASSERT_NE(bridge, nullptr) << "no bridge credential heard yet";
+    Status s = dds::WriteSealed(*commands_[partition_robot - 1], command, sealers_[partition_robot - 1], *bridge);
     EXPECT_TRUE(s.ok()) << s.error();
   }
 
@@ -188,11 +222,29 @@ class RobotPlayers {
   }
 
  private:
+  void PollCredentials() {
+    std::vector<Credential> heard;
+    (void)credential_reader_.TakeEach(64, [&](const swarmproof_wire_Credential& s) {
+      if (auto c = dds::Decode(s); c.ok()) heard.push_back(*c);
+    });
+    for (const Credential& c : heard) {
+      for (Keyring& k : keyrings_) (void)k.Admit(c, UnixNowMs());
+    }
+  }
+
+  uint32_t domain_id_;
   dds::Domain domain_;
   dds::Topic<swarmproof_wire_Perception> perception_topic_;
   dds::Topic<swarmproof_wire_MotionCommand> command_topic_;
   dds::Topic<swarmproof_wire_WorldStatus> status_topic_;
+  dds::Topic<swarmproof_wire_Credential> credential_topic_;
   dds::Reader<swarmproof_wire_WorldStatus> status_reader_;
+  dds::Reader<swarmproof_wire_Credential> credential_reader_;
+  dds::Writer<swarmproof_wire_Credential> credential_writer_;
+  std::vector<Identity> identities_;
+  std::vector<Keyring> keyrings_;
+  std::vector<Sealer> sealers_;
+  uint64_t bridge_serial_ = 0;
   std::vector<std::unique_ptr<dds::Reader<swarmproof_wire_Perception>>> perceptions_;
   std::vector<std::unique_ptr<dds::Writer<swarmproof_wire_MotionCommand>>> commands_;
 };

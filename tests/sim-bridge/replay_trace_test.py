@@ -40,10 +40,15 @@ class ReplayTraceTest(unittest.TestCase):
         port = TRACKER_PORT
         record = self.path("record.json")
         log = open(self.path("bridge.log"), "w")
+        ctl = os.path.join(BIN_DIR, "swarmctl")
+        subprocess.run([ctl, "keygen", "-o", self.path("op")], check=True, capture_output=True)
+        subprocess.run([ctl, "enroll", "--key", self.path("op.key"), "--role", "bridge", "--out", self.path("bridge")],
+                       check=True, capture_output=True)
         bridge = subprocess.Popen(
             [os.path.join(BIN_DIR, "sim-bridge"), "--tracker", "--domain", str(DOMAIN), "--robots", "2",
              "--tracker-listen", "127.0.0.1:%d" % port, "--command-to", "127.0.0.1:%d" % COMMAND_PORT,
-             "--wait-robots-ms", "0", "--speed", "4", "--record", record, "--record-every", "1"],
+             "--wait-robots-ms", "0", "--speed", "4", "--record", record, "--record-every", "1",
+             "--credential", self.path("bridge")],
             stdout=log, stderr=subprocess.STDOUT)
         try:
             # 2 robots x 20 poses, 100 ms apart (2 s of trace), 3 garbage

@@ -23,6 +23,10 @@ class TrackerMissionTest(unittest.TestCase):
         with tempfile.TemporaryDirectory(prefix="tracker-mission-") as d:
             ctl = os.path.join(BIN_DIR, "swarmctl")
             subprocess.run([ctl, "keygen", "-o", os.path.join(d, "op")], check=True, capture_output=True)
+            for args in (["--role", "robot", "--id", "1", "--out", os.path.join(d, "robot-1")],
+                         ["--role", "bridge", "--out", os.path.join(d, "bridge")]):
+                subprocess.run([ctl, "enroll", "--key", os.path.join(d, "op.key")] + args, check=True,
+                               capture_output=True)
             tree = os.path.join(d, "f2.tree")
             subprocess.run([ctl, "mission", "encode", os.path.join(MISSIONS_DIR, "foraging-2.json"), "-o", tree],
                            check=True, capture_output=True)
@@ -30,8 +34,8 @@ class TrackerMissionTest(unittest.TestCase):
             try:
                 with open(os.path.join(d, "swarmd.log"), "w") as log:
                     procs.append(subprocess.Popen(
-                        [os.path.join(BIN_DIR, "swarmd"), "--id", "1", "--domain", str(DOMAIN), "--operator-key",
-                         os.path.join(d, "op.pub"), "--controller", "foraging", "--log-level", "debug"],
+                        [os.path.join(BIN_DIR, "swarmd"), "--id", "1", "--domain", str(DOMAIN), "--credential",
+                         os.path.join(d, "robot-1"), "--controller", "foraging", "--log-level", "debug"],
                         stdout=log, stderr=subprocess.STDOUT))
                 r = subprocess.run([ctl, "push", tree, "--key", os.path.join(d, "op.key"), "--domain", str(DOMAIN),
                                     "--wait-robots", "1", "--linger-ms", "500"], capture_output=True, text=True)
@@ -41,15 +45,24 @@ class TrackerMissionTest(unittest.TestCase):
                         [os.path.join(BIN_DIR, "sim-bridge"), "--domain", str(DOMAIN), "--robots", "1", "--tracker",
                          "--mission-kind", "foraging", "--tasks", "green@0,0;magenta@4,4", "--speed", "2",
                          "--tracker-listen", "127.0.0.1:%d" % TRACKER_PORT,
-                         "--command-to", "127.0.0.1:%d" % COMMAND_PORT, "--record", os.path.join(d, "world.json")],
+                         "--command-to", "127.0.0.1:%d" % COMMAND_PORT, "--record", os.path.join(d, "world.json"),
+                         "--credential", os.path.join(d, "bridge")],
                         stdout=log, stderr=subprocess.STDOUT))
-                time.sleep(2)  # the bridge matches the robot
+                # The trace starts once the bridge has matched the robot and
+                # believes its credential (a fixed sleep raced with it under load).
+                deadline = time.time() + 60
+                while time.time() < deadline:
+                    with open(os.path.join(d, "bridge.log")) as f:
+                        if "matched and enrolled" in f.read():
+                            break
+                    time.sleep(0.1)
                 subprocess.run([sys.executable, os.path.join(TOOLS_DIR, "replay-trace.py"), TRACE, "--to",
                                 "127.0.0.1:%d" % TRACKER_PORT, "--speed", "2", "--quiet"], check=True, timeout=120)
                 deadline, status = time.time() + 30, {}
                 while time.time() < deadline:
                     out = subprocess.run([ctl, "status", "--once", "--json", "--domain", str(DOMAIN), "--listen-ms",
-                                          "800"], capture_output=True, text=True).stdout
+                                          "800", "--operator-key", os.path.join(d, "op.pub")], capture_output=True,
+                                         text=True).stdout
                     rows = {r["robot"]: r for r in json.loads(out)["robots"]}
                     status = rows.get(1, {})
                     if status.get("index") == 2:

@@ -14,6 +14,7 @@ int& ExitCode();
 void RegisterMissionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
 void RegisterKeyCommands(CLI::App& app);
+void RegisterTrustCommands(CLI::App& app);
 void RegisterSwarmCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterExperimentCommands(CLI::App& app);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterMissionCommands(app);
   swarmproof::swarmctl::RegisterBenchCommands(app);
   swarmproof::swarmctl::RegisterKeyCommands(app);
+  swarmproof::swarmctl::RegisterTrustCommands(app);
   swarmproof::swarmctl::RegisterSwarmCommands(app);
   swarmproof::swarmctl::RegisterRunCommand(app);
   swarmproof::swarmctl::RegisterExperimentCommands(app);

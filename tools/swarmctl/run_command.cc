@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "platform/file_io.h"
+#include "platform/credentials.h"
 #include "platform/keys.h"
 #include "platform/process.h"
 #include "platform/dds/codec.h"
@@ -29,6 +30,7 @@
 #include "mission/tree_file.h"
 #include "robot/controller.h"
 #include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/trust_io.h"
 #include "tools/swarmctl/mission_io.h"
 #include "tools/swarmctl/run_picture.h"
 
@@ -132,6 +134,25 @@ int RunSwarm(const RunOptions& o) {
     PrintError(announcement.error());
     return 1;
   }
+  // ... and the certificate authority: it enrolls each robot and the bridge
+  // (serials 1..N for the robots, N + 1 for the bridge), so that every
+  // sample of the run is sealed by a participant it vouched for. The key is
+  // kept (0600) for `swarmctl revoke` during the run.
+  if (auto s = WritePrivateKeyPem(dir + "/operator.key", *key); !s.ok()) {
+    PrintError(s.error());
+    return 1;
+  }
+  const uint64_t enrolled_at = UnixNowMs();
+  for (size_t r = 1; r <= o.robots + 1; ++r) {
+    const bool is_bridge = r == o.robots + 1;
+    const EnrollRequest req{is_bridge ? Role::kBridge : Role::kRobot, is_bridge ? 0 : static_cast<uint32_t>(r), r,
+                            enrolled_at - 60'000, enrolled_at + 7 * 86'400'000ULL};
+    const std::string where = dir + (is_bridge ? "/credentials/bridge" : "/credentials/robot-" + std::to_string(r));
+    if (auto c = Enroll(where, req, *key); !c.ok()) {
+      PrintError(c.error());
+      return 1;
+    }
+  }
 
   auto domain = dds::Domain::Create(o.domain);
   if (!domain.ok()) {
@@ -144,6 +165,11 @@ int RunSwarm(const RunOptions& o) {
   auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(participant);
   if (!status_topic.ok() || !world_topic.ok() || !mission_topic.ok()) {
     PrintError("cannot create DDS topics");
+    return 1;
+  }
+  auto trust = SwarmTrust::Open(participant, *pub, o.domain);
+  if (!trust.ok()) {
+    PrintError(trust.error());
     return 1;
   }
   auto status_reader = dds::ContractReader(*status_topic);
@@ -167,7 +193,8 @@ int RunSwarm(const RunOptions& o) {
   if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
   for (size_t r = 1; r <= o.robots; ++r) {
     auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
-                             "--operator-key", dir + "/operator.pub", "--state-dir", dir + "/robot-" + std::to_string(r),
+                             "--credential", dir + "/credentials/robot-" + std::to_string(r),
+                             "--state-dir", dir + "/robot-" + std::to_string(r),
                              "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions},
                             dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
@@ -179,12 +206,17 @@ int RunSwarm(const RunOptions& o) {
 
   Observed seen;
   auto poll = [&] {
-    if (auto b = dds::TakeDecoded(*status_reader, 256); b.ok()) {
-      for (auto& r : b->messages) seen.robots[r.robot] = r;
+    // Only what enrolled robots and the enrolled bridge sealed counts: a
+    // forged status cannot end the run or change its figures.
+    trust->Poll();
+    if (auto b = dds::TakeOpened(*status_reader, 256, trust->keyring(), trust->Me()); b.ok()) {
+      trust->Count(*b);
+      for (auto& r : b->messages) seen.robots[r.message.robot] = r.message;
     }
-    if (auto b = dds::TakeDecoded(*world_reader, 16); b.ok()) {
+    if (auto b = dds::TakeOpened(*world_reader, 16, trust->keyring(), trust->Me()); b.ok()) {
+      trust->Count(*b);
       for (auto& w : b->messages) {
-        seen.world = w;
+        seen.world = w.message;
         seen.world_heard = true;
       }
     }
@@ -214,7 +246,7 @@ int RunSwarm(const RunOptions& o) {
   std::vector<std::string> bridge_args = {bin + "/sim-bridge", "--domain", std::to_string(o.domain), "--robots",
                                           std::to_string(o.robots), "--seed", std::to_string(o.seed), "--mission-kind",
                                           kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
-                                          dir + "/world.json"};
+                                          dir + "/world.json", "--credential", dir + "/credentials/bridge"};
   if (mission->kind == MissionKind::kForaging) {
     std::string colours;
     for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
@@ -269,7 +301,7 @@ int RunSwarm(const RunOptions& o) {
   // The report.
   const size_t h = DigestSize(tree.algorithm());
   const uint64_t proof_bytes = PaperProofBytes(n, h);
-  uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0;
+  uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0, refused_by_robots = 0;
   size_t performer = 0;  // in `acceptances`
   std::vector<uint64_t> performed;
   std::vector<AcceptedProofs> acceptances;
@@ -286,12 +318,14 @@ int RunSwarm(const RunOptions& o) {
     sent_paper += r.paper_bytes_sent;
     wire += r.bytes_sent;
     rejected += r.proofs_rejected;
+    refused_by_robots += r.samples_refused;
     performed.push_back(r.operations_performed);
     every_robot_all = every_robot_all && r.index == n;
     per_robot.push_back({{"robot", id}, {"index", r.index}, {"operations_performed", r.operations_performed},
                          {"proofs_sent", r.proofs_sent}, {"proofs_received", r.proofs_received},
                          {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent},
-                         {"finished_ms", r.finished_ms}, {"accepted_at_ms", r.accepted_at_ms}});
+                         {"finished_ms", r.finished_ms}, {"samples_refused", r.samples_refused},
+                         {"accepted_at_ms", r.accepted_at_ms}});
   }
   const double ie = ShannonEquitability(performed);
   const uint64_t ac_end = accepted * proof_bytes;
@@ -335,6 +369,9 @@ int RunSwarm(const RunOptions& o) {
               {"bytes_sent", wire},
               {"proofs_rejected", rejected},
               {"I_e", std::isnan(ie) ? json(nullptr) : json(ie)},
+              {"world_deliveries", seen.world.deliveries},
+              {"samples_refused_by_robots", refused_by_robots},
+              {"samples_refused_by_observer", trust->refused()},
               {"per_robot", per_robot}};
   if (auto s = WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n"); !s.ok()) {
     PrintError("cannot write the run record: " + s.error());
@@ -365,6 +402,8 @@ int RunSwarm(const RunOptions& o) {
                 static_cast<unsigned long long>(sent));
     std::printf("bytes sent   %llu on the wire (every message), %llu proofs rejected\n",
                 static_cast<unsigned long long>(wire), static_cast<unsigned long long>(rejected));
+    std::printf("trust        %llu forged, replayed or garbled sample(s) dropped by the robots, %llu by this run\n",
+                static_cast<unsigned long long>(refused_by_robots), static_cast<unsigned long long>(trust->refused()));
     if (std::isnan(ie)) std::printf("I_e          undefined for one robot\n");
     else std::printf("I_e          %.3f\n", ie);
     std::printf("operations   ");

@@ -20,6 +20,8 @@
 #include "mission/tree_file.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
+#include "tools/swarmctl/trust_io.h"
+#include "platform/credentials.h"
 
 namespace swarmproof::swarmctl {
 namespace {
@@ -131,6 +133,8 @@ int RunPush(const PushOptions& o) {
 
 struct StatusOptions {
   NetworkOptions net;
+  std::string operator_key;
+  std::string credential_dir;
   bool once = false;
   bool json = false;
   int listen_ms = 1500;
@@ -157,6 +161,7 @@ nlohmann::json RowJson(const Heard& h, Clock::time_point now) {
           {"bytes_sent", r.bytes_sent},
           {"operations_performed", r.operations_performed},
           {"messages_received", r.messages_received},
+          {"samples_refused", r.samples_refused},
           {"last_heard_ms", std::chrono::duration_cast<milliseconds>(now - h.at).count()}};
 }
 
@@ -179,9 +184,19 @@ void PrintTable(const std::map<RobotId, Heard>& robots, Clock::time_point now) {
 }
 
 int RunStatus(const StatusOptions& o) {
+  auto operator_key = ObserverOperatorKey(o.operator_key, o.credential_dir);
+  if (!operator_key.ok()) {
+    PrintError(operator_key.error());
+    return 2;
+  }
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
+    return 1;
+  }
+  auto trust = SwarmTrust::Open(domain->participant(), *operator_key, o.net.domain);
+  if (!trust.ok()) {
+    PrintError(trust.error());
     return 1;
   }
   auto topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
@@ -199,10 +214,14 @@ int RunStatus(const StatusOptions& o) {
   auto poll_for = [&](milliseconds span) {
     const auto end = Clock::now() + span;
     while (Clock::now() < end) {
-      if (auto batch = dds::TakeDecoded(*reader, 256); batch.ok()) {
-        garbled += batch->refused;
-        for (const auto& r : batch->messages) robots[r.robot] = {r, Clock::now()};
+      trust->Poll();
+      // Only statuses sealed by an enrolled robot count; the rest are
+      // forgeries, replays or garbage, and are only counted.
+      if (auto batch = dds::TakeOpened(*reader, 256, trust->keyring(), trust->Me()); batch.ok()) {
+        trust->Count(*batch);
+        for (const auto& r : batch->messages) robots[r.message.robot] = {r.message, Clock::now()};
       }
+      garbled = trust->refused();
       std::this_thread::sleep_for(milliseconds(20));
     }
   };
@@ -212,9 +231,10 @@ int RunStatus(const StatusOptions& o) {
     if (o.json) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
-      std::cout << nlohmann::json{{"robots", rows}, {"garbled", garbled}}.dump(2) << "\n";
+      std::cout << nlohmann::json{{"robots", rows}, {"refused", garbled}}.dump(2) << "\n";
     } else {
       PrintTable(robots, now);
+      if (garbled > 0) std::printf("(%zu forged, replayed or garbled sample(s) dropped)\n", garbled);
     }
     return 0;
   }
@@ -224,11 +244,12 @@ int RunStatus(const StatusOptions& o) {
     if (o.json) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
-      std::cout << nlohmann::json{{"robots", rows}}.dump() << std::endl;
+      std::cout << nlohmann::json{{"robots", rows}, {"refused", garbled}}.dump() << std::endl;
     } else {
       std::printf("\033[H\033[2J");  // clear the terminal, then redraw
       std::printf("swarm on DDS domain %u, %zu robot(s); Ctrl-C to quit\n", o.net.domain, robots.size());
       PrintTable(robots, now);
+      if (garbled > 0) std::printf("(%zu forged, replayed or garbled sample(s) dropped)\n", garbled);
       std::fflush(stdout);
     }
   }
@@ -238,6 +259,7 @@ int RunStatus(const StatusOptions& o) {
 
 struct InjectOptions {
   NetworkOptions net;
+  std::string credential_dir;
   RobotId robot = 0;
   std::vector<std::string> readings;
   double x = 0, y = 0, theta = 0;
@@ -246,9 +268,30 @@ struct InjectOptions {
 
 template <typename Wire, typename Message>
 int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
+  // Robots believe poses and sensor readings only from the enrolled bridge.
+  auto me = LoadIdentity(o.credential_dir, UnixNowMs(), Role::kBridge);
+  if (!me.ok()) {
+    PrintError(me.error());
+    return 2;
+  }
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
+    return 1;
+  }
+  auto trust = SwarmTrust::Open(domain->participant(), me->operator_key, o.net.domain, me->identity);
+  if (!trust.ok()) {
+    PrintError(trust.error());
+    return 1;
+  }
+  auto credential_topic = dds::Topic<swarmproof_wire_Credential>::Create(domain->participant());
+  if (!credential_topic.ok()) {
+    PrintError(credential_topic.error());
+    return 1;
+  }
+  auto credential_writer = dds::ContractWriter(*credential_topic);
+  if (!credential_writer.ok() || !dds::WriteCredential(*credential_writer, me->identity.credential).ok()) {
+    PrintError("cannot publish the bridge's credential");
     return 1;
   }
   auto topic = dds::Topic<Wire>::Create(domain->participant());
@@ -267,8 +310,21 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
     PrintError("robot " + std::to_string(o.robot) + " is not listening on domain " + std::to_string(o.net.domain));
     return 1;
   }
+  // The robot's credential, to seal to; and time for it to believe ours.
+  const auto deadline = Clock::now() + milliseconds(o.timeout_ms);
+  const Credential* robot = nullptr;
+  while ((robot = trust->keyring().Find(Role::kRobot, o.robot)) == nullptr && Clock::now() < deadline) {
+    trust->Poll();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  if (robot == nullptr) {
+    PrintError("robot " + std::to_string(o.robot) + " has published no credential the operator signed");
+    return 1;
+  }
+  std::this_thread::sleep_for(milliseconds(300));
+  Sealer sealer(me->identity, o.net.domain, NewSession());
   for (const Message& m : messages) {
-    if (auto s = dds::EncodeAndWrite(*writer, m); !s.ok()) {
+    if (auto s = dds::WriteSealed(*writer, m, sealer, *robot); !s.ok()) {
       PrintError(s.error());
       return 1;
     }
@@ -300,6 +356,9 @@ void RegisterSwarmCommands(CLI::App& app) {
   status->add_flag("--once", so->once, "Listen once, print, exit");
   status->add_flag("--json", so->json, "JSON instead of a table");
   status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")->capture_default_str();
+  status->add_option("--operator-key", so->operator_key,
+                     "The operator's public key (PEM): only robots it enrolled are shown");
+  status->add_option("--credential", so->credential_dir, "Or a credential directory, whose operator.pub is used");
   so->net.Add(status);
   status->callback([so] { ExitCode() = RunStatus(*so); });
 
@@ -310,6 +369,8 @@ void RegisterSwarmCommands(CLI::App& app) {
   sensor->add_option("--robot", io->robot, "Robot id")->required();
   sensor->add_option("READING", io->readings, "Readings, in order")->required();
   sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  sensor->add_option("--credential", io->credential_dir, "The bridge's credential directory (robots believe only it)")
+      ->required();
   io->net.Add(sensor);
   sensor->callback([io] {
     std::vector<dds::SensorEvent> events;
@@ -323,6 +384,8 @@ void RegisterSwarmCommands(CLI::App& app) {
   pose->add_option("--y", ipo->y, "y (m)")->required();
   pose->add_option("--theta", ipo->theta, "heading (rad)");
   pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  pose->add_option("--credential", ipo->credential_dir, "The bridge's credential directory (robots believe only it)")
+      ->required();
   ipo->net.Add(pose);
   pose->callback([ipo] {
     const dds::Pose p{ipo->robot, 0, {ipo->x, ipo->y}, ipo->theta};

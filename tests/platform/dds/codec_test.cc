@@ -564,36 +564,36 @@ TEST(DdsCodecTest, GarbledStatusAndBridgeMessagesRefused) {
   swarmproof_wire_Pose pose{};
   pose.theta = kNaN;
   ExpectRefused(pose, "pose");
-  swarmproof_wire_MotionCommand command{};
+  swarmproof_wire_MotionCommandContent command{};
   command.omega = -kInf;
   ExpectRefused(command, "command");
-  swarmproof_wire_MotionCommand bad_action{};
+  swarmproof_wire_MotionCommandContent bad_action{};
   bad_action.action = 9;
   ExpectRefused(bad_action, "action");
-  swarmproof_wire_MotionCommand unterminated{};
+  swarmproof_wire_MotionCommandContent unterminated{};
   std::memset(unterminated.colour, 'c', sizeof unterminated.colour);
   ExpectRefused(unterminated, "NUL");
 
-  swarmproof_wire_Perception p{};
+  swarmproof_wire_PerceptionContent p{};
   p.cell_size = 0.5;
   p.x = kNaN;
   ExpectRefused(p, "pose");
-  swarmproof_wire_Perception no_cell{};
+  swarmproof_wire_PerceptionContent no_cell{};
   ExpectRefused(no_cell, "cell size");
-  swarmproof_wire_Perception many{};
+  swarmproof_wire_PerceptionContent many{};
   many.cell_size = 0.5;
   many.obstacles._length = 17;
   ExpectRefused(many, "obstacles");
-  swarmproof_wire_Perception no_buffer{};
+  swarmproof_wire_PerceptionContent no_buffer{};
   no_buffer.cell_size = 0.5;
   no_buffer.tasks._length = 1;
   ExpectRefused(no_buffer, "no buffer");
 
-  swarmproof_wire_SensorEvent event{};
+  swarmproof_wire_SensorEventContent event{};
   std::memset(event.sensor, 'a', sizeof event.sensor);  // no terminator anywhere
   ExpectRefused(event, "NUL");
   for (const char* bad : {"\xff", "\xc0\x80", "\xed\xa0\x80", "\xe2\x82", "ok\x80", "\xf4\x90\x80\x80"}) {
-    swarmproof_wire_SensorEvent e{};
+    swarmproof_wire_SensorEventContent e{};
     std::strncpy(e.sensor, bad, sizeof e.sensor - 1);
     ExpectRefused(e, "UTF-8");
   }
@@ -735,7 +735,7 @@ TEST(DdsCodecTest, RandomOtherMutationsNeverCrash) {
       ASSERT_TRUE(Encode(*a).ok());
     }
 
-    swarmproof_wire_SensorEvent event{};
+    swarmproof_wire_SensorEventContent event{};
     for (char& c : event.sensor) c = static_cast<char>(pick(2) ? 'a' + pick(26) : pick(256));
     if (pick(4)) event.sensor[pick(sizeof event.sensor)] = '\0';
     if (auto e = Decode(event); e.ok()) {

@@ -30,7 +30,8 @@ using std::chrono::milliseconds;
 
 using AllWireTypes =
     std::tuple<swarmproof_wire_Beacon, swarmproof_wire_ProofQuery, swarmproof_wire_ProofReply,
-               swarmproof_wire_MissionAnnouncement, swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
+               swarmproof_wire_MissionAnnouncement, swarmproof_wire_Credential, swarmproof_wire_Revocation,
+               swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
                swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
                swarmproof_wire_WorldStatus>;
 
@@ -57,7 +58,9 @@ std::set<std::string> IdlTopicTypes() {
   std::set<std::string> topics;
   for (const std::string& s : structs) {
     const std::regex used_as_member("[<\\s]" + s + R"(\s*[>,]|\n\s*)" + s + R"(\s+\w+\s*;)");
-    if (!std::regex_search(idl, used_as_member)) topics.insert("swarmproof_" + s);
+    // The *Content types travel encrypted inside a topic's box, not as topics.
+    const bool content = s.size() > 7 && s.ends_with("Content");
+    if (!content && !std::regex_search(idl, used_as_member)) topics.insert("swarmproof_" + s);
   }
   return topics;
 }
@@ -91,7 +94,7 @@ TEST(ContractTest, EachTypesTraitsCarryTheRowOfItsTopic) {
       AllWireTypes{});
 }
 
-TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForTheMission) {
+TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForTheMissionAndTrust) {
   for (const WireContract& c : kWireContracts) {
     SCOPED_TRACE(c.topic_name);
     const Qos qos = Qos::Of(c.qos);
@@ -108,9 +111,12 @@ TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForThe
     EXPECT_EQ(history, DDS_HISTORY_KEEP_LAST);
     EXPECT_EQ(depth, c.qos.depth);
     EXPECT_GE(depth, 1);
-    // Documented in topics.h: the mission is the one thing a late joiner
-    // must still get; any other old sample is worthless or harmful.
-    const bool mission = std::string(c.topic_name) == "swarmproof_MissionAnnouncement";
+    // Documented in topics.h: the mission, the credentials and the
+    // revocations are what a late joiner must still get; any other old
+    // sample is worthless or harmful.
+    const std::string name = c.topic_name;
+    const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_Credential" ||
+                         name == "swarmproof_Revocation";
     EXPECT_EQ(durability == DDS_DURABILITY_TRANSIENT_LOCAL, mission);
     EXPECT_EQ(c.partitions == PartitionRule::kMission, mission);
   }

@@ -131,12 +131,30 @@ class WireSizeTest : public ::testing::Test {
     EXPECT_TRUE(WaitForMatched(reply_writer_, 1, milliseconds(5000)));
   }
 
+  // The sizes with seals of every tag length that travels (none, a
+  // Poly1305 tag, an Ed25519 signature); WireSize is the sealless one's
+  // less the empty seal's fields.
   template <typename Message, typename Wire>
   void Check(const Message& m, Writer<Wire>& writer, Reader<Wire>& reader) {
     auto encoded = Must(Encode(m));
-    const size_t expected = WireSize(PeerMessage{m});
-    EXPECT_EQ(StreamSize(encoded.sample()), expected);
-    EXPECT_EQ(WrittenSize(writer, reader, encoded.sample()), std::optional<size_t>(expected));
+    for (size_t tag : {size_t{0}, size_t{16}, size_t{64}}) {
+      SCOPED_TRACE(tag);
+      Wire sample = encoded.sample();
+      std::vector<uint8_t> bytes(tag, 0xab);
+      sample.seal = {1, 2, 3, {static_cast<uint32_t>(tag), static_cast<uint32_t>(tag), bytes.data(), false}};
+      const size_t expected = SealedWireSize(PeerMessage{m}, tag);
+      EXPECT_EQ(StreamSize(sample), expected);
+      EXPECT_EQ(WrittenSize(writer, reader, sample), std::optional<size_t>(expected));
+    }
+    EXPECT_EQ(WireSize(PeerMessage{m}) + 8 * 3 + 4, SealedWireSize(PeerMessage{m}, 0) - Padding(m));
+  }
+
+  // Alignment before the seal's first u64 (the messages end on a double or
+  // a u32 count + octets).
+  template <typename Message>
+  static size_t Padding(const Message& m) {
+    const size_t payload = WireSize(PeerMessage{m}) - 4;
+    return (8 - payload % 8) % 8;
   }
 
   void CheckBeacon(const Beacon& b) { Check(b, beacon_writer_, beacon_reader_); }

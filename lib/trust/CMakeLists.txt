@@ -1,0 +1,3 @@
+swarmproof_component(NAME trust KIND STATIC
+  SRCS credential.cc revocation.cc seal.cc
+  DEPS crypto util)

@@ -1,0 +1,56 @@
+// Credential directories: what `swarmctl enroll` writes for one participant
+// and what swarmd, sim-bridge and swarmctl read back with `--credential DIR`.
+//
+//   DIR/credential     the operator-signed credential (lib/trust/credential.h)
+//   DIR/signing.key    the participant's Ed25519 key, PEM, mode 0600
+//   DIR/agreement.key  the participant's X25519 key, PEM, mode 0600
+//   DIR/operator.pub   the operator's public key, PEM: whom to believe
+//
+// Enrolling never overwrites: a directory that already holds any of these
+// files is refused.
+#ifndef SWARMPROOF_PLATFORM_CREDENTIALS_H_
+#define SWARMPROOF_PLATFORM_CREDENTIALS_H_
+
+#include <optional>
+#include <string>
+
+#include "crypto/ed25519.h"
+#include "trust/credential.h"
+#include "util/result.h"
+
+namespace swarmproof {
+
+struct EnrollRequest {
+  Role role = Role::kRobot;
+  uint32_t id = 0;
+  uint64_t serial = 0;
+  uint64_t not_before_ms = 0;  // Unix time
+  uint64_t not_after_ms = 0;
+};
+
+// Makes the participant's keys, has the operator sign its credential, and
+// writes the four files into `dir` (created if missing).
+Result<Credential> Enroll(const std::string& dir, const EnrollRequest& request, const Ed25519PrivateKey& operator_key);
+
+struct LoadedIdentity {
+  Identity identity;
+  Ed25519PublicKey operator_key{};
+};
+
+// Reads `dir` back and checks it: the credential is the operator's (the one
+// in DIR/operator.pub), valid at `now_unix_ms`, of `expected_role` (and id,
+// when given), and the keys are the ones it names. Each failure is one line
+// naming the directory.
+Result<LoadedIdentity> LoadIdentity(const std::string& dir, uint64_t now_unix_ms, Role expected_role,
+                                    std::optional<uint32_t> expected_id = std::nullopt);
+
+// Unix time now, ms: what validity periods are checked against.
+uint64_t UnixNowMs();
+
+// A session for a process starting now (lib/trust/seal.h's SessionOf, with
+// random bits from OpenSSL).
+uint64_t NewSession();
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_PLATFORM_CREDENTIALS_H_

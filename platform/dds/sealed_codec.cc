@@ -1,0 +1,508 @@
+#include "platform/dds/sealed_codec.h"
+
+#include <cstring>
+
+#include "util/byte_codec.h"
+
+namespace swarmproof::dds {
+namespace {
+
+// ---- Canonical bytes, from samples the codec has checked.
+
+void PutHash(ByteWriter& w, const swarmproof_wire_Hash& h) {
+  w.U8(static_cast<uint8_t>(h._length));
+  if (h._length > 0) w.Bytes(std::span<const uint8_t>(h._buffer, h._length));
+}
+
+void PutText(ByteWriter& w, const char* text) { w.String(std::string_view(text)); }
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_Beacon& s) {
+  ByteWriter w;
+  w.U32(s.from);
+  PutHash(w, s.root);
+  w.U64(s.index);
+  w.F64(s.x);
+  w.F64(s.y);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_ProofQuery& s) {
+  ByteWriter w;
+  w.U32(s.from);
+  w.U32(s.to);
+  PutHash(w, s.root);
+  w.U32(s.query_id);
+  w.U64(s.start);
+  w.U32(s.count);
+  w.F64(s.x);
+  w.F64(s.y);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_ProofReply& s) {
+  ByteWriter w;
+  w.U32(s.from);
+  w.U32(s.to);
+  PutHash(w, s.root);
+  w.U32(s.query_id);
+  w.U64(s.index);
+  w.U64(s.size);
+  PutHash(w, s.h_s);
+  PutHash(w, s.h_a);
+  PutHash(w, s.h_l);
+  w.U8(static_cast<uint8_t>(s.path._length));
+  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
+  w.F64(s.x);
+  w.F64(s.y);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_Pose& s) {
+  ByteWriter w;
+  w.U32(s.robot);
+  w.U64(s.tick);
+  w.F64(s.x);
+  w.F64(s.y);
+  w.F64(s.theta);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
+  ByteWriter w;
+  w.U32(s.robot);
+  w.U64(s.mission_version);
+  PutHash(w, s.root);
+  for (uint64_t v : {s.index, s.size}) w.U64(v);
+  w.F64(s.x);
+  w.F64(s.y);
+  for (uint64_t v : {s.proofs_sent, s.proofs_received, s.proofs_rejected, s.paper_bytes_sent, s.bytes_sent,
+                     s.operations_performed, s.messages_received, s.samples_refused, s.finished_ms}) {
+    w.U64(v);
+  }
+  w.U32(s.accepted_at_ms._length);
+  for (uint32_t i = 0; i < s.accepted_at_ms._length; ++i) w.U64(s.accepted_at_ms._buffer[i]);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_WorldStatus& s) {
+  ByteWriter w;
+  w.U64(s.tick);
+  w.U64(s.time_ms);
+  for (uint32_t v : {s.robots, s.robots_answering, s.deliveries, s.stopped}) w.U32(v);
+  w.U8(s.time_cap_reached ? 1 : 0);
+  return std::move(w).Finish();
+}
+
+// The clear header of a box: which robot it concerns.
+std::vector<uint8_t> BoxHeader(uint32_t robot) {
+  ByteWriter w;
+  w.U32(robot);
+  return std::move(w).Finish();
+}
+
+// ---- Seals on the wire.
+
+swarmproof_wire_Seal BorrowSeal(const Seal& seal) {
+  const auto n = static_cast<uint32_t>(seal.tag.size());
+  return swarmproof_wire_Seal{seal.signer, seal.session, seal.seq,
+                              dds_sequence_octet{n, n, const_cast<uint8_t*>(seal.tag.data()), false}};
+}
+
+dds_sequence_octet BorrowBytes(const std::vector<uint8_t>& bytes) {
+  const auto n = static_cast<uint32_t>(bytes.size());
+  return dds_sequence_octet{n, n, const_cast<uint8_t*>(bytes.data()), false};
+}
+
+Result<Seal> SealOf(const swarmproof_wire_Seal& s, std::string_view type) {
+  if (s.tag._length > kEd25519SignatureSize || (s.tag._length > 0 && s.tag._buffer == nullptr)) {
+    return Error::Corruption(std::string(type) + ": seal tag of " + std::to_string(s.tag._length) +
+                             " bytes is garbled");
+  }
+  Seal out{s.signer, s.session, s.seq, {}};
+  if (s.tag._length > 0) out.tag.assign(s.tag._buffer, s.tag._buffer + s.tag._length);
+  return out;
+}
+
+Result<std::span<const uint8_t>> BoxOf(const dds_sequence_octet& box, size_t bound, std::string_view type) {
+  if (box._length > bound || (box._length > 0 && box._buffer == nullptr)) {
+    return Error::Corruption(std::string(type) + ": box of " + std::to_string(box._length) + " bytes is garbled");
+  }
+  if (box._length == 0) return std::span<const uint8_t>();
+  return std::span<const uint8_t>(box._buffer, box._length);
+}
+
+Error Garbled(const Error& e) { return Error::Corruption(e.message); }
+
+// A refusal by the trust boundary, for TakeOpened's count (kMismatch).
+Error Refused(std::string_view type, const Error& e) { return Error::Mismatch(std::string(type) + ": " + e.message); }
+
+Status ClaimedBy(std::string_view type, const Sender& sender, uint32_t claimed) {
+  if (sender.id == claimed) return OkStatus();
+  return Error::Mismatch(std::string(type) + ": claims robot " + std::to_string(claimed) + " but is sealed by robot " +
+                         std::to_string(sender.id));
+}
+
+template <typename Wire, typename Message>
+Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, Channel c) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return encoded.failure();
+  Wire sample = encoded->sample();  // shallow: still borrows from `encoded`
+  auto seal = sealer.Sign(c, Canonical(sample));
+  if (!seal.ok()) return seal.failure();
+  sample.seal = BorrowSeal(*seal);
+  return w.Write(sample);
+}
+
+template <typename Wire, typename Message>
+Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return encoded.failure();
+  Wire sample = encoded->sample();
+  auto boxed = sealer.Box(c, to, Canonical(sample), {});
+  if (!boxed.ok()) return boxed.failure();
+  sample.seal = BorrowSeal(boxed->seal);
+  return w.Write(sample);
+}
+
+template <typename Wire>
+Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plaintext, size_t bound, Sealer& sealer,
+                   const Credential& to, Channel c) {
+  if (plaintext.size() > bound) {
+    return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
+                                  " bytes does not fit its box");
+  }
+  auto boxed = sealer.Box(c, to, BoxHeader(robot), plaintext);
+  if (!boxed.ok()) return boxed.failure();
+  Wire sample{};
+  sample.robot = robot;
+  sample.seal = BorrowSeal(boxed->seal);
+  sample.box = BorrowBytes(boxed->ciphertext);
+  return w.Write(sample);
+}
+
+template <typename Message, typename Wire>
+Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+  auto decoded = Decode(s);
+  if (!decoded.ok()) return Garbled(decoded.failure());
+  auto seal = SealOf(s.seal, type);
+  if (!seal.ok()) return seal.failure();
+  auto sender = k.CheckSigned(c, *seal, Canonical(s), r.now_unix_ms);
+  if (!sender.ok()) return Refused(type, sender.failure());
+  return Opened<Message>{std::move(decoded).value(), *sender};
+}
+
+template <typename Message, typename Wire>
+Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+  auto decoded = Decode(s);
+  if (!decoded.ok()) return Garbled(decoded.failure());
+  auto seal = SealOf(s.seal, type);
+  if (!seal.ok()) return seal.failure();
+  auto opened = k.OpenBox(c, *seal, r.serial, Canonical(s), {}, r.now_unix_ms);
+  if (!opened.ok()) return Refused(type, opened.failure());
+  return Opened<Message>{std::move(decoded).value(), opened->sender};
+}
+
+template <typename Wire>
+Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r, size_t bound, Channel c,
+                                    std::string_view type) {
+  auto seal = SealOf(s.seal, type);
+  if (!seal.ok()) return seal.failure();
+  auto box = BoxOf(s.box, bound, type);
+  if (!box.ok()) return box.failure();
+  auto opened = k.OpenBox(c, *seal, r.serial, BoxHeader(s.robot), *box, r.now_unix_ms);
+  if (!opened.ok()) return Refused(type, opened.failure());
+  return opened;
+}
+
+// ---- Box plaintexts.
+
+// A string field of a *Content type: refused when it would not fit the IDL
+// bound with its NUL.
+bool TakeText(ByteReader& r, char* out, size_t size) {
+  const uint32_t n = r.U32();
+  if (!r.ok() || n >= size || !r.Has(n)) return false;
+  auto b = r.Bytes(n);
+  if (n > 0) std::memcpy(out, b.data(), n);
+  out[n] = '\0';
+  return true;
+}
+
+Error BadContent(std::string_view type) { return Error::Corruption(std::string(type) + ": box content is garbled"); }
+
+}  // namespace
+
+// ---- Writing.
+
+Status WriteSealed(Writer<swarmproof_wire_Beacon>& w, const Beacon& m, Sealer& sealer) {
+  return SignAndWrite(w, m, sealer, Channel::kBeacon);
+}
+Status WriteSealed(Writer<swarmproof_wire_RobotStatus>& w, const StatusReport& m, Sealer& sealer) {
+  return SignAndWrite(w, m, sealer, Channel::kRobotStatus);
+}
+Status WriteSealed(Writer<swarmproof_wire_WorldStatus>& w, const WorldStatusReport& m, Sealer& sealer) {
+  return SignAndWrite(w, m, sealer, Channel::kWorldStatus);
+}
+Status WriteSealed(Writer<swarmproof_wire_ProofQuery>& w, const ProofQuery& m, Sealer& sealer, const Credential& to) {
+  return MacAndWrite(w, m, sealer, to, Channel::kProofQuery);
+}
+Status WriteSealed(Writer<swarmproof_wire_ProofReply>& w, const ProofReply& m, Sealer& sealer, const Credential& to) {
+  return MacAndWrite(w, m, sealer, to, Channel::kProofReply);
+}
+Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& sealer, const Credential& to) {
+  return MacAndWrite(w, m, sealer, to, Channel::kPose);
+}
+Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m, Sealer& sealer, const Credential& to) {
+  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxSensorBoxBytes, sealer, to, Channel::kSensorEvent);
+}
+Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
+                   const Credential& to) {
+  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxPerceptionBoxBytes, sealer, to, Channel::kPerception);
+}
+Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
+                   const Credential& to) {
+  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand);
+}
+
+Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c) {
+  const std::vector<uint8_t> bytes = EncodeCredential(c);
+  swarmproof_wire_Credential sample{c.serial, BorrowBytes(bytes)};
+  return w.Write(sample);
+}
+
+Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& r) {
+  swarmproof_wire_Revocation sample{};
+  sample.version = r.version;
+  const auto n = static_cast<uint32_t>(r.serials.size());
+  sample.serials = {n, n, const_cast<uint64_t*>(r.serials.data()), false};
+  sample.signature = BorrowBytes(r.signature);
+  return w.Write(sample);
+}
+
+Result<Credential> Decode(const swarmproof_wire_Credential& s) {
+  if (s.bytes._length != kCredentialSize || s.bytes._buffer == nullptr) {
+    return Error::Corruption("Credential: " + std::to_string(s.bytes._length) + " bytes, not " +
+                             std::to_string(kCredentialSize));
+  }
+  auto c = DecodeCredential(std::span<const uint8_t>(s.bytes._buffer, s.bytes._length));
+  if (!c.ok()) return Error::Corruption("Credential: " + c.error());
+  if (c->serial != s.serial) return Error::Corruption("Credential: keyed by another serial than it holds");
+  return c;
+}
+
+Result<Revocation> Decode(const swarmproof_wire_Revocation& s) {
+  if (s.serials._length > kMaxRevokedSerials || (s.serials._length > 0 && s.serials._buffer == nullptr) ||
+      s.signature._length != kEd25519SignatureSize || s.signature._buffer == nullptr) {
+    return Error::Corruption("Revocation: garbled lengths");
+  }
+  Revocation r;
+  r.version = s.version;
+  if (s.serials._length > 0) r.serials.assign(s.serials._buffer, s.serials._buffer + s.serials._length);
+  r.signature.assign(s.signature._buffer, s.signature._buffer + s.signature._length);
+  return r;
+}
+
+// ---- Opening.
+
+Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const Receiver& r) {
+  auto o = OpenSigned<Beacon>(s, k, r, Channel::kBeacon, "Beacon");
+  if (!o.ok()) return o;
+  if (auto c = ClaimedBy("Beacon", o->sender, o->message.from); !c.ok()) return c.failure();
+  return o;
+}
+
+Result<Opened<StatusReport>> Open(const swarmproof_wire_RobotStatus& s, Keyring& k, const Receiver& r) {
+  auto o = OpenSigned<StatusReport>(s, k, r, Channel::kRobotStatus, "RobotStatus");
+  if (!o.ok()) return o;
+  if (auto c = ClaimedBy("RobotStatus", o->sender, o->message.robot); !c.ok()) return c.failure();
+  return o;
+}
+
+Result<Opened<WorldStatusReport>> Open(const swarmproof_wire_WorldStatus& s, Keyring& k, const Receiver& r) {
+  return OpenSigned<WorldStatusReport>(s, k, r, Channel::kWorldStatus, "WorldStatus");
+}
+
+Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k, const Receiver& r) {
+  if (s.to != r.id) return Error::NotFound("ProofQuery: for robot " + std::to_string(s.to));
+  auto o = OpenMac<ProofQuery>(s, k, r, Channel::kProofQuery, "ProofQuery");
+  if (!o.ok()) return o;
+  if (auto c = ClaimedBy("ProofQuery", o->sender, o->message.from); !c.ok()) return c.failure();
+  return o;
+}
+
+Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k, const Receiver& r) {
+  if (s.to != r.id) return Error::NotFound("ProofReply: for robot " + std::to_string(s.to));
+  auto o = OpenMac<ProofReply>(s, k, r, Channel::kProofReply, "ProofReply");
+  if (!o.ok()) return o;
+  if (auto c = ClaimedBy("ProofReply", o->sender, o->message.from); !c.ok()) return c.failure();
+  return o;
+}
+
+Result<Opened<Pose>> Open(const swarmproof_wire_Pose& s, Keyring& k, const Receiver& r) {
+  if (s.robot != r.id) return Error::NotFound("Pose: for robot " + std::to_string(s.robot));
+  return OpenMac<Pose>(s, k, r, Channel::kPose, "Pose");
+}
+
+Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& k, const Receiver& r) {
+  if (s.robot != r.id) return Error::NotFound("SensorEvent: for robot " + std::to_string(s.robot));
+  auto opened = OpenContent(s, k, r, kMaxSensorBoxBytes, Channel::kSensorEvent, "SensorEvent");
+  if (!opened.ok()) return opened.failure();
+  auto m = ParseSensorEventContent(opened->plaintext);
+  if (!m.ok()) return m.failure();
+  if (m->robot != s.robot) return Error::Corruption("SensorEvent: the box is for another robot than the sample");
+  return Opened<SensorEvent>{std::move(m).value(), opened->sender};
+}
+
+Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyring& k, const Receiver& r) {
+  if (s.robot != r.id) return Error::NotFound("Perception: for robot " + std::to_string(s.robot));
+  auto opened = OpenContent(s, k, r, kMaxPerceptionBoxBytes, Channel::kPerception, "Perception");
+  if (!opened.ok()) return opened.failure();
+  auto m = ParsePerceptionContent(opened->plaintext);
+  if (!m.ok()) return m.failure();
+  if (m->robot != s.robot) return Error::Corruption("Perception: the box is for another robot than the sample");
+  return Opened<PerceptionReport>{std::move(m).value(), opened->sender};
+}
+
+Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r) {
+  auto opened = OpenContent(s, k, r, kMaxCommandBoxBytes, Channel::kMotionCommand, "MotionCommand");
+  if (!opened.ok()) return opened.failure();
+  auto m = ParseMotionCommandContent(opened->plaintext);
+  if (!m.ok()) return m.failure();
+  if (m->robot != s.robot) return Error::Corruption("MotionCommand: the box is for another robot than the sample");
+  if (auto c = ClaimedBy("MotionCommand", opened->sender, m->robot); !c.ok()) return c.failure();
+  return Opened<MotionCommand>{std::move(m).value(), opened->sender};
+}
+
+// ---- Contents: the *Content types' fields, in IDL order.
+
+std::vector<uint8_t> ContentBytes(const SensorEvent& m) {
+  ByteWriter w;
+  w.U32(m.robot);
+  w.U64(m.tick);
+  w.String(m.sensor);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
+  ByteWriter w;
+  w.U32(m.robot);
+  w.U64(m.tick);
+  w.F64(m.v);
+  w.F64(m.omega);
+  w.U32(static_cast<uint32_t>(m.action));
+  w.String(m.colour);
+  w.F64(m.point.x);
+  w.F64(m.point.y);
+  return std::move(w).Finish();
+}
+
+std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
+  // Through the typed content, so that the box holds exactly what the
+  // PerceptionContent type can (e.g. no obstacle kinds).
+  auto encoded = Encode(m);
+  ByteWriter w;
+  if (!encoded.ok()) return std::move(w).Finish();  // WriteSealed checked it
+  const swarmproof_wire_PerceptionContent& s = encoded->sample();
+  w.U32(s.robot);
+  w.U64(s.tick);
+  w.U64(s.time_ms);
+  for (double v : {s.x, s.y, s.theta}) w.F64(v);
+  w.I32(s.cell_x);
+  w.I32(s.cell_y);
+  w.U8(s.in_target ? 1 : 0);
+  w.U32(s.obstacles._length);
+  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
+    w.F64(s.obstacles._buffer[i].distance);
+    w.F64(s.obstacles._buffer[i].bearing);
+  }
+  w.U32(s.tasks._length);
+  for (uint32_t i = 0; i < s.tasks._length; ++i) {
+    const swarmproof_wire_SensedTask& t = s.tasks._buffer[i];
+    PutText(w, t.colour);
+    w.I32(t.cell_x);
+    w.I32(t.cell_y);
+    for (double v : {t.x, t.y, t.distance, t.bearing}) w.F64(v);
+  }
+  PutText(w, s.carrying);
+  w.U8(s.stopped ? 1 : 0);
+  for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
+  return std::move(w).Finish();
+}
+
+Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes) {
+  ByteReader r(bytes);
+  swarmproof_wire_SensorEventContent s{};
+  s.robot = r.U32();
+  s.tick = r.U64();
+  if (!TakeText(r, s.sensor, sizeof s.sensor) || !r.ok() || r.remaining() != 0) return BadContent("SensorEvent");
+  auto m = Decode(s);
+  if (!m.ok()) return Garbled(m.failure());
+  return m;
+}
+
+Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes) {
+  ByteReader r(bytes);
+  swarmproof_wire_MotionCommandContent s{};
+  s.robot = r.U32();
+  s.tick = r.U64();
+  s.v = r.F64();
+  s.omega = r.F64();
+  s.action = r.U32();
+  if (!TakeText(r, s.colour, sizeof s.colour)) return BadContent("MotionCommand");
+  s.x = r.F64();
+  s.y = r.F64();
+  if (!r.ok() || r.remaining() != 0) return BadContent("MotionCommand");
+  auto m = Decode(s);
+  if (!m.ok()) return Garbled(m.failure());
+  return m;
+}
+
+Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) {
+  ByteReader r(bytes);
+  swarmproof_wire_PerceptionContent s{};
+  s.robot = r.U32();
+  s.tick = r.U64();
+  s.time_ms = r.U64();
+  s.x = r.F64();
+  s.y = r.F64();
+  s.theta = r.F64();
+  s.cell_x = r.I32();
+  s.cell_y = r.I32();
+  s.in_target = r.U8() != 0;
+  // Counts are bounded before anything is allocated for them; the decoder
+  // below then checks them against the IDL bounds.
+  const uint32_t obstacles = r.U32();
+  if (!r.ok() || obstacles > 64 || !r.Has(size_t{obstacles} * 16)) return BadContent("Perception");
+  std::vector<swarmproof_wire_SensedObstacle> obstacle_store(obstacles);
+  for (auto& o : obstacle_store) {
+    o.distance = r.F64();
+    o.bearing = r.F64();
+  }
+  const uint32_t tasks = r.U32();
+  if (!r.ok() || tasks > 64) return BadContent("Perception");
+  std::vector<swarmproof_wire_SensedTask> task_store(tasks);
+  for (auto& t : task_store) {
+    if (!TakeText(r, t.colour, sizeof t.colour)) return BadContent("Perception");
+    t.cell_x = r.I32();
+    t.cell_y = r.I32();
+    t.x = r.F64();
+    t.y = r.F64();
+    t.distance = r.F64();
+    t.bearing = r.F64();
+  }
+  if (!TakeText(r, s.carrying, sizeof s.carrying)) return BadContent("Perception");
+  s.stopped = r.U8() != 0;
+  s.target_x = r.F64();
+  s.target_y = r.F64();
+  s.cell_size = r.F64();
+  if (!r.ok() || r.remaining() != 0) return BadContent("Perception");
+  s.obstacles = {obstacles, obstacles, obstacle_store.data(), false};
+  s.tasks = {tasks, tasks, task_store.data(), false};
+  auto m = Decode(s);
+  if (!m.ok()) return Garbled(m.failure());
+  return m;
+}
+
+}  // namespace swarmproof::dds

@@ -1,0 +1,143 @@
+// The sealed codec: the trust boundary on the wire. Every sample written is
+// sealed (lib/trust/seal.h) and every sample taken is opened here before the
+// core sees it, so nothing that fails its seal, or claims a sender other
+// than the one who sealed it, gets past this file.
+//
+//   topic          seal      clear on the wire           in the box (encrypted)
+//   Beacon         signed    all fields                  -
+//   RobotStatus    signed    all fields                  -
+//   WorldStatus    signed    all fields                  -
+//   ProofQuery     MAC       all fields                  -
+//   ProofReply     MAC       all fields                  -
+//   Pose           MAC       all fields                  -
+//   SensorEvent    box       robot                       SensorEventContent
+//   Perception     box       robot                       PerceptionContent
+//   MotionCommand  box       robot                       MotionCommandContent
+//   Credential, Revocation, MissionAnnouncement: operator-signed already.
+//
+// What is signed or MACed is the message's canonical bytes (its fields in
+// IDL order, little-endian, digests and strings length-prefixed), not the
+// CDR of the sample: DDS may re-encode a sample, the meaning must not move.
+// A box's plaintext is the *Content type's fields in the same encoding.
+//
+// Binding: a Beacon, ProofQuery, ProofReply, MotionCommand or RobotStatus
+// must be sealed by the robot it names as its sender (`from`, `robot`); a
+// Pose, SensorEvent or Perception is opened only by the robot it is for.
+//
+// Thread-safety: as the Sealer and Keyring passed in.
+#ifndef SWARMPROOF_PLATFORM_DDS_SEALED_CODEC_H_
+#define SWARMPROOF_PLATFORM_DDS_SEALED_CODEC_H_
+
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "platform/dds/codec.h"
+#include "platform/dds/entities.h"
+#include "trust/credential.h"
+#include "trust/revocation.h"
+#include "trust/seal.h"
+
+namespace swarmproof::dds {
+
+inline constexpr size_t kMaxSensorBoxBytes = 512;       // sequence<octet, 512> box
+inline constexpr size_t kMaxPerceptionBoxBytes = 4096;  // sequence<octet, 4096> box
+inline constexpr size_t kMaxCommandBoxBytes = 256;      // sequence<octet, 256> box
+
+// Writing: encode, seal, write. The boxed kinds need the receiver's
+// credential (from the writer's Keyring).
+Status WriteSealed(Writer<swarmproof_wire_Beacon>& w, const Beacon& m, Sealer& sealer);
+Status WriteSealed(Writer<swarmproof_wire_RobotStatus>& w, const StatusReport& m, Sealer& sealer);
+Status WriteSealed(Writer<swarmproof_wire_WorldStatus>& w, const WorldStatusReport& m, Sealer& sealer);
+Status WriteSealed(Writer<swarmproof_wire_ProofQuery>& w, const ProofQuery& m, Sealer& sealer, const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_ProofReply>& w, const ProofReply& m, Sealer& sealer, const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& sealer, const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m, Sealer& sealer, const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
+                   const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
+                   const Credential& to);
+Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c);
+Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& r);
+
+// The operator-signed types decode only; the reader checks the signature
+// with its Keyring (Admit, Revoke).
+Result<Credential> Decode(const swarmproof_wire_Credential& sample);
+Result<Revocation> Decode(const swarmproof_wire_Revocation& sample);
+
+// Who is opening: the receiving participant's id (robots) and credential
+// serial, and the wall clock that credentials' validity is checked against.
+struct Receiver {
+  uint32_t id = 0;
+  uint64_t serial = 0;
+  uint64_t now_unix_ms = 0;
+};
+
+template <typename Message>
+struct Opened {
+  Message message;
+  Sender sender;
+};
+
+// Opening one sample: kCorruption when it does not decode (garbled),
+// kNotFound when it is addressed to someone else, kMismatch when its seal or
+// its sender does not check (counted by the Keyring, by reason).
+Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const Receiver& r);
+Result<Opened<StatusReport>> Open(const swarmproof_wire_RobotStatus& s, Keyring& k, const Receiver& r);
+Result<Opened<WorldStatusReport>> Open(const swarmproof_wire_WorldStatus& s, Keyring& k, const Receiver& r);
+Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k, const Receiver& r);
+Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k, const Receiver& r);
+Result<Opened<Pose>> Open(const swarmproof_wire_Pose& s, Keyring& k, const Receiver& r);
+Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& k, const Receiver& r);
+Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyring& k, const Receiver& r);
+Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r);
+
+// The plaintexts of the boxes, exposed for the tests and fuzzers.
+std::vector<uint8_t> ContentBytes(const SensorEvent& m);
+std::vector<uint8_t> ContentBytes(const PerceptionReport& m);
+std::vector<uint8_t> ContentBytes(const MotionCommand& m);
+Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes);
+Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes);
+Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes);
+
+// What TakeOpened returns: the samples that passed, and how many did not.
+template <typename Message>
+struct OpenedBatch {
+  std::vector<Opened<Message>> messages;
+  size_t garbled = 0;     // did not decode
+  size_t refused = 0;     // failed the trust boundary
+  size_t not_for_us = 0;  // addressed to another participant
+  std::string last_garbled;
+  std::string last_refusal;
+};
+
+// Takes up to `max` samples (zero-copy) and opens each.
+// REQUIRES: max >= 1
+template <typename Wire>
+auto TakeOpened(Reader<Wire>& reader, size_t max, Keyring& keyring, const Receiver& receiver)
+    -> Result<OpenedBatch<std::decay_t<decltype(Open(std::declval<const Wire&>(), keyring, receiver)->message)>>> {
+  using Message = std::decay_t<decltype(Open(std::declval<const Wire&>(), keyring, receiver)->message)>;
+  OpenedBatch<Message> batch;
+  Result<size_t> taken = reader.TakeEach(max, [&](const Wire& sample) {
+    auto opened = Open(sample, keyring, receiver);
+    if (opened.ok()) {
+      batch.messages.push_back(std::move(opened).value());
+    } else if (opened.Is(ErrorCode::kNotFound)) {
+      ++batch.not_for_us;
+    } else if (opened.Is(ErrorCode::kCorruption)) {
+      ++batch.garbled;
+      batch.last_garbled = opened.error();
+    } else {
+      ++batch.refused;
+      batch.last_refusal = opened.error();
+    }
+  });
+  if (!taken.ok()) return Error{taken.error()};
+  return batch;
+}
+
+}  // namespace swarmproof::dds
+
+#endif  // SWARMPROOF_PLATFORM_DDS_SEALED_CODEC_H_
