@@ -20,7 +20,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-targets=(inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr)
+targets=(inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr
+         sealed_sample)
 build=build-fuzz
 mode=""
 coverage=0
@@ -69,6 +70,7 @@ declare -A covered=(
   [tracker_line]="sim-bridge/tracker_line.cc"
   [codec_sample]="platform/dds/codec.cc"
   [codec_cdr]="platform/dds/codec.cc"
+  [sealed_sample]="lib/trust/credential.cc lib/trust/revocation.cc lib/trust/seal.cc platform/dds/sealed_codec.cc"
 )
 if [ "$mode" = coverage ]; then
   cov=build-fuzz-cov

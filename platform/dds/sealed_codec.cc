@@ -1,5 +1,6 @@
 #include "platform/dds/sealed_codec.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "util/byte_codec.h"
@@ -217,14 +218,23 @@ Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r
 // ---- Box plaintexts.
 
 // A string field of a *Content type: refused when it would not fit the IDL
-// bound with its NUL.
+// bound with its NUL, or holds a NUL (a C string would end there, and the
+// content would not be the encoding of what it decodes to).
 bool TakeText(ByteReader& r, char* out, size_t size) {
   const uint32_t n = r.U32();
   if (!r.ok() || n >= size || !r.Has(n)) return false;
   auto b = r.Bytes(n);
+  if (std::find(b.begin(), b.end(), uint8_t{0}) != b.end()) return false;
   if (n > 0) std::memcpy(out, b.data(), n);
   out[n] = '\0';
   return true;
+}
+
+// A boolean: 0 or 1, nothing else, so that one content has one encoding.
+bool TakeBool(ByteReader& r, bool* out) {
+  const uint8_t v = r.U8();
+  *out = v == 1;
+  return r.ok() && v <= 1;
 }
 
 Error BadContent(std::string_view type) { return Error::Corruption(std::string(type) + ": box content is garbled"); }
@@ -470,7 +480,7 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
   s.theta = r.F64();
   s.cell_x = r.I32();
   s.cell_y = r.I32();
-  s.in_target = r.U8() != 0;
+  if (!TakeBool(r, &s.in_target)) return BadContent("Perception");
   // Counts are bounded before anything is allocated for them; the decoder
   // below then checks them against the IDL bounds.
   const uint32_t obstacles = r.U32();
@@ -493,7 +503,7 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
     t.bearing = r.F64();
   }
   if (!TakeText(r, s.carrying, sizeof s.carrying)) return BadContent("Perception");
-  s.stopped = r.U8() != 0;
+  if (!TakeBool(r, &s.stopped)) return BadContent("Perception");
   s.target_x = r.F64();
   s.target_y = r.F64();
   s.cell_size = r.F64();

@@ -1,0 +1,189 @@
+// The sealed codec over real DDS on loopback: what one participant seals,
+// another opens, and every sample that claims a sender other than its sealer,
+// that is addressed elsewhere, or that carries a secret, is handled as
+// platform/dds/sealed_codec.h says.
+#include "platform/dds/sealed_codec.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "platform/dds/contract.h"
+#include "tests/support/must.h"
+#include "tests/support/test_authority.h"
+#include "tests/support/test_domain.h"
+
+namespace swarmproof::dds {
+namespace {
+
+using std::chrono::milliseconds;
+using swarmproof::testing::TestAuthority;
+
+constexpr uint32_t kDomain = TestDomain(0);
+
+template <typename Wire>
+struct Channel {
+  explicit Channel(const Participant& p, const Place& place = {})
+      : topic(Must(Topic<Wire>::Create(p))),
+        writer(Must(ContractWriter(topic, place))),
+        reader(Must(ContractReader(topic, place))) {
+    EXPECT_TRUE(WaitForMatched(writer, 1, milliseconds(5000)));
+  }
+  // Waits for `n` samples to be opened or refused.
+  template <typename Open>
+  auto TakeAll(size_t n, Open open) {
+    decltype(open()) all;
+    const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto batch = open();
+      all.messages.insert(all.messages.end(), batch.messages.begin(), batch.messages.end());
+      all.refused += batch.refused;
+      all.garbled += batch.garbled;
+      all.not_for_us += batch.not_for_us;
+      if (!batch.last_refusal.empty()) all.last_refusal = batch.last_refusal;
+      if (all.messages.size() + all.refused + all.garbled + all.not_for_us >= n) break;
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    return all;
+  }
+  Topic<Wire> topic;
+  Writer<Wire> writer;
+  Reader<Wire> reader;
+};
+
+struct SealedCodecTest : ::testing::Test {
+  Domain domain = Must(Domain::Create(kDomain));
+  TestAuthority& authority = TestAuthority::Get();
+  Identity robot1 = authority.Robot(1);
+  Identity robot2 = authority.Robot(2);
+  Identity bridge = authority.Enroll(Role::kBridge, 0, 1000);
+  Sealer sealer1{robot1, kDomain, 5};
+  Sealer bridge_sealer{bridge, kDomain, 6};
+  Keyring ring2{authority.public_key(), kDomain, robot2};
+  Receiver me2() const { return Receiver{2, robot2.credential.serial, UnixNowMs()}; }
+
+  void SetUp() override {
+    for (const Identity* i : {&robot1, &robot2, &bridge}) ASSERT_TRUE(ring2.Admit(i->credential, UnixNowMs()).ok());
+  }
+};
+
+Beacon MakeBeacon(RobotId from) {
+  Beacon b;
+  b.from = from;
+  b.root = Digest(std::vector<uint8_t>(32, 7));
+  b.index = 3;
+  b.position = {0.5, 0.5};
+  return b;
+}
+
+TEST_F(SealedCodecTest, ASealedBeaconOpensAndOneClaimingAnotherRobotDoesNot) {
+  Channel<swarmproof_wire_Beacon> c(domain.participant());
+  ASSERT_TRUE(WriteSealed(c.writer, MakeBeacon(1), sealer1).ok());
+  ASSERT_TRUE(WriteSealed(c.writer, MakeBeacon(3), sealer1).ok());  // robot 1 posing as robot 3
+  auto got = c.TakeAll(2, [&] { return Must(TakeOpened(c.reader, 16, ring2, me2())); });
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0].message.from, 1u);
+  EXPECT_EQ(got.messages[0].sender.serial, robot1.credential.serial);
+  EXPECT_EQ(got.refused, 1u);
+  EXPECT_NE(got.last_refusal.find("claims robot 3"), std::string::npos) << got.last_refusal;
+}
+
+TEST_F(SealedCodecTest, AnUnsealedSampleIsRefused) {
+  Channel<swarmproof_wire_Beacon> c(domain.participant());
+  ASSERT_TRUE(EncodeAndWrite(c.writer, MakeBeacon(1)).ok());  // no seal at all
+  auto got = c.TakeAll(1, [&] { return Must(TakeOpened(c.reader, 16, ring2, me2())); });
+  EXPECT_TRUE(got.messages.empty());
+  EXPECT_EQ(got.refused, 1u);
+}
+
+TEST_F(SealedCodecTest, PerceptionsAreSecretAndOnlyTheirRobotOpensThem) {
+  Channel<swarmproof_wire_Perception> c(domain.participant(), Place{.robot = 2});
+  PerceptionReport p;
+  p.robot = 2;
+  p.tick = 40;
+  p.time_ms = 4000;
+  world::VisibleTask t;
+  t.colour = "magenta";
+  t.cell = {3, 4};
+  p.sense.perception.tasks.push_back(t);
+  p.sense.carrying = "green";
+  p.sense.cell_size_m = 0.5;
+  ASSERT_TRUE(WriteSealed(c.writer, p, bridge_sealer, robot2.credential).ok());
+  // What travels: no colour in the box.
+  const std::vector<uint8_t> plain = ContentBytes(p);
+  ASSERT_NE(std::search(plain.begin(), plain.end(), t.colour.begin(), t.colour.end()), plain.end());
+  bool saw_sample = false;
+  auto got = c.TakeAll(1, [&] {
+    OpenedBatch<PerceptionReport> batch;
+    (void)c.reader.TakeEach(16, [&](const swarmproof_wire_Perception& s) {
+      saw_sample = true;
+      const std::string box(reinterpret_cast<const char*>(s.box._buffer), s.box._length);
+      EXPECT_EQ(box.find("magenta"), std::string::npos);
+      EXPECT_EQ(box.find("green"), std::string::npos);
+      // Robot 3 cannot open it; robot 2 can, once.
+      Keyring ring3(authority.public_key(), kDomain, authority.Robot(3));
+      (void)ring3.Admit(bridge.credential, UnixNowMs());
+      EXPECT_TRUE(Open(s, ring3, Receiver{3, 3, UnixNowMs()}).Is(ErrorCode::kNotFound));
+      auto opened = Open(s, ring2, me2());
+      ASSERT_TRUE(opened.ok()) << opened.error();
+      batch.messages.push_back(std::move(opened).value());
+      EXPECT_TRUE(Open(s, ring2, me2()).Is(ErrorCode::kMismatch)) << "a replay opened";
+    });
+    return batch;
+  });
+  ASSERT_TRUE(saw_sample);
+  ASSERT_EQ(got.messages.size(), 1u);
+  const PerceptionReport& back = got.messages[0].message;
+  EXPECT_EQ(back.tick, 40u);
+  ASSERT_EQ(back.sense.perception.tasks.size(), 1u);
+  EXPECT_EQ(back.sense.perception.tasks[0].colour, "magenta");
+  EXPECT_EQ(back.sense.carrying, std::optional<std::string>("green"));
+  EXPECT_EQ(got.messages[0].sender.role, Role::kBridge);
+}
+
+TEST_F(SealedCodecTest, ARobotCannotSendPerceptionsAndQueriesForOthersAreSkipped) {
+  Channel<swarmproof_wire_SensorEvent> sensors(domain.participant(), Place{.robot = 2});
+  ASSERT_TRUE(WriteSealed(sensors.writer, SensorEvent{2, 1, "red"}, sealer1, robot2.credential).ok());
+  auto got = sensors.TakeAll(1, [&] { return Must(TakeOpened(sensors.reader, 16, ring2, me2())); });
+  EXPECT_TRUE(got.messages.empty());
+  EXPECT_EQ(got.refused, 1u);
+  EXPECT_EQ(ring2.refused(SealRefusal::kWrongRole), 1u);
+
+  Channel<swarmproof_wire_ProofQuery> queries(domain.participant());
+  ProofQuery q;
+  q.from = 1;
+  q.to = 5;  // another robot
+  q.root = Digest(std::vector<uint8_t>(32, 7));
+  q.query_id = 1;
+  q.start = 0;
+  q.count = 1;
+  Identity robot5 = authority.Robot(5);
+  ASSERT_TRUE(WriteSealed(queries.writer, q, sealer1, robot5.credential).ok());
+  q.to = 2;
+  ASSERT_TRUE(WriteSealed(queries.writer, q, sealer1, robot2.credential).ok());
+  auto qs = queries.TakeAll(2, [&] { return Must(TakeOpened(queries.reader, 16, ring2, me2())); });
+  EXPECT_EQ(qs.not_for_us, 1u);
+  ASSERT_EQ(qs.messages.size(), 1u);
+  EXPECT_EQ(qs.messages[0].message.to, 2u);
+}
+
+TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
+  MotionCommand c{2, 9, 0.1, -0.2, WorldAction::kTake, "green", {1.25, 0.75}};
+  auto back = ParseMotionCommandContent(ContentBytes(c));
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(back->colour, "green");
+  EXPECT_EQ(back->action, WorldAction::kTake);
+  std::vector<uint8_t> bytes = ContentBytes(c);
+  bytes.push_back(0);
+  EXPECT_TRUE(ParseMotionCommandContent(bytes).Is(ErrorCode::kCorruption)) << "trailing byte";
+  bytes = ContentBytes(SensorEvent{1, 2, "red"});
+  bytes[bytes.size() - 2] = 0;  // a NUL inside the string
+  EXPECT_TRUE(ParseSensorEventContent(bytes).Is(ErrorCode::kCorruption));
+  EXPECT_TRUE(ParsePerceptionContent(std::vector<uint8_t>(5, 0xff)).Is(ErrorCode::kCorruption));
+}
+
+}  // namespace
+}  // namespace swarmproof::dds
