@@ -8,5 +8,5 @@ swarmproof_component(NAME swarmproof_bench KIND EXECUTABLE
 # tools/bench/dds_rtt.sh, which compares it with ddsperf.
 swarmproof_component(NAME swarmproof_dds_bench KIND EXECUTABLE
   SRCS dds_rtt_bench.cc
-  DEPS dds sync mission merkle crypto util
+  DEPS dds trust sync mission merkle crypto util
   EXTERNAL CLI11::CLI11 nlohmann_json::nlohmann_json)

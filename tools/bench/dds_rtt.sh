@@ -11,8 +11,12 @@
 #   2. swarmproof_dds_bench: ProofQuery -> ProofReply taken, decoded and
 #      verified, through the daemon's wait set, codec and QoS;
 #   3. ddsperf ping/pong with wait sets (as swarmd uses) and samples the size
-#      of our ProofReply: what DDS alone costs for a comparable exchange.
-# Goal: our median round trip within 10x of (1)'s.
+#      of our ProofReply: what DDS alone costs for a comparable exchange;
+#   4. swarmproof_dds_bench --no-auth: the same exchange unsealed (the path
+#      before the trust boundary), run before and after (2) so that the
+#      ratio authenticated / unauthenticated is taken on a like machine.
+# Goals: our median round trip within 10x of (1)'s, and the authenticated
+# one within 1.5x of the unauthenticated one.
 #
 # ddsperf prints HALF the round trip (ddsperf.c, update_roundtrip: "(tnow -
 # source_timestamp) / 2"), so its figures are doubled here; the summary
@@ -130,20 +134,32 @@ run_ddsperf() {
 
 run_ddsperf baseline "$domain" listener 0
 
-timeout -s KILL $((120 + (queries + warmup) / 20)) "$bench" --domain $((domain + 1)) --ops "$ops" \
-  --queries "$queries" --warmup "$warmup" --json >"$work/ours.json" ||
-  die "swarmproof_dds_bench failed with status $?"
+run_bench() {
+  timeout -s KILL $((120 + (queries + warmup) / 20)) "$bench" --domain $((domain + 1)) --ops "$ops" \
+    --queries "$queries" --warmup "$warmup" --json "${@:2}" >"$work/$1.json" ||
+    die "swarmproof_dds_bench $1 failed with status $?"
+}
+run_bench plain_before --no-auth
+run_bench ours
+run_bench plain_after --no-auth
 reply_bytes=$(jq -r '.wire.reply_bytes' "$work/ours.json")
 
 run_ddsperf matched $((domain + 2)) waitset "$reply_bytes"
 
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 jq -n --slurpfile ours "$work/ours.json" --slurpfile base "$work/baseline.json" \
-  --slurpfile matched "$work/matched.json" --arg load "$load" --argjson cpus "$(nproc)" '
+  --slurpfile matched "$work/matched.json" --slurpfile p1 "$work/plain_before.json" \
+  --slurpfile p2 "$work/plain_after.json" --arg load "$load" --argjson cpus "$(nproc)" '
   ($ours[0]) as $o | ($base[0]) as $b | ($matched[0]) as $m |
   ($o.rtt.median_us / $b.median_us) as $ratio |
+  ((($p1[0].rtt.median_us) + ($p2[0].rtt.median_us)) / 2) as $plain |
   {
     ours: $o,
+    unauthenticated: [$p1[0], $p2[0]],
+    unauthenticated_median_us: $plain,
+    ratio_authenticated: ($o.rtt.median_us / $plain),
+    goal_ratio_authenticated: 1.5,
+    goal_authenticated_met: ($o.rtt.median_us / $plain <= 1.5),
     ddsperf: $b,
     ddsperf_waitset_reply_size: $m,
     ratio_median: $ratio,
@@ -167,12 +183,19 @@ jq -r '
   "  \("round trip, us" | pad(46)) \("median" | pad(8)) \("p99" | pad(8)) \("mean" | pad(8))",
   row("swarmproof: ProofQuery -> ProofReply verified"; $o.rtt) +
     " \($o.rtt.count) queries, \($o.ops) ops, max \($o.rtt.max_us | r1)",
+  row("swarmproof unsealed (before the trust boundary)"; .unauthenticated[0].rtt) + " before",
+  row("swarmproof unsealed (before the trust boundary)"; .unauthenticated[1].rtt) + " after",
   row("ddsperf ping/pong: listener, 12 B (baseline)"; $b) +
     " \($b.round_trips) round trips, max \($b.max_us | r1)",
   row("ddsperf ping/pong: waitset, \($m.size) B"; $m) +
     " \($m.round_trips) round trips, max \($m.max_us | r1)",
   "  ratio of medians, ours / ddsperf baseline: \(.ratio_median * 100 | round / 100)x; goal <= \(.goal_ratio)x: \(if .goal_met then "MET" else "NOT MET" end)" +
     " (ours / ddsperf waitset \($m.size) B: \(.ratio_median_vs_waitset_reply_size * 100 | round / 100)x)",
+  "  authenticated / unsealed (mean of the two medians): \(.ratio_authenticated * 100 | round / 100)x; goal <= 1.5x: \(if .goal_authenticated_met then "MET" else "NOT MET" end)",
+  "  per message (in process, medians, us): Ed25519 sign \($o.primitives.ed25519_sign.median_us | r1), check \($o.primitives.ed25519_check.median_us | r1);" +
+    " reply MAC \($o.primitives.mac_reply.median_us | r1), check \($o.primitives.check_mac_reply.median_us | r1);" +
+    " 600 B box seal \($o.primitives.box_perception_600B.median_us | r1), open \($o.primitives.open_perception_600B.median_us | r1);" +
+    " bytes added: \($o.primitives.reply_seal_bytes) B per MACed sample, \($o.primitives.beacon_seal_bytes) B per signed one",
   "  ours, medians (us): encode+write \($o.breakdown.write.median_us | r1), wait for the reply \($o.breakdown.wait.median_us | r1)" +
     " (of which the prover, wake-up -> reply written: \(if $o.prover then ($o.prover.service.median_us | r1) else "?" end))," +
     " take+decode \($o.breakdown.take_decode.median_us | r1), verify \($o.breakdown.verify.median_us | r1)",

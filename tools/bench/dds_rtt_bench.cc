@@ -21,8 +21,19 @@
 // itself failed (no discovery, a proof that does not verify, too many lost
 // replies), never because of a slow figure.
 //
+// With authentication (the default, as swarmd runs) every query and reply is
+// sealed and opened by the sealed codec (platform/dds/sealed_codec.h): a
+// ChaCha20-Poly1305 MAC under the X25519 link key of the two robots, with
+// its replay window. --no-auth measures the unsealed path of before, for the
+// ratio; both processes are enrolled in memory by a fixed test operator (no
+// credential exchange: what is timed is the per-message cost). Before the
+// DDS run the verifier also times the primitives themselves, in process:
+// an Ed25519 signature and its check, a MAC and its check, a sealed and
+// opened Perception-sized box, and reports the bytes each seal adds.
+//
 // Usage: swarmproof_dds_bench [--domain 201] [--ops 1024] [--queries 2000]
-//                             [--warmup 200] [--seed 1] [--timeout-ms 1000] [--json]
+//                             [--warmup 200] [--seed 1] [--timeout-ms 1000]
+//                             [--no-auth] [--json]
 // (--role prover and the options after it are for the spawned child only.)
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
@@ -50,12 +61,15 @@
 #include <vector>
 
 #include "platform/dds/codec.h"
+#include "platform/dds/sealed_codec.h"
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/topics.h"
 #include "mission/mission_tree.h"
 #include "sync/mission_state.h"
 #include "sync/messages.h"
+#include "trust/credential.h"
+#include "trust/seal.h"
 
 extern char** environ;
 
@@ -84,6 +98,7 @@ struct Options {
   uint32_t warmup = 200;
   uint64_t seed = 1;
   bool json = false;
+  bool auth = true;
   uint32_t timeout_ms = 1000;  // per timed query; a reliable reply should never need it
   // Prover only.
   RobotId prover_id = 0;
@@ -157,6 +172,117 @@ nlohmann::ordered_json ToJson(const Summary& s) {
           {"min_us", s.min_us},       {"max_us", s.max_us}, {"count", s.count}};
 }
 
+// ---- Authentication: both ends enrolled by one fixed operator, in memory.
+
+Identity BenchIdentity(RobotId id) {
+  Identity identity;
+  for (size_t i = 0; i < 32; ++i) {
+    identity.signing_key[i] = static_cast<uint8_t>(id * 7 + i);
+    identity.agreement_key[i] = static_cast<uint8_t>(id * 11 + 3 * i);
+  }
+  Ed25519PrivateKey operator_key{};
+  operator_key.fill(0x5a);
+  Credential c;
+  c.role = Role::kRobot;
+  c.id = id;
+  c.serial = id;
+  c.signing_key = Ed25519PublicKeyOf(identity.signing_key).value();
+  c.agreement_key = X25519PublicKeyOf(identity.agreement_key).value();
+  c.not_before_ms = 0;
+  c.not_after_ms = UINT64_MAX;
+  identity.credential = IssueCredential(c, operator_key).value();
+  return identity;
+}
+
+Ed25519PublicKey BenchOperator() {
+  Ed25519PrivateKey k{};
+  k.fill(0x5a);
+  return Ed25519PublicKeyOf(k).value();
+}
+
+// One end's sealing and opening, or nothing when --no-auth.
+struct Trust {
+  Trust(const Options& o, RobotId self, RobotId peer, uint64_t session)
+      : sealer(BenchIdentity(self), o.domain, session),
+        keyring(BenchOperator(), o.domain, BenchIdentity(self)),
+        peer_credential(BenchIdentity(peer).credential),
+        me{self, self, 1} {
+    (void)keyring.Admit(peer_credential, 1);
+  }
+  Sealer sealer;
+  Keyring keyring;
+  Credential peer_credential;
+  dds::Receiver me;
+};
+
+template <typename Wire, typename Message>
+Status Send(dds::Writer<Wire>& w, const Message& m, Trust* trust) {
+  return trust ? dds::WriteSealed(w, m, trust->sealer, trust->peer_credential) : dds::EncodeAndWrite(w, m);
+}
+
+// The messages taken, and how many were refused (garbled or unauthenticated).
+template <typename Message, typename Wire>
+Result<std::pair<std::vector<Message>, size_t>> Take(dds::Reader<Wire>& r, size_t max, Trust* trust) {
+  std::vector<Message> out;
+  if (trust) {
+    auto b = dds::TakeOpened(r, max, trust->keyring, trust->me);
+    if (!b.ok()) return b.failure();
+    for (auto& o : b->messages) out.push_back(std::move(o.message));
+    return std::make_pair(std::move(out), b->refused + b->garbled);
+  }
+  auto b = dds::TakeDecoded(r, max);
+  if (!b.ok()) return b.failure();
+  return std::make_pair(std::move(b->messages), b->refused);
+}
+
+// The primitives' costs per message, timed in this process.
+struct Costs {
+  Summary sign, check_signature, mac, check_mac, box_perception, open_perception;
+  size_t beacon_seal_bytes = 0, reply_seal_bytes = 0;
+};
+
+Costs TimePrimitives(const Options& o, const ProofReply& reply, const Beacon& beacon) {
+  constexpr int kRounds = 2000;
+  Sealer a(BenchIdentity(1), o.domain, 1);
+  Keyring b(BenchOperator(), o.domain, BenchIdentity(2));
+  (void)b.Admit(BenchIdentity(1).credential, 1);
+  const Credential to = BenchIdentity(2).credential;
+  // Bodies the size of the canonical bytes the sealed codec signs / MACs.
+  const std::vector<uint8_t> beacon_body(WireSize(PeerMessage{beacon}), 0x42);
+  const std::vector<uint8_t> reply_body(WireSize(PeerMessage{reply}), 0x42);
+  const std::vector<uint8_t> perception(600, 0x24), header(4, 0);
+  std::vector<int64_t> sign, check, mac, check_mac, box, open;
+  for (int i = 0; i < kRounds; ++i) {
+    auto t0 = Clock::now();
+    Seal s = a.Sign(Channel::kBeacon, beacon_body).value();
+    auto t1 = Clock::now();
+    const bool ok1 = b.CheckSigned(Channel::kBeacon, s, beacon_body, 1).ok();
+    auto t2 = Clock::now();
+    Sealer::Boxed m = a.Box(Channel::kProofReply, to, reply_body, {}).value();
+    auto t3 = Clock::now();
+    const bool ok2 = b.OpenBox(Channel::kProofReply, m.seal, to.serial, reply_body, {}, 1).ok();
+    auto t4 = Clock::now();
+    Sealer::Boxed p = a.Box(Channel::kProofQuery, to, header, perception).value();
+    auto t5 = Clock::now();
+    const bool ok3 = b.OpenBox(Channel::kProofQuery, p.seal, to.serial, header, p.ciphertext, 1).ok();
+    auto t6 = Clock::now();
+    if (!ok1 || !ok2 || !ok3) {
+      std::fprintf(stderr, "verifier: a seal timed in process did not check\n");
+      std::exit(1);
+    }
+    sign.push_back(Ns(t1 - t0));
+    check.push_back(Ns(t2 - t1));
+    mac.push_back(Ns(t3 - t2));
+    check_mac.push_back(Ns(t4 - t3));
+    box.push_back(Ns(t5 - t4));
+    open.push_back(Ns(t6 - t5));
+  }
+  Costs c{Summarise(sign), Summarise(check), Summarise(mac), Summarise(check_mac), Summarise(box), Summarise(open)};
+  c.beacon_seal_bytes = SealedWireSize(PeerMessage{beacon}, kEd25519SignatureSize) - WireSize(PeerMessage{beacon});
+  c.reply_seal_bytes = SealedWireSize(PeerMessage{reply}, kAeadTagSize) - WireSize(PeerMessage{reply});
+  return c;
+}
+
 // ---- Prover
 
 std::atomic<bool> g_stop{false};
@@ -183,6 +309,8 @@ int RunProver(const Options& o) {
   // Both sides in cell (0, 0), with swarmd's QoS and partitions.
   auto query_reader = OrDie(dds::ContractReader(query_topic, dds::Place{}), kRole, "query reader");
   auto reply_writer = OrDie(dds::ContractWriter(reply_topic, dds::Place{}), kRole, "reply writer");
+  std::optional<Trust> trust;
+  if (o.auth) trust.emplace(o, o.prover_id, o.verifier_id, 2);
   dds::WaitSet waitset = OrDie(dds::WaitSet::Create(domain.participant()), kRole, "wait set");
   OrDie(waitset.Attach(query_reader), kRole, "attach");
 
@@ -198,14 +326,14 @@ int RunProver(const Options& o) {
     auto woke = waitset.Wait(milliseconds(100));
     if (!woke.ok() || *woke == 0) continue;
     const auto t_wake = Clock::now();
-    auto batch = dds::TakeDecoded(query_reader, 256);
+    auto batch = Take<ProofQuery>(query_reader, 256, trust ? &*trust : nullptr);
     if (!batch.ok()) {
       std::fprintf(stderr, "prover: %s\n", batch.error().c_str());
       continue;
     }
-    refused += batch->refused;
+    refused += batch->second;
     bool wrote = false;
-    for (const ProofQuery& q : batch->messages) {
+    for (const ProofQuery& q : batch->first) {
       if (q.to != o.prover_id || q.root != root || q.start >= state.index() || q.count == 0) {
         ++ignored;
         continue;
@@ -213,7 +341,7 @@ int RunProver(const Options& o) {
       const uint64_t end = std::min<uint64_t>({state.index(), q.start + q.count, q.start + kMaxProofsPerQuery});
       for (uint64_t k = q.start; k < end; ++k) {
         ProofReply r{o.prover_id, q.from, root, q.query_id, state.Prove(k), kHere};
-        if (Status s = dds::EncodeAndWrite(reply_writer, r); !s.ok()) {
+        if (Status s = Send(reply_writer, r, trust ? &*trust : nullptr); !s.ok()) {
           std::fprintf(stderr, "prover: %s\n", s.error().c_str());
           continue;
         }
@@ -261,6 +389,7 @@ Child SpawnProver(const Options& o) {
                                    "--verifier-id", std::to_string(o.verifier_id),
                                    "--report-fd",   std::to_string(fds[1]),
                                    "--max-seconds", std::to_string(o.max_seconds)};
+  if (!o.auth) args.push_back("--no-auth");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -336,6 +465,9 @@ int RunVerifier(Options o) {
   auto reply_topic = OrDie(dds::Topic<swarmproof_wire_ProofReply>::Create(domain.participant()), kRole, "reply topic");
   auto query_writer = OrDie(dds::ContractWriter(query_topic, dds::Place{}), kRole, "query writer");
   auto reply_reader = OrDie(dds::ContractReader(reply_topic, dds::Place{}), kRole, "reply reader");
+  std::optional<Trust> trust;
+  if (o.auth) trust.emplace(o, o.verifier_id, o.prover_id, 1);
+  Trust* t = trust ? &*trust : nullptr;
   dds::WaitSet waitset = OrDie(dds::WaitSet::Create(domain.participant()), kRole, "wait set");
   OrDie(waitset.Attach(reply_reader), kRole, "attach");
 
@@ -364,7 +496,7 @@ int RunVerifier(Options o) {
     query.start = start;
     query.query_id = id;
     const auto t0 = Clock::now();
-    if (Status s = dds::EncodeAndWrite(query_writer, query); !s.ok()) fail("write query: " + s.error());
+    if (Status s = Send(query_writer, query, t); !s.ok()) fail("write query: " + s.error());
     const auto t_sent = Clock::now();
     const auto deadline = t_sent + timeout;
     while (true) {
@@ -374,12 +506,12 @@ int RunVerifier(Options o) {
       auto woke = waitset.Wait(left);
       if (!woke.ok()) fail("wait: " + woke.error());
       const auto t_wake = Clock::now();
-      auto batch = dds::TakeDecoded(reply_reader, 16);
+      auto batch = Take<ProofReply>(reply_reader, 16, t);
       if (!batch.ok()) fail("take: " + batch.error());
-      if (batch->refused > 0) fail("a reply did not decode: " + batch->last_refusal);
+      if (batch->second > 0) fail("a reply did not decode or open");
       const auto t_taken = Clock::now();
-      if (batch->messages.empty()) ++spurious_wakes;
-      for (const ProofReply& r : batch->messages) {
+      if (batch->first.empty()) ++spurious_wakes;
+      for (const ProofReply& r : batch->first) {
         if (r.from != o.prover_id || r.to != o.verifier_id || r.query_id != id) {
           ++stale;
           continue;
@@ -440,7 +572,7 @@ int RunVerifier(Options o) {
   {
     query.start = 0;
     query.query_id = kProbeQueryId;
-    if (dds::EncodeAndWrite(query_writer, query).ok()) {
+    if (Send(query_writer, query, t).ok()) {
       const auto deadline = Clock::now() + std::chrono::seconds(2);
       while (!serdata_bytes && Clock::now() < deadline) {
         (void)waitset.Wait(milliseconds(100));
@@ -472,6 +604,13 @@ int RunVerifier(Options o) {
   const size_t query_bytes = WireSize(PeerMessage{query});
   const double mean_path = static_cast<double>(path_length_sum) / static_cast<double>(samples.size());
   const bool have_prover = !prover.is_discarded() && prover.contains("service");
+  ProofReply example{o.prover_id, o.verifier_id, tree->root(), 1, {}, kHere};
+  {
+    MissionState full(tree);
+    for (const OperationHashes& e : evidence) (void)full.Complete(hasher, e, Origin::kPerformed, o.prover_id);
+    example.proof = full.Prove(o.ops / 2);
+  }
+  const Costs costs = TimePrimitives(o, example, Beacon{o.verifier_id, tree->root(), o.ops, kHere});
 
   if (o.json) {
     nlohmann::ordered_json out = {
@@ -492,6 +631,12 @@ int RunVerifier(Options o) {
         {"breakdown", {{"write", ToJson(s_write)}, {"wait", ToJson(s_wait)}, {"take_decode", ToJson(s_take)},
                        {"verify", ToJson(s_verify)}}},
         {"wire", {{"reply_bytes", reply_bytes}, {"query_bytes", query_bytes}, {"mean_path_hashes", mean_path}}},
+        {"auth", o.auth},
+        {"primitives",
+         {{"ed25519_sign", ToJson(costs.sign)}, {"ed25519_check", ToJson(costs.check_signature)},
+          {"mac_reply", ToJson(costs.mac)}, {"check_mac_reply", ToJson(costs.check_mac)},
+          {"box_perception_600B", ToJson(costs.box_perception)}, {"open_perception_600B", ToJson(costs.open_perception)},
+          {"beacon_seal_bytes", costs.beacon_seal_bytes}, {"reply_seal_bytes", costs.reply_seal_bytes}}},
     };
     out["wire"]["reply_serdata_bytes"] = serdata_bytes ? nlohmann::ordered_json(*serdata_bytes) : nlohmann::ordered_json(nullptr);
     out["prover"] = have_prover ? prover : nlohmann::ordered_json(nullptr);
@@ -518,6 +663,12 @@ int RunVerifier(Options o) {
     std::printf("  wire        ProofReply %zu B (XCDR1 sample", reply_bytes);
     if (serdata_bytes) std::printf("; Cyclone serialised %u B incl. encapsulation", *serdata_bytes);
     std::printf("), ProofQuery %zu B\n", query_bytes);
+    std::printf("  auth        %s\n", o.auth ? "on: every query and reply MACed and opened (sealed codec)" : "off");
+    std::printf("  primitives  medians: Ed25519 sign %.1f us, check %.1f us; reply MAC %.1f us, check %.1f us; "
+                "600 B box seal %.1f us, open %.1f us; seals add %zu B (beacon) and %zu B (reply)\n",
+                costs.sign.median_us, costs.check_signature.median_us, costs.mac.median_us, costs.check_mac.median_us,
+                costs.box_perception.median_us, costs.open_perception.median_us, costs.beacon_seal_bytes,
+                costs.reply_seal_bytes);
   }
   return 0;
 }
@@ -534,6 +685,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "mission and query-start seed");
   app.add_option("--timeout-ms", o.timeout_ms, "per timed query")->check(CLI::Range(10u, 60'000u));
   app.add_flag("--json", o.json, "JSON output");
+  app.add_flag("!--no-auth", o.auth, "Unsealed queries and replies (the path before authentication), for the ratio");
   // For the spawned prover.
   app.add_option("--role", o.role)->check(CLI::IsMember({"verifier", "prover"}))->group("");
   app.add_option("--prover-id", o.prover_id)->group("");
