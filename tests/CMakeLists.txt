@@ -176,6 +176,14 @@ foreach(job IN ITEMS foraging4 maze16 runjson)
   set_tests_properties(swarm_run_${job} PROPERTIES TIMEOUT 500)
 endforeach()
 
+# A listener learns no secret: every packet of real runs, captured in a
+# network namespace the test makes (root, tcpdump).
+swarmproof_allocate_domains(domain 1)
+add_test(NAME eavesdrop_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/eavesdrop_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(eavesdrop_test PROPERTIES TIMEOUT 600)
+
 # ---- sim-bridge/: its pure parts in memory, then the real binary over DDS.
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc support/limit_malloc.cc DEPS bridge sim)

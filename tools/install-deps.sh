@@ -18,6 +18,7 @@ packages=(
   python3-scipy                     # tools/agreement.py's statistics (with /usr/bin/python3)
   jq                                # the DDS round-trip benchmark script
   iproute2 nftables                 # the lossy-LAN test: namespaces, packet loss
+  tcpdump                           # the eavesdropping test: every packet of a run
   clang-14 libclang-rt-14-dev llvm-14   # tools/fuzz.sh: libFuzzer, ASan/UBSan, llvm-symbolizer
 )
 

@@ -402,7 +402,8 @@ int RunSwarm(const RunOptions& o) {
                 static_cast<unsigned long long>(sent));
     std::printf("bytes sent   %llu on the wire (every message), %llu proofs rejected\n",
                 static_cast<unsigned long long>(wire), static_cast<unsigned long long>(rejected));
-    std::printf("trust        %llu forged, replayed or garbled sample(s) dropped by the robots, %llu by this run\n",
+    std::printf("trust        %llu sample(s) dropped at the trust boundary by the robots (from senders not enrolled, or "
+                "not heard from yet; forged, replayed, garbled), %llu by this run\n",
                 static_cast<unsigned long long>(refused_by_robots), static_cast<unsigned long long>(trust->refused()));
     if (std::isnan(ie)) std::printf("I_e          undefined for one robot\n");
     else std::printf("I_e          %.3f\n", ie);
