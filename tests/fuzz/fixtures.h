@@ -16,6 +16,7 @@
 #include "mission/mission.h"
 #include "mission/mission_tree.h"
 #include "mission/operation.h"
+#include "trust/credential.h"
 
 namespace swarmproof::fuzz {
 
@@ -61,6 +62,34 @@ inline Ed25519PrivateKey FixtureOperatorKey() {
 inline const Ed25519PublicKey& FixtureOperatorPublicKey() {
   static const Ed25519PublicKey key = Ed25519PublicKeyOf(FixtureOperatorKey()).value();
   return key;
+}
+
+// Participants the fixture operator enrolled, with fixed keys, valid around
+// kFixtureNowMs; robot N has serial N.
+inline constexpr uint64_t kFixtureNowMs = 1'800'000'000'000;
+
+inline Identity FixtureIdentity(Role role, uint32_t id, uint64_t serial) {
+  Identity identity;
+  for (size_t i = 0; i < 32; ++i) {
+    identity.signing_key[i] = static_cast<uint8_t>(serial * 13 + i);
+    identity.agreement_key[i] = static_cast<uint8_t>(serial * 17 + i * 3);
+  }
+  Credential c;
+  c.role = role;
+  c.id = id;
+  c.serial = serial;
+  c.signing_key = Ed25519PublicKeyOf(identity.signing_key).value();
+  c.agreement_key = X25519PublicKeyOf(identity.agreement_key).value();
+  c.not_before_ms = kFixtureNowMs - 1000;
+  c.not_after_ms = kFixtureNowMs + 1000;
+  identity.credential = IssueCredential(c, FixtureOperatorKey()).value();
+  return identity;
+}
+
+inline const Identity& FixtureRobot(uint32_t id) {
+  static const Identity one = FixtureIdentity(Role::kRobot, 1, 1);
+  static const Identity two = FixtureIdentity(Role::kRobot, 2, 2);
+  return id == 1 ? one : two;
 }
 
 }  // namespace swarmproof::fuzz

@@ -16,6 +16,8 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include "platform/dds/codec.h"
+#include "platform/dds/sealed_codec.h"
+#include "trust/revocation.h"
 #include "fixtures.h"
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
@@ -161,6 +163,19 @@ void Run(const fs::path& dir) {
     Write(dir / "announcement_file" / ("fixture" + std::to_string(f) + ".announcement"), EncodeAnnouncement(a));
   }
   WriteSamples(dir);
+  // sealed_sample: the first byte picks the kind (sealed_sample_fuzz.cc).
+  auto tagged = [](uint8_t kind, std::vector<uint8_t> bytes) {
+    bytes.insert(bytes.begin(), kind);
+    return bytes;
+  };
+  const fs::path sealed = dir / "sealed_sample";
+  Write(sealed / "credential_robot1", tagged(0, EncodeCredential(FixtureRobot(1).credential)));
+  Write(sealed / "revocation", tagged(1, EncodeRevocation(SignRevocation(3, {7, 9}, FixtureOperatorKey()).value())));
+  Write(sealed / "content_sensor", tagged(2, dds::ContentBytes(dds::SensorEvent{2, 100, "green#YyT0e5L17kKIkOVk8z0P1w"})));
+  Write(sealed / "content_command",
+        tagged(2, dds::ContentBytes(dds::MotionCommand{2, 100, 0.15, 0.2, WorldAction::kTake, "green", {0, 0}})));
+  Write(sealed / "outsider", tagged(3, std::vector<uint8_t>(64 + 26, 0x11)));
+  Write(sealed / "genuine", tagged(4, {}));
 }
 
 }  // namespace

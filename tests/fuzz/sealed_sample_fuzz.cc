@@ -27,34 +27,10 @@ namespace swarmproof::fuzz {
 namespace {
 
 constexpr uint32_t kDomain = 9;
-constexpr uint64_t kNow = 1'800'000'000'000;
+constexpr uint64_t kNow = kFixtureNowMs;
 
-Identity Enrolled(Role role, uint32_t id, uint64_t serial) {
-  Identity identity;
-  for (size_t i = 0; i < 32; ++i) {
-    identity.signing_key[i] = static_cast<uint8_t>(serial * 13 + i);
-    identity.agreement_key[i] = static_cast<uint8_t>(serial * 17 + i * 3);
-  }
-  Credential c;
-  c.role = role;
-  c.id = id;
-  c.serial = serial;
-  c.signing_key = Ed25519PublicKeyOf(identity.signing_key).value();
-  c.agreement_key = X25519PublicKeyOf(identity.agreement_key).value();
-  c.not_before_ms = kNow - 1000;
-  c.not_after_ms = kNow + 1000;
-  identity.credential = IssueCredential(c, FixtureOperatorKey()).value();
-  return identity;
-}
-
-const Identity& Robot1() {
-  static const Identity i = Enrolled(Role::kRobot, 1, 1);
-  return i;
-}
-const Identity& Robot2() {
-  static const Identity i = Enrolled(Role::kRobot, 2, 2);
-  return i;
-}
+const Identity& Robot1() { return FixtureRobot(1); }
+const Identity& Robot2() { return FixtureRobot(2); }
 
 Keyring Ring() {
   Keyring k(FixtureOperatorPublicKey(), kDomain, Robot2());
@@ -168,8 +144,13 @@ void Run(std::span<const uint8_t> input) {
       FUZZ_CHECK(std::equal(again.begin(), again.end(), rest.begin(), rest.end()), "revocation does not round-trip");
       Keyring ring = Ring();
       auto applied = ring.Revoke(*r);
-      FUZZ_CHECK(!applied.ok(), "a made-up revocation list passed the operator's signature");
-      FUZZ_CHECK(ring.Find(Role::kRobot, 1) != nullptr, "a refused revocation revoked a credential");
+      if (applied.ok()) {
+        // Only the seed's genuine list (signatures are deterministic) can pass.
+        FUZZ_CHECK(again == EncodeRevocation(SignRevocation(3, {7, 9}, FixtureOperatorKey()).value()),
+                   "a made-up revocation list passed the operator's signature");
+      } else {
+        FUZZ_CHECK(ring.Find(Role::kRobot, 1) != nullptr, "a refused revocation revoked a credential");
+      }
       return;
     }
     case 2:

@@ -41,7 +41,7 @@ struct Member {
   uint32_t bound = 0;    // BST: array size (with the NUL); BSQ: element bound
   uint32_t subtype = 0;  // BSQ: element type
   size_t element_size = 0;
-  const uint32_t* element_ops = nullptr;  // BSQ of structs or sequences
+  const uint32_t* element_ops = nullptr;  // BSQ of structs or sequences; EXT: the nested struct's
   size_t words = 0;                       // instruction length
 };
 
@@ -53,6 +53,10 @@ Member Decode(const uint32_t* op) {
   } else if (m.type == DDS_OP_VAL_BST) {
     m.bound = op[2];
     m.words = 3;
+  } else if (m.type == DDS_OP_VAL_EXT) {
+    // A struct member (the Seal): its own instructions, at offsets within it.
+    m.element_ops = op + DDS_OP_ADR_JSR(op[2]);
+    m.words = DDS_OP_ADR_JMP(op[2]);
   } else if (m.type == DDS_OP_VAL_BSQ) {
     m.bound = op[2];
     m.subtype = DDS_OP_SUBTYPE(*op);
@@ -100,6 +104,7 @@ void Fill(const uint32_t* ops, void* sample, ByteSource& in, FillReport* report)
       if (m.type == DDS_OP_VAL_BLN) MaskBooleans(reinterpret_cast<uint8_t*>(base + m.offset), 1);
       return;
     }
+    if (m.type == DDS_OP_VAL_EXT) return Fill(m.element_ops, base + m.offset, in, report);
     if (m.type == DDS_OP_VAL_BST) {
       in.Read(base + m.offset, m.bound);
       if (std::memchr(base + m.offset, '\0', m.bound) == nullptr) report->unterminated_string = true;
@@ -143,6 +148,7 @@ void Describe(const uint32_t* ops, const void* sample, std::vector<uint8_t>* out
   ForEachMember(ops, [&](const Member& m) {
     if (IsScalar(m.type)) return put(base + m.offset, ScalarSize(m.type));
     if (m.type == DDS_OP_VAL_BST) return put(base + m.offset, m.bound);
+    if (m.type == DDS_OP_VAL_EXT) return Describe(m.element_ops, base + m.offset, out);
     const dds_sequence_t* seq = SequenceAt(sample, m.offset);
     put(&seq->_length, sizeof seq->_length);
     out->push_back(0);  // shape: consistent
@@ -153,6 +159,7 @@ void Describe(const uint32_t* ops, const void* sample, std::vector<uint8_t>* out
 
 void Free(const uint32_t* ops, void* sample) {
   ForEachMember(ops, [&](const Member& m) {
+    if (m.type == DDS_OP_VAL_EXT) return Free(m.element_ops, static_cast<char*>(sample) + m.offset);
     if (m.type != DDS_OP_VAL_BSQ) return;
     dds_sequence_t* seq = SequenceAt(sample, m.offset);
     // Only a consistent sequence has filled elements, _maximum of them.
@@ -173,6 +180,15 @@ std::vector<uint8_t> Serialize(const dds_topic_descriptor_t& descriptor, const v
 template <typename Wire>
 bool DecodeAndCheck(const void* sample, bool must_refuse, const dds_topic_descriptor_t& descriptor) {
   const Wire& wire = *static_cast<const Wire*>(sample);
+  // The seal is the sealed codec's (platform/dds/sealed_codec.cc, SealOf):
+  // it refuses a tag whose length breaks its bound or has no buffer, and the
+  // codec's round trip below carries no seal.
+  Wire unsealed = wire;
+  if constexpr (requires { wire.seal; }) {
+    const auto& tag = wire.seal.tag;
+    if (tag._length > kEd25519SignatureSize || (tag._length > 0 && tag._buffer == nullptr)) return false;
+    unsealed.seal = {};
+  }
   auto decoded = dds::Decode(wire);
   if (!decoded.ok()) {
     CheckRefusal(decoded.error());
@@ -183,7 +199,7 @@ bool DecodeAndCheck(const void* sample, bool must_refuse, const dds_topic_descri
   FUZZ_CHECK(encoded.ok(), "a decoded message does not encode: " + encoded.error());
   auto again = dds::Decode(encoded->sample());
   FUZZ_CHECK(again.ok(), "an encoded message does not decode: " + again.error());
-  FUZZ_CHECK(Serialize(descriptor, &wire) == Serialize(descriptor, &encoded->sample()),
+  FUZZ_CHECK(Serialize(descriptor, &unsealed) == Serialize(descriptor, &encoded->sample()),
              std::string(descriptor.m_typename) + ": decoding then encoding changed the sample");
   return true;
 }
