@@ -110,8 +110,13 @@ Sealer::Sealer(Identity identity, uint32_t domain, uint64_t session)
     : identity_(std::move(identity)), domain_(domain), session_(session) {}
 
 Result<Seal> Sealer::Sign(Channel c, std::span<const uint8_t> body) {
+  if (!signer_) {
+    auto signer = Ed25519Signer::Create(identity_.signing_key);
+    if (!signer.ok()) return signer.failure();
+    signer_.emplace(std::move(signer).value());
+  }
   Seal s{identity_.credential.serial, session_, NextSeq(c), {}};
-  auto sig = Ed25519Sign(identity_.signing_key, SignedBytes(domain_, c, s, body));
+  auto sig = signer_->Sign(SignedBytes(domain_, c, s, body));
   if (!sig.ok()) return sig.failure();
   s.tag = std::move(sig).value();
   return s;
@@ -159,6 +164,7 @@ Result<bool> Keyring::Revoke(const Revocation& r) {
   for (uint64_t serial : r.serials) {
     revoked_.insert(serial);
     by_serial_.erase(serial);
+    verifiers_.erase(serial);
   }
   return true;
 }
@@ -233,7 +239,13 @@ Result<Sender> Keyring::CheckSigned(Channel c, const Seal& seal, std::span<const
   }
   auto cred = Signer(c, seal, now_unix_ms);
   if (!cred.ok()) return cred.failure();
-  if (!Ed25519Verify((*cred)->signing_key, SignedBytes(domain_, c, seal, body), seal.tag)) {
+  auto verifier = verifiers_.find(seal.signer);
+  if (verifier == verifiers_.end()) {
+    auto v = Ed25519Verifier::Create((*cred)->signing_key);
+    if (!v.ok()) return Refuse(SealRefusal::kBadTag, (*cred)->Describe() + ": " + v.error());
+    verifier = verifiers_.emplace(seal.signer, std::move(v).value()).first;
+  }
+  if (!verifier->second.Verify(SignedBytes(domain_, c, seal, body), seal.tag)) {
     return Refuse(SealRefusal::kBadTag, "signature claimed by " + (*cred)->Describe());
   }
   if (auto s = Fresh(c, seal); !s.ok()) return s.failure();

@@ -130,6 +130,7 @@ class Sealer {
   Identity identity_;
   uint32_t domain_;
   uint64_t session_;
+  std::optional<Ed25519Signer> signer_;  // loaded at the first signature
   std::array<uint64_t, kChannelCount> next_seq_{};
   std::map<uint64_t, AeadKey> link_keys_;  // by receiver serial
 };
@@ -192,6 +193,7 @@ class Keyring {
   uint32_t domain_;
   std::optional<Identity> self_;
   std::map<uint64_t, Credential> by_serial_;
+  std::map<uint64_t, Ed25519Verifier> verifiers_;  // by serial, loaded at the first check
   std::set<uint64_t> revoked_;
   uint64_t revocation_version_ = 0;
   std::map<std::pair<uint64_t, uint8_t>, Window> windows_;  // by (signer, channel)
