@@ -119,6 +119,21 @@ Status Daemon::Restore() {
     return e.Wrapped("", " (" + std::string(ErrorCodeName(e.code)) +
                              "): not starting, so as to overwrite nothing in the state directory");
   };
+  // The revocations first: whom the operator revoked stays revoked across a
+  // restart. The list is checked again (the operator's signature).
+  if (auto rev = store_.LoadRevocation(); !rev.ok()) {
+    if (!rev.Is(ErrorCode::kCorruption)) return unreadable(rev.failure());
+    spdlog::error("{}; the operator's revocations come back when republished", rev.error());
+  } else if (rev->has_value()) {
+    if (auto applied = keyring_.Revoke(**rev); !applied.ok()) {
+      spdlog::error("held revocation list refused on restart: {}", applied.error());
+      store_.Quarantine("revoked.bin");
+    } else {
+      spdlog::info("operator's revocation version {} held: {} serial(s) not believed", (*rev)->version,
+                   (*rev)->serials.size());
+      if (auto s = dds::WriteRevocation(*revocation_writer_, **rev); !s.ok()) spdlog::warn("republishing: {}", s.error());
+    }
+  }
   auto ann = store_.LoadAnnouncement();
   if (!ann.ok() && !ann.Is(ErrorCode::kCorruption)) return unreadable(ann.failure());
   if (!ann.ok()) {
@@ -288,7 +303,9 @@ void Daemon::TakeRevocations() {
     for (uint64_t s : r->serials) serials += (serials.empty() ? "" : ", ") + std::to_string(s);
     spdlog::warn("operator's revocation version {}: no longer believing serial(s) {}", r->version,
                  serials.empty() ? "none" : serials);
-    // Republished, as missions are, so that it outlives the operator's tool.
+    // Kept, and republished as missions are, so that it outlives the
+    // operator's tool and this process.
+    if (auto s = store_.SaveRevocation(*r); !s.ok()) spdlog::error("cannot persist the revocation: {}", s.error());
     if (auto s = dds::WriteRevocation(*revocation_writer_, *r); !s.ok()) spdlog::warn("republishing: {}", s.error());
   });
   if (!taken.ok()) spdlog::warn("{}", taken.error());

@@ -6,6 +6,7 @@ namespace swarmproof {
 namespace {
 
 constexpr char kAnnouncement[] = "mission.ann";
+constexpr char kRevocation[] = "revoked.bin";
 constexpr char kState[] = "state.bin";
 constexpr size_t kMaxFile = size_t{64} << 20;
 
@@ -46,6 +47,23 @@ Result<std::optional<MissionAnnouncement>> StateStore::LoadAnnouncement() {
     return a.failure().Wrapped(Path(kAnnouncement) + ": ", " (moved aside)");
   }
   return std::optional<MissionAnnouncement>(std::move(a).value());
+}
+
+Result<std::optional<Revocation>> StateStore::LoadRevocation() {
+  auto bytes = Read(kRevocation);
+  if (!bytes.ok()) return bytes.failure();
+  if (!bytes->has_value()) return std::optional<Revocation>();
+  auto r = DecodeRevocation(**bytes);
+  if (!r.ok()) {
+    Quarantine(kRevocation);
+    return r.failure().Wrapped(Path(kRevocation) + ": ", " (moved aside)");
+  }
+  return std::optional<Revocation>(std::move(r).value());
+}
+
+Status StateStore::SaveRevocation(const Revocation& r) {
+  if (!enabled()) return OkStatus();
+  return WriteFileAtomic(*fs_, Path(kRevocation), EncodeRevocation(r));
 }
 
 Result<std::optional<MissionState>> StateStore::LoadState(std::shared_ptr<const MissionTree> tree) {

@@ -1,6 +1,9 @@
 // StateStore: swarmd's durable state, one directory per robot:
 //   mission.ann  the operator's signed announcement the robot accepted
 //   state.bin    the robot's MissionState (sync/mission_state.h)
+//   revoked.bin  the operator's newest revocation list the robot applied
+//                (trust/revocation.h), so that a restart keeps refusing
+//                whom the operator revoked even if nobody republishes it
 // Both are replaced atomically (write, fsync, rename, fsync the directory),
 // state.bin on every change, so a robot killed at any moment restarts with
 // every operation it had. A file that fails its checks (kCorruption) is moved
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "mission/announcement.h"
+#include "trust/revocation.h"
 #include "platform/file_system.h"
 #include "sync/mission_state.h"
 #include "util/result.h"
@@ -40,7 +44,9 @@ class StateStore {
   Result<std::optional<MissionAnnouncement>> LoadAnnouncement();
   Result<std::optional<MissionState>> LoadState(std::shared_ptr<const MissionTree> tree);
 
+  Result<std::optional<Revocation>> LoadRevocation();
   Status SaveAnnouncement(const MissionAnnouncement& a);
+  Status SaveRevocation(const Revocation& r);
   Status SaveState(const MissionState& s);
   // Moves a refused file aside so the next start does not trip over it.
   void Quarantine(const std::string& name);

@@ -88,6 +88,28 @@ TEST(StateStoreTest, ACorruptFileIsCorruptionAndMovedAside) {
   EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann.corrupt", "state.bin.corrupt"}));
 }
 
+TEST(StateStoreTest, TheRevocationListIsKeptAndAGarbledOneMovedAside) {
+  FaultInjectingFileSystem fs;
+  StateStore store = Open(fs);
+  auto none = store.LoadRevocation();
+  ASSERT_TRUE(none.ok()) << none.error();
+  EXPECT_FALSE(none->has_value());
+  const Revocation r = *SignRevocation(4, {12, 99}, Key());
+  ASSERT_TRUE(store.SaveRevocation(r).ok());
+  fs.Settle();
+  StateStore reopened = Open(fs);
+  auto back = reopened.LoadRevocation();
+  ASSERT_TRUE(back.ok()) << back.error();
+  ASSERT_TRUE(back->has_value());
+  EXPECT_EQ((*back)->version, 4u);
+  EXPECT_EQ((*back)->serials, (std::vector<uint64_t>{12, 99}));
+  EXPECT_TRUE(CheckRevocation(**back, *Ed25519PublicKeyOf(Key())).ok());
+  Put(fs, "revoked.bin", "garbage");
+  auto garbled = reopened.LoadRevocation();
+  EXPECT_EQ(garbled.code(), ErrorCode::kCorruption);
+  EXPECT_NE(std::find(fs.List(kDir).begin(), fs.List(kDir).end(), "revoked.bin.corrupt"), fs.List(kDir).end());
+}
+
 TEST(StateStoreTest, AFileThatCannotBeReadIsAnIoErrorAndLeftAsItWas) {
   FaultInjectingFileSystem fs;
   StateStore store = Open(fs);
