@@ -1,6 +1,11 @@
 #include "platform/file_io.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <filesystem>
 
@@ -70,6 +75,29 @@ Status CreateDirDurably(FileSystem& fs, const std::string& path) {
     if (Status s = fs.SyncDir(DirOf(*it).string()); !s.ok()) return s;
   }
   return OkStatus();
+}
+
+Result<FileLock> FileLock::Acquire(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return Error::IoError("cannot open " + path + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char holder[32] = {0};
+    const ssize_t got = ::pread(fd, holder, sizeof holder - 1, 0);
+    ::close(fd);
+    if (err != EWOULDBLOCK) return Error::IoError("cannot lock " + path + ": " + std::strerror(err));
+    std::string pid = got > 0 ? std::string(holder, static_cast<size_t>(got)) : "";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    return Error::Mismatch(path + " is locked by another process" + (pid.empty() ? "" : " (pid " + pid + ")"));
+  }
+  // The pid is only for that message: a failure to write it changes nothing.
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) == 0) (void)!::pwrite(fd, pid.data(), pid.size(), 0);
+  return FileLock(fd);
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the lock
 }
 
 }  // namespace swarmproof

@@ -38,6 +38,25 @@ Status WriteFileAtomic(const std::string& path, const std::string& text);
 // directory (and every file written durably in it) once this returned OK.
 Status CreateDirDurably(FileSystem& fs, const std::string& path);
 
+// An exclusive advisory lock (flock(2)) on a file, held until the FileLock
+// is destroyed or the process ends, however it ends: what keeps two daemons
+// off one state directory. The file holds the holder's pid, for the message
+// the next one prints.
+class FileLock {
+ public:
+  // Creates `path` if needed. kMismatch (naming the holder) when another
+  // process holds the lock; kIoError when the file cannot be opened.
+  static Result<FileLock> Acquire(const std::string& path);
+
+  FileLock(FileLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  FileLock& operator=(FileLock&&) = delete;
+  ~FileLock();
+
+ private:
+  explicit FileLock(int fd) : fd_(fd) {}
+  int fd_;
+};
+
 }  // namespace swarmproof
 
 #endif  // SWARMPROOF_PLATFORM_FILE_IO_H_

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "platform/command_line.h"
+#include "platform/output_file.h"
 #include "sim-bridge/bridge.h"
 
 namespace {
@@ -55,10 +57,13 @@ int main(int argc, char** argv) {
   app.add_option("--interface", o.network.interface, "Network interface for DDS; default lo")->capture_default_str();
   app.add_flag("--multicast", multicast, "Use multicast discovery on --interface (real LANs only)");
   app.add_option("--peer", peers, "Unicast discovery address (repeat for every host) instead of multicast");
-  app.add_option("--lease-ms", lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)");
+  app.add_option("--lease-ms", lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)")
+      ->check(CLI::Range(1, 3600000));
 
   app.add_option("--robots", robots, "Number of robots; their ids are 1..N")->required()->check(CLI::Range(1, 100000));
-  app.add_option("--seed", o.world.seed, "Seed of the world: task cells and robot placement")->capture_default_str();
+  app.add_option("--seed", o.world.seed, "Seed of the world: task cells and robot placement")
+      ->capture_default_str()
+      ->check(swarmproof::UnsignedRange(0, UINT64_MAX));
   app.add_option("--mission-kind", mission_kind, "What the world is set up for: foraging (tasks) or maze (none)")
       ->check(CLI::IsMember({"foraging", "maze"}))
       ->capture_default_str();
@@ -69,22 +74,33 @@ int main(int argc, char** argv) {
 
   app.add_option("--tick-ms", wc.tick_ms, "Simulated time per tick, ms")->capture_default_str()->check(CLI::Range(1, 60000));
   app.add_option("--time-cap-s", time_cap_s, "Time cap TC: the run stops when simulated time reaches it, s")
-      ->capture_default_str();
-  app.add_option("--arena-side-m", wc.arena.side_m, "Side of the square arena, m")->capture_default_str();
-  app.add_option("--cells-per-side", wc.arena.cells_per_side, "Grid cells per side")->capture_default_str();
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0.001, 1e9));
+  app.add_option("--arena-side-m", wc.arena.side_m, "Side of the square arena, m")
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0.01, 1000));
+  app.add_option("--cells-per-side", wc.arena.cells_per_side, "Grid cells per side")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--target", target, "Target cell x,y (default the centre cell (2,2))");
-  app.add_option("--robot-diameter-m", wc.robot_diameter_m, "Robot diameter, m")->capture_default_str();
-  app.add_option("--max-speed-mps", wc.max_speed_mps, "Top wheel speed, m/s")->capture_default_str();
+  app.add_option("--robot-diameter-m", wc.robot_diameter_m, "Robot diameter, m")
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0.001, 10));
+  app.add_option("--max-speed-mps", wc.max_speed_mps, "Top wheel speed, m/s")
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0.001, 100));
   app.add_option("--obstacle-range-m", wc.obstacle_range_m, "O_range: obstacles sensed within this gap, m")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0, 100));
   app.add_option("--vision-range-m", wc.vision_range_m, "V_range: task cells seen within this distance, m")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(swarmproof::RealRange(0, 100));
   app.add_flag("--place-outside-target", wc.place_outside_target, "Place no robot in the target cell at start");
 
   auto* lockstep_opt = app.add_flag("--lockstep", lockstep, "Advance a tick when every answering robot answered it (the default)");
   app.add_flag("--sequential", o.sequential,
                "Lockstep, robot by robot: robot N+1 senses after robot N's action, exactly as the in-process runner");
-  app.add_option("--speed", speed, "Real time times X: one tick every tick-ms / X wall ms")->excludes(lockstep_opt);
+  app.add_option("--speed", speed, "Real time times X: one tick every tick-ms / X wall ms")
+      ->excludes(lockstep_opt)
+      ->check(swarmproof::RealRange(0.001, 1000));
   auto* tracker_opt = app.add_flag("--tracker", tracker, "Poses from a motion tracker over UDP instead of kinematics")
                           ->excludes(lockstep_opt);
   app.add_option("--answer-timeout-ms", o.answer_timeout_ms,
@@ -92,7 +108,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 3600000));
   app.add_option("--wait-robots-ms", o.wait_robots_ms, "At start, wait at most this long for every robot to be matched")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(swarmproof::UnsignedRange(0, 3600000));
   app.add_option("--tracker-listen", tracker_listen, "Tracker mode: receive pose lines on this UDP HOST:PORT only")
       ->capture_default_str()
       ->needs(tracker_opt);
@@ -122,7 +139,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = swarmproof::ParseCommandLine(app, "sim-bridge", argc, argv)) return *rc;
 
   auto logger = spdlog::stderr_color_mt("sim-bridge");
   spdlog::set_default_logger(logger);
@@ -132,7 +149,7 @@ int main(int argc, char** argv) {
 
   auto fail = [](const std::string& why) {
     spdlog::critical("{}", why);
-    return 2;
+    return swarmproof::kExitUsage;
   };
   o.world.robots = robots;
   o.mission_kind = mission_kind;
@@ -201,6 +218,11 @@ int main(int argc, char** argv) {
     const std::string dir = parent.empty() ? "." : parent.string();
     if (!std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
       return fail(std::string(flag) + ": cannot write into directory " + dir);
+    }
+    // The bridge replaces its own record and checkpoint on every run, but
+    // never a FIFO, a device or a symlink's target (platform/output_file.h).
+    if (auto out = swarmproof::CheckOutputFile(path, /*force=*/true); !out.ok() || out->to_stdout()) {
+      return fail(std::string(flag) + ": " + (out.ok() ? "standard output cannot be replaced atomically" : out.error()));
     }
   }
   if (resume) o.resume = swarmproof::bridge::Resume::kRequired;

@@ -112,6 +112,7 @@ add_test(NAME architecture_doc_test
 # one, the codec in memory, and real DDS on loopback
 swarmproof_test(platform_file_system_test SRCS platform/file_system_test.cc DEPS platform)
 swarmproof_test(platform_file_io_test SRCS platform/file_io_test.cc DEPS platform fault_fs)
+swarmproof_test(platform_output_file_test SRCS platform/output_file_test.cc DEPS platform)
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
 swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DOMAINS 1)
 target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
@@ -136,6 +137,14 @@ swarmproof_test(daemon_restore_test SRCS daemon/daemon_restore_test.cc DEPS swar
 add_test(NAME swarmctl_cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarmctl_cli_test.sh $<TARGET_FILE:swarmctl>
                  ${SWARMPROOF_SOURCE_ROOT}/missions)
+
+# The table of bad inputs to all three binaries: exit code, one line naming
+# the option or file, nothing on disk changed.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME bad_input_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad_input_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(bad_input_test PROPERTIES TIMEOUT 300)
 
 # ---- Multi-process swarm tests: real swarmd processes over real DDS on
 # loopback, one ctest entry per test case, each on its own domain ids.

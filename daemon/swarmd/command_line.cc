@@ -4,13 +4,19 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "platform/command_line.h"
+#include "platform/file_io.h"
 #include "platform/keys.h"
 
 namespace swarmproof {
 namespace {
+
+// Robot ids are 1.. (0 is no robot); sim-bridge --robots takes up to this many.
+constexpr uint64_t kMaxRobotId = 100000;
 
 Daemon* g_daemon = nullptr;
 
@@ -39,41 +45,61 @@ std::string DaemonDescription() {
 void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   DaemonOptions& o = cl->options;
   auto& faults = o.link_faults;
-  app.add_option("--id", o.id, "This robot's id")->required();
-  app.add_option("--domain", o.domain, "DDS domain id, 0..232 (all robots of a swarm use the same)")->required();
+  app.add_option("--id", o.id, "This robot's id")->required()->check(UnsignedRange(1, kMaxRobotId));
+  app.add_option("--domain", o.domain, "DDS domain id (all robots of a swarm use the same)")
+      ->required()
+      ->check(UnsignedRange(0, 232));
   app.add_option("--operator-key", cl->key_path, "The operator's public key (PEM, from `swarmctl keygen`)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--state-dir", o.state_dir, "Directory for the durable state (mission and progress); none: keep nothing");
   app.add_option("--position", cl->position, "Start position x,y in metres, until poses arrive from the bridge");
-  app.add_option("--actions", cl->actions, "Comma-separated actions this robot can perform")->capture_default_str();
+  app.add_option("--actions", cl->actions, "Comma-separated actions this robot can perform (at least one)")
+      ->capture_default_str();
   app.add_option("--comm-range", o.robot.sync.comm_range_m, "C_range: peers farther than this (m) are not heard")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.001, 1e6));
   app.add_option("--cell-size", o.cell_size_m, "Side of a DDS partition cell (m), at least --comm-range")
-      ->capture_default_str();
-  app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")->capture_default_str();
-  app.add_option("--tick-ms", o.tick_ms, "Step period when nothing arrives")->capture_default_str();
-  app.add_option("--status-ms", o.status_ms, "RobotStatus period (for `swarmctl status`)")->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.001, 1e6));
+  app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, 3600000));
+  app.add_option("--tick-ms", o.tick_ms, "Step period when nothing arrives")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, 60000));
+  app.add_option("--status-ms", o.status_ms, "RobotStatus period (for `swarmctl status`)")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, 3600000));
   app.add_option("--interface", o.network.interface,
                  "Network interface for DDS (e.g. wlan0 on a real robot); default lo")->capture_default_str();
   app.add_flag("--multicast", cl->multicast, "Use multicast discovery on --interface (real LANs only)");
   app.add_option("--peer", cl->peers, "Unicast discovery address (repeat for every robot) instead of multicast");
-  app.add_option("--lease-ms", cl->lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)");
-  app.add_option("--log-level", cl->log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--lease-ms", cl->lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)")
+      ->check(CLI::Range(1, 3600000));
+  app.add_option("--log-level", cl->log_level, "trace, debug, info, warn, error")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--controller", cl->controller,
                  "foraging or maze: the robot moves by the paper's FSM on the bridge's perceptions; none: sensor "
                  "readings complete operations directly")
       ->check(CLI::IsMember({"none", "foraging", "maze"}))
       ->capture_default_str();
-  app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")->capture_default_str();
+  app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")
+      ->capture_default_str()
+      ->check(UnsignedRange(0, UINT64_MAX));
   // Testing: faults in the robot's own outgoing peer messages (sync/link_faults.h).
   app.add_option("--inject-delay-ms", faults.mean_delay_ms,
                  "Testing: hold each outgoing beacon, query and proof for a random delay of this mean, ms "
-                 "(exponential, in order)");
+                 "(exponential, in order)")
+      ->check(RealRange(0, 3600000));
   cl->delay_max = app.add_option("--inject-delay-max-ms", faults.max_delay_ms,
-                                   "Testing: bound on that delay, ms (default 4 x --inject-delay-ms)");
-  app.add_option("--inject-drop", faults.drop_probability, "Testing: drop each outgoing peer message with this probability");
-  cl->fault_seed = app.add_option("--inject-seed", faults.seed, "Testing: seed of those faults (default from --seed, --id)");
+                                   "Testing: bound on that delay, ms (default 4 x --inject-delay-ms)")
+                      ->check(RealRange(0, 4 * 3600000.0));
+  app.add_option("--inject-drop", faults.drop_probability, "Testing: drop each outgoing peer message with this probability")
+      ->check(RealRange(0, 1));
+  cl->fault_seed = app.add_option("--inject-seed", faults.seed, "Testing: seed of those faults (default from --seed, --id)")
+                       ->check(UnsignedRange(0, UINT64_MAX));
 }
 
 Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
@@ -99,6 +125,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   if (cl.controller == "foraging") o.robot.controller = MissionKind::kForaging;
   if (cl.controller == "maze") o.robot.controller = MissionKind::kMaze;
   o.robot.actions = SplitCommas(cl.actions);
+  if (o.robot.actions.empty()) return Error{"--actions names no action: a robot must be able to do something"};
   o.network.multicast = cl.multicast;
   if (!cl.peers.empty()) o.network.peers = cl.peers;
   else if (cl.multicast) o.network.peers.clear();
@@ -110,10 +137,25 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
 }
 
 int RunDaemon(DaemonOptions options) {
+  // One daemon per state directory: a second would overwrite the first's
+  // state with its own. The lock lives as long as this process.
+  std::optional<FileLock> lock;
+  if (!options.state_dir.empty()) {
+    if (Status s = CreateDirDurably(*FileSystem::Default(), options.state_dir); !s.ok()) {
+      spdlog::critical("--state-dir {}: {}", options.state_dir, s.error());
+      return kExitUsage;
+    }
+    auto held = FileLock::Acquire(options.state_dir + "/lock");
+    if (!held.ok()) {
+      spdlog::critical("--state-dir {}: {}; is another swarmd using it?", options.state_dir, held.error());
+      return kExitUsage;
+    }
+    lock.emplace(std::move(held).value());
+  }
   auto daemon = Daemon::Create(std::move(options));
   if (!daemon.ok()) {
     spdlog::critical("{}", daemon.error());
-    return 2;
+    return kExitUsage;
   }
   g_daemon = daemon->get();
   struct sigaction sa {};

@@ -4,16 +4,17 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/swarmd/command_line.h"
+#include "platform/command_line.h"
 
 int main(int argc, char** argv) {
   CLI::App app{swarmproof::DaemonDescription()};
   swarmproof::DaemonCommandLine cl;
   swarmproof::AddDaemonOptions(app, &cl);
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = swarmproof::ParseCommandLine(app, "swarmd", argc, argv)) return *rc;
   auto options = swarmproof::FinishDaemonOptions(cl);
   if (!options.ok()) {
     spdlog::critical("{}", options.error());
-    return 2;
+    return swarmproof::kExitUsage;
   }
   return swarmproof::RunDaemon(std::move(options).value());
 }

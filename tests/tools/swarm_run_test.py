@@ -97,11 +97,11 @@ class SwarmRunTest(unittest.TestCase):
             self.assertEqual(logged, r["proofs_received"], "robot %d's log" % r["robot"])
 
     def run_unwritable_record(self, out):
-        """A run record that cannot be written is an error: one line, exit 1."""
+        """A run record that cannot be written is an error: one line, exit 2."""
         p = subprocess.Popen(command("foraging-2.json", 1, 1, out, "--time-cap-s", "3"),
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
-            # swarmctl run empties --out first, then writes the tree: from
+            # swarmctl run creates --out first, then writes the tree: from
             # then on a directory in run.json's place is there to stay.
             deadline = time.monotonic() + 60
             while not os.path.exists(os.path.join(out, "mission.tree")):
@@ -114,7 +114,7 @@ class SwarmRunTest(unittest.TestCase):
             if p.poll() is None:
                 p.kill()
                 p.wait()
-        self.assertEqual(p.returncode, 1, stdout + stderr)
+        self.assertEqual(p.returncode, 2, stdout + stderr)
         lines = [l for l in stderr.splitlines() if "run record" in l]
         self.assertEqual(len(lines), 1, stderr)
         self.assertTrue(lines[0].startswith("swarmctl: cannot write the run record: "), lines[0])

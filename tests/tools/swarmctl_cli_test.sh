@@ -2,6 +2,7 @@
 # End-to-end checks of `swarmctl mission ...` with the real binary: the exit
 # codes and outputs an operator (or a script) relies on, and one-line errors
 # naming the file for malformed input.
+# (The table of bad inputs, for all three binaries, is bad_input_test.py.)
 # Usage: swarmctl_cli_test.sh SWARMCTL MISSIONS_DIR
 set -u
 swarmctl=$1
@@ -35,7 +36,7 @@ for m in "$missions"/*.json; do
   check "encode $(basename "$m")" 0 "$swarmctl" mission encode "$m" -o "$work/$(basename "$m" .json).tree"
   if ! grep -Eq '^[0-9a-f]{64}$' "$work/out"; then failed=$((failed + 1)); echo "FAIL: encode $m printed no root"; fi
 done
-root=$("$swarmctl" mission encode "$missions/maze.json" -o "$work/maze.tree" 2>/dev/null)
+root=$("$swarmctl" mission encode "$missions/maze.json" -o "$work/maze.tree" --force 2>/dev/null)
 
 # The tree file holds no raw strings.
 if grep -aq -e 'stop' -e '(0,0)' "$work/maze.tree"; then failed=$((failed + 1)); echo "FAIL: tree file leaks strings"; else passed=$((passed + 1)); fi
@@ -53,7 +54,7 @@ for i in $(seq 0 15); do
   check "verify op $i against --tree" 0 "$swarmctl" mission verify --proof "$work/p$i.json" --tree "$work/maze.tree"
 done
 check "verify from stdin" 0 bash -c "\"$swarmctl\" mission verify --proof - --root $root < \"$work/p3.json\""
-check "prove out of range" 1 "$swarmctl" mission prove "$missions/maze.json" --op 16
+check "prove out of range" 2 "$swarmctl" mission prove "$missions/maze.json" --op 16
 
 # Forgeries: changed index, changed h_s, proof of another mission, wrong root.
 sed 's/"index": 3/"index": 5/' "$work/p3.json" >"$work/bad_index.json"
@@ -68,21 +69,21 @@ check "verify wrong root" 1 "$swarmctl" mission verify --proof "$work/p3.json" -
 check "verify json output" 1 "$swarmctl" mission verify --proof "$work/bad_index.json" --root "$root" --json
 expect_grep "json valid false" '"valid":false' "$work/out"
 
-# Malformed files: one line naming the file, non-zero exit.
+# Malformed files: one line naming the file, exit 2 (an input error).
 printf '{"operations": [' >"$work/broken.json"
 printf '{"scheme": "nope", "operations": [{"sensor": "s", "action": "a"}]}' >"$work/scheme.json"
 printf '{"operations": [{"sensor": "s", "sensor": "t", "action": "a"}]}' >"$work/dup.json"
 printf '{"maze": {"matrix": ["1@", "1"], "order": [[0,0]]}}' >"$work/matrix.json"
 printf '{"operations": []}' >"$work/empty.json"
 for f in broken scheme dup matrix empty; do
-  check "malformed $f" 1 "$swarmctl" mission encode "$work/$f.json" -o "$work/$f.tree"
+  check "malformed $f" 2 "$swarmctl" mission encode "$work/$f.json" -o "$work/$f.tree"
   expect_grep "malformed $f names file" "$work/$f.json: " "$work/err"
   if [ "$(wc -l <"$work/err")" -ne 1 ]; then failed=$((failed + 1)); echo "FAIL: malformed $f: error is not one line"; fi
 done
 head -c 100 "$work/maze.tree" >"$work/truncated.tree"
-check "truncated tree" 1 "$swarmctl" mission show "$work/truncated.tree"
+check "truncated tree" 2 "$swarmctl" mission show "$work/truncated.tree"
 expect_grep "truncated named" "truncated" "$work/err"
-check "missing file" 1 "$swarmctl" mission show "$work/none.tree"
+check "missing file" 2 "$swarmctl" mission show "$work/none.tree"
 check "paper scheme warns" 0 "$swarmctl" mission encode "$missions/maze-paper.json" -o "$work/mp.tree"
 expect_grep "paper warning" "domain separation" "$work/err"
 check "help explains" 0 "$swarmctl" mission --help
@@ -111,7 +112,7 @@ check "token mission encodes" 0 "$swarmctl" mission encode "$work/t1.json" -o "$
 if [ "$(cat "$work/out")" = "$("$swarmctl" mission encode "$missions/foraging-3.json" -o "$work/f3.tree" 2>/dev/null)" ]; then
   failed=$((failed + 1)); echo "FAIL: tokens did not change the root"
 else passed=$((passed + 1)); fi
-check "tokens refuse a maze" 1 "$swarmctl" mission tokens "$missions/maze.json" -o "$work/mt.json"
+check "tokens refuse a maze" 2 "$swarmctl" mission tokens "$missions/maze.json" -o "$work/mt.json"
 expect_grep "tokens maze reason" "tokens are for foraging missions" "$work/err"
 check "audit token mission" 0 "$swarmctl" audit "$work/t1.json" --json --max-seconds 0.3
 expect_grep "audit tokens flagged" '"tokens": true' "$work/out"
@@ -131,26 +132,26 @@ expect_grep "audit says alphabet too small" "not in the alphabet" "$work/out"
 check "audit with alphabet file" 0 "$swarmctl" audit "$work/tower.json" --alphabet "$work/guesses.json"
 expect_grep "audit alphabet file recovers" "3 of 3 operations recovered" "$work/out"
 
-# Bad input: one line naming the file, exit 1.
+# Bad input: one line naming the file, exit 2.
 printf '{"sensors": ["a"]}' >"$work/alpha-bad.json"
-check "audit bad alphabet" 1 "$swarmctl" audit "$missions/maze.json" --alphabet "$work/alpha-bad.json"
+check "audit bad alphabet" 2 "$swarmctl" audit "$missions/maze.json" --alphabet "$work/alpha-bad.json"
 expect_grep "audit bad alphabet named" "alpha-bad.json: the alphabet lacks" "$work/err"
-check "audit tree file" 1 "$swarmctl" audit "$work/maze.tree"
+check "audit tree file" 2 "$swarmctl" audit "$work/maze.tree"
 expect_grep "audit tree file reason" "needs the mission file" "$work/err"
-check "audit malformed mission" 1 "$swarmctl" audit "$work/broken.json"
+check "audit malformed mission" 2 "$swarmctl" audit "$work/broken.json"
 expect_grep "audit malformed named" "broken.json: not valid JSON" "$work/err"
-check "audit bad max-seconds" 1 "$swarmctl" audit "$missions/maze.json" --max-seconds -1
+check "audit bad max-seconds" 2 "$swarmctl" audit "$missions/maze.json" --max-seconds -1
 printf '{"foraging": {"colours": ["red"], "tokens": ["nope"]}}' >"$work/badtoken.json"
-check "bad token refused" 1 "$swarmctl" mission encode "$work/badtoken.json" -o "$work/bt.tree"
+check "bad token refused" 2 "$swarmctl" mission encode "$work/badtoken.json" -o "$work/bt.tree"
 expect_grep "bad token reason" "is not a 128-bit token" "$work/err"
 if [ "$(wc -l <"$work/err")" -ne 1 ]; then failed=$((failed + 1)); echo "FAIL: bad token: error is not one line"; fi
 
 # A maze needs a robot per wall (each stops at the one it builds): a swarm
 # too small to finish is refused before anything starts or is written.
-check "run maze too few robots" 1 "$swarmctl" run --mission "$missions/maze.json" --robots 15 --domain 231 --out "$work/run-small"
+check "run maze too few robots" 2 "$swarmctl" run --mission "$missions/maze.json" --robots 15 --domain 231 --out "$work/run-small"
 expect_grep "run maze too few reason" "maze.json: a maze of 16 walls needs at least 16 robots" "$work/err"
 if [ -e "$work/run-small" ]; then failed=$((failed + 1)); echo "FAIL: run maze too few robots wrote $work/run-small"; fi
-check "experiment maze too few robots" 1 "$swarmctl" experiment maze --mission "$missions/maze.json" --robots 8-16 --runs 1 --out "$work/exp-small" --quiet
+check "experiment maze too few robots" 2 "$swarmctl" experiment maze --mission "$missions/maze.json" --robots 8-16 --runs 1 --out "$work/exp-small" --quiet
 expect_grep "experiment maze too few reason" "needs at least 16 robots (each robot stops at the one wall it builds); got 8" "$work/err"
 
 echo "swarmctl_cli_test: $passed passed, $failed failed"

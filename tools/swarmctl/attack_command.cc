@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "platform/file_io.h"
+#include "platform/output_file.h"
 #include "sim/swarm_sim.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/experiment_stats.h"
@@ -39,6 +40,7 @@ struct AttackOptions {
   unsigned threads = 0;
   bool quiet = false;
   bool json = false;
+  bool force = false;
 };
 
 // One (mode, k); k = 0 is the honest baseline, run once for all modes, and
@@ -126,25 +128,25 @@ constexpr std::array<Rejection, 8> kAttackKinds = {Rejection::kInvalidProof,   R
                                                    Rejection::kForeignMission, Rejection::kOutOfRange};
 
 int RunAttack(const AttackOptions& o) {
-  auto ks = ParseList(o.tampered, "tampered");
+  auto ks = ParseList(o.tampered, "tampered", 0, kMaxSimRobots);
   if (!ks.ok()) {
     PrintError(ks.error());
-    return 1;
+    return kExitUsage;
   }
   auto modes = ParseModes(o.modes);
   if (!modes.ok()) {
     PrintError(modes.error());
-    return 1;
+    return kExitUsage;
   }
   if (o.n < 1 || o.n > PaperColours().size()) {
     PrintError("--n must be 1..8 (the paper's colours)");
-    return 1;
+    return kExitUsage;
   }
   std::vector<AttackConfig> configs;
   for (uint64_t k : *ks) {
     if (k >= o.robots) {
       PrintError("--tampered " + std::to_string(k) + " leaves no honest robot among --robots " + std::to_string(o.robots));
-      return 1;
+      return kExitUsage;
     }
     if (k == 0) {
       configs.push_back({std::nullopt, 0});
@@ -155,11 +157,9 @@ int RunAttack(const AttackOptions& o) {
   }
   const Mission mission = PaperForagingMission(o.n);
   auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(mission));
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) {
-    PrintError(o.out + ": " + ec.message());
-    return 1;
+  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment attack", o.force); !dir.ok()) {
+    PrintError(dir.error());
+    return kExitUsage;
   }
 
   const size_t total = configs.size() * static_cast<size_t>(o.runs);
@@ -183,7 +183,7 @@ int RunAttack(const AttackOptions& o) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (!ran.ok()) {
     PrintError(ran.error());
-    return 1;
+    return kExitUsage;
   }
 
   std::ostringstream runs_csv, summary_csv;
@@ -225,7 +225,7 @@ int RunAttack(const AttackOptions& o) {
        {std::pair<std::string, std::string>{"runs.csv", runs_csv.str()}, {"summary.csv", summary_csv.str()}}) {
     if (auto st = WriteFileAtomic(o.out + "/" + name, text); !st.ok()) {
       PrintError(st.error());
-      return 1;
+      return kExitUsage;
     }
   }
 
@@ -272,7 +272,7 @@ int RunAttack(const AttackOptions& o) {
   }
   if (false_total > 0) {
     PrintError("honest robots accepted " + std::to_string(false_total) + " false operation(s)");
-    return 3;
+    return kExitNegative;
   }
   return 0;
 }
@@ -283,14 +283,21 @@ void RegisterAttackExperiment(CLI::App& experiment) {
   auto o = std::make_shared<AttackOptions>();
   CLI::App* cmd = experiment.add_subcommand(
       "attack", "Foraging with k tampered robots per attack mode: completion, F_t, AC, rejections, false accepts");
-  cmd->add_option("--n", o->n, "Mission length (foraging colours)")->capture_default_str();
-  cmd->add_option("--robots", o->robots, "Swarm size R_n, tampered robots included")->capture_default_str();
+  cmd->add_option("--n", o->n, "Mission length (foraging colours)")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, PaperColours().size()));
+  cmd->add_option("--robots", o->robots, "Swarm size R_n, tampered robots included")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, kMaxSimRobots));
   cmd->add_option("--tampered", o->tampered, "Numbers k of tampered robots, e.g. 0-4")->capture_default_str();
   cmd->add_option("--modes", o->modes, "Attack modes, comma-separated, or all")->capture_default_str();
   cmd->add_option("--runs", o->runs, "Runs per (mode, k)")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", o->seed, "Seed of run 0; run r uses seed + r in every row")->capture_default_str();
-  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)");
+  cmd->add_option("--seed", o->seed, "Seed of run 0; run r uses seed + r in every row")
+      ->capture_default_str()
+      ->check(UnsignedRange(0, UINT64_MAX));
+  cmd->add_option("--out", o->out, "Output directory (created, or refilled if this command made it)")->capture_default_str();
+  cmd->add_flag("--force", o->force, "Write into a non-empty --out directory this command did not make");
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)")->check(UnsignedRange(0, kMaxThreads));
   cmd->add_flag("--quiet", o->quiet, "No progress bar");
   cmd->add_flag("--json", o->json, "Print the summary as JSON instead of the table");
   cmd->callback([o] { ExitCode() = RunAttack(*o); });

@@ -148,22 +148,22 @@ CandidateAlphabet DefaultAlphabetFor(const Mission& m, std::string* description)
 int RunAudit(const AuditOptions& o) {
   if (!(o.max_seconds > 0) || !std::isfinite(o.max_seconds)) {
     PrintError("--max-seconds must be a positive number of seconds");
-    return 1;
+    return kExitUsage;
   }
   auto bytes = ReadFileBytes(o.mission_path, size_t{256} << 20);
   if (!bytes.ok()) {
     PrintError(o.mission_path + ": " + bytes.error());
-    return 1;
+    return kExitUsage;
   }
   if (bytes->size() >= 8 && std::memcmp(bytes->data(), "SWPTREE\n", 8) == 0) {
     PrintError(o.mission_path + ": this is a tree file; the audit needs the mission file, to check what the attack "
                                 "recovers against it");
-    return 1;
+    return kExitUsage;
   }
   auto parsed = ParseMission(std::string(bytes->begin(), bytes->end()));
   if (!parsed.ok()) {
     PrintError(o.mission_path + ": " + parsed.error());
-    return 1;
+    return kExitUsage;
   }
   const Mission& mission = *parsed;
   WarnIfPaperScheme(mission.scheme);
@@ -174,12 +174,12 @@ int RunAudit(const AuditOptions& o) {
     auto text = ReadFileText(o.alphabet_path, size_t{64} << 20);
     if (!text.ok()) {
       PrintError(o.alphabet_path + ": " + text.error());
-      return 1;
+      return kExitUsage;
     }
     auto a = ParseAlphabet(*text);
     if (!a.ok()) {
       PrintError(o.alphabet_path + ": " + a.error());
-      return 1;
+      return kExitUsage;
     }
     alphabet = std::move(a).value();
     alphabet_description = std::to_string(alphabet.sensors.size()) + " readings x " +

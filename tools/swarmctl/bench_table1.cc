@@ -57,7 +57,7 @@ int RunTable1(const Table1Options& o) {
   auto algorithm = ParseHashAlgorithm(o.hash);
   if (!algorithm) {
     std::cerr << "swarmctl: unknown hash \"" << o.hash << "\"\n";
-    return 1;
+    return kExitUsage;
   }
   const size_t h = DigestSize(*algorithm);
   nlohmann::json rows = nlohmann::json::array();
@@ -102,7 +102,7 @@ int RunTable1(const Table1Options& o) {
     std::cerr << " done\n";
     if (failures != 0) {
       std::cerr << "swarmctl: " << failures << " proofs failed to verify: the tree code is broken\n";
-      return 1;
+      return kExitNegative;
     }
     const Stat G = Summarize(g), P = Summarize(p), V = Summarize(v);
     const double memory_kib = static_cast<double>(n * h) / 1024.0;
@@ -150,12 +150,14 @@ void RegisterBenchCommands(CLI::App& app) {
   auto o = std::make_shared<Table1Options>();
   CLI::App* t1 = bench->add_subcommand(
       "table1", "Reproduce the paper's Table 1: memory, AC/R_n, and G, P, V as mean (sd) over runs");
-  t1->add_option("--sizes", o->sizes, "Mission sizes n")->delimiter(',');
+  // 2^24 leaves: a tree of about 1 GiB of SHA-512 digests.
+  t1->add_option("--sizes", o->sizes, "Mission sizes n")->delimiter(',')->check(UnsignedRange(1, uint64_t{1} << 24));
   t1->add_option("--runs", o->runs, "Runs per size")->check(CLI::Range(2, 100000));
   t1->add_option("--batch", o->batch, "Proofs generated and verified per run (P and V are per call)")
       ->check(CLI::Range(1, 1000000));
-  t1->add_option("--threads", o->threads, "Threads for building trees (0 = one per core)");
-  t1->add_option("--hash", o->hash, "sha256, sha3-256 or sha512");
+  t1->add_option("--threads", o->threads, "Threads for building trees (0 = one per core)")
+      ->check(UnsignedRange(0, 256));
+  t1->add_option("--hash", o->hash, "sha256, sha3-256 or sha512")->check(CLI::IsMember({"sha256", "sha3-256", "sha512"}));
   t1->add_flag("--json", o->json, "Print JSON");
   t1->callback([o] { ExitCode() = RunTable1(*o); });
 }

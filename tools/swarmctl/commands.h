@@ -6,9 +6,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "platform/command_line.h"
+
 namespace swarmproof::swarmctl {
 
-// Commands set their exit code here; main returns it.
+// Commands set their exit code here (platform/command_line.h's scheme);
+// main returns it.
 int& ExitCode();
 
 void RegisterMissionCommands(CLI::App& app);

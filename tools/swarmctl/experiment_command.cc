@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "platform/file_io.h"
+#include "platform/output_file.h"
 #include "metrics/communication.h"
 #include "robot/controller.h"
 #include "sim/swarm_sim.h"
@@ -41,6 +42,7 @@ struct ExperimentOptions {
   double delay = 0;
   std::string maze_path = "missions/maze.json";
   bool quiet = false;
+  bool force = false;
 };
 
 struct Config {
@@ -58,23 +60,19 @@ struct Row {
 };
 
 int RunExperiment(const ExperimentOptions& o) {
-  auto robot_counts = ParseList(o.robots, "robots");
+  auto robot_counts = ParseList(o.robots, "robots", 1, kMaxSimRobots);
   if (!robot_counts.ok()) {
     PrintError(robot_counts.error());
-    return 1;
+    return kExitUsage;
   }
   std::vector<Config> configs;
   if (o.kind == "foraging") {
-    auto ns = ParseList(o.n_list, "n");
+    auto ns = ParseList(o.n_list, "n", 1, PaperColours().size());
     if (!ns.ok()) {
       PrintError(ns.error());
-      return 1;
+      return kExitUsage;
     }
     for (uint64_t n : *ns) {
-      if (n < 1 || n > PaperColours().size()) {
-        PrintError("--n must be 1..8 (the paper's colours)");
-        return 1;
-      }
       const Mission m = PaperForagingMission(n);
       auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(m));
       for (uint64_t r : *robot_counts) configs.push_back({m, tree, n, r});
@@ -83,22 +81,24 @@ int RunExperiment(const ExperimentOptions& o) {
     auto m = LoadMission(o.maze_path);
     if (!m.ok()) {
       PrintError(m.error());
-      return 1;
+      return kExitUsage;
+    }
+    if (m->kind != MissionKind::kMaze) {
+      PrintError(o.maze_path + ": is not a maze mission; `experiment maze` runs the maze formation");
+      return kExitUsage;
     }
     auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(*m));
     for (uint64_t r : *robot_counts) {
       if (auto s = CheckSwarmCanComplete(*m, r); !s.ok()) {
         PrintError(o.maze_path + ": " + s.error());
-        return 1;
+        return kExitUsage;
       }
       configs.push_back({*m, tree, tree->size(), r});
     }
   }
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) {
-    PrintError(o.out + ": " + ec.message());
-    return 1;
+  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment " + o.kind, o.force); !dir.ok()) {
+    PrintError(dir.error());
+    return kExitUsage;
   }
 
   const size_t total = configs.size() * static_cast<size_t>(o.runs);
@@ -123,7 +123,7 @@ int RunExperiment(const ExperimentOptions& o) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (!ran.ok()) {
     PrintError(ran.error());
-    return 1;
+    return kExitUsage;
   }
 
   // runs.csv: one row per run.
@@ -180,7 +180,7 @@ int RunExperiment(const ExperimentOptions& o) {
                                    {"summary.csv", summary.str()}, {"ps.csv", ps.str()}}) {
     if (auto s = WriteFileAtomic(o.out + "/" + name, text); !s.ok()) {
       PrintError(s.error());
-      return 1;
+      return kExitUsage;
     }
   }
   std::printf("%zu runs of %zu configurations in %.1f s on %u threads: %.3g robot-ticks/s\n", total, configs.size(),
@@ -204,9 +204,13 @@ void RegisterExperimentCommands(CLI::App& app) {
     else cmd->add_option("--mission", o->maze_path, "The maze mission file")->capture_default_str();
     cmd->add_option("--robots", o->robots, "Swarm sizes R_n, e.g. 1-16")->capture_default_str();
     cmd->add_option("--runs", o->runs, "Runs per configuration")->capture_default_str()->check(CLI::Range(1, 100000));
-    cmd->add_option("--seed", o->seed, "Seed of run 0; run k uses seed + k")->capture_default_str();
-    cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)");
+    cmd->add_option("--seed", o->seed, "Seed of run 0; run k uses seed + k")
+        ->capture_default_str()
+        ->check(UnsignedRange(0, UINT64_MAX));
+    cmd->add_option("--out", o->out, "Output directory (created, or refilled if this command made it)")
+        ->capture_default_str();
+    cmd->add_flag("--force", o->force, "Write into a non-empty --out directory this command did not make");
+    cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)")->check(UnsignedRange(0, kMaxThreads));
     cmd->add_option("--drop", o->drop, "Probability that a delivery of a message is lost")->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--delay", o->delay, "Probability that a message waits another tick, repeatedly")
         ->check(CLI::Range(0.0, 0.99));

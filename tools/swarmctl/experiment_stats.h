@@ -15,13 +15,17 @@
 
 namespace swarmproof::swarmctl {
 
-// "1-16", "2,4,8", "16-28", "3".
-inline Result<std::vector<uint64_t>> ParseList(const std::string& text, const char* what) {
+// "1-16", "2,4,8", "16-28", "3": each value in [min, max].
+inline Result<std::vector<uint64_t>> ParseList(const std::string& text, const char* what, uint64_t min, uint64_t max) {
   std::vector<uint64_t> out;
   std::stringstream in(text);
   std::string part;
   while (std::getline(in, part, ',')) {
     try {
+      // stoull would take "-5" as 2^64 - 5.
+      if (part.empty() || part.find_first_not_of("0123456789-") != std::string::npos || part[0] == '-') {
+        throw std::invalid_argument("sign");
+      }
       const auto dash = part.find('-');
       if (dash == std::string::npos) {
         out.push_back(std::stoull(part));
@@ -35,6 +39,12 @@ inline Result<std::vector<uint64_t>> ParseList(const std::string& text, const ch
     }
   }
   if (out.empty()) return Error{std::string("--") + what + " is empty"};
+  for (uint64_t v : out) {
+    if (v < min || v > max) {
+      return Error{std::string("--") + what + ": " + std::to_string(v) + " is outside " + std::to_string(min) + ".." +
+                   std::to_string(max)};
+    }
+  }
   return out;
 }
 

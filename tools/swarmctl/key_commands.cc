@@ -1,10 +1,10 @@
 // swarmctl keygen: the operator's Ed25519 key pair, which signs mission
 // announcements; swarmd is started with the public half.
 #include <iostream>
-#include <fstream>
 #include <memory>
 
 #include "platform/keys.h"
+#include "platform/output_file.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
 
@@ -18,27 +18,31 @@ struct KeygenOptions {
 
 int RunKeygen(const KeygenOptions& o) {
   const std::string priv = o.out + ".key", pub = o.out + ".pub";
-  if (!o.force && (std::ifstream(priv).good() || std::ifstream(pub).good())) {
-    PrintError(priv + " or " + pub + " exists; pass --force to replace them");
-    return 1;
+  // Both checked before either is written: a half-replaced pair would be
+  // worse than none.
+  for (const std::string& path : {priv, pub}) {
+    if (auto target = CheckOutputFile(path, o.force); !target.ok()) {
+      PrintError(target.error());
+      return kExitUsage;
+    }
   }
   auto key = GenerateEd25519Key();
   if (!key.ok()) {
     PrintError(key.error());
-    return 1;
+    return kExitUsage;
   }
   auto public_key = Ed25519PublicKeyOf(*key);
   if (!public_key.ok()) {
     PrintError(public_key.error());
-    return 1;
+    return kExitUsage;
   }
   if (auto s = WritePrivateKeyPem(priv, *key); !s.ok()) {
     PrintError(priv + ": " + s.error());
-    return 1;
+    return kExitUsage;
   }
   if (auto s = WritePublicKeyPem(pub, *public_key); !s.ok()) {
     PrintError(pub + ": " + s.error());
-    return 1;
+    return kExitUsage;
   }
   std::cout << "wrote " << priv << " (private, keep it; signs announcements) and " << pub
             << " (public, give it to every swarmd with --operator-key)\n";

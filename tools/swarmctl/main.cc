@@ -1,6 +1,7 @@
 // swarmctl: the operator's command-line tool for swarmproof missions.
 #include <CLI/CLI.hpp>
 
+#include "platform/command_line.h"
 #include "tools/swarmctl/commands.h"
 
 namespace swarmproof::swarmctl {
@@ -26,6 +27,6 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterExperimentCommands(app);
   swarmproof::swarmctl::RegisterMissionTokensCommand(*app.get_subcommand("mission"));
   swarmproof::swarmctl::RegisterAuditCommand(app);
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = swarmproof::ParseCommandLine(app, "swarmctl", argc, argv)) return *rc;
   return swarmproof::swarmctl::ExitCode();
 }

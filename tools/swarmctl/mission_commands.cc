@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "platform/file_io.h"
+#include "platform/output_file.h"
 #include "metrics/communication.h"
 #include "mission/proof_json.h"
 #include "mission/tree_file.h"
@@ -20,6 +21,7 @@ using nlohmann::json;
 struct EncodeOptions {
   std::string mission_path;
   std::string tree_path;
+  bool force = false;
   bool json = false;
 };
 
@@ -38,6 +40,7 @@ struct VerifyOptions {
   std::string proof_path;
   std::string root_hex;
   std::string tree_path;
+  bool force = false;
   bool json = false;
 };
 
@@ -45,15 +48,25 @@ int RunEncode(const EncodeOptions& o) {
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
     PrintError(mission.error());
-    return 1;
+    return kExitUsage;
+  }
+  std::string out = o.tree_path;
+  if (out.empty()) out = std::filesystem::path(o.mission_path).replace_extension(".tree").string();
+  // Before the work, so that a refused target costs nothing.
+  auto target = CheckOutputFile(out, o.force, {o.mission_path});
+  if (!target.ok()) {
+    PrintError(target.error());
+    return kExitUsage;
+  }
+  if (out == "-" && !o.json) {
+    PrintError("-o - writes the tree to standard output, where the root would go too: add --json to have it on stderr");
+    return kExitUsage;
   }
   WarnIfPaperScheme(mission->scheme);
   const MissionTree tree = MissionTree::Encode(*mission, 0);
-  std::string out = o.tree_path;
-  if (out.empty()) out = std::filesystem::path(o.mission_path).replace_extension(".tree").string();
-  if (auto s = WriteFileAtomic(out, EncodeTreeFile(tree)); !s.ok()) {
-    PrintError(out + ": " + s.error());
-    return 1;
+  if (auto s = WriteOutputFile(*target, EncodeTreeFile(tree)); !s.ok()) {
+    PrintError(s.error());
+    return kExitUsage;
   }
   if (o.json) {
     json j{{"root", tree.root().hex()},
@@ -61,7 +74,7 @@ int RunEncode(const EncodeOptions& o) {
            {"scheme", TreeSchemeName(tree.scheme())},
            {"hash", HashAlgorithmName(tree.algorithm())},
            {"tree_file", out}};
-    std::cout << j.dump(2) << "\n";
+    (target->to_stdout() ? std::cerr : std::cout) << j.dump(2) << "\n";
   } else {
     std::cout << tree.root().hex() << "\n";
     std::cerr << "wrote " << out << " (" << tree.size() << " operations, " << TreeSchemeName(tree.scheme()) << ", "
@@ -74,9 +87,10 @@ int RunShow(const ShowOptions& o) {
   auto loaded = LoadTreeOrMission(o.path);
   if (!loaded.ok()) {
     PrintError(loaded.error());
-    return 1;
+    return kExitUsage;
   }
   const MissionTree& t = loaded->tree;
+  WarnIfPaperScheme(t.scheme());
   const size_t h = DigestSize(t.algorithm());
   const uint64_t leaves_bytes = t.size() * h;
   json j{{"source", loaded->mission ? "mission file" : "tree file"},
@@ -112,13 +126,13 @@ int RunProve(const ProveOptions& o) {
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
     PrintError(mission.error());
-    return 1;
+    return kExitUsage;
   }
   WarnIfPaperScheme(mission->scheme);
   if (o.op >= mission->operations.size()) {
     PrintError(o.mission_path + ": --op " + std::to_string(o.op) + " is out of range: the mission has " +
                std::to_string(mission->operations.size()) + " operations, numbered from 0");
-    return 1;
+    return kExitUsage;
   }
   const MissionTree tree = MissionTree::Encode(*mission, 0);
   Hasher hasher(mission->hash);
@@ -148,12 +162,19 @@ int RunVerify(const VerifyOptions& o) {
     } else {
       (valid ? std::cout : std::cerr) << (valid ? "valid: " : "invalid: ") << message << "\n";
     }
-    return valid ? 0 : 1;
+    return valid ? kExitOk : kExitNegative;
+  };
+  // A file that cannot be read or parsed is no answer about the proof: it is
+  // an error (exit 2, {"error": ...}), never "valid": false.
+  auto fail = [&](const std::string& message) {
+    if (o.json) std::cout << json{{"error", message}}.dump() << "\n";
+    PrintError(message);
+    return kExitUsage;
   };
   auto text = ReadFileText(o.proof_path, size_t{16} << 20);
-  if (!text.ok()) return report(false, o.proof_path + ": " + text.error());
+  if (!text.ok()) return fail(o.proof_path + ": " + text.error());
   auto doc = ParseProofDocument(*text);
-  if (!doc.ok()) return report(false, o.proof_path + ": " + doc.error());
+  if (!doc.ok()) return fail(o.proof_path + ": " + doc.error());
   WarnIfPaperScheme(doc->scheme);
   TreeHasher hasher(doc->scheme, doc->hash);
   const OperationProof& proof = doc->proof;
@@ -164,7 +185,7 @@ int RunVerify(const VerifyOptions& o) {
   Status status = OkStatus();
   if (!o.tree_path.empty()) {
     auto loaded = LoadTreeOrMission(o.tree_path);
-    if (!loaded.ok()) return report(false, loaded.error());
+    if (!loaded.ok()) return fail(loaded.error());
     if (loaded->tree.scheme() != doc->scheme || loaded->tree.algorithm() != doc->hash) {
       return report(false, "the proof's scheme or hash is not the tree's");
     }
@@ -174,7 +195,7 @@ int RunVerify(const VerifyOptions& o) {
     if (!o.root_hex.empty()) {
       auto parsed = Digest::FromHex(o.root_hex);
       if (!parsed || parsed->size() != hasher.digest_size()) {
-        return report(false, "--root is not a " + std::to_string(hasher.digest_size()) + "-byte hash in hex");
+        return fail("--root is not a " + std::to_string(hasher.digest_size()) + "-byte hash in hex");
       }
       root = *parsed;
     } else {
@@ -198,7 +219,9 @@ void RegisterMissionCommands(CLI::App& app) {
   CLI::App* encode = mission->add_subcommand(
       "encode", "Encode a mission file into the tree file robots receive (hashes only); prints the root in hex");
   encode->add_option("FILE", enc->mission_path, "Mission file (JSON)")->required();
-  encode->add_option("-o,--output", enc->tree_path, "Tree file to write (default: FILE with extension .tree)");
+  encode->add_option("-o,--output", enc->tree_path,
+                     "Tree file to write (default: FILE with extension .tree; - for standard output, with --json)");
+  encode->add_flag("--force", enc->force, "Replace an existing tree file");
   encode->add_flag("--json", enc->json, "Print a JSON object instead of the bare root");
   encode->callback([enc] { ExitCode() = RunEncode(*enc); });
 
@@ -211,18 +234,18 @@ void RegisterMissionCommands(CLI::App& app) {
   auto pr = std::make_shared<ProveOptions>();
   CLI::App* prove = mission->add_subcommand("prove", "Print the inclusion proof of one operation (needs the mission file)");
   prove->add_option("FILE", pr->mission_path, "Mission file (JSON)")->required();
-  prove->add_option("--op", pr->op, "Operation index, from 0")->required();
+  prove->add_option("--op", pr->op, "Operation index, from 0")->required()->check(UnsignedRange(0, UINT64_MAX));
   prove->add_flag("--json", pr->json, "Print the proof as JSON, the form `mission verify` reads");
   prove->callback([pr] { ExitCode() = RunProve(*pr); });
 
   auto ve = std::make_shared<VerifyOptions>();
   CLI::App* verify = mission->add_subcommand(
-      "verify", "Verify a JSON proof; exits 0 if valid, 1 with the reason if not");
+      "verify", "Verify a JSON proof; exits 0 if valid, 1 with the reason if not, 2 if it cannot be read");
   verify->add_option("--proof", ve->proof_path, "Proof file, or - for standard input")->required();
   auto* root = verify->add_option("--root", ve->root_hex, "The root to verify against, in hex (trusted)");
   verify->add_option("--tree", ve->tree_path, "A tree or mission file whose root and size to verify against")
       ->excludes(root);
-  verify->add_flag("--json", ve->json, "Print {\"valid\", \"reason\"} as JSON");
+  verify->add_flag("--json", ve->json, "Print {\"valid\", \"reason\"} as JSON, or {\"error\"} when there is no answer");
   verify->callback([ve] { ExitCode() = RunVerify(*ve); });
 }
 

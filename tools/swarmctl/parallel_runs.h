@@ -20,6 +20,12 @@
 
 namespace swarmproof::swarmctl {
 
+// The most worker threads an experiment takes: more than any machine here
+// has cores, and far from what the process's stack space allows.
+inline constexpr uint64_t kMaxThreads = 256;
+// The largest swarm the in-process experiments simulate.
+inline constexpr uint64_t kMaxSimRobots = 1000;
+
 // Calls job(i) once for every i in [0, total), on `threads` threads (0: one
 // per core). REQUIRES: job(i) touches only what belongs to run i. Returns
 // the error of a failed job, if any (every job still runs).

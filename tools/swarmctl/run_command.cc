@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "platform/file_io.h"
+#include "platform/output_file.h"
 #include "platform/keys.h"
 #include "platform/process.h"
 #include "platform/dds/codec.h"
@@ -52,7 +53,11 @@ struct RunOptions {
   int wall_timeout_s = 1800;
   bool json = false;
   bool quiet = false;
+  bool force = false;
 };
+
+// swarmctl run starts one swarmd per robot; the arena has room for this many.
+constexpr size_t kMaxRobots = 100;
 
 volatile sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
@@ -75,6 +80,26 @@ struct Children {
   }
 };
 
+// The run's directory, by platform/output_file.h's rules. A directory an
+// earlier run made is refilled: its robots' state directories go, or the
+// daemons would restore the earlier run's mission. Nothing else is removed.
+Result<OutputDir> PrepareRunDir(const std::string& dir, bool force) {
+  auto out = PrepareOutputDir(dir, "swarmctl run", force);
+  if (!out.ok()) return out;
+  for (size_t r = 1; r <= kMaxRobots; ++r) {
+    const std::filesystem::path state = std::filesystem::path(dir) / ("robot-" + std::to_string(r));
+    std::error_code ec;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(state, ec))) continue;
+    if (!out->reused) {
+      return Error::InvalidArgument(state.string() + ": a robot state directory this tool did not make; a robot "
+                                    "would restore it. Name another --out");
+    }
+    std::filesystem::remove_all(state, ec);
+    if (ec) return Error::IoError(state.string() + ": " + ec.message());
+  }
+  return out;
+}
+
 struct Observed {
   std::map<RobotId, dds::StatusReport> robots;
   dds::WorldStatusReport world;
@@ -85,58 +110,52 @@ int RunSwarm(const RunOptions& o) {
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
     PrintError(mission.error());
-    return 1;
+    return kExitUsage;
   }
   if (mission->kind != MissionKind::kForaging && mission->kind != MissionKind::kMaze) {
     PrintError(o.mission_path + ": swarmctl run simulates foraging and maze missions (the file uses \"operations\")");
-    return 1;
-  }
-  if (o.robots == 0 || o.robots > 100) {
-    PrintError("--robots must be 1..100");
-    return 1;
+    return kExitUsage;
   }
   if (auto s = CheckSwarmCanComplete(*mission, o.robots); !s.ok()) {
     PrintError(o.mission_path + ": " + s.error());
-    return 1;
+    return kExitUsage;
   }
   const std::string kind = mission->kind == MissionKind::kMaze ? "maze" : "foraging";
   const std::string dir = o.out_dir.empty() ? "runs/" + kind + "-" + std::to_string(o.robots) + "-seed" + std::to_string(o.seed)
                                             : o.out_dir;
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    PrintError(dir + ": " + ec.message());
-    return 1;
+  auto out = PrepareRunDir(dir, o.force);
+  if (!out.ok()) {
+    PrintError(out.error());
+    return kExitUsage;
   }
   const MissionTree tree = MissionTree::Encode(*mission, 0);
   const uint64_t n = tree.size();
   const std::string tree_path = dir + "/mission.tree";
   if (auto s = WriteFileAtomic(tree_path, EncodeTreeFile(tree)); !s.ok()) {
     PrintError(s.error());
-    return 1;
+    return kExitUsage;
   }
   // The demo run is its own operator: a fresh key signs this mission.
   auto key = GenerateEd25519Key();
   if (!key.ok()) {
     PrintError(key.error());
-    return 1;
+    return kExitUsage;
   }
   auto pub = Ed25519PublicKeyOf(*key);
   if (!pub.ok() || !WritePublicKeyPem(dir + "/operator.pub", *pub).ok()) {
     PrintError("cannot write the operator key");
-    return 1;
+    return kExitUsage;
   }
   auto announcement = SignAnnouncement(1, tree, *key);
   if (!announcement.ok()) {
     PrintError(announcement.error());
-    return 1;
+    return kExitUsage;
   }
 
   auto domain = dds::Domain::Create(o.domain);
   if (!domain.ok()) {
     PrintError("DDS domain " + std::to_string(o.domain) + ": " + domain.error());
-    return 1;
+    return kExitUsage;
   }
   const auto& participant = domain->participant();
   auto status_topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(participant);
@@ -144,14 +163,14 @@ int RunSwarm(const RunOptions& o) {
   auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(participant);
   if (!status_topic.ok() || !world_topic.ok() || !mission_topic.ok()) {
     PrintError("cannot create DDS topics");
-    return 1;
+    return kExitUsage;
   }
   auto status_reader = dds::ContractReader(*status_topic);
   auto world_reader = dds::ContractReader(*world_topic);
   auto mission_writer = dds::ContractWriter(*mission_topic);
   if (!status_reader.ok() || !world_reader.ok() || !mission_writer.ok()) {
     PrintError("cannot create DDS readers and writers");
-    return 1;
+    return kExitUsage;
   }
 
   signal(SIGINT, OnInterrupt);
@@ -172,7 +191,7 @@ int RunSwarm(const RunOptions& o) {
                             dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
-      return 1;
+      return kExitUsage;
     }
     children.robots.push_back(*pid);
   }
@@ -197,7 +216,7 @@ int RunSwarm(const RunOptions& o) {
   // Push, and wait until every robot holds the mission before the world starts.
   if (auto s = dds::EncodeAndWrite(*mission_writer, *announcement); !s.ok()) {
     PrintError("cannot push the mission: " + s.error());
-    return 1;
+    return kExitUsage;
   }
   const auto push_deadline = Clock::now() + std::chrono::seconds(60);
   while (holding() < o.robots && Clock::now() < push_deadline && !g_interrupted) {
@@ -207,7 +226,7 @@ int RunSwarm(const RunOptions& o) {
   if (holding() < o.robots) {
     PrintError("only " + std::to_string(holding()) + " of " + std::to_string(o.robots) +
                " robots accepted the mission within 60 s; see " + dir + "/swarmd-*.log");
-    return 1;
+    return kExitNegative;
   }
   if (!o.quiet) std::cerr << "run: every robot holds mission " << tree.root().hex().substr(0, 12) << " (" << n << " operations); starting the world\n";
 
@@ -226,7 +245,7 @@ int RunSwarm(const RunOptions& o) {
   auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
   if (!bridge.ok()) {
     PrintError(bridge.error());
-    return 1;
+    return kExitUsage;
   }
   children.bridge = *bridge;
 
@@ -297,6 +316,7 @@ int RunSwarm(const RunOptions& o) {
   const uint64_t ac_end = accepted * proof_bytes;
   const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
   const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
+  const bool timed_out = !all_done && Clock::now() - wall_start > std::chrono::seconds(o.wall_timeout_s);
   // AC at F_t, counted on the bridge's clock from the times each robot
   // reports (metrics/accepted_by_finish.h), when they are all there: not
   // when a robot accepted more proofs than the status has room for, or went
@@ -338,7 +358,7 @@ int RunSwarm(const RunOptions& o) {
               {"per_robot", per_robot}};
   if (auto s = WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n"); !s.ok()) {
     PrintError("cannot write the run record: " + s.error());
-    return 1;
+    return kExitUsage;
   }
   std::string picture_note;
   if (auto world = ReadFileText(dir + "/world.json"); world.ok()) {
@@ -371,7 +391,16 @@ int RunSwarm(const RunOptions& o) {
     for (const auto& [id, r] : seen.robots) std::printf("r%u:%llu ", id, static_cast<unsigned long long>(r.operations_performed));
     std::printf("\nrecord       %s/run.json%s%s\n", dir.c_str(), picture_note.empty() ? "" : ", picture ", picture_note.c_str());
   }
-  return finished && every_robot_all ? 0 : 3;
+  if (finished && every_robot_all) return kExitOk;
+  // Say why not, in one line: the exit code alone cannot.
+  if (g_interrupted) {
+    PrintError("interrupted before the mission was finished; the record so far is in " + dir + "/run.json");
+    return kExitInterrupted;
+  }
+  if (timed_out) PrintError("gave up after --timeout-s " + std::to_string(o.wall_timeout_s) + " s of wall time");
+  else if (!finished) PrintError("the mission was not finished within the time cap of " + std::to_string(o.time_cap_s) + " simulated s");
+  else PrintError("the mission was finished but not every robot holds all " + std::to_string(n) + " operations");
+  return kExitNegative;
 }
 
 }  // namespace
@@ -381,16 +410,28 @@ void RegisterRunCommand(CLI::App& app) {
   CLI::App* run = app.add_subcommand(
       "run", "Run a simulated swarm on this machine: one swarmd per robot and the sim-bridge over DDS on loopback");
   run->add_option("--mission", o->mission_path, "Mission file (foraging or maze)")->required()->check(CLI::ExistingFile);
-  run->add_option("--robots", o->robots, "Number of robots")->capture_default_str();
-  run->add_option("--seed", o->seed, "Seed of the world and the robots' random walks")->capture_default_str();
+  run->add_option("--robots", o->robots, "Number of robots")->capture_default_str()->check(UnsignedRange(1, kMaxRobots));
+  run->add_option("--seed", o->seed, "Seed of the world and the robots' random walks")
+      ->capture_default_str()
+      ->check(UnsignedRange(0, UINT64_MAX));
   auto* lock = run->add_flag("--lockstep", o->lockstep, "Advance a tick when every robot has answered (the default)");
   auto* seq = run->add_flag("--sequential", o->sequential,
                             "Lockstep robot by robot: robot N+1 senses after robot N's action, as the in-process runner");
-  run->add_option("--speed", o->speed, "Real time times this instead of lockstep")->excludes(lock)->excludes(seq);
-  run->add_option("--domain", o->domain, "DDS domain id for this run (0..232)")->capture_default_str();
-  run->add_option("--out", o->out_dir, "Directory for logs, the run record and the picture (default runs/KIND-R-seedS)");
-  run->add_option("--time-cap-s", o->time_cap_s, "Time cap TC, simulated seconds")->capture_default_str();
-  run->add_option("--timeout-s", o->wall_timeout_s, "Give up after this much wall time")->capture_default_str();
+  run->add_option("--speed", o->speed, "Real time times this instead of lockstep")
+      ->excludes(lock)
+      ->excludes(seq)
+      ->check(RealRange(0.001, 1000.0));
+  run->add_option("--domain", o->domain, "DDS domain id for this run")->capture_default_str()->check(UnsignedRange(0, 232));
+  run->add_option("--out", o->out_dir,
+                  "Directory for logs, the run record and the picture (default runs/KIND-R-seedS): created, or "
+                  "refilled if an earlier run made it; a non-empty directory of anything else needs --force");
+  run->add_flag("--force", o->force, "Write into a non-empty --out directory that no run made (nothing is removed)");
+  run->add_option("--time-cap-s", o->time_cap_s, "Time cap TC, simulated seconds")
+      ->capture_default_str()
+      ->check(RealRange(0.001, 1e9));
+  run->add_option("--timeout-s", o->wall_timeout_s, "Give up after this much wall time")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 7 * 24 * 3600));
   run->add_flag("--json", o->json, "Print the run record as JSON");
   run->add_flag("--quiet", o->quiet, "No progress line");
   run->callback([o] { ExitCode() = RunSwarm(*o); });

@@ -34,7 +34,7 @@ struct NetworkOptions {
   std::vector<std::string> peers;
 
   void Add(CLI::App* cmd) {
-    cmd->add_option("--domain", domain, "DDS domain id of the swarm, 0..232")->required();
+    cmd->add_option("--domain", domain, "DDS domain id of the swarm")->required()->check(UnsignedRange(0, 232));
     cmd->add_option("--interface", interface, "Network interface for DDS (default lo)");
     cmd->add_flag("--multicast", multicast, "Multicast discovery on --interface (real LANs only)");
     cmd->add_option("--peer", peers, "Unicast discovery address (repeat)");
@@ -53,6 +53,10 @@ struct NetworkOptions {
 
 // ---- push ----
 
+// Versions go up with every push; a bound far above any real count keeps
+// one mistyped number from locking every robot out of later pushes.
+constexpr uint64_t kMaxPushVersion = uint64_t{1} << 32;
+
 struct PushOptions {
   NetworkOptions net;
   std::string tree_path;
@@ -68,7 +72,7 @@ int RunPush(const PushOptions& o) {
   auto loaded = LoadTreeOrMission(o.tree_path);
   if (!loaded.ok()) {
     PrintError(loaded.error());
-    return 1;
+    return kExitUsage;
   }
   MissionAnnouncement a;
   if (o.unsigned_push) {
@@ -79,43 +83,43 @@ int RunPush(const PushOptions& o) {
   } else {
     if (o.key_path.empty()) {
       PrintError("--key is required (or --unsigned, to test that robots refuse unsigned pushes)");
-      return 1;
+      return kExitUsage;
     }
     auto key = ReadPrivateKeyPem(o.key_path);
     if (!key.ok()) {
       PrintError(key.error());
-      return 1;
+      return kExitUsage;
     }
     auto signed_a = SignAnnouncement(o.version, loaded->tree, *key);
     if (!signed_a.ok()) {
       PrintError(signed_a.error());
-      return 1;
+      return kExitUsage;
     }
     a = std::move(signed_a).value();
   }
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
   if (!topic.ok()) {
     PrintError(topic.error());
-    return 1;
+    return kExitUsage;
   }
   auto writer = dds::ContractWriter(*topic);
   if (!writer.ok()) {
     PrintError(writer.error());
-    return 1;
+    return kExitUsage;
   }
   if (o.wait_robots > 0 && !dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms))) {
     PrintError("fewer than " + std::to_string(o.wait_robots) + " robots listened within " +
                std::to_string(o.timeout_ms) + " ms");
-    return 1;
+    return kExitUsage;
   }
   if (auto s = dds::EncodeAndWrite(*writer, a); !s.ok()) {
     PrintError("cannot publish: " + s.error());
-    return 1;
+    return kExitUsage;
   }
   // Transient-local: robots that join while we linger get it too; robots
   // that accepted it republish it themselves.
@@ -182,17 +186,17 @@ int RunStatus(const StatusOptions& o) {
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
   if (!topic.ok()) {
     PrintError(topic.error());
-    return 1;
+    return kExitUsage;
   }
   auto reader = dds::ContractReader(*topic);
   if (!reader.ok()) {
     PrintError(reader.error());
-    return 1;
+    return kExitUsage;
   }
   std::map<RobotId, Heard> robots;
   size_t garbled = 0;
@@ -249,28 +253,28 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto topic = dds::Topic<Wire>::Create(domain->participant());
   if (!topic.ok()) {
     PrintError(topic.error());
-    return 1;
+    return kExitUsage;
   }
   // In the robot's own partition, as the bridge would write.
   auto writer = dds::ContractWriter(*topic, dds::Place{.robot = o.robot});
   if (!writer.ok()) {
     PrintError(writer.error());
-    return 1;
+    return kExitUsage;
   }
   // A sample written before the robot's reader matches may be lost.
   if (!dds::WaitForMatched(*writer, 1, milliseconds(o.timeout_ms))) {
     PrintError("robot " + std::to_string(o.robot) + " is not listening on domain " + std::to_string(o.net.domain));
-    return 1;
+    return kExitNegative;
   }
   for (const Message& m : messages) {
     if (auto s = dds::EncodeAndWrite(*writer, m); !s.ok()) {
       PrintError(s.error());
-      return 1;
+      return kExitUsage;
     }
   }
   (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
@@ -286,12 +290,17 @@ void RegisterSwarmCommands(CLI::App& app) {
   push->add_option("TREE", po->tree_path, "Tree file (or mission file) to push")->required();
   push->add_option("--key", po->key_path, "The operator's private key (PEM, from `swarmctl keygen`)");
   push->add_option("--version", po->version, "Announcement version; robots refuse versions older than they hold")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(UnsignedRange(1, kMaxPushVersion));
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
-  push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending");
+  push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending")
+      ->check(UnsignedRange(0, 100000));
   push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for robots and acknowledgements")
-      ->capture_default_str();
-  push->add_option("--linger-ms", po->linger_ms, "How long to stay for robots that join late")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  push->add_option("--linger-ms", po->linger_ms, "How long to stay for robots that join late")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 3600000));
   po->net.Add(push);
   push->callback([po] { ExitCode() = RunPush(*po); });
 
@@ -299,7 +308,9 @@ void RegisterSwarmCommands(CLI::App& app) {
   CLI::App* status = app.add_subcommand("status", "Show the live swarm: one row per robot, refreshing");
   status->add_flag("--once", so->once, "Listen once, print, exit");
   status->add_flag("--json", so->json, "JSON instead of a table");
-  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")->capture_default_str();
+  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   so->net.Add(status);
   status->callback([so] { ExitCode() = RunStatus(*so); });
 
@@ -307,9 +318,11 @@ void RegisterSwarmCommands(CLI::App& app) {
   inject->require_subcommand(1);
   auto io = std::make_shared<InjectOptions>();
   CLI::App* sensor = inject->add_subcommand("sensor", "Send sensor readings (e.g. a colour, or \"(x,y)\") to a robot");
-  sensor->add_option("--robot", io->robot, "Robot id")->required();
+  sensor->add_option("--robot", io->robot, "Robot id")->required()->check(UnsignedRange(1, 100000));
   sensor->add_option("READING", io->readings, "Readings, in order")->required();
-  sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   io->net.Add(sensor);
   sensor->callback([io] {
     std::vector<dds::SensorEvent> events;
@@ -318,11 +331,13 @@ void RegisterSwarmCommands(CLI::App& app) {
   });
   auto ipo = std::make_shared<InjectOptions>();
   CLI::App* pose = inject->add_subcommand("pose", "Send a robot its pose");
-  pose->add_option("--robot", ipo->robot, "Robot id")->required();
-  pose->add_option("--x", ipo->x, "x (m)")->required();
-  pose->add_option("--y", ipo->y, "y (m)")->required();
-  pose->add_option("--theta", ipo->theta, "heading (rad)");
-  pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  pose->add_option("--robot", ipo->robot, "Robot id")->required()->check(UnsignedRange(1, 100000));
+  pose->add_option("--x", ipo->x, "x (m)")->required()->check(RealRange(-1e6, 1e6));
+  pose->add_option("--y", ipo->y, "y (m)")->required()->check(RealRange(-1e6, 1e6));
+  pose->add_option("--theta", ipo->theta, "heading (rad)")->check(RealRange(-1e3, 1e3));
+  pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   ipo->net.Add(pose);
   pose->callback([ipo] {
     const dds::Pose p{ipo->robot, 0, {ipo->x, ipo->y}, ipo->theta};

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "platform/file_io.h"
+#include "platform/output_file.h"
 #include "platform/dds/codec.h"
 #include "mission/mission_token.h"
 #include "tools/swarmctl/commands.h"
@@ -23,25 +24,31 @@ struct TokensOptions {
   std::string mission_path;
   std::string out_path;
   std::string name;
+  bool force = false;
 };
 
 int RunTokens(const TokensOptions& o) {
+  auto target = CheckOutputFile(o.out_path, o.force, {o.mission_path});
+  if (!target.ok()) {
+    PrintError(target.error());
+    return kExitUsage;
+  }
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
     PrintError(mission.error());
-    return 1;
+    return kExitUsage;
   }
   if (mission->kind != MissionKind::kForaging) {
     PrintError(o.mission_path +
                ": tokens are for foraging missions, whose tasks can show one; a maze robot reads its cell from where "
                "it stands");
-    return 1;
+    return kExitUsage;
   }
   // The text is valid (it just parsed); ordered_json keeps its field order.
   auto text = ReadFileText(o.mission_path, size_t{256} << 20);
   if (!text.ok()) {
     PrintError(o.mission_path + ": " + text.error());
-    return 1;
+    return kExitUsage;
   }
   nlohmann::ordered_json doc = nlohmann::ordered_json::parse(*text);
   nlohmann::ordered_json tokens = nlohmann::ordered_json::array();
@@ -49,7 +56,7 @@ int RunTokens(const TokensOptions& o) {
     MissionTokenBytes bytes;
     if (RAND_bytes(bytes.data(), static_cast<int>(bytes.size())) != 1) {
       PrintError("OpenSSL's RAND_bytes failed: no tokens written");
-      return 1;
+      return kExitUsage;
     }
     tokens.push_back(EncodeMissionToken(bytes));
   }
@@ -60,15 +67,15 @@ int RunTokens(const TokensOptions& o) {
   auto check = ParseMission(out_text);
   if (!check.ok()) {
     PrintError(o.mission_path + ": the mission with tokens would not parse: " + check.error());
-    return 1;
+    return kExitUsage;
   }
-  if (auto s = WriteFileAtomic(o.out_path, out_text); !s.ok()) {
-    PrintError(o.out_path + ": " + s.error());
-    return 1;
+  if (auto s = WriteOutputFile(*target, out_text); !s.ok()) {
+    PrintError(s.error());
+    return kExitUsage;
   }
   std::cerr << "wrote " << o.out_path << " (" << check->operations.size() << " tasks, each with a fresh "
             << kMissionTokenBits << "-bit token); show each task's label at its task:\n";
-  for (size_t k = 0; k < check->colours.size(); ++k) std::cout << "task " << k << "  " << check->colours[k] << "\n";
+  for (size_t k = 0; k < check->colours.size(); ++k) (target->to_stdout() ? std::cerr : std::cout) << "task " << k << "  " << check->colours[k] << "\n";
   for (const std::string& label : check->colours) {
     if (label.size() > dds::kMaxColourLength) {
       std::cerr << "swarmctl: warning: task label \"" << label << "\" is " << label.size() << " bytes; the DDS wire "
@@ -86,7 +93,8 @@ void RegisterMissionTokensCommand(CLI::App& mission) {
   CLI::App* tokens = mission.add_subcommand(
       "tokens", "Write a copy of a foraging mission with a fresh random 128-bit token at every task (COLOUR#TOKEN)");
   tokens->add_option("FILE", o->mission_path, "Foraging mission file (JSON); existing tokens are replaced")->required();
-  tokens->add_option("-o,--output", o->out_path, "Mission file to write")->required();
+  tokens->add_option("-o,--output", o->out_path, "Mission file to write (- for standard output)")->required();
+  tokens->add_flag("--force", o->force, "Replace an existing file");
   tokens->add_option("--name", o->name, "Name of the new mission (default: the input's)");
   tokens->callback([o] { ExitCode() = RunTokens(*o); });
 }
