@@ -10,7 +10,8 @@
 // and the benchmarks report their time as a ratio to that bound. P (produce a
 // proof) hashes nothing; it is judged in absolute time. After the run, a
 // summary compares the figures with the project's performance goals. The
-// summary is informational: the exit status does not depend on it.
+// summary is informational: the exit status does not depend on it. Last,
+// the large-mission figure (mission_encode_figure.h).
 //
 // Usage: swarmproof_bench [--benchmark_filter=REGEX] [other Google Benchmark flags]
 // The machine is shared and noisy: --benchmark_repetitions=3 makes the
@@ -41,6 +42,7 @@
 #include "merkle/tree_hasher.h"
 #include "mission/mission_tree.h"
 #include "mission/operation.h"
+#include "tools/bench/mission_encode_figure.h"
 
 namespace {
 
@@ -448,6 +450,7 @@ int main(int argc, char** argv) {
               "(the table's ratio_to_limit used the first)\nload average (1, 5, 15 min): %s before, %s after\n",
               block_ns_before, block_ns_after, load_before.c_str(), load_after.c_str());
   PrintSummary(reporter);
+  swarmproof::bench::PrintMissionEncodeFigure();
   benchmark::Shutdown();
   return 0;
 }
