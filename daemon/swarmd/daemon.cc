@@ -200,6 +200,10 @@ void Daemon::TakeAnnouncements() {
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);
     if (!verdict.ok()) {
       spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
+      refused_version_ = a.version;
+      refused_root_ = a.root;
+      refused_reason_ = verdict.error();
+      PublishStatus();  // the operator's push is waiting for this answer
       continue;
     }
     if (verdict->kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
@@ -393,6 +397,9 @@ void Daemon::PublishStatus() {
   dds::StatusReport r;
   r.robot = options_.id;
   r.position = position_;
+  r.refused_version = refused_version_;
+  r.refused_root = refused_root_;
+  r.refused_reason = refused_reason_;
   if (robot_.has_mission()) {
     const auto& st = robot_.state();
     const auto& c = robot_.counters();

@@ -97,6 +97,10 @@ class Daemon {
   StateStore store_;
   Robot robot_;
   std::optional<MissionAnnouncement> held_;
+  // The last announcement refused, for RobotStatus (what `swarmctl push` reads).
+  uint64_t refused_version_ = 0;
+  Digest refused_root_;
+  std::string refused_reason_;
   Position position_;
   Cell cell_;
   std::atomic<bool> stop_{false};

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <initializer_list>
 #include <limits>
@@ -157,6 +158,10 @@ Status Check(const swarmproof_wire_MissionAnnouncement& s) {
 Status Check(const swarmproof_wire_RobotStatus& s) {
   constexpr std::string_view kType = "RobotStatus";
   if (Status st = CheckDigest(kType, "root", s.root, /*allow_empty=*/true); !st.ok()) return st;
+  if (Status st = CheckDigest(kType, "refused_root", s.refused_root, /*allow_empty=*/true); !st.ok()) return st;
+  if (std::memchr(s.refused_reason, '\0', sizeof s.refused_reason) == nullptr) {
+    return Error{"RobotStatus: refused_reason is not terminated within its bound"};
+  }
   if (s.index > s.size) {
     return Error{"RobotStatus: index " + std::to_string(s.index) + " is above size " + std::to_string(s.size)};
   }
@@ -350,6 +355,9 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   if (s.accepted_at_ms._length > 0) {
     m.accepted_at_ms.assign(s.accepted_at_ms._buffer, s.accepted_at_ms._buffer + s.accepted_at_ms._length);
   }
+  m.refused_version = s.refused_version;
+  m.refused_root = ToDigest(s.refused_root);
+  m.refused_reason = s.refused_reason;
   return m;
 }
 
@@ -504,6 +512,11 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   }
   const auto times = static_cast<uint32_t>(m.accepted_at_ms.size());
   s.accepted_at_ms = dds_sequence_unsigned_long_long{times, times, const_cast<uint64_t*>(m.accepted_at_ms.data()), false};
+  s.refused_version = m.refused_version;
+  s.refused_root = BorrowHash(m.refused_root);
+  // A reason is a log line: cut, not refused, and a NUL ends it early.
+  const std::string_view reason(m.refused_reason.data(), std::min(m.refused_reason.size(), kMaxRefusalLength));
+  std::memcpy(s.refused_reason, reason.data(), reason.size());  // the rest is zero
   return Checked(std::move(encoded));
 }
 

@@ -45,8 +45,10 @@ inline constexpr size_t kMaxTreeFileBytes = 33554560;  // sequence<octet, 335545
 inline constexpr size_t kSignatureLength = 64;         // Ed25519
 inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
 inline constexpr size_t kMaxAcceptedTimes = 256;       // sequence<unsigned long long, 256> accepted_at_ms
+inline constexpr size_t kMaxRefusalLength = 128;       // string<128> refused_reason
 static_assert(kMaxHashLength == kMaxDigestSize);
 static_assert(sizeof(swarmproof_wire_SensorEvent::sensor) == kMaxSensorLength + 1);
+static_assert(sizeof(swarmproof_wire_RobotStatus::refused_reason) == kMaxRefusalLength + 1);
 
 // What a daemon reports about itself (wire type RobotStatus). `root` is empty
 // while the daemon has no mission yet.
@@ -69,6 +71,11 @@ struct StatusReport {
   // of them, or the first kMaxAcceptedTimes when proofs_received is larger.
   // At most kMaxAcceptedTimes entries, and never more than proofs_received.
   std::vector<uint64_t> accepted_at_ms;
+  // The last announcement refused (version 0, empty root: none) and why; the
+  // encoder cuts the reason to kMaxRefusalLength bytes.
+  uint64_t refused_version = 0;
+  Digest refused_root;
+  std::string refused_reason;
 };
 
 // From the bridge: where robot `robot` is at simulation tick `tick`.

@@ -197,6 +197,9 @@ TEST(DdsCodecTest, StatusRoundTrip) {
   s.operations_performed = 5;
   s.messages_received = 17;
   s.accepted_at_ms = {0, 100, 100, 2500, 1200};  // a restarted bridge may go back
+  s.refused_version = 7;
+  s.refused_root = MakeDigest(32, 3);
+  s.refused_reason = "signature is not the operator's (unsigned, wrongly signed, or altered in transit)";
   for (bool has_mission : {true, false}) {
     if (!has_mission) {
       s = StatusReport();
@@ -220,7 +223,27 @@ TEST(DdsCodecTest, StatusRoundTrip) {
     EXPECT_EQ(decoded->bytes_sent, s.bytes_sent);
     EXPECT_EQ(decoded->operations_performed, s.operations_performed);
     EXPECT_EQ(decoded->messages_received, s.messages_received);
+    EXPECT_EQ(decoded->refused_version, s.refused_version);
+    EXPECT_EQ(decoded->refused_root, s.refused_root);
+    EXPECT_EQ(decoded->refused_reason, s.refused_reason);
   }
+}
+
+TEST(DdsCodecTest, StatusRefusalReasonIsCutToItsBoundAndMustEndInIt) {
+  StatusReport report;
+  report.robot = 2;
+  report.refused_reason = std::string(kMaxRefusalLength + 40, 'r');
+  auto encoded = Encode(report);
+  ASSERT_TRUE(encoded.ok()) << encoded.error();
+  auto decoded = Decode(encoded->sample());
+  ASSERT_TRUE(decoded.ok()) << decoded.error();
+  EXPECT_EQ(decoded->refused_reason, std::string(kMaxRefusalLength, 'r'));
+  swarmproof_wire_RobotStatus s = encoded->sample();
+  std::memset(s.refused_reason, 'x', sizeof s.refused_reason);
+  ExpectRefused(s, "refused_reason");
+  s = encoded->sample();
+  s.refused_root._length = 40;
+  ExpectRefused(s, "refused_root");
 }
 
 TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
