@@ -153,7 +153,8 @@ foreach(case IN ITEMS
     daemons_beyond_range_never_exchange_anything
     sigkill_and_restart_keeps_every_operation
     corrupt_state_file_is_reported_and_rebuilt_from_peers
-    unsigned_or_wrongly_signed_push_changes_nothing)
+    unsigned_or_wrongly_signed_push_changes_nothing
+    push_to_no_robot_fails_unless_none_is_expected)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/swarm_test.py

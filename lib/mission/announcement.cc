@@ -41,7 +41,11 @@ Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, cons
   if (!Ed25519Verify(operator_key, AnnouncementSignedBytes(a.version, a.root, a.tree_file), a.signature)) {
     return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
   }
-  if (held) {
+  if (a.version > kMaxAnnouncementVersion) {
+    return Error::InvalidArgument("version " + std::to_string(a.version) + " is above the bound " +
+                                  std::to_string(kMaxAnnouncementVersion));
+  }
+  if (held && held->version <= kMaxAnnouncementVersion) {
     if (a.version < held->version) {
       return Error::InvalidArgument("version " + std::to_string(a.version) + " is older than the held version " +
                                     std::to_string(held->version));

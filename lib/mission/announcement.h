@@ -10,6 +10,13 @@
 // the version is not older than the one it holds. The same version with the
 // same root is the mission it already has; the same version with another
 // root is refused (an operator bumps the version to change the mission).
+//
+// Versions are bounded by kMaxAnnouncementVersion: one mistyped number (an
+// unsigned -1 is 2^64 - 1) would otherwise leave no higher version, and the
+// swarm would refuse every later push for good. An announcement above the
+// bound is refused; a robot that holds one (persisted before the bound) is
+// let out by any operator-signed announcement within it, which it treats as
+// newer: the signature still decides.
 #ifndef SWARMPROOF_MISSION_ANNOUNCEMENT_H_
 #define SWARMPROOF_MISSION_ANNOUNCEMENT_H_
 
@@ -34,6 +41,8 @@ struct MissionAnnouncement {
 std::vector<uint8_t> AnnouncementSignedBytes(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file);
 
 Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key);
+
+inline constexpr uint64_t kMaxAnnouncementVersion = uint64_t{1} << 32;
 
 struct HeldMission {
   uint64_t version = 0;

@@ -96,21 +96,48 @@ class SwarmTest(unittest.TestCase):
 
     def test_unsigned_or_wrongly_signed_push_changes_nothing(self):
         self.swarm.start(1, 0.3, 0.3)
-        self.swarm.push(self.tree, key="intruder")
-        self.swarm.push(self.tree, extra=["--unsigned"])
-        time.sleep(2)
-        st = self.swarm.wait_until(lambda s: 1 in s, what="robot 1 reports")
+        self.swarm.start(2, 0.5, 0.3)
+        # push tells the truth: every refusal is named and the exit is 1.
+        for extra in (dict(key="intruder"), dict(extra=["--unsigned"])):
+            p = self.swarm.push(self.tree, **extra)
+            self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+            self.assertIn("accepted by 0 of 2 robot(s) listening", p.stdout)
+            for r in (1, 2):
+                self.assertIn("robot %d refused it: signature is not the operator's" % r, p.stdout)
+        st = self.swarm.wait_until(lambda s: 1 in s and 2 in s, what="robots 1 and 2 report")
         self.assertEqual(st[1]["size"], 0, "no mission accepted")
+        self.assertIn("signature is not the operator's", st[1]["refused_reason"])
         log = self.swarm.log(1)
         self.assertIn("signature is not the operator's", log)
-        # The operator's own push still works afterwards, and an older version is refused.
-        self.swarm.push(self.tree, version=2)
-        self.swarm.wait_until(self.has_mission([1]), what="robot 1 accepts the signed mission")
+        # The operator's own push still works afterwards, and says so.
+        p = self.swarm.push(self.tree, version=2)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("accepted by 2 of 2 robot(s) listening", p.stdout)
+        self.swarm.wait_until(self.has_mission([1, 2]), what="robots accept the signed mission")
+        # An older version is refused, and push says so.
         other = self.swarm.encode("foraging-4.json", "other")
-        self.swarm.push(other, version=1)
-        time.sleep(2)
+        p = self.swarm.push(other, version=1)
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        self.assertIn("refused it: version 1 is older than the held version 2", p.stdout)
+        # A higher version of another mission is a restart: refused before it
+        # is sent unless the operator says --restart.
+        p = self.swarm.push(other, version=3)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("pass --restart", p.stderr)
+        time.sleep(1)
         self.assertEqual(self.swarm.status()[1]["root"], self.root)
         self.assertIn("older than the held version", self.swarm.log(1))
+        p = self.swarm.push(other, version=3, extra=["--restart"])
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("accepted by 2 of 2", p.stdout)
+
+    def test_push_to_no_robot_fails_unless_none_is_expected(self):
+        p = self.swarm.push(self.tree, extra=["--timeout-ms", "1000", "--listen-ms", "200"])
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        self.assertIn("accepted by 0 of 0", p.stdout)
+        self.assertIn("no robot listened", p.stderr)
+        p = self.swarm.push(self.tree, extra=["--timeout-ms", "1000", "--listen-ms", "200", "--expect-none"])
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
 
 
 if __name__ == "__main__":

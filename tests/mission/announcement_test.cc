@@ -60,6 +60,25 @@ TEST(AnnouncementTest, AcceptsTheOperatorsSignedMission) {
   EXPECT_EQ(newer->kind, AnnouncementVerdict::Kind::kNew);
 }
 
+TEST(AnnouncementTest, VersionsAreBoundedAndATooHighHeldVersionIsLeftBySigning) {
+  Fixture f;
+  const Digest held_root = Tree(4, "held").root();
+  auto above = CheckAnnouncement(*SignAnnouncement(kMaxAnnouncementVersion + 1, f.tree, f.key), f.pub, std::nullopt);
+  ASSERT_FALSE(above.ok());
+  EXPECT_NE(above.error().find("above the bound"), std::string::npos) << above.error();
+  auto at_bound = CheckAnnouncement(*SignAnnouncement(kMaxAnnouncementVersion, f.tree, f.key), f.pub, std::nullopt);
+  EXPECT_TRUE(at_bound.ok()) << at_bound.error();
+  // A robot that persisted 2^64 - 1 before the bound takes the operator's
+  // version 3, and only the operator's.
+  const HeldMission stuck{UINT64_MAX, held_root};
+  auto out = CheckAnnouncement(f.ann, f.pub, stuck);
+  ASSERT_TRUE(out.ok()) << out.error();
+  EXPECT_EQ(out->kind, AnnouncementVerdict::Kind::kNew);
+  EXPECT_FALSE(CheckAnnouncement(*SignAnnouncement(3, f.tree, Key(2)), f.pub, stuck).ok());
+  // Within the bound, older is still older.
+  EXPECT_FALSE(CheckAnnouncement(f.ann, f.pub, HeldMission{kMaxAnnouncementVersion, held_root}).ok());
+}
+
 TEST(AnnouncementTest, RefusesEveryForgery) {
   Fixture f;
   auto refused = [&](MissionAnnouncement a, std::optional<HeldMission> held, const char* why,

@@ -53,20 +53,43 @@ struct NetworkOptions {
 
 // ---- push ----
 
-// Versions go up with every push; a bound far above any real count keeps
-// one mistyped number from locking every robot out of later pushes.
-constexpr uint64_t kMaxPushVersion = uint64_t{1} << 32;
-
 struct PushOptions {
   NetworkOptions net;
   std::string tree_path;
   std::string key_path;
   uint64_t version = 1;
   bool unsigned_push = false;
+  bool restart = false;
+  bool expect_none = false;
   uint32_t wait_robots = 0;
   int timeout_ms = 10000;
-  int linger_ms = 3000;
+  int linger_ms = 0;
+  int listen_ms = 1500;
 };
+
+// What one robot made of the push, from its RobotStatus.
+enum class Answer { kNone, kAccepted, kRefused };
+
+Answer AnswerOf(const dds::StatusReport& r, const MissionAnnouncement& a) {
+  if (r.root == a.root && r.mission_version == a.version) return Answer::kAccepted;
+  if (r.refused_root == a.root && r.refused_version == a.version) return Answer::kRefused;
+  return Answer::kNone;
+}
+
+Result<MissionAnnouncement> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
+  if (o.unsigned_push) {
+    std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
+    MissionAnnouncement a;
+    a.version = o.version;
+    a.root = tree.root();
+    a.tree_file = EncodeTreeFile(tree);
+    return a;
+  }
+  if (o.key_path.empty()) return Error{"--key is required (or --unsigned, to test that robots refuse unsigned pushes)"};
+  auto key = ReadPrivateKeyPem(o.key_path);
+  if (!key.ok()) return key.failure();
+  return SignAnnouncement(o.version, tree, *key);
+}
 
 int RunPush(const PushOptions& o) {
   auto loaded = LoadTreeOrMission(o.tree_path);
@@ -74,61 +97,108 @@ int RunPush(const PushOptions& o) {
     PrintError(loaded.error());
     return kExitUsage;
   }
-  MissionAnnouncement a;
-  if (o.unsigned_push) {
-    std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
-    a.version = o.version;
-    a.root = loaded->tree.root();
-    a.tree_file = EncodeTreeFile(loaded->tree);
-  } else {
-    if (o.key_path.empty()) {
-      PrintError("--key is required (or --unsigned, to test that robots refuse unsigned pushes)");
-      return kExitUsage;
-    }
-    auto key = ReadPrivateKeyPem(o.key_path);
-    if (!key.ok()) {
-      PrintError(key.error());
-      return kExitUsage;
-    }
-    auto signed_a = SignAnnouncement(o.version, loaded->tree, *key);
-    if (!signed_a.ok()) {
-      PrintError(signed_a.error());
-      return kExitUsage;
-    }
-    a = std::move(signed_a).value();
+  WarnIfPaperScheme(loaded->tree.scheme());
+  auto made = MakeAnnouncement(o, loaded->tree);
+  if (!made.ok()) {
+    PrintError(made.error());
+    return kExitUsage;
   }
+  const MissionAnnouncement& a = *made;
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
     return kExitUsage;
   }
   auto topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
-  if (!topic.ok()) {
-    PrintError(topic.error());
+  auto status_topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
+  if (!topic.ok() || !status_topic.ok()) {
+    PrintError(topic.ok() ? status_topic.error() : topic.error());
     return kExitUsage;
   }
   auto writer = dds::ContractWriter(*topic);
-  if (!writer.ok()) {
-    PrintError(writer.error());
+  auto status_reader = dds::ContractReader(*status_topic);
+  if (!writer.ok() || !status_reader.ok()) {
+    PrintError(writer.ok() ? status_reader.error() : writer.error());
     return kExitUsage;
   }
   if (o.wait_robots > 0 && !dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms))) {
     PrintError("fewer than " + std::to_string(o.wait_robots) + " robots listened within " +
                std::to_string(o.timeout_ms) + " ms");
-    return kExitUsage;
+    return kExitNegative;
+  }
+  std::map<RobotId, dds::StatusReport> robots;
+  auto poll = [&] {
+    if (auto batch = dds::TakeDecoded(*status_reader, 256); batch.ok()) {
+      for (auto& r : batch->messages) robots[r.robot] = std::move(r);
+    }
+  };
+  // Who listens, and what they hold, before anything is sent: robots
+  // publish their status every 500 ms by default.
+  for (const auto end = Clock::now() + milliseconds(o.listen_ms); Clock::now() < end;) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  // A higher version of another mission replaces the one the robots are
+  // working on, and their progress with it: the operator must mean it.
+  for (const auto& [id, r] : robots) {
+    if (!o.restart && !r.root.empty() && !(r.root == a.root) && r.mission_version < a.version) {
+      PrintError("robot " + std::to_string(id) + " holds mission " + r.root.hex().substr(0, 12) + " version " +
+                 std::to_string(r.mission_version) + " at " + std::to_string(r.index) + "/" + std::to_string(r.size) +
+                 "; pushing another mission restarts the swarm's work: pass --restart to mean it (nothing sent)");
+      return kExitUsage;
+    }
   }
   if (auto s = dds::EncodeAndWrite(*writer, a); !s.ok()) {
     PrintError("cannot publish: " + s.error());
     return kExitUsage;
   }
+  // Every robot listening answers on its status: it holds the pushed root
+  // and version, or names it as the last one it refused.
+  auto listening = [&] {
+    auto matched = writer->MatchedCount();
+    return std::max<size_t>(matched.ok() ? *matched : 0, robots.size());
+  };
+  auto answered = [&] {
+    size_t k = 0;
+    for (const auto& [id, r] : robots) k += AnswerOf(r, a) != Answer::kNone ? 1 : 0;
+    return k;
+  };
+  const auto deadline = Clock::now() + milliseconds(o.timeout_ms);
+  while (Clock::now() < deadline && (listening() == 0 || answered() < listening())) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
   // Transient-local: robots that join while we linger get it too; robots
   // that accepted it republish it themselves.
-  std::this_thread::sleep_for(milliseconds(o.linger_ms));
-  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
-  const uint32_t matched = writer->MatchedCount().ok() ? *writer->MatchedCount() : 0;
+  if (o.linger_ms > 0) std::this_thread::sleep_for(milliseconds(o.linger_ms));
+  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(1000));
+  poll();
+
+  const size_t m = listening();
+  size_t accepted = 0;
+  std::vector<std::string> problems;
+  for (const auto& [id, r] : robots) {
+    switch (AnswerOf(r, a)) {
+      case Answer::kAccepted: ++accepted; break;
+      case Answer::kRefused: problems.push_back("robot " + std::to_string(id) + " refused it: " + r.refused_reason); break;
+      case Answer::kNone: problems.push_back("robot " + std::to_string(id) + " did not answer"); break;
+    }
+  }
+  if (m > robots.size()) problems.push_back(std::to_string(m - robots.size()) + " listening robot(s) sent no status");
   std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
-            << " operations) to " << matched << " robot(s) listening\n";
-  return 0;
+            << " operations): accepted by " << accepted << " of " << m << " robot(s) listening\n";
+  for (const std::string& p : problems) std::cout << "  " << p << "\n";
+  if (m == 0) {
+    if (o.expect_none) return kExitOk;
+    PrintError("no robot listened on domain " + std::to_string(o.net.domain) + " within " +
+               std::to_string(o.timeout_ms) + " ms (--expect-none if that is meant)");
+    return kExitNegative;
+  }
+  if (accepted < m) {
+    PrintError(std::to_string(m - accepted) + " of " + std::to_string(m) + " robot(s) did not accept the mission");
+    return kExitNegative;
+  }
+  return kExitOk;
 }
 
 // ---- status ----
@@ -161,6 +231,9 @@ nlohmann::json RowJson(const Heard& h, Clock::time_point now) {
           {"bytes_sent", r.bytes_sent},
           {"operations_performed", r.operations_performed},
           {"messages_received", r.messages_received},
+          {"refused_version", r.refused_version},
+          {"refused_root", r.refused_root.empty() ? "" : r.refused_root.hex()},
+          {"refused_reason", r.refused_reason},
           {"last_heard_ms", std::chrono::duration_cast<milliseconds>(now - h.at).count()}};
 }
 
@@ -286,19 +359,28 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
 void RegisterSwarmCommands(CLI::App& app) {
   auto po = std::make_shared<PushOptions>();
   CLI::App* push = app.add_subcommand(
-      "push", "Sign a mission and announce it to the swarm (robots accept only the operator's signature)");
+      "push",
+      "Sign a mission and announce it to the swarm (robots accept only the operator's signature); waits for each "
+      "listening robot's answer and exits 0 only if every one accepted it");
   push->add_option("TREE", po->tree_path, "Tree file (or mission file) to push")->required();
   push->add_option("--key", po->key_path, "The operator's private key (PEM, from `swarmctl keygen`)");
   push->add_option("--version", po->version, "Announcement version; robots refuse versions older than they hold")
       ->capture_default_str()
-      ->check(UnsignedRange(1, kMaxPushVersion));
+      ->check(UnsignedRange(1, kMaxAnnouncementVersion));
+  push->add_flag("--restart", po->restart,
+                 "Replace another mission the robots hold (a higher version of a different root), and their "
+                 "progress with it");
+  push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
   push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending")
       ->check(UnsignedRange(0, 100000));
-  push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for robots and acknowledgements")
+  push->add_option("--listen-ms", po->listen_ms, "How long to listen for the robots' status before sending")
       ->capture_default_str()
       ->check(CLI::Range(1, 3600000));
-  push->add_option("--linger-ms", po->linger_ms, "How long to stay for robots that join late")
+  push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for every listening robot's answer")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  push->add_option("--linger-ms", po->linger_ms, "How long to stay after the answers, for robots that join late")
       ->capture_default_str()
       ->check(CLI::Range(0, 3600000));
   po->net.Add(push);
