@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 
 namespace swarmproof {
@@ -35,7 +36,40 @@ CLI::Validator RealRange(double min, double max) {
       range.str());
 }
 
+namespace {
+
+// CLI11 answers a mistyped subcommand with "A subcommand is required" or
+// "The following arguments were not expected": neither names the word. The
+// words before the first option must walk down the tree of subcommands.
+std::optional<std::string> UnknownSubcommand(CLI::App& app, int argc, char** argv) {
+  CLI::App* at = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return std::nullopt;
+    const auto subs = at->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) return std::nullopt;
+    CLI::App* next = nullptr;
+    std::string known;
+    for (CLI::App* sub : subs) {
+      if (sub->check_name(word)) next = sub;
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (next == nullptr) {
+      const std::string where = at == &app ? "" : " of " + at->get_name();
+      return "unknown subcommand \"" + word + "\"" + where + " (one of: " + known + ")";
+    }
+    at = next;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<int> ParseCommandLine(CLI::App& app, const std::string& program, int argc, char** argv) {
+  if (auto unknown = UnknownSubcommand(app, argc, argv)) {
+    std::cerr << program << ": " << *unknown << "\n";
+    return kExitUsage;
+  }
   app.set_version_flag("--version", program + " " + SWARMPROOF_VERSION, "Print the version and exit");
   app.failure_message([program](const CLI::App*, const CLI::Error& e) { return program + ": " + e.what() + "\n"; });
   try {

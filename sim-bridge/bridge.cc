@@ -9,6 +9,7 @@
 #include <limits>
 #include <thread>
 
+#include "platform/command_line.h"
 #include "platform/dds/contract.h"
 #include "platform/file_io.h"
 #include "sim-bridge/checkpoint.h"
@@ -331,7 +332,7 @@ int Bridge::Run() {
   if (!options_.checkpoint_path.empty()) {
     if (Status s = WriteCheckpoint(); !s.ok()) {
       spdlog::error("cannot write the checkpoint: {}", s.error());
-      rc = 1;
+      rc = kExitUsage;  // an output that cannot be written (platform/command_line.h)
     } else {
       spdlog::info("checkpoint at tick {} written to {}", w.tick(), options_.checkpoint_path);
     }
@@ -339,7 +340,7 @@ int Bridge::Run() {
   if (!options_.record_path.empty()) {
     if (Status s = WriteRecord(stopped_by); !s.ok()) {
       spdlog::error("cannot write the record: {}", s.error());
-      return 1;
+      return kExitUsage;
     }
     spdlog::info("record written to {}", options_.record_path);
   }

@@ -106,7 +106,11 @@ CASES = [
      2, r"--timeout-s"),
     ("verify an unreadable proof", [SWARMCTL, "mission", "verify", "--proof", "none.json", "--root", "00"], 2,
      r"none\.json: "),
-    ("an unknown subcommand", [SWARMCTL, "encode", "m.json"], 2, r"swarmctl: "),
+    ("an unknown subcommand", [SWARMCTL, "encode", "m.json"], 2, r"swarmctl: unknown subcommand \"encode\" \(one of: "),
+    ("an unknown nested subcommand", [SWARMCTL, "mission", "encdoe", "m.json"], 2,
+     r"unknown subcommand \"encdoe\" of mission \(one of: encode, "),
+    ("SWARMPROOF_DOMAIN out of range", ["env", "SWARMPROOF_DOMAIN=999", SWARMCTL, "status", "--once"], 2,
+     r"--domain: \"999\""),
     ("an unknown option", [SWARMCTL, "mission", "show", "m.json", "--jsno"], 2, r"--jsno"),
     # swarmd: every number has a range, every word a list.
     ("swarmd --log-level bogus", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--log-level",

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "util/result.h"
 
 namespace swarmproof::swarmctl {
@@ -27,7 +29,7 @@ inline constexpr uint64_t kMaxThreads = 256;
 inline constexpr uint64_t kMaxSimRobots = 1000;
 
 // Calls job(i) once for every i in [0, total), on `threads` threads (0: one
-// per core). REQUIRES: job(i) touches only what belongs to run i. Returns
+// per core). The progress bar is drawn only on a terminal. REQUIRES: job(i) touches only what belongs to run i. Returns
 // the error of a failed job, if any (every job still runs).
 inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const std::string& label,
                             const std::function<Status(size_t)>& job) {
@@ -37,6 +39,7 @@ inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const st
   std::mutex error_mu;
   std::string error;
   const auto start = Clock::now();
+  quiet = quiet || isatty(STDERR_FILENO) != 1;
   auto worker = [&] {
     for (size_t i = next++; i < total; i = next++) {
       Status s = job(i);

@@ -3,6 +3,7 @@
 // signed mission, shows progress, stops everything it started, and reports
 // the paper's metrics, with a run record (JSON) and a picture (SVG).
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -250,6 +251,7 @@ int RunSwarm(const RunOptions& o) {
   children.bridge = *bridge;
 
   const auto wall_start = Clock::now();
+  const bool on_terminal = isatty(STDERR_FILENO) == 1;
   auto last_print = Clock::now();
   bool all_done = false;
   for (;;) {
@@ -263,7 +265,8 @@ int RunSwarm(const RunOptions& o) {
     all_done = synced == o.robots;
     const bool capped = seen.world_heard && seen.world.time_cap_reached;
     const bool bridge_gone = !ProcessRunning(children.bridge);
-    if (!o.quiet && (Clock::now() - last_print > milliseconds(1000) || all_done)) {
+    // A line redrawn with \r only on a terminal; in a pipe, nothing.
+    if (!o.quiet && on_terminal && (Clock::now() - last_print > milliseconds(1000) || all_done)) {
       std::fprintf(stderr, "\rrun: t = %7.1f s simulated | operations %3llu/%llu | robots holding all %3llu/%zu | proofs %5llu",
                    seen.world.time_ms / 1000.0, static_cast<unsigned long long>(best), static_cast<unsigned long long>(n),
                    static_cast<unsigned long long>(synced), o.robots, static_cast<unsigned long long>(proofs));
@@ -276,7 +279,7 @@ int RunSwarm(const RunOptions& o) {
     }
     std::this_thread::sleep_for(milliseconds(50));
   }
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!o.quiet && on_terminal) std::fprintf(stderr, "\n");
   // Last statuses, then stop everything.
   const auto settle = Clock::now() + milliseconds(800);
   while (Clock::now() < settle) {

@@ -34,7 +34,10 @@ struct NetworkOptions {
   std::vector<std::string> peers;
 
   void Add(CLI::App* cmd) {
-    cmd->add_option("--domain", domain, "DDS domain id of the swarm")->required()->check(UnsignedRange(0, 232));
+    cmd->add_option("--domain", domain, "DDS domain id of the swarm")
+        ->required()
+        ->envname("SWARMPROOF_DOMAIN")
+        ->check(UnsignedRange(0, 232));
     cmd->add_option("--interface", interface, "Network interface for DDS (default lo)");
     cmd->add_flag("--multicast", multicast, "Multicast discovery on --interface (real LANs only)");
     cmd->add_option("--peer", peers, "Unicast discovery address (repeat)");
