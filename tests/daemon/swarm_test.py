@@ -43,6 +43,9 @@ class SwarmTest(unittest.TestCase):
         for reading in MAZE_READINGS:
             self.swarm.inject_sensor(1, reading)
         st = self.swarm.wait_until(lambda s: all(s[r]["index"] == N for r in robots), what="all robots at i = n")
+        done = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "20000", "--domain",
+                                    str(self.swarm.domain)])
+        self.assertIn("complete: 5 robot(s)", done.stdout)
         self.assertEqual(st[1]["operations_performed"], N)
         for r in robots[1:]:
             self.assertEqual(st[r]["operations_performed"], 0, "robot %d learned everything from proofs" % r)
@@ -132,6 +135,10 @@ class SwarmTest(unittest.TestCase):
         self.assertIn("accepted by 2 of 2", p.stdout)
 
     def test_push_to_no_robot_fails_unless_none_is_expected(self):
+        wait = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "800", "--listen-ms", "200",
+                                    "--domain", str(self.swarm.domain)], check=False)
+        self.assertEqual(wait.returncode, 1, "no robot, so not complete: " + wait.stderr)
+        self.assertIn("not complete within --timeout-ms 800", wait.stderr)
         p = self.swarm.push(self.tree, extra=["--timeout-ms", "1000", "--listen-ms", "200"])
         self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
         self.assertIn("accepted by 0 of 0", p.stdout)

@@ -2,6 +2,7 @@
 // live swarm over DDS (pinned to loopback unless --interface says otherwise).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -211,6 +212,8 @@ struct StatusOptions {
   bool once = false;
   bool json = false;
   int listen_ms = 1500;
+  bool wait_complete = false;
+  int timeout_ms = 600000;
 };
 
 struct Heard {
@@ -286,6 +289,31 @@ int RunStatus(const StatusOptions& o) {
       std::this_thread::sleep_for(milliseconds(20));
     }
   };
+  if (o.wait_complete) {
+    // Done when every robot heard holds every operation of its mission;
+    // robots are heard for --listen-ms first, so that one early robot is not
+    // taken for the whole swarm.
+    const auto start = Clock::now();
+    const auto deadline = start + milliseconds(o.timeout_ms);
+    for (;;) {
+      poll_for(milliseconds(100));
+      const bool settled = Clock::now() - start >= milliseconds(o.listen_ms);
+      const bool complete = !robots.empty() && std::all_of(robots.begin(), robots.end(), [](const auto& kv) {
+        return kv.second.report.size > 0 && kv.second.report.index == kv.second.report.size;
+      });
+      if (settled && complete) {
+        std::cout << "complete: " << robots.size() << " robot(s) hold all their mission's operations\n";
+        return kExitOk;
+      }
+      if (Clock::now() >= deadline) {
+        size_t done = 0;
+        for (const auto& [id, h] : robots) done += h.report.size > 0 && h.report.index == h.report.size ? 1 : 0;
+        PrintError("not complete within --timeout-ms " + std::to_string(o.timeout_ms) + ": " + std::to_string(done) +
+                   " of " + std::to_string(robots.size()) + " robot(s) heard hold every operation");
+        return kExitNegative;
+      }
+    }
+  }
   if (o.once) {
     poll_for(milliseconds(o.listen_ms));
     const auto now = Clock::now();
@@ -393,7 +421,13 @@ void RegisterSwarmCommands(CLI::App& app) {
   CLI::App* status = app.add_subcommand("status", "Show the live swarm: one row per robot, refreshing");
   status->add_flag("--once", so->once, "Listen once, print, exit");
   status->add_flag("--json", so->json, "JSON instead of a table");
-  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")
+  status->add_flag("--wait-complete", so->wait_complete,
+                   "Exit 0 once every robot heard holds all n operations; 1 at --timeout-ms")
+      ->excludes("--once");
+  status->add_option("--timeout-ms", so->timeout_ms, "With --wait-complete: how long to wait")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 7 * 24 * 3600 * 1000));
+  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen (with --wait-complete: at least)")
       ->capture_default_str()
       ->check(CLI::Range(1, 3600000));
   so->net.Add(status);
