@@ -54,6 +54,12 @@ add_subdirectory(daemon)
 add_subdirectory(sim-bridge)
 add_subdirectory(tools)
 
+# `cmake --install`: the three programs, and the paper's missions where
+# swarmctl looks for its defaults (tools/swarmctl/mission_io.h).
+include(GNUInstallDirs)
+install(TARGETS swarmctl swarmd sim-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY missions/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swarmproof/missions FILES_MATCHING PATTERN "*.json")
+
 if(SWARMPROOF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

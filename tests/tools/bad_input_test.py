@@ -239,6 +239,10 @@ class BadInputTest(unittest.TestCase):
             again = subprocess.run([SWARMCTL, "experiment", "foraging", "--n", "2", "--robots", "1", "--runs", "1",
                                     "--out", "emptydir", "--quiet"], cwd=work, capture_output=True, text=True)
             self.assertEqual(again.returncode, 0, "its own directory is refilled: " + again.stderr)
+            # The default maze is the shipped one, whatever the working directory.
+            r = subprocess.run([SWARMCTL, "experiment", "maze", "--robots", "16", "--runs", "1", "--out", "maze-out",
+                                "--quiet"], cwd=work, capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
             # With --force, a directory of notes takes the output and keeps the notes.
             r = subprocess.run([SWARMCTL, "experiment", "foraging", "--n", "2", "--robots", "1", "--runs", "1",
                                 "--out", "notes", "--quiet", "--force"], cwd=work, capture_output=True, text=True)

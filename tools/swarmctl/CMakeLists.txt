@@ -6,3 +6,9 @@ swarmproof_component(NAME swarmctl KIND EXECUTABLE
        run_picture.cc experiment_command.cc attack_command.cc audit_command.cc tokens_command.cc
   DEPS platform dds sim audit adversary robot sync mission metrics world merkle crypto util
   EXTERNAL CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+# Where the default missions are: installed beside the program, else this
+# source tree's (a build that was never installed).
+include(GNUInstallDirs)
+file(RELATIVE_PATH swarmctl_data_from_bin /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/swarmproof/missions)
+target_compile_definitions(swarmctl PRIVATE SWARMPROOF_INSTALLED_MISSIONS="${swarmctl_data_from_bin}"
+                                            SWARMPROOF_SOURCE_MISSIONS="${SWARMPROOF_SOURCE_ROOT}/missions")

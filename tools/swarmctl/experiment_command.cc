@@ -40,7 +40,7 @@ struct ExperimentOptions {
   unsigned threads = 0;
   double drop = 0;
   double delay = 0;
-  std::string maze_path = "missions/maze.json";
+  std::string maze_path;  // empty: the shipped maze.json
   bool quiet = false;
   bool force = false;
 };
@@ -78,19 +78,28 @@ int RunExperiment(const ExperimentOptions& o) {
       for (uint64_t r : *robot_counts) configs.push_back({m, tree, n, r});
     }
   } else {
-    auto m = LoadMission(o.maze_path);
+    std::string maze_path = o.maze_path;
+    if (maze_path.empty()) {
+      auto shipped = ShippedMission("maze.json");
+      if (!shipped.ok()) {
+        PrintError(shipped.error());
+        return kExitUsage;
+      }
+      maze_path = *shipped;
+    }
+    auto m = LoadMission(maze_path);
     if (!m.ok()) {
       PrintError(m.error());
       return kExitUsage;
     }
     if (m->kind != MissionKind::kMaze) {
-      PrintError(o.maze_path + ": is not a maze mission; `experiment maze` runs the maze formation");
+      PrintError(maze_path + ": is not a maze mission; `experiment maze` runs the maze formation");
       return kExitUsage;
     }
     auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(*m));
     for (uint64_t r : *robot_counts) {
       if (auto s = CheckSwarmCanComplete(*m, r); !s.ok()) {
-        PrintError(o.maze_path + ": " + s.error());
+        PrintError(maze_path + ": " + s.error());
         return kExitUsage;
       }
       configs.push_back({*m, tree, tree->size(), r});
@@ -201,7 +210,7 @@ void RegisterExperimentCommands(CLI::App& app) {
     CLI::App* cmd = exp->add_subcommand(kind, o->kind == "maze" ? "The maze formation mission (Fig. 6)"
                                                                 : "The foraging mission (Figs. 3 to 5)");
     if (o->kind == "foraging") cmd->add_option("--n", o->n_list, "Mission lengths, e.g. 2,4,5,6,7,8")->capture_default_str();
-    else cmd->add_option("--mission", o->maze_path, "The maze mission file")->capture_default_str();
+    else cmd->add_option("--mission", o->maze_path, "The maze mission file (default: the paper's, as installed)");
     cmd->add_option("--robots", o->robots, "Swarm sizes R_n, e.g. 1-16")->capture_default_str();
     cmd->add_option("--runs", o->runs, "Runs per configuration")->capture_default_str()->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", o->seed, "Seed of run 0; run k uses seed + k")

@@ -1,12 +1,25 @@
 #include "tools/swarmctl/mission_io.h"
 
+#include <unistd.h>
+
 #include <cstring>
 #include <iostream>
 
 #include "platform/file_io.h"
+#include "platform/process.h"
 #include "mission/tree_file.h"
 
 namespace swarmproof::swarmctl {
+
+Result<std::string> ShippedMission(const std::string& name) {
+  const std::string installed = ExecutableDir() + "/" + SWARMPROOF_INSTALLED_MISSIONS + "/" + name;
+  const std::string source = std::string(SWARMPROOF_SOURCE_MISSIONS) + "/" + name;
+  for (const std::string& path : {installed, source}) {
+    if (::access(path.c_str(), R_OK) == 0) return path;
+  }
+  return Error::NotFound("the shipped mission " + name + " is in neither " + installed + " nor " + source +
+                         "; name one with --mission");
+}
 
 void PrintError(const std::string& message) { std::cerr << "swarmctl: " << message << "\n"; }
 

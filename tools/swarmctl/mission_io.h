@@ -22,6 +22,12 @@ Result<Mission> LoadMission(const std::string& path);
 // Accepts a tree file or a mission file (which it encodes).
 Result<LoadedMission> LoadTreeOrMission(const std::string& path);
 
+// A mission the tools ship (the paper's, e.g. "maze.json"), for a default:
+// from the installed data beside the program (BIN/../share/swarmproof/
+// missions), else from the source tree it was built from; never from the
+// working directory. A mission the operator names is a path like any other.
+Result<std::string> ShippedMission(const std::string& name);
+
 // Prints "swarmctl: message" to stderr.
 void PrintError(const std::string& message);
 // The warning every command prints when a mission uses the `paper` scheme.
