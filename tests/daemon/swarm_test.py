@@ -107,6 +107,11 @@ class SwarmTest(unittest.TestCase):
             self.assertIn("accepted by 0 of 2 robot(s) listening", p.stdout)
             for r in (1, 2):
                 self.assertIn("robot %d refused it: signature is not the operator's" % r, p.stdout)
+        p = self.swarm.push(self.tree, key="intruder", extra=["--json"])
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        answer = json.loads(p.stdout)
+        self.assertEqual((answer["listening"], answer["accepted"]), (2, 0))
+        self.assertEqual(sorted(r["robot"] for r in answer["refused"]), [1, 2])
         st = self.swarm.wait_until(lambda s: 1 in s and 2 in s, what="robots 1 and 2 report")
         self.assertEqual(st[1]["size"], 0, "no mission accepted")
         self.assertIn("signature is not the operator's", st[1]["refused_reason"])

@@ -65,6 +65,7 @@ struct PushOptions {
   bool unsigned_push = false;
   bool restart = false;
   bool expect_none = false;
+  bool json = false;
   uint32_t wait_robots = 0;
   int timeout_ms = 10000;
   int linger_ms = 0;
@@ -181,17 +182,33 @@ int RunPush(const PushOptions& o) {
   const size_t m = listening();
   size_t accepted = 0;
   std::vector<std::string> problems;
+  nlohmann::json refused = nlohmann::json::array(), silent = nlohmann::json::array();
   for (const auto& [id, r] : robots) {
     switch (AnswerOf(r, a)) {
       case Answer::kAccepted: ++accepted; break;
-      case Answer::kRefused: problems.push_back("robot " + std::to_string(id) + " refused it: " + r.refused_reason); break;
-      case Answer::kNone: problems.push_back("robot " + std::to_string(id) + " did not answer"); break;
+      case Answer::kRefused:
+        problems.push_back("robot " + std::to_string(id) + " refused it: " + r.refused_reason);
+        refused.push_back({{"robot", id}, {"reason", r.refused_reason}});
+        break;
+      case Answer::kNone:
+        problems.push_back("robot " + std::to_string(id) + " did not answer");
+        silent.push_back(id);
+        break;
     }
   }
   if (m > robots.size()) problems.push_back(std::to_string(m - robots.size()) + " listening robot(s) sent no status");
-  std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
-            << " operations): accepted by " << accepted << " of " << m << " robot(s) listening\n";
-  for (const std::string& p : problems) std::cout << "  " << p << "\n";
+  if (o.json) {
+    std::cout << nlohmann::json{{"root", a.root.hex()},     {"version", a.version},
+                                {"operations", loaded->tree.size()}, {"listening", m},
+                                {"accepted", accepted},      {"refused", refused},
+                                {"silent", silent},          {"unheard", m - robots.size()}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
+              << " operations): accepted by " << accepted << " of " << m << " robot(s) listening\n";
+    for (const std::string& p : problems) std::cout << "  " << p << "\n";
+  }
   if (m == 0) {
     if (o.expect_none) return kExitOk;
     PrintError("no robot listened on domain " + std::to_string(o.net.domain) + " within " +
@@ -402,6 +419,7 @@ void RegisterSwarmCommands(CLI::App& app) {
                  "Replace another mission the robots hold (a higher version of a different root), and their "
                  "progress with it");
   push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
+  push->add_flag("--json", po->json, "Print {listening, accepted, refused: [{robot, reason}], silent, ...} as JSON");
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
   push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending")
       ->check(UnsignedRange(0, 100000));
