@@ -4,6 +4,7 @@ Usage: swarm_test.py BIN_DIR MISSIONS_DIR BASE_DOMAIN
 """
 import json
 import os
+import subprocess
 import sys
 import time
 import unittest
@@ -150,6 +151,15 @@ class SwarmTest(unittest.TestCase):
         self.assertIn("no robot listened", p.stderr)
         p = self.swarm.push(self.tree, extra=["--timeout-ms", "1000", "--listen-ms", "200", "--expect-none"])
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        # In a pipe, status prints one JSON line per refresh (--once --json's schema).
+        watch = subprocess.Popen([os.path.join(BIN_DIR, "swarmctl"), "status", "--domain", str(self.swarm.domain)],
+                                 stdout=subprocess.PIPE, text=True)
+        try:
+            line = watch.stdout.readline()
+        finally:
+            watch.terminate()
+            watch.wait(timeout=20)
+        self.assertEqual(json.loads(line), {"robots": [], "garbled": 0})
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 // swarmctl push | status | inject: the operator's commands that talk to a
 // live swarm over DDS (pinned to loopback unless --interface says otherwise).
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -331,6 +332,7 @@ int RunStatus(const StatusOptions& o) {
       }
     }
   }
+  const bool on_terminal = isatty(STDOUT_FILENO) == 1;
   if (o.once) {
     poll_for(milliseconds(o.listen_ms));
     const auto now = Clock::now();
@@ -346,10 +348,12 @@ int RunStatus(const StatusOptions& o) {
   for (;;) {
     poll_for(milliseconds(1000));
     const auto now = Clock::now();
-    if (o.json) {
+    // The redrawn table is for a terminal; a pipe gets one JSON line per
+    // refresh, with the schema of --once --json.
+    if (o.json || !on_terminal) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
-      std::cout << nlohmann::json{{"robots", rows}}.dump() << std::endl;
+      std::cout << nlohmann::json{{"robots", rows}, {"garbled", garbled}}.dump() << std::endl;
     } else {
       std::printf("\033[H\033[2J");  // clear the terminal, then redraw
       std::printf("swarm on DDS domain %u, %zu robot(s); Ctrl-C to quit\n", o.net.domain, robots.size());
@@ -436,7 +440,8 @@ void RegisterSwarmCommands(CLI::App& app) {
   push->callback([po] { ExitCode() = RunPush(*po); });
 
   auto so = std::make_shared<StatusOptions>();
-  CLI::App* status = app.add_subcommand("status", "Show the live swarm: one row per robot, refreshing");
+  CLI::App* status = app.add_subcommand(
+      "status", "Show the live swarm: one row per robot, refreshing (in a pipe: one JSON line per refresh)");
   status->add_flag("--once", so->once, "Listen once, print, exit");
   status->add_flag("--json", so->json, "JSON instead of a table");
   status->add_flag("--wait-complete", so->wait_complete,
