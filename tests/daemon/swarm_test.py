@@ -43,7 +43,8 @@ class SwarmTest(unittest.TestCase):
         self.swarm.wait_until(self.has_mission(robots), what="all robots hold the mission")
         for reading in MAZE_READINGS:
             self.swarm.inject_sensor(1, reading)
-        st = self.swarm.wait_until(lambda s: all(s[r]["index"] == N for r in robots), what="all robots at i = n")
+        st = self.swarm.wait_until(lambda s: all(r in s and s[r]["index"] == N for r in robots),
+                                   what="all robots at i = n")
         done = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "20000", "--domain",
                                     str(self.swarm.domain)])
         self.assertIn("complete: 5 robot(s)", done.stdout)
