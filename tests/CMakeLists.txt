@@ -115,6 +115,7 @@ add_test(NAME architecture_doc_test
 # one, the codec in memory, and real DDS on loopback
 swarmproof_test(platform_file_system_test SRCS platform/file_system_test.cc DEPS platform)
 swarmproof_test(platform_file_io_test SRCS platform/file_io_test.cc DEPS platform fault_fs)
+swarmproof_test(platform_output_file_test SRCS platform/output_file_test.cc DEPS platform)
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
 swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DOMAINS 1)
 target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
@@ -141,6 +142,14 @@ add_test(NAME swarmctl_cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarmctl_cli_test.sh $<TARGET_FILE:swarmctl>
                  ${SWARMPROOF_SOURCE_ROOT}/missions)
 
+# The table of bad inputs to all three binaries: exit code, one line naming
+# the option or file, nothing on disk changed.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME bad_input_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad_input_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(bad_input_test PROPERTIES TIMEOUT 300)
+
 # ---- Multi-process swarm tests: real swarmd processes over real DDS on
 # loopback, one ctest entry per test case, each on its own domain ids.
 foreach(case IN ITEMS
@@ -148,7 +157,8 @@ foreach(case IN ITEMS
     daemons_beyond_range_never_exchange_anything
     sigkill_and_restart_keeps_every_operation
     corrupt_state_file_is_reported_and_rebuilt_from_peers
-    unsigned_or_wrongly_signed_push_changes_nothing)
+    unsigned_or_wrongly_signed_push_changes_nothing
+    push_to_no_robot_fails_unless_none_is_expected)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/swarm_test.py

@@ -82,6 +82,9 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
   }
   w.U32(s.accepted_at_ms._length);
   for (uint32_t i = 0; i < s.accepted_at_ms._length; ++i) w.U64(s.accepted_at_ms._buffer[i]);
+  w.U64(s.refused_version);
+  PutHash(w, s.refused_root);
+  PutText(w, s.refused_reason);
   return std::move(w).Finish();
 }
 

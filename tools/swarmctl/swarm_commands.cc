@@ -1,7 +1,9 @@
 // swarmctl push | status | inject: the operator's commands that talk to a
 // live swarm over DDS (pinned to loopback unless --interface says otherwise).
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -36,7 +38,10 @@ struct NetworkOptions {
   std::vector<std::string> peers;
 
   void Add(CLI::App* cmd) {
-    cmd->add_option("--domain", domain, "DDS domain id of the swarm, 0..232")->required();
+    cmd->add_option("--domain", domain, "DDS domain id of the swarm")
+        ->required()
+        ->envname("SWARMPROOF_DOMAIN")
+        ->check(UnsignedRange(0, 232));
     cmd->add_option("--interface", interface, "Network interface for DDS (default lo)");
     cmd->add_flag("--multicast", multicast, "Multicast discovery on --interface (real LANs only)");
     cmd->add_option("--peer", peers, "Unicast discovery address (repeat)");
@@ -61,72 +66,163 @@ struct PushOptions {
   std::string key_path;
   uint64_t version = 1;
   bool unsigned_push = false;
+  bool restart = false;
+  bool expect_none = false;
+  bool json = false;
   uint32_t wait_robots = 0;
   int timeout_ms = 10000;
-  int linger_ms = 3000;
+  int linger_ms = 0;
+  int listen_ms = 1500;
 };
+
+// What one robot made of the push, from its RobotStatus.
+enum class Answer { kNone, kAccepted, kRefused };
+
+Answer AnswerOf(const dds::StatusReport& r, const MissionAnnouncement& a) {
+  if (r.root == a.root && r.mission_version == a.version) return Answer::kAccepted;
+  if (r.refused_root == a.root && r.refused_version == a.version) return Answer::kRefused;
+  return Answer::kNone;
+}
+
+Result<MissionAnnouncement> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
+  if (o.unsigned_push) {
+    std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
+    MissionAnnouncement a;
+    a.version = o.version;
+    a.root = tree.root();
+    a.tree_file = EncodeTreeFile(tree);
+    return a;
+  }
+  if (o.key_path.empty()) return Error{"--key is required (or --unsigned, to test that robots refuse unsigned pushes)"};
+  auto key = ReadPrivateKeyPem(o.key_path);
+  if (!key.ok()) return key.failure();
+  return SignAnnouncement(o.version, tree, *key);
+}
 
 int RunPush(const PushOptions& o) {
   auto loaded = LoadTreeOrMission(o.tree_path);
   if (!loaded.ok()) {
     PrintError(loaded.error());
-    return 1;
+    return kExitUsage;
   }
-  MissionAnnouncement a;
-  if (o.unsigned_push) {
-    std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
-    a.version = o.version;
-    a.root = loaded->tree.root();
-    a.tree_file = EncodeTreeFile(loaded->tree);
-  } else {
-    if (o.key_path.empty()) {
-      PrintError("--key is required (or --unsigned, to test that robots refuse unsigned pushes)");
-      return 1;
-    }
-    auto key = ReadPrivateKeyPem(o.key_path);
-    if (!key.ok()) {
-      PrintError(key.error());
-      return 1;
-    }
-    auto signed_a = SignAnnouncement(o.version, loaded->tree, *key);
-    if (!signed_a.ok()) {
-      PrintError(signed_a.error());
-      return 1;
-    }
-    a = std::move(signed_a).value();
+  WarnIfPaperScheme(loaded->tree.scheme());
+  auto made = MakeAnnouncement(o, loaded->tree);
+  if (!made.ok()) {
+    PrintError(made.error());
+    return kExitUsage;
   }
+  const MissionAnnouncement& a = *made;
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
-  if (!topic.ok()) {
-    PrintError(topic.error());
-    return 1;
+  auto status_topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
+  if (!topic.ok() || !status_topic.ok()) {
+    PrintError(topic.ok() ? status_topic.error() : topic.error());
+    return kExitUsage;
   }
   auto writer = dds::ContractWriter(*topic);
-  if (!writer.ok()) {
-    PrintError(writer.error());
-    return 1;
+  auto status_reader = dds::ContractReader(*status_topic);
+  if (!writer.ok() || !status_reader.ok()) {
+    PrintError(writer.ok() ? status_reader.error() : writer.error());
+    return kExitUsage;
   }
   if (o.wait_robots > 0 && !dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms))) {
     PrintError("fewer than " + std::to_string(o.wait_robots) + " robots listened within " +
                std::to_string(o.timeout_ms) + " ms");
-    return 1;
+    return kExitNegative;
+  }
+  std::map<RobotId, dds::StatusReport> robots;
+  auto poll = [&] {
+    if (auto batch = dds::TakeDecoded(*status_reader, 256); batch.ok()) {
+      for (auto& r : batch->messages) robots[r.robot] = std::move(r);
+    }
+  };
+  // Who listens, and what they hold, before anything is sent: robots
+  // publish their status every 500 ms by default.
+  for (const auto end = Clock::now() + milliseconds(o.listen_ms); Clock::now() < end;) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  // A higher version of another mission replaces the one the robots are
+  // working on, and their progress with it: the operator must mean it.
+  for (const auto& [id, r] : robots) {
+    if (!o.restart && !r.root.empty() && !(r.root == a.root) && r.mission_version < a.version) {
+      PrintError("robot " + std::to_string(id) + " holds mission " + r.root.hex().substr(0, 12) + " version " +
+                 std::to_string(r.mission_version) + " at " + std::to_string(r.index) + "/" + std::to_string(r.size) +
+                 "; pushing another mission restarts the swarm's work: pass --restart to mean it (nothing sent)");
+      return kExitUsage;
+    }
   }
   if (auto s = dds::EncodeAndWrite(*writer, a); !s.ok()) {
     PrintError("cannot publish: " + s.error());
-    return 1;
+    return kExitUsage;
+  }
+  // Every robot listening answers on its status: it holds the pushed root
+  // and version, or names it as the last one it refused.
+  auto listening = [&] {
+    auto matched = writer->MatchedCount();
+    return std::max<size_t>(matched.ok() ? *matched : 0, robots.size());
+  };
+  auto answered = [&] {
+    size_t k = 0;
+    for (const auto& [id, r] : robots) k += AnswerOf(r, a) != Answer::kNone ? 1 : 0;
+    return k;
+  };
+  const auto deadline = Clock::now() + milliseconds(o.timeout_ms);
+  while (Clock::now() < deadline && (listening() == 0 || answered() < listening())) {
+    poll();
+    std::this_thread::sleep_for(milliseconds(20));
   }
   // Transient-local: robots that join while we linger get it too; robots
   // that accepted it republish it themselves.
-  std::this_thread::sleep_for(milliseconds(o.linger_ms));
-  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
-  const uint32_t matched = writer->MatchedCount().ok() ? *writer->MatchedCount() : 0;
-  std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
-            << " operations) to " << matched << " robot(s) listening\n";
-  return 0;
+  if (o.linger_ms > 0) std::this_thread::sleep_for(milliseconds(o.linger_ms));
+  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(1000));
+  poll();
+
+  const size_t m = listening();
+  size_t accepted = 0;
+  std::vector<std::string> problems;
+  nlohmann::json refused = nlohmann::json::array(), silent = nlohmann::json::array();
+  for (const auto& [id, r] : robots) {
+    switch (AnswerOf(r, a)) {
+      case Answer::kAccepted: ++accepted; break;
+      case Answer::kRefused:
+        problems.push_back("robot " + std::to_string(id) + " refused it: " + r.refused_reason);
+        refused.push_back({{"robot", id}, {"reason", r.refused_reason}});
+        break;
+      case Answer::kNone:
+        problems.push_back("robot " + std::to_string(id) + " did not answer");
+        silent.push_back(id);
+        break;
+    }
+  }
+  if (m > robots.size()) problems.push_back(std::to_string(m - robots.size()) + " listening robot(s) sent no status");
+  if (o.json) {
+    std::cout << nlohmann::json{{"root", a.root.hex()},     {"version", a.version},
+                                {"operations", loaded->tree.size()}, {"listening", m},
+                                {"accepted", accepted},      {"refused", refused},
+                                {"silent", silent},          {"unheard", m - robots.size()}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
+              << " operations): accepted by " << accepted << " of " << m << " robot(s) listening\n";
+    for (const std::string& p : problems) std::cout << "  " << p << "\n";
+  }
+  if (m == 0) {
+    if (o.expect_none) return kExitOk;
+    PrintError("no robot listened on domain " + std::to_string(o.net.domain) + " within " +
+               std::to_string(o.timeout_ms) + " ms (--expect-none if that is meant)");
+    return kExitNegative;
+  }
+  if (accepted < m) {
+    PrintError(std::to_string(m - accepted) + " of " + std::to_string(m) + " robot(s) did not accept the mission");
+    return kExitNegative;
+  }
+  return kExitOk;
 }
 
 // ---- status ----
@@ -138,6 +234,8 @@ struct StatusOptions {
   bool once = false;
   bool json = false;
   int listen_ms = 1500;
+  bool wait_complete = false;
+  int timeout_ms = 600000;
 };
 
 struct Heard {
@@ -162,6 +260,9 @@ nlohmann::json RowJson(const Heard& h, Clock::time_point now) {
           {"operations_performed", r.operations_performed},
           {"messages_received", r.messages_received},
           {"samples_refused", r.samples_refused},
+          {"refused_version", r.refused_version},
+          {"refused_root", r.refused_root.empty() ? "" : r.refused_root.hex()},
+          {"refused_reason", r.refused_reason},
           {"last_heard_ms", std::chrono::duration_cast<milliseconds>(now - h.at).count()}};
 }
 
@@ -192,7 +293,7 @@ int RunStatus(const StatusOptions& o) {
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto trust = SwarmTrust::Open(domain->participant(), *operator_key, o.net.domain);
   if (!trust.ok()) {
@@ -202,12 +303,12 @@ int RunStatus(const StatusOptions& o) {
   auto topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
   if (!topic.ok()) {
     PrintError(topic.error());
-    return 1;
+    return kExitUsage;
   }
   auto reader = dds::ContractReader(*topic);
   if (!reader.ok()) {
     PrintError(reader.error());
-    return 1;
+    return kExitUsage;
   }
   std::map<RobotId, Heard> robots;
   size_t garbled = 0;
@@ -225,6 +326,32 @@ int RunStatus(const StatusOptions& o) {
       std::this_thread::sleep_for(milliseconds(20));
     }
   };
+  if (o.wait_complete) {
+    // Done when every robot heard holds every operation of its mission;
+    // robots are heard for --listen-ms first, so that one early robot is not
+    // taken for the whole swarm.
+    const auto start = Clock::now();
+    const auto deadline = start + milliseconds(o.timeout_ms);
+    for (;;) {
+      poll_for(milliseconds(100));
+      const bool settled = Clock::now() - start >= milliseconds(o.listen_ms);
+      const bool complete = !robots.empty() && std::all_of(robots.begin(), robots.end(), [](const auto& kv) {
+        return kv.second.report.size > 0 && kv.second.report.index == kv.second.report.size;
+      });
+      if (settled && complete) {
+        std::cout << "complete: " << robots.size() << " robot(s) hold all their mission's operations\n";
+        return kExitOk;
+      }
+      if (Clock::now() >= deadline) {
+        size_t done = 0;
+        for (const auto& [id, h] : robots) done += h.report.size > 0 && h.report.index == h.report.size ? 1 : 0;
+        PrintError("not complete within --timeout-ms " + std::to_string(o.timeout_ms) + ": " + std::to_string(done) +
+                   " of " + std::to_string(robots.size()) + " robot(s) heard hold every operation");
+        return kExitNegative;
+      }
+    }
+  }
+  const bool on_terminal = isatty(STDOUT_FILENO) == 1;
   if (o.once) {
     poll_for(milliseconds(o.listen_ms));
     const auto now = Clock::now();
@@ -241,7 +368,9 @@ int RunStatus(const StatusOptions& o) {
   for (;;) {
     poll_for(milliseconds(1000));
     const auto now = Clock::now();
-    if (o.json) {
+    // The redrawn table is for a terminal; a pipe gets one JSON line per
+    // refresh, with the schema of --once --json.
+    if (o.json || !on_terminal) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& [id, h] : robots) rows.push_back(RowJson(h, now));
       std::cout << nlohmann::json{{"robots", rows}, {"refused", garbled}}.dump() << std::endl;
@@ -277,7 +406,7 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
-    return 1;
+    return kExitUsage;
   }
   auto trust = SwarmTrust::Open(domain->participant(), me->operator_key, o.net.domain, me->identity);
   if (!trust.ok()) {
@@ -297,18 +426,18 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
   auto topic = dds::Topic<Wire>::Create(domain->participant());
   if (!topic.ok()) {
     PrintError(topic.error());
-    return 1;
+    return kExitUsage;
   }
   // In the robot's own partition, as the bridge would write.
   auto writer = dds::ContractWriter(*topic, dds::Place{.robot = o.robot});
   if (!writer.ok()) {
     PrintError(writer.error());
-    return 1;
+    return kExitUsage;
   }
   // A sample written before the robot's reader matches may be lost.
   if (!dds::WaitForMatched(*writer, 1, milliseconds(o.timeout_ms))) {
     PrintError("robot " + std::to_string(o.robot) + " is not listening on domain " + std::to_string(o.net.domain));
-    return 1;
+    return kExitNegative;
   }
   // The robot's credential, to seal to; and time for it to believe ours.
   const auto deadline = Clock::now() + milliseconds(o.timeout_ms);
@@ -326,7 +455,7 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
   for (const Message& m : messages) {
     if (auto s = dds::WriteSealed(*writer, m, sealer, *robot); !s.ok()) {
       PrintError(s.error());
-      return 1;
+      return kExitUsage;
     }
   }
   (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(o.timeout_ms));
@@ -338,24 +467,48 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
 void RegisterSwarmCommands(CLI::App& app) {
   auto po = std::make_shared<PushOptions>();
   CLI::App* push = app.add_subcommand(
-      "push", "Sign a mission and announce it to the swarm (robots accept only the operator's signature)");
+      "push",
+      "Sign a mission and announce it to the swarm (robots accept only the operator's signature); waits for each "
+      "listening robot's answer and exits 0 only if every one accepted it");
   push->add_option("TREE", po->tree_path, "Tree file (or mission file) to push")->required();
   push->add_option("--key", po->key_path, "The operator's private key (PEM, from `swarmctl keygen`)");
   push->add_option("--version", po->version, "Announcement version; robots refuse versions older than they hold")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(UnsignedRange(1, kMaxAnnouncementVersion));
+  push->add_flag("--restart", po->restart,
+                 "Replace another mission the robots hold (a higher version of a different root), and their "
+                 "progress with it");
+  push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
+  push->add_flag("--json", po->json, "Print {listening, accepted, refused: [{robot, reason}], silent, ...} as JSON");
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
-  push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending");
-  push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for robots and acknowledgements")
-      ->capture_default_str();
-  push->add_option("--linger-ms", po->linger_ms, "How long to stay for robots that join late")->capture_default_str();
+  push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending")
+      ->check(UnsignedRange(0, 100000));
+  push->add_option("--listen-ms", po->listen_ms, "How long to listen for the robots' status before sending")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  push->add_option("--timeout-ms", po->timeout_ms, "How long to wait for every listening robot's answer")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  push->add_option("--linger-ms", po->linger_ms, "How long to stay after the answers, for robots that join late")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 3600000));
   po->net.Add(push);
   push->callback([po] { ExitCode() = RunPush(*po); });
 
   auto so = std::make_shared<StatusOptions>();
-  CLI::App* status = app.add_subcommand("status", "Show the live swarm: one row per robot, refreshing");
+  CLI::App* status = app.add_subcommand(
+      "status", "Show the live swarm: one row per robot, refreshing (in a pipe: one JSON line per refresh)");
   status->add_flag("--once", so->once, "Listen once, print, exit");
   status->add_flag("--json", so->json, "JSON instead of a table");
-  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen")->capture_default_str();
+  status->add_flag("--wait-complete", so->wait_complete,
+                   "Exit 0 once every robot heard holds all n operations; 1 at --timeout-ms")
+      ->excludes("--once");
+  status->add_option("--timeout-ms", so->timeout_ms, "With --wait-complete: how long to wait")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 7 * 24 * 3600 * 1000));
+  status->add_option("--listen-ms", so->listen_ms, "With --once: how long to listen (with --wait-complete: at least)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   status->add_option("--operator-key", so->operator_key,
                      "The operator's public key (PEM): only robots it enrolled are shown");
   status->add_option("--credential", so->credential_dir, "Or a credential directory, whose operator.pub is used");
@@ -366,9 +519,11 @@ void RegisterSwarmCommands(CLI::App& app) {
   inject->require_subcommand(1);
   auto io = std::make_shared<InjectOptions>();
   CLI::App* sensor = inject->add_subcommand("sensor", "Send sensor readings (e.g. a colour, or \"(x,y)\") to a robot");
-  sensor->add_option("--robot", io->robot, "Robot id")->required();
+  sensor->add_option("--robot", io->robot, "Robot id")->required()->check(UnsignedRange(1, 100000));
   sensor->add_option("READING", io->readings, "Readings, in order")->required();
-  sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  sensor->add_option("--timeout-ms", io->timeout_ms, "How long to wait for the robot")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   sensor->add_option("--credential", io->credential_dir, "The bridge's credential directory (robots believe only it)")
       ->required();
   io->net.Add(sensor);
@@ -379,11 +534,13 @@ void RegisterSwarmCommands(CLI::App& app) {
   });
   auto ipo = std::make_shared<InjectOptions>();
   CLI::App* pose = inject->add_subcommand("pose", "Send a robot its pose");
-  pose->add_option("--robot", ipo->robot, "Robot id")->required();
-  pose->add_option("--x", ipo->x, "x (m)")->required();
-  pose->add_option("--y", ipo->y, "y (m)")->required();
-  pose->add_option("--theta", ipo->theta, "heading (rad)");
-  pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")->capture_default_str();
+  pose->add_option("--robot", ipo->robot, "Robot id")->required()->check(UnsignedRange(1, 100000));
+  pose->add_option("--x", ipo->x, "x (m)")->required()->check(RealRange(-1e6, 1e6));
+  pose->add_option("--y", ipo->y, "y (m)")->required()->check(RealRange(-1e6, 1e6));
+  pose->add_option("--theta", ipo->theta, "heading (rad)")->check(RealRange(-1e3, 1e3));
+  pose->add_option("--timeout-ms", ipo->timeout_ms, "How long to wait for the robot")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
   pose->add_option("--credential", ipo->credential_dir, "The bridge's credential directory (robots believe only it)")
       ->required();
   ipo->net.Add(pose);
