@@ -45,7 +45,7 @@ class SwarmTest(unittest.TestCase):
             self.swarm.inject_sensor(1, reading)
         st = self.swarm.wait_until(lambda s: all(r in s and s[r]["index"] == N for r in robots),
                                    what="all robots at i = n")
-        done = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "20000", "--domain",
+        done = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "20000", "--operator-key", self.swarm.path("operator.pub"), "--domain",
                                     str(self.swarm.domain)])
         self.assertIn("complete: 5 robot(s)", done.stdout)
         self.assertEqual(st[1]["operations_performed"], N)
@@ -143,6 +143,7 @@ class SwarmTest(unittest.TestCase):
 
     def test_push_to_no_robot_fails_unless_none_is_expected(self):
         wait = self.swarm.swarmctl(["status", "--wait-complete", "--timeout-ms", "800", "--listen-ms", "200",
+                                    "--operator-key", self.swarm.path("operator.pub"),
                                     "--domain", str(self.swarm.domain)], check=False)
         self.assertEqual(wait.returncode, 1, "no robot, so not complete: " + wait.stderr)
         self.assertIn("not complete within --timeout-ms 800", wait.stderr)
@@ -153,14 +154,15 @@ class SwarmTest(unittest.TestCase):
         p = self.swarm.push(self.tree, extra=["--timeout-ms", "1000", "--listen-ms", "200", "--expect-none"])
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         # In a pipe, status prints one JSON line per refresh (--once --json's schema).
-        watch = subprocess.Popen([os.path.join(BIN_DIR, "swarmctl"), "status", "--domain", str(self.swarm.domain)],
+        watch = subprocess.Popen([os.path.join(BIN_DIR, "swarmctl"), "status", "--domain", str(self.swarm.domain),
+                                  "--operator-key", self.swarm.path("operator.pub")],
                                  stdout=subprocess.PIPE, text=True)
         try:
             line = watch.stdout.readline()
         finally:
             watch.terminate()
             watch.wait(timeout=20)
-        self.assertEqual(json.loads(line), {"robots": [], "garbled": 0})
+        self.assertEqual(json.loads(line), {"robots": [], "refused": 0})
 
 
 if __name__ == "__main__":

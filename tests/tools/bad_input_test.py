@@ -113,38 +113,38 @@ CASES = [
      r"--domain: \"999\""),
     ("an unknown option", [SWARMCTL, "mission", "show", "m.json", "--jsno"], 2, r"--jsno"),
     # swarmd: every number has a range, every word a list.
-    ("swarmd --log-level bogus", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--log-level",
+    ("swarmd --log-level bogus", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--log-level",
                                   "bogus"], 2, r"--log-level"),
-    ("swarmd --beacon-ms 0", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--beacon-ms", "0"], 2,
+    ("swarmd --beacon-ms 0", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--beacon-ms", "0"], 2,
      r"--beacon-ms"),
-    ("swarmd --tick-ms 0", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--tick-ms", "0"], 2,
+    ("swarmd --tick-ms 0", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--tick-ms", "0"], 2,
      r"--tick-ms"),
-    ("swarmd --id 0", [SWARMD, "--id", "0", "--domain", D, "--operator-key", "op.pub"], 2, r"--id"),
-    ("swarmd --id -1", [SWARMD, "--id", "-1", "--domain", D, "--operator-key", "op.pub"], 2, r"--id"),
-    ("swarmd --comm-range -1", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--comm-range", "-1"], 2,
+    ("swarmd --id 0", [SWARMD, "--id", "0", "--domain", D, "--credential", "cred-1"], 2, r"--id"),
+    ("swarmd --id -1", [SWARMD, "--id", "-1", "--domain", D, "--credential", "cred-1"], 2, r"--id"),
+    ("swarmd --comm-range -1", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--comm-range", "-1"], 2,
      r"--comm-range"),
-    ("swarmd --lease-ms -1", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--lease-ms", "-1"], 2,
+    ("swarmd --lease-ms -1", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--lease-ms", "-1"], 2,
      r"--lease-ms"),
-    ("swarmd empty --actions", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--actions", ","], 2,
+    ("swarmd empty --actions", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--actions", ","], 2,
      r"--actions"),
-    ("swarmd --controller bogus", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--controller",
+    ("swarmd --controller bogus", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--controller",
                                    "bogus"], 2, r"--controller"),
-    ("swarmd --inject-drop 2", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "op.pub", "--inject-drop", "2"], 2,
+    ("swarmd --inject-drop 2", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--inject-drop", "2"], 2,
      r"--inject-drop"),
-    ("swarmd --operator-key missing", [SWARMD, "--id", "1", "--domain", D, "--operator-key", "none.pub"], 2,
+    ("swarmd --operator-key missing", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--operator-key", "none.pub"], 2,
      r"--operator-key"),
     # sim-bridge.
-    ("bridge --cells-per-side 100000", [BRIDGE, "--domain", D, "--robots", "1", "--cells-per-side", "100000"], 2,
+    ("bridge --cells-per-side 100000", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--cells-per-side", "100000"], 2,
      r"--cells-per-side"),
-    ("bridge --time-cap-s -5", [BRIDGE, "--domain", D, "--robots", "1", "--time-cap-s", "-5"], 2, r"--time-cap-s"),
-    ("bridge --robots 0", [BRIDGE, "--domain", D, "--robots", "0"], 2, r"--robots"),
-    ("bridge --seed -1", [BRIDGE, "--domain", D, "--robots", "1", "--seed", "-1"], 2, r"--seed"),
-    ("bridge --speed 0", [BRIDGE, "--domain", D, "--robots", "1", "--speed", "0"], 2, r"--speed"),
-    ("bridge --mission-kind bogus", [BRIDGE, "--domain", D, "--robots", "1", "--mission-kind", "bogus"], 2,
+    ("bridge --time-cap-s -5", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--time-cap-s", "-5"], 2, r"--time-cap-s"),
+    ("bridge --robots 0", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "0"], 2, r"--robots"),
+    ("bridge --seed -1", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--seed", "-1"], 2, r"--seed"),
+    ("bridge --speed 0", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--speed", "0"], 2, r"--speed"),
+    ("bridge --mission-kind bogus", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--mission-kind", "bogus"], 2,
      r"--mission-kind"),
-    ("bridge --record into a FIFO", [BRIDGE, "--domain", D, "--robots", "1", "--mission-kind", "maze", "--record", "fifo"], 2,
+    ("bridge --record into a FIFO", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--mission-kind", "maze", "--record", "fifo"], 2,
      r"--record: fifo: is a FIFO"),
-    ("bridge --record through a symlink", [BRIDGE, "--domain", D, "--robots", "1", "--mission-kind", "maze", "--record", "link"], 2,
+    ("bridge --record through a symlink", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--mission-kind", "maze", "--record", "link"], 2,
      r"--record: link: is a symbolic link"),
 ]
 
@@ -164,7 +164,10 @@ def make_fixture(work):
         f.write("my notes\n")
     os.makedirs(os.path.join(work, "emptydir"))
     os.symlink("emptydir", os.path.join(work, "dirlink"))
-    for args in (["mission", "encode", "old.json", "-o", "old.tree"], ["keygen", "-o", "op"]):
+    for args in (["mission", "encode", "old.json", "-o", "old.tree"], ["keygen", "-o", "op"],
+                 ["enroll", "--key", "op.key", "--role", "robot", "--id", "1", "--out", "cred-1"],
+                 ["enroll", "--key", "op.key", "--role", "robot", "--id", "2", "--out", "cred-2"],
+                 ["enroll", "--key", "op.key", "--role", "bridge", "--out", "cred-bridge"]):
         subprocess.run([SWARMCTL] + args, cwd=work, check=True, capture_output=True)
 
 
@@ -253,8 +256,8 @@ class BadInputTest(unittest.TestCase):
     def test_a_second_daemon_on_one_state_dir_is_refused(self):
         with tempfile.TemporaryDirectory(prefix="bad-input-") as work:
             make_fixture(work)
-            args = ["--domain", D, "--operator-key", "op.pub", "--state-dir", "state"]
-            first = subprocess.Popen([SWARMD, "--id", "1"] + args, cwd=work, stdout=subprocess.DEVNULL,
+            args = ["--domain", D, "--state-dir", "state"]
+            first = subprocess.Popen([SWARMD, "--id", "1", "--credential", "cred-1"] + args, cwd=work, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
             try:
                 deadline = time.monotonic() + 20
@@ -264,7 +267,7 @@ class BadInputTest(unittest.TestCase):
                     self.assertLess(time.monotonic(), deadline, "the first daemon took no lock")
                     time.sleep(0.05)
                 before = snapshot(os.path.join(work, "state"))
-                second = subprocess.run([SWARMD, "--id", "2"] + args, cwd=work, capture_output=True, text=True,
+                second = subprocess.run([SWARMD, "--id", "2", "--credential", "cred-2"] + args, cwd=work, capture_output=True, text=True,
                                         timeout=30)
                 self.assertEqual(second.returncode, 2, second.stderr)
                 self.assertRegex(second.stderr, r"--state-dir state: .*locked by another process \(pid %d\)" % first.pid)
