@@ -128,6 +128,8 @@ add_dependencies(dds_loopback_test dds_loopback_peer)
 # ---- The test-only tampered daemon (swarmd with lib/adversary inside) and
 # the samples its malformed mode writes, against the codec.
 add_subdirectory(tampered-robot)
+# The outsider's attack tool (tests/outsider/outsider_test.py drives it).
+add_subdirectory(outsider)
 swarmproof_test(adversary_malformed_samples_test SRCS adversary/malformed_samples_test.cc DEPS malformed_samples)
 
 # ---- swarmd's units in-process: the state directory on the fault-injecting
@@ -164,6 +166,39 @@ foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flo
                    AdversaryTest.test_honest_daemons_${case})
   set_tests_properties(adversary_swarm_${case} PROPERTIES TIMEOUT 120)
 endforeach()
+
+# ---- The outsider's attacks on a whole `swarmctl run` (tests/outsider/):
+# the unattacked run first (a fixture: it writes the F_t the others compare
+# with), then one ctest entry per attack. The attacks take turns on two
+# domains (the ids are scarce): a RESOURCE_LOCK per domain keeps ctest from
+# running two on one at once.
+set(outsider_baseline ${CMAKE_CURRENT_BINARY_DIR}/outsider-baseline.json)
+swarmproof_allocate_domains(outsider_domains 2)
+set(outsider_turn 0)
+foreach(case IN ITEMS baseline sensor_flood perception_ahead status_forge beacon_forge replay flood
+                      insider_wrong_role insider_revoked)
+  math(EXPR domain "${outsider_domains} + ${outsider_turn} % 2")
+  math(EXPR outsider_turn "${outsider_turn} + 1")
+  add_test(NAME outsider_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/outsider/outsider_test.py
+                   $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain} ${outsider_baseline}
+                   ${case})
+  if(case STREQUAL "baseline")
+    set_tests_properties(outsider_${case} PROPERTIES TIMEOUT 150 FIXTURES_SETUP outsider_baseline)
+  else()
+    set_tests_properties(outsider_${case} PROPERTIES TIMEOUT 200 FIXTURES_REQUIRED outsider_baseline)
+  endif()
+  set_tests_properties(outsider_${case} PROPERTIES RESOURCE_LOCK dds_domain_${domain})
+endforeach()
+# A captured robot revoked by the operator (real swarmd processes), on the
+# second of those domains, in turn with the attacks.
+math(EXPR domain "${outsider_domains} + 1")
+add_test(NAME swarm_revoked_robot_is_ignored_while_the_others_sync
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/swarm_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain}
+                 SwarmTest.test_revoked_robot_is_ignored_while_the_others_sync)
+set_tests_properties(swarm_revoked_robot_is_ignored_while_the_others_sync
+                     PROPERTIES TIMEOUT 180 RESOURCE_LOCK dds_domain_${domain})
 
 # ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
 # processes over DDS.

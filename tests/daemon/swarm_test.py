@@ -112,6 +112,42 @@ class SwarmTest(unittest.TestCase):
         self.assertEqual(self.swarm.status()[1]["root"], self.root)
         self.assertIn("older than the held version", self.swarm.log(1))
 
+    def test_revoked_robot_is_ignored_while_the_others_sync(self):
+        # C (robot 3) is captured: the operator revokes its serial. D (4)
+        # learned from C before; E (5), started after, hears only C (C is
+        # 0.8 m away, D 1.6 m, the range is 1 m) and must learn nothing,
+        # while A and B, far away, keep syncing.
+        self.swarm.start(1, 0.3, 0.3)
+        self.swarm.start(2, 0.5, 0.3)
+        self.swarm.start(3, 3.5, 3.5)
+        self.swarm.start(4, 3.5, 4.3)
+        self.swarm.push(self.tree)
+        self.swarm.wait_until(self.has_mission([1, 2, 3, 4]), what="all robots hold the mission")
+        for reading in MAZE_READINGS[:5]:
+            self.swarm.inject_sensor(3, reading)
+        st = self.swarm.wait_until(lambda s: s[4]["index"] == 5, what="robot 4 learns 5 from robot 3")
+        self.assertEqual(st[4]["samples_refused"], 0)
+        self.swarm.swarmctl(["revoke", "--key", self.swarm.path("operator.key"), "--serial", "3", "--version", "1",
+                             "--domain", str(self.swarm.domain), "--linger-ms", "1500"])
+        deadline = time.time() + 20
+        while not all("no longer believing serial(s) 3" in self.swarm.log(r) for r in (1, 2, 4)):
+            self.assertLess(time.time(), deadline, "every robot applies the revocation")
+            time.sleep(0.2)
+        self.swarm.start(5, 3.5, 2.7)
+        self.swarm.wait_until(lambda s: 5 in s and s[5]["root"] == self.root, what="robot 5 holds the mission")
+        for reading in MAZE_READINGS[:5]:
+            self.swarm.inject_sensor(1, reading)
+        self.swarm.wait_until(lambda s: s[2]["index"] == 5, what="robot 2 learns 5 from robot 1")
+        time.sleep(3)  # several of robot 3's beacon periods
+        st = self.swarm.status()
+        self.assertNotIn(3, st, "the observer, too, ignores the revoked robot's status")
+        self.assertEqual(st[5]["index"], 0, "robot 5 learned nothing from the revoked robot")
+        self.assertEqual(st[5]["proofs_received"], 0)
+        self.assertGreater(st[5]["samples_refused"], 0)
+        self.assertGreater(st[4]["samples_refused"], 0, "robot 4 hears robot 3 too, and refuses it now")
+        self.assertIn("revoked", self.swarm.log(5))
+        self.assertIn("performed operation 4", self.swarm.log(3), "robot 3 did its operations")
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
