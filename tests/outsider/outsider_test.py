@@ -202,9 +202,21 @@ class OutsiderTest(unittest.TestCase):
                 log = f.read()
             self.assertIsNone(CRASH_MARKS.search(log), "swarmd %d: %s" % (robot, log[-2000:]))
 
+    def bridge_lost_tick_0(self):
+        with open(os.path.join(self.out, "sim-bridge.log")) as f:
+            return "at tick 0 (no answer to tick 0" in f.read()
+
     def attacked(self, attack, before_attack=None):
         baseline = read_baseline()
         rc, rec, summary, figures = run_swarm(self.out, attack, before_attack)
+        if rec["finished"] and rec["F_t_s"] > 2 * baseline["F_t_s"] and self.bridge_lost_tick_0():
+            # A known start-up race, not the attack's doing: a robot whose
+            # first Perception arrives before the bridge's credential
+            # refuses it, misses tick 0 and stands still a while; the world
+            # then takes another path (docs/security.md). Once more.
+            print("\n%s: F_t %.1f s after a robot missed tick 0; running again" % (CASE, rec["F_t_s"]))
+            self.creds = os.path.join(self.tmp.name, "insider-again")
+            rc, rec, summary, figures = run_swarm(self.out, attack, before_attack)
         self.check_mission_intact(rc, rec, baseline)
         self.assertGreater(summary["written_total"], 0, summary)
         refused = [r["samples_refused"] for r in rec["per_robot"]]
