@@ -201,6 +201,8 @@ class OutsiderTest(unittest.TestCase):
             with open(os.path.join(self.out, "swarmd-%d.log" % robot)) as f:
                 log = f.read()
             self.assertIsNone(CRASH_MARKS.search(log), "swarmd %d: %s" % (robot, log[-2000:]))
+            # Alive to the end: it stopped when swarmctl run told it to.
+            self.assertIn("info stopping", log, "swarmd %d did not stop in order: %s" % (robot, log[-2000:]))
 
     def bridge_lost_tick_0(self):
         with open(os.path.join(self.out, "sim-bridge.log")) as f:
