@@ -284,6 +284,13 @@ void Bridge::WaitForRobots() {
   while (true) {
     missing.clear();
     TakeTrust();
+    // The robots must also hold our credential before the first tick, or
+    // they refuse our first perceptions (unknown signer) and miss tick 0:
+    // every robot has a credential reader, so at least as many readers
+    // matched as robots, and each has acknowledged our credential.
+    const auto credential_readers = credential_writer_->MatchedCount();
+    const bool credential_out = credential_readers.ok() && *credential_readers >= links_.size() &&
+                                dds_wait_for_acks(credential_writer_->handle(), DDS_MSECS(200)) == DDS_RETCODE_OK;
     for (const auto& link : links_) {
       const auto readers = link->perception->MatchedCount();
       const auto writers = link->commands->MatchedCount();
@@ -294,20 +301,21 @@ void Bridge::WaitForRobots() {
     }
     const auto now = Clock::now();
     const auto waited_ms = std::chrono::duration_cast<milliseconds>(now - start).count();
-    if (missing.empty()) {
+    if (missing.empty() && credential_out) {
       spdlog::info("all {} robots are matched and enrolled (after {} ms)", links_.size(), waited_ms);
       return;
     }
     if (stop_.load(std::memory_order_relaxed)) return;
     if (now >= deadline) {
+      if (!credential_out) spdlog::warn("after {} ms, not every robot has acknowledged the bridge's credential", waited_ms);
       spdlog::warn("after {} ms, {} of {} robots are not matched ({}): they start as not answering", waited_ms,
                    missing.size(), links_.size(), fmt::join(missing, ", "));
       for (RobotId id : missing) answers_.MarkSilent(id - 1);
       return;
     }
     if (now >= next_log) {
-      spdlog::info("waiting for robots: {} of {} matched; missing {}", links_.size() - missing.size(), links_.size(),
-                   fmt::join(missing, ", "));
+      spdlog::info("waiting for robots: {} of {} matched; missing {}{}", links_.size() - missing.size(), links_.size(),
+                   fmt::join(missing, ", "), credential_out ? "" : "; the bridge's credential not yet acknowledged by all");
       next_log = now + std::chrono::seconds(2);
     }
     std::this_thread::sleep_for(milliseconds(20));

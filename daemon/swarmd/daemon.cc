@@ -366,13 +366,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // open is not stepped on.
   std::vector<dds::PerceptionReport> perceptions;
   std::vector<uint64_t> bridge_serials;
-  if (auto batch = dds::TakeOpened(*perception_reader_, 16, keyring_, Me()); batch.ok()) {
-    CountDropped(*batch, "perception");
-    for (auto& p : batch->messages) {
-      perceptions.push_back(std::move(p.message));
-      bridge_serials.push_back(p.sender.serial);
-    }
-  }
+  TakePerceptions(wall_ms, &perceptions, &bridge_serials);
   std::optional<dds::PerceptionReport> perception;
   uint64_t bridge_serial = 0;
   if (!perceptions.empty()) {
@@ -432,6 +426,65 @@ void Daemon::Iterate(uint64_t wall_ms) {
     options_.tampering->AfterPublish({&*beacon_writer_, &*query_writer_, &*reply_writer_}, robot_, position_, wall_ms);
   }
   if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+}
+
+void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out,
+                             std::vector<uint64_t>* serials) {
+  const dds::Receiver me = Me();
+  dds::OpenedBatch<dds::PerceptionReport> dropped;
+  // Opens one sample; true if it is to be held for its sender's credential.
+  auto open = [&](const swarmproof_wire_Perception& s) {
+    const uint64_t unknown_before = keyring_.refused(SealRefusal::kUnknownSigner);
+    auto o = dds::Open(s, keyring_, me);
+    if (o.ok()) {
+      out->push_back(std::move(o->message));
+      serials->push_back(o->sender.serial);
+    } else if (o.Is(ErrorCode::kNotFound)) {
+      ++dropped.not_for_us;
+    } else if (o.Is(ErrorCode::kCorruption)) {
+      ++dropped.garbled;
+      dropped.last_garbled = o.error();
+    } else if (keyring_.refused(SealRefusal::kUnknownSigner) > unknown_before) {
+      return true;
+    } else {
+      ++dropped.refused;
+      dropped.last_refusal = o.error();
+    }
+    return false;
+  };
+  auto sample_of = [](const HeldPerception& h) {
+    swarmproof_wire_Perception s{};
+    s.robot = h.robot;
+    const auto tag = static_cast<uint32_t>(h.seal.tag.size()), box = static_cast<uint32_t>(h.box.size());
+    s.seal = {h.seal.signer, h.seal.session, h.seal.seq, {tag, tag, const_cast<uint8_t*>(h.seal.tag.data()), false}};
+    s.box = {box, box, const_cast<uint8_t*>(h.box.data()), false};
+    return s;
+  };
+  std::vector<HeldPerception> still;
+  for (HeldPerception& h : held_perceptions_) {
+    if (!open(sample_of(h))) continue;
+    if (wall_ms - h.held_at_ms < kHoldMs) {
+      still.push_back(std::move(h));
+    } else {
+      ++dropped.refused;
+      dropped.last_refusal = "Perception: unknown signer: no credential with serial " + std::to_string(h.seal.signer) +
+                             " arrived within " + std::to_string(kHoldMs) + " ms";
+    }
+  }
+  held_perceptions_ = std::move(still);
+  Result<size_t> taken = perception_reader_->TakeEach(16, [&](const swarmproof_wire_Perception& s) {
+    if (!open(s)) return;
+    if (held_perceptions_.size() >= kMaxHeld) held_perceptions_.erase(held_perceptions_.begin());
+    HeldPerception h;
+    h.robot = s.robot;
+    h.seal = Seal{s.seal.signer, s.seal.session, s.seal.seq, {}};
+    if (s.seal.tag._buffer != nullptr) h.seal.tag.assign(s.seal.tag._buffer, s.seal.tag._buffer + s.seal.tag._length);
+    if (s.box._buffer != nullptr) h.box.assign(s.box._buffer, s.box._buffer + s.box._length);
+    h.held_at_ms = wall_ms;
+    held_perceptions_.push_back(std::move(h));
+  });
+  if (!taken.ok()) spdlog::warn("{}", taken.error());
+  CountDropped(dropped, "perception");
 }
 
 void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out) {

@@ -102,6 +102,10 @@ class Daemon {
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out);
+  // The perceptions that opened this iteration, with their sealers' serials:
+  // first those held back for their sender's credential (see held_perceptions_), then
+  // the new ones.
+  void TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out, std::vector<uint64_t>* serials);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -128,6 +132,21 @@ class Daemon {
   uint64_t refused_ = 0;      // samples that failed the trust boundary
   uint64_t unsendable_ = 0;   // messages to robots whose credential is not known yet
   uint64_t seal_bytes_sent_ = 0;  // what the seals added to the core's wire bytes
+  // Perceptions from a sender whose credential had not arrived yet: the
+  // bridge's credential and its first perception travel on different topics
+  // and may arrive in either order, and a robot that dropped its first
+  // perception would miss a lockstep tick. Each is tried again, after the
+  // credentials of the next iterations, for kHoldMs; at most kMaxHeld are
+  // kept (an outsider's stream of them only ever costs this much).
+  struct HeldPerception {
+    uint32_t robot = 0;
+    Seal seal;
+    std::vector<uint8_t> box;
+    uint64_t held_at_ms = 0;
+  };
+  static constexpr size_t kMaxHeld = 8;
+  static constexpr uint64_t kHoldMs = 2000;
+  std::vector<HeldPerception> held_perceptions_;
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;
