@@ -474,7 +474,11 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   held_perceptions_ = std::move(still);
   Result<size_t> taken = perception_reader_->TakeEach(16, [&](const swarmproof_wire_Perception& s) {
     if (!open(s)) return;
-    if (held_perceptions_.size() >= kMaxHeld) held_perceptions_.erase(held_perceptions_.begin());
+    if (held_perceptions_.size() >= kMaxHeld) {
+      held_perceptions_.erase(held_perceptions_.begin());
+      ++dropped.refused;
+      dropped.last_refusal = "Perception: unknown signer (held ones overflowed)";
+    }
     HeldPerception h;
     h.robot = s.robot;
     h.seal = Seal{s.seal.signer, s.seal.session, s.seal.seq, {}};

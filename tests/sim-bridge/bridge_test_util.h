@@ -151,7 +151,6 @@ class RobotPlayers {
         status_topic_(Must(dds::Topic<swarmproof_wire_WorldStatus>::Create(domain_.participant()))),
         credential_topic_(Must(dds::Topic<swarmproof_wire_Credential>::Create(domain_.participant()))),
         status_reader_(Must(dds::ContractReader(status_topic_))),
-        credential_reader_(Must(dds::ContractReader(credential_topic_))),
         credential_writer_(Must(dds::ContractWriter(credential_topic_))) {
     auto& authority = swarmproof::testing::TestAuthority::Get();
     for (size_t i = 1; i <= robots; ++i) {
@@ -159,6 +158,10 @@ class RobotPlayers {
       identities_.push_back(authority.Robot(id));
       keyrings_.emplace_back(authority.public_key(), domain, identities_.back());
       sealers_.emplace_back(identities_.back(), domain, NewSession());
+      // One credential reader per robot, as each swarmd has: the bridge waits
+      // for as many to acknowledge its credential as it has robots.
+      credential_readers_.push_back(
+          std::make_unique<dds::Reader<swarmproof_wire_Credential>>(Must(dds::ContractReader(credential_topic_))));
       EXPECT_TRUE(dds::WriteCredential(credential_writer_, identities_.back().credential).ok());
       perceptions_.push_back(std::make_unique<dds::Reader<swarmproof_wire_Perception>>(
           Must(dds::ContractReader(perception_topic_, dds::Place{.robot = id}))));
@@ -224,9 +227,11 @@ class RobotPlayers {
  private:
   void PollCredentials() {
     std::vector<Credential> heard;
-    (void)credential_reader_.TakeEach(64, [&](const swarmproof_wire_Credential& s) {
-      if (auto c = dds::Decode(s); c.ok()) heard.push_back(*c);
-    });
+    for (auto& reader : credential_readers_) {
+      (void)reader->TakeEach(64, [&](const swarmproof_wire_Credential& s) {
+        if (auto c = dds::Decode(s); c.ok()) heard.push_back(*c);
+      });
+    }
     for (const Credential& c : heard) {
       for (Keyring& k : keyrings_) (void)k.Admit(c, UnixNowMs());
     }
@@ -239,8 +244,8 @@ class RobotPlayers {
   dds::Topic<swarmproof_wire_WorldStatus> status_topic_;
   dds::Topic<swarmproof_wire_Credential> credential_topic_;
   dds::Reader<swarmproof_wire_WorldStatus> status_reader_;
-  dds::Reader<swarmproof_wire_Credential> credential_reader_;
   dds::Writer<swarmproof_wire_Credential> credential_writer_;
+  std::vector<std::unique_ptr<dds::Reader<swarmproof_wire_Credential>>> credential_readers_;
   std::vector<Identity> identities_;
   std::vector<Keyring> keyrings_;
   std::vector<Sealer> sealers_;
