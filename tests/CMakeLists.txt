@@ -221,6 +221,13 @@ foreach(job IN ITEMS foraging4 maze16 runjson)
   set_tests_properties(swarm_run_${job} PROPERTIES TIMEOUT 500)
 endforeach()
 
+# README's by-hand workflow, exactly as written (it uses domain 232, which
+# no other test takes).
+add_test(NAME readme_by_hand_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_by_hand_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT})
+set_tests_properties(readme_by_hand_test PROPERTIES TIMEOUT 420)
+
 # A listener learns no secret: every packet of real runs, captured in a
 # network namespace the test makes (root, tcpdump).
 swarmproof_allocate_domains(domain 1)
