@@ -276,7 +276,7 @@ bool Bridge::ShouldEnd() const {
   return options_.max_ticks && w.tick() >= *options_.max_ticks;
 }
 
-void Bridge::WaitForRobots() {
+size_t Bridge::WaitForRobots() {
   const auto start = Clock::now();
   const auto deadline = start + milliseconds(options_.wait_robots_ms);
   auto next_log = start + std::chrono::seconds(2);
@@ -303,15 +303,15 @@ void Bridge::WaitForRobots() {
     const auto waited_ms = std::chrono::duration_cast<milliseconds>(now - start).count();
     if (missing.empty() && credential_out) {
       spdlog::info("all {} robots are matched and enrolled (after {} ms)", links_.size(), waited_ms);
-      return;
+      return links_.size();
     }
-    if (stop_.load(std::memory_order_relaxed)) return;
+    if (stop_.load(std::memory_order_relaxed)) return links_.size() - missing.size();
     if (now >= deadline) {
       if (!credential_out) spdlog::warn("after {} ms, not every robot has acknowledged the bridge's credential", waited_ms);
       spdlog::warn("after {} ms, {} of {} robots are not matched ({}): they start as not answering", waited_ms,
                    missing.size(), links_.size(), fmt::join(missing, ", "));
       for (RobotId id : missing) answers_.MarkSilent(id - 1);
-      return;
+      return links_.size() - missing.size();
     }
     if (now >= next_log) {
       spdlog::info("waiting for robots: {} of {} matched; missing {}{}", links_.size() - missing.size(), links_.size(),
@@ -336,16 +336,25 @@ int Bridge::Run() {
     spdlog::info("tracker: poses from udp {}, commands to udp {}",
                  local.ok() ? local->ToString() : options_.tracker_listen.ToString(), options_.command_to.ToString());
   }
-  WaitForRobots();
-  if (options_.mode == Mode::kLockstep) {
+  // With no robot at all there is nothing to simulate: running the whole
+  // time cap and reporting success would be a false one. (A tracker's poses,
+  // or a fixed --max-ticks, are worth recording without robots.)
+  const size_t joined = WaitForRobots();
+  const bool nobody = joined == 0 && !stop_.load(std::memory_order_relaxed) && options_.mode != Mode::kTracker &&
+                      !options_.max_ticks;
+  if (nobody) {
+    spdlog::error("no robot joined within --wait-robots-ms {} ms: nothing to simulate, stopping",
+                  options_.wait_robots_ms);
+  } else if (options_.mode == Mode::kLockstep) {
     RunLockstep();
   } else {
     RunRealtime();
   }
   const world::World& w = driver_.world();
-  const std::string stopped_by = stop_.load(std::memory_order_relaxed) ? "signal"
-                                 : w.time_ms() >= options_.time_cap_ms ? "time_cap"
-                                                                       : "max_ticks";
+  const std::string stopped_by = nobody                                 ? "no_robots"
+                                 : stop_.load(std::memory_order_relaxed) ? "signal"
+                                 : w.time_ms() >= options_.time_cap_ms   ? "time_cap"
+                                                                         : "max_ticks";
   // The final pose (unless the last sample is of this very time).
   driver_.SampleTrajectories();
   // The last status goes out a few times: it is best effort, and an observer
@@ -366,7 +375,7 @@ int Bridge::Run() {
     spdlog::info("tracker: {} lines ok ({} stale), {} bad, {} datagrams; {} commands forwarded", tracker_.lines_ok,
                  tracker_.lines_stale, tracker_.lines_bad, tracker_.datagrams, tracker_.commands_forwarded);
   }
-  int rc = 0;
+  int rc = nobody ? kExitNegative : kExitOk;
   if (!options_.checkpoint_path.empty()) {
     if (Status s = WriteCheckpoint(); !s.ok()) {
       spdlog::error("cannot write the checkpoint: {}", s.error());

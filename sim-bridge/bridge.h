@@ -173,7 +173,8 @@ class Bridge {
   Status Open();
 
   bool ShouldEnd() const;
-  void WaitForRobots();
+  // How many robots joined (matched, enrolled) by --wait-robots-ms.
+  size_t WaitForRobots();
   void RunLockstep();
   void RunRealtime();
   // Lockstep: publish to, wait for and apply the actions of the robots in

@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -147,7 +148,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   if (auto rc = swarmproof::ParseCommandLine(app, "sim-bridge", argc, argv)) return *rc;
 
-  auto logger = spdlog::stderr_color_mt("sim-bridge");
+  // NO_COLOR (no-color.org): plain log lines even on a terminal.
+  auto logger = spdlog::stderr_color_mt(
+      "sim-bridge", std::getenv("NO_COLOR") != nullptr ? spdlog::color_mode::never : spdlog::color_mode::automatic);
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e [sim-bridge] %^%l%$ %v");
   spdlog::set_level(spdlog::level::from_str(log_level));

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <optional>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -110,7 +111,9 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
 Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   DaemonOptions& o = cl.options;
   auto& faults = o.link_faults;
-  auto logger = spdlog::stderr_color_mt("swarmd");
+  // NO_COLOR (no-color.org): plain log lines even on a terminal.
+  auto logger = spdlog::stderr_color_mt(
+      "swarmd", std::getenv("NO_COLOR") != nullptr ? spdlog::color_mode::never : spdlog::color_mode::automatic);
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e [robot " + std::to_string(o.id) + "] %^%l%$ %v");
   spdlog::set_level(spdlog::level::from_str(cl.log_level));

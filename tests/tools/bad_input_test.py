@@ -12,6 +12,7 @@ after).
 Usage: bad_input_test.py BIN_DIR MISSIONS_DIR DOMAIN
 """
 import hashlib
+import json
 import os
 import re
 import shutil
@@ -208,6 +209,44 @@ class BadInputTest(unittest.TestCase):
                 self.assertEqual(len(lines), 1, "not one line: %r" % r.stderr)
                 self.assertRegex(lines[0], pattern)
                 self.assertEqual(snapshot(work), before, "the directory changed")
+
+    def test_a_simulator_with_no_robot_is_not_a_success(self):
+        # Nothing to simulate: it stops at once with a negative result (the
+        # log says why) instead of running its whole time cap and exiting 0.
+        with tempfile.TemporaryDirectory(prefix="bad-input-") as work:
+            make_fixture(work)
+            r = subprocess.run([BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--mission-kind",
+                                "maze", "--wait-robots-ms", "300", "--record", "world.json"], cwd=work,
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn("no robot joined within --wait-robots-ms 300 ms", r.stderr)
+            with open(os.path.join(work, "world.json")) as f:
+                self.assertEqual(json.load(f)["stopped_by"], "no_robots")
+
+    def test_bash_completion_comes_from_the_command_line(self):
+        script = subprocess.run([SWARMCTL, "completion", "bash"], capture_output=True, text=True, check=True).stdout
+        def complete(*words):
+            probe = script + '\nCOMP_WORDS=(%s); COMP_CWORD=%d; _swarmctl; echo "${COMPREPLY[*]}"\n' % (
+                " ".join('"%s"' % w for w in words), len(words) - 1)
+            return subprocess.run(["bash", "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+        self.assertIn("enroll", complete("swarmctl", "en"))
+        self.assertEqual(complete("swarmctl", "mission", "enc"), ["encode"])
+        self.assertIn("--force", complete("swarmctl", "mission", "encode", "--f"))
+        self.assertIn("--wait-complete", complete("swarmctl", "status", "--wa"))
+        self.assertIn("--serial", complete("swarmctl", "revoke", "--se"))
+
+    def test_results_have_json(self):
+        with tempfile.TemporaryDirectory(prefix="bad-input-") as work:
+            r = subprocess.run([SWARMCTL, "keygen", "-o", "k", "--json"], cwd=work, capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(json.loads(r.stdout), {"private_key": "k.key", "public_key": "k.pub"})
+            shutil.copy(os.path.join(MISSIONS_DIR, "foraging-2.json"), os.path.join(work, "f.json"))
+            r = subprocess.run([SWARMCTL, "mission", "tokens", "f.json", "-o", "t.json", "--json"], cwd=work,
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            out = json.loads(r.stdout)
+            self.assertEqual(out["output"], "t.json")
+            self.assertEqual([l.split("#")[0] for l in out["labels"]], ["green", "magenta"])
 
     def test_verify_json_tells_an_error_from_an_invalid_proof(self):
         with tempfile.TemporaryDirectory(prefix="bad-input-") as work:

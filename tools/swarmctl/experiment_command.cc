@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "platform/file_io.h"
 #include "platform/output_file.h"
 #include "metrics/communication.h"
@@ -43,6 +45,7 @@ struct ExperimentOptions {
   std::string maze_path;  // empty: the shipped maze.json
   bool quiet = false;
   bool force = false;
+  bool json = false;
 };
 
 struct Config {
@@ -192,8 +195,21 @@ int RunExperiment(const ExperimentOptions& o) {
       return kExitUsage;
     }
   }
+  const double rate = static_cast<double>(robot_ticks.load()) / seconds;
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"kind", o.kind},
+                                       {"runs", total},
+                                       {"configurations", configs.size()},
+                                       {"seconds", seconds},
+                                       {"threads", threads},
+                                       {"robot_ticks_per_s", rate},
+                                       {"outputs", {o.out + "/runs.csv", o.out + "/summary.csv", o.out + "/ps.csv"}}}
+                             .dump()
+                             .c_str());
+    return 0;
+  }
   std::printf("%zu runs of %zu configurations in %.1f s on %u threads: %.3g robot-ticks/s\n", total, configs.size(),
-              seconds, threads, static_cast<double>(robot_ticks.load()) / seconds);
+              seconds, threads, rate);
   std::printf("wrote %s/runs.csv, %s/summary.csv, %s/ps.csv\n", o.out.c_str(), o.out.c_str(), o.out.c_str());
   return 0;
 }
@@ -224,6 +240,7 @@ void RegisterExperimentCommands(CLI::App& app) {
     cmd->add_option("--delay", o->delay, "Probability that a message waits another tick, repeatedly")
         ->check(CLI::Range(0.0, 0.99));
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
+    cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });
   }
   RegisterAttackExperiment(*exp);

@@ -3,6 +3,8 @@
 #include <iostream>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
 #include "platform/keys.h"
 #include "platform/output_file.h"
 #include "tools/swarmctl/commands.h"
@@ -14,6 +16,7 @@ namespace {
 struct KeygenOptions {
   std::string out = "operator";
   bool force = false;
+  bool json = false;
 };
 
 int RunKeygen(const KeygenOptions& o) {
@@ -44,8 +47,12 @@ int RunKeygen(const KeygenOptions& o) {
     PrintError(pub + ": " + s.error());
     return kExitUsage;
   }
-  std::cout << "wrote " << priv << " (private, keep it; signs announcements) and " << pub
-            << " (public, give it to every swarmd with --operator-key)\n";
+  if (o.json) {
+    std::cout << nlohmann::json{{"private_key", priv}, {"public_key", pub}}.dump() << "\n";
+  } else {
+    std::cout << "wrote " << priv << " (private, keep it; signs announcements and credentials) and " << pub
+              << " (public: what observers check against; `swarmctl enroll` puts it in every credential)\n";
+  }
   return 0;
 }
 
@@ -56,6 +63,7 @@ void RegisterKeyCommands(CLI::App& app) {
   CLI::App* keygen = app.add_subcommand("keygen", "Make the operator's Ed25519 key pair (NAME.key and NAME.pub)");
   keygen->add_option("-o,--output", o->out, "Path prefix of the two files (default: operator)");
   keygen->add_flag("--force", o->force, "Replace existing files");
+  keygen->add_flag("--json", o->json, "Print the two paths as JSON");
   keygen->callback([o] { ExitCode() = RunKeygen(*o); });
 }
 

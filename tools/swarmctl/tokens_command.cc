@@ -25,9 +25,14 @@ struct TokensOptions {
   std::string out_path;
   std::string name;
   bool force = false;
+  bool json = false;
 };
 
 int RunTokens(const TokensOptions& o) {
+  if (o.json && o.out_path == "-") {
+    PrintError("--json and -o - would both write to standard output; pick one");
+    return kExitUsage;
+  }
   auto target = CheckOutputFile(o.out_path, o.force, {o.mission_path});
   if (!target.ok()) {
     PrintError(target.error());
@@ -73,9 +78,15 @@ int RunTokens(const TokensOptions& o) {
     PrintError(s.error());
     return kExitUsage;
   }
-  std::cerr << "wrote " << o.out_path << " (" << check->operations.size() << " tasks, each with a fresh "
-            << kMissionTokenBits << "-bit token); show each task's label at its task:\n";
-  for (size_t k = 0; k < check->colours.size(); ++k) (target->to_stdout() ? std::cerr : std::cout) << "task " << k << "  " << check->colours[k] << "\n";
+  if (o.json) {
+    std::cout << nlohmann::json{{"output", o.out_path}, {"labels", check->colours}}.dump() << "\n";
+  } else {
+    std::cerr << "wrote " << o.out_path << " (" << check->operations.size() << " tasks, each with a fresh "
+              << kMissionTokenBits << "-bit token); show each task's label at its task:\n";
+    for (size_t k = 0; k < check->colours.size(); ++k) {
+      (target->to_stdout() ? std::cerr : std::cout) << "task " << k << "  " << check->colours[k] << "\n";
+    }
+  }
   for (const std::string& label : check->colours) {
     if (label.size() > dds::kMaxColourLength) {
       std::cerr << "swarmctl: warning: task label \"" << label << "\" is " << label.size() << " bytes; the DDS wire "
@@ -95,6 +106,7 @@ void RegisterMissionTokensCommand(CLI::App& mission) {
   tokens->add_option("FILE", o->mission_path, "Foraging mission file (JSON); existing tokens are replaced")->required();
   tokens->add_option("-o,--output", o->out_path, "Mission file to write (- for standard output)")->required();
   tokens->add_flag("--force", o->force, "Replace an existing file");
+  tokens->add_flag("--json", o->json, "Print the output path and the task labels as JSON");
   tokens->add_option("--name", o->name, "Name of the new mission (default: the input's)");
   tokens->callback([o] { ExitCode() = RunTokens(*o); });
 }
