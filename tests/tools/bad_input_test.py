@@ -134,6 +134,29 @@ CASES = [
      r"--inject-drop"),
     ("swarmd --operator-key missing", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--operator-key", "none.pub"], 2,
      r"--operator-key"),
+    # Credentials: missing, of another role, of another robot, from another
+    # operator, expired (EXPIRED, made once: valid for under a second).
+    ("swarmd without a credential dir", [SWARMD, "--id", "1", "--domain", D, "--credential", "nodir"], 2,
+     r"credential nodir: .*swarmctl enroll"),
+    ("swarmd with the bridge's credential", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-bridge"], 2,
+     r"credential cred-bridge: it is the credential of bridge .*not of a robot"),
+    ("swarmd with another robot's credential", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-2"], 2,
+     r"credential cred-2: it is the credential of robot 2 .*not of robot 1"),
+    ("swarmd with another operator's key", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1",
+                                            "--operator-key", "other.pub"], 2,
+     r"--operator-key other\.pub is not the operator who enrolled cred-1"),
+    ("bridge with a robot's credential", [BRIDGE, "--credential", "cred-1", "--domain", D, "--robots", "1",
+                                          "--mission-kind", "maze"], 2,
+     r"credential cred-1: it is the credential of robot 1 .*not of a bridge"),
+    ("inject with a robot's credential", [SWARMCTL, "inject", "sensor", "--domain", D, "--robot", "1", "--credential",
+                                          "cred-1", "red"], 2, r"credential cred-1: .*not of a bridge"),
+    ("enroll over an existing credential", [SWARMCTL, "enroll", "--key", "op.key", "--role", "robot", "--id", "1",
+                                            "--out", "cred-1"], 2, r"cred-1/credential already exists"),
+    ("enroll a robot without an id", [SWARMCTL, "enroll", "--key", "op.key", "--role", "robot", "--out", "new"], 2,
+     r"--id"),
+    ("enroll an unknown role", [SWARMCTL, "enroll", "--key", "op.key", "--role", "operator", "--out", "new"], 2,
+     r"--role"),
+    ("status without the operator's key", [SWARMCTL, "status", "--once", "--domain", D], 2, r"--operator-key"),
     # sim-bridge.
     ("bridge --cells-per-side 100000", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--cells-per-side", "100000"], 2,
      r"--cells-per-side"),
@@ -165,7 +188,7 @@ def make_fixture(work):
         f.write("my notes\n")
     os.makedirs(os.path.join(work, "emptydir"))
     os.symlink("emptydir", os.path.join(work, "dirlink"))
-    for args in (["mission", "encode", "old.json", "-o", "old.tree"], ["keygen", "-o", "op"],
+    for args in (["mission", "encode", "old.json", "-o", "old.tree"], ["keygen", "-o", "op"], ["keygen", "-o", "other"],
                  ["enroll", "--key", "op.key", "--role", "robot", "--id", "1", "--out", "cred-1"],
                  ["enroll", "--key", "op.key", "--role", "robot", "--id", "2", "--out", "cred-2"],
                  ["enroll", "--key", "op.key", "--role", "bridge", "--out", "cred-bridge"]):
@@ -209,6 +232,17 @@ class BadInputTest(unittest.TestCase):
                 self.assertEqual(len(lines), 1, "not one line: %r" % r.stderr)
                 self.assertRegex(lines[0], pattern)
                 self.assertEqual(snapshot(work), before, "the directory changed")
+
+    def test_an_expired_credential_is_refused(self):
+        with tempfile.TemporaryDirectory(prefix="bad-input-") as work:
+            make_fixture(work)
+            subprocess.run([SWARMCTL, "enroll", "--key", "op.key", "--role", "robot", "--id", "3", "--out", "brief",
+                            "--valid-days", "0.00001"], cwd=work, check=True, capture_output=True)  # under a second
+            time.sleep(1.5)
+            r = subprocess.run([SWARMD, "--id", "3", "--domain", D, "--credential", "brief"], cwd=work,
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertRegex(r.stderr.strip(), r"credential brief: credential of robot 3 \(serial \d+\) expired at")
 
     def test_a_simulator_with_no_robot_is_not_a_success(self):
         # Nothing to simulate: it stops at once with a negative result (the
