@@ -481,28 +481,15 @@ std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms
 }
 
 void Bridge::TakeTrust() {
-  const uint64_t now = UnixNowMs();
-  auto refuse = [&](const std::string& why) {
-    ++trust_refused_;
-    if (trust_log_.Allow(NowMs())) spdlog::warn("{}", why);
-  };
-  Result<size_t> c = credential_reader_->TakeEach(64, [&](const swarmproof_wire_Credential& sample) {
-    auto cred = dds::Decode(sample);
-    if (!cred.ok()) return refuse("dropped a garbled credential: " + cred.error());
-    auto admitted = keyring_.Admit(*cred, now);
-    if (!admitted.ok()) return refuse("refused a credential: " + admitted.error());
-    if (*admitted) spdlog::info("believing {} from now on", cred->Describe());
-  });
-  if (!c.ok()) spdlog::warn("{}", c.error());
-  Result<size_t> r = revocation_reader_->TakeEach(4, [&](const swarmproof_wire_Revocation& sample) {
-    auto rev = dds::Decode(sample);
-    if (!rev.ok()) return refuse("dropped a garbled revocation: " + rev.error());
-    auto applied = keyring_.Revoke(*rev);
-    if (!applied.ok()) return refuse("refused a revocation: " + applied.error());
-    if (*applied) spdlog::warn("operator's revocation version {}: {} serial(s) no longer believed", rev->version,
-                               rev->serials.size());
-  });
-  if (!r.ok()) spdlog::warn("{}", r.error());
+  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, UnixNowMs());
+  for (const Revocation& r : u.revocations) {
+    spdlog::warn("operator's revocation version {}: {} serial(s) no longer believed", r.version, r.serials.size());
+  }
+  for (const Credential& c : u.admitted) spdlog::info("believing {} from now on", c.Describe());
+  if (u.garbled + u.refused > 0) {
+    trust_refused_ += u.garbled + u.refused;
+    if (trust_log_.Allow(NowMs())) spdlog::warn("refused a credential or revocation: {}", u.last_refusal);
+  }
 }
 
 // Counts a command answers_ did not take (foreign or ahead); true if it did.

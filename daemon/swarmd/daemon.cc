@@ -268,51 +268,24 @@ void Daemon::CountDropped(const Batch& batch, const char* what) {
   }
 }
 
-void Daemon::TakeCredentials() {
-  const uint64_t now = UnixNowMs();
-  Result<size_t> taken = credential_reader_->TakeEach(64, [&](const swarmproof_wire_Credential& sample) {
-    auto c = dds::Decode(sample);
-    if (!c.ok()) {
-      ++garbled_;
-      spdlog::warn("dropped a garbled credential: {}", c.error());
-      return;
-    }
-    auto admitted = keyring_.Admit(*c, now);
-    if (!admitted.ok()) {
-      ++refused_;
-      spdlog::warn("refused a credential: {}", admitted.error());
-    } else if (*admitted) {
-      spdlog::info("believing {} from now on", c->Describe());
-    }
-  });
-  if (!taken.ok()) spdlog::warn("{}", taken.error());
-}
-
-void Daemon::TakeRevocations() {
-  Result<size_t> taken = revocation_reader_->TakeEach(4, [&](const swarmproof_wire_Revocation& sample) {
-    auto r = dds::Decode(sample);
-    if (!r.ok()) {
-      ++garbled_;
-      spdlog::warn("dropped a garbled revocation: {}", r.error());
-      return;
-    }
-    auto applied = keyring_.Revoke(*r);
-    if (!applied.ok()) {
-      ++refused_;
-      spdlog::warn("refused a revocation: {}", applied.error());
-      return;
-    }
-    if (!*applied) return;
+void Daemon::TakeTrust() {
+  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, UnixNowMs());
+  for (const Revocation& r : u.revocations) {
     std::string serials;
-    for (uint64_t s : r->serials) serials += (serials.empty() ? "" : ", ") + std::to_string(s);
-    spdlog::warn("operator's revocation version {}: no longer believing serial(s) {}", r->version,
+    for (uint64_t s : r.serials) serials += (serials.empty() ? "" : ", ") + std::to_string(s);
+    spdlog::warn("operator's revocation version {}: no longer believing serial(s) {}", r.version,
                  serials.empty() ? "none" : serials);
     // Kept, and republished as missions are, so that it outlives the
     // operator's tool and this process.
-    if (auto s = store_.SaveRevocation(*r); !s.ok()) spdlog::error("cannot persist the revocation: {}", s.error());
-    if (auto s = dds::WriteRevocation(*revocation_writer_, *r); !s.ok()) spdlog::warn("republishing: {}", s.error());
-  });
-  if (!taken.ok()) spdlog::warn("{}", taken.error());
+    if (auto s = store_.SaveRevocation(r); !s.ok()) spdlog::error("cannot persist the revocation: {}", s.error());
+    if (auto s = dds::WriteRevocation(*revocation_writer_, r); !s.ok()) spdlog::warn("republishing: {}", s.error());
+  }
+  for (const Credential& c : u.admitted) spdlog::info("believing {} from now on", c.Describe());
+  if (u.garbled + u.refused > 0) {
+    garbled_ += u.garbled;
+    refused_ += u.refused;
+    spdlog::warn("refused {} credential or revocation sample(s): {}", u.garbled + u.refused, u.last_refusal);
+  }
 }
 
 void Daemon::TakeInputs(RobotInput* in) {
@@ -359,8 +332,7 @@ void Daemon::MoveTo(const Position& p) {
 }
 
 void Daemon::Iterate(uint64_t wall_ms) {
-  TakeCredentials();
-  TakeRevocations();
+  TakeTrust();
   TakeAnnouncements();
   // Time comes only from the enrolled bridge: a Perception that does not
   // open is not stepped on.

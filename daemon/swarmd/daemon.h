@@ -86,9 +86,9 @@ class Daemon {
   Status Restore();
   void Iterate(uint64_t now_ms);
   void TakeAnnouncements();
-  // Believes the credentials and revocations the operator signed.
-  void TakeCredentials();
-  void TakeRevocations();
+  // Believes the credentials and revocations the operator signed; keeps and
+  // republishes a newer revocation list.
+  void TakeTrust();
   dds::Receiver Me() const;
   // Counts and logs samples that did not pass the sealed codec.
   template <typename Batch>

@@ -10,17 +10,11 @@ namespace swarmproof {
 using openssl::MdCtx;
 using openssl::Pkey;
 
+// One-shot forms of Ed25519Signer / Ed25519Verifier (below).
 Result<std::vector<uint8_t>> Ed25519Sign(const Ed25519PrivateKey& key, std::span<const uint8_t> message) {
-  Pkey pkey(EVP_PKEY_new_raw_private_key(EVP_PKEY_ED25519, nullptr, key.data(), key.size()));
-  MdCtx ctx(EVP_MD_CTX_new());
-  if (!pkey || !ctx) return Error{"cannot load the Ed25519 private key"};
-  std::vector<uint8_t> sig(kEd25519SignatureSize);
-  size_t len = sig.size();
-  if (EVP_DigestSignInit(ctx.get(), nullptr, nullptr, nullptr, pkey.get()) != 1 ||
-      EVP_DigestSign(ctx.get(), sig.data(), &len, message.data(), message.size()) != 1 || len != sig.size()) {
-    return Error{"Ed25519 signing failed"};
-  }
-  return sig;
+  auto signer = Ed25519Signer::Create(key);
+  if (!signer.ok()) return signer.failure();
+  return signer->Sign(message);
 }
 
 Result<Ed25519PublicKey> Ed25519PublicKeyOf(const Ed25519PrivateKey& key) {
@@ -34,12 +28,8 @@ Result<Ed25519PublicKey> Ed25519PublicKeyOf(const Ed25519PrivateKey& key) {
 }
 
 bool Ed25519Verify(const Ed25519PublicKey& key, std::span<const uint8_t> message, std::span<const uint8_t> signature) {
-  if (signature.size() != kEd25519SignatureSize) return false;
-  Pkey pkey(EVP_PKEY_new_raw_public_key(EVP_PKEY_ED25519, nullptr, key.data(), key.size()));
-  MdCtx ctx(EVP_MD_CTX_new());
-  if (!pkey || !ctx) return false;
-  return EVP_DigestVerifyInit(ctx.get(), nullptr, nullptr, nullptr, pkey.get()) == 1 &&
-         EVP_DigestVerify(ctx.get(), signature.data(), signature.size(), message.data(), message.size()) == 1;
+  auto verifier = Ed25519Verifier::Create(key);
+  return verifier.ok() && verifier->Verify(message, signature);
 }
 
 void Ed25519Signer::Free::operator()(void* k) const { EVP_PKEY_free(static_cast<EVP_PKEY*>(k)); }

@@ -97,6 +97,10 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_WorldStatus& s) {
   return std::move(w).Finish();
 }
 
+// A checked PerceptionContent's fields, in IDL order (defined with the other
+// contents, below).
+std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s);
+
 // The clear header of a box: which robot it concerns.
 std::vector<uint8_t> BoxHeader(uint32_t robot) {
   ByteWriter w;
@@ -270,8 +274,10 @@ Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m,
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
-  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxPerceptionBoxBytes, sealer, to, Channel::kPerception);
+  auto checked = Encode(m);
+  if (!checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, ContentBytesOf(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
+                     Channel::kPerception);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to) {
@@ -315,6 +321,30 @@ Result<Revocation> Decode(const swarmproof_wire_Revocation& s) {
   if (s.serials._length > 0) r.serials.assign(s.serials._buffer, s.serials._buffer + s.serials._length);
   r.signature.assign(s.signature._buffer, s.signature._buffer + s.signature._length);
   return r;
+}
+
+TrustUpdates TakeTrustUpdates(Reader<swarmproof_wire_Credential>& credentials,
+                              Reader<swarmproof_wire_Revocation>& revocations, Keyring& keyring, uint64_t now_unix_ms) {
+  TrustUpdates u;
+  auto refuse = [&u](size_t* count, const std::string& why) {
+    ++*count;
+    u.last_refusal = why;
+  };
+  (void)revocations.TakeEach(4, [&](const swarmproof_wire_Revocation& s) {
+    auto r = Decode(s);
+    if (!r.ok()) return refuse(&u.garbled, r.error());
+    auto applied = keyring.Revoke(*r);
+    if (!applied.ok()) return refuse(&u.refused, "Revocation: " + applied.error());
+    if (*applied) u.revocations.push_back(std::move(r).value());
+  });
+  (void)credentials.TakeEach(64, [&](const swarmproof_wire_Credential& s) {
+    auto c = Decode(s);
+    if (!c.ok()) return refuse(&u.garbled, c.error());
+    auto admitted = keyring.Admit(*c, now_unix_ms);
+    if (!admitted.ok()) return refuse(&u.refused, "Credential: " + admitted.error());
+    if (*admitted) u.admitted.push_back(std::move(c).value());
+  });
+  return u;
 }
 
 // ---- Opening.
@@ -415,9 +445,14 @@ std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
   // Through the typed content, so that the box holds exactly what the
   // PerceptionContent type can (e.g. no obstacle kinds).
   auto encoded = Encode(m);
+  if (!encoded.ok()) return {};  // WriteSealed refuses it first
+  return ContentBytesOf(encoded->sample());
+}
+
+namespace {
+
+std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s) {
   ByteWriter w;
-  if (!encoded.ok()) return std::move(w).Finish();  // WriteSealed checked it
-  const swarmproof_wire_PerceptionContent& s = encoded->sample();
   w.U32(s.robot);
   w.U64(s.tick);
   w.U64(s.time_ms);
@@ -443,6 +478,8 @@ std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
   for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
   return std::move(w).Finish();
 }
+
+}  // namespace
 
 Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes) {
   ByteReader r(bytes);

@@ -67,6 +67,19 @@ Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& 
 Result<Credential> Decode(const swarmproof_wire_Credential& sample);
 Result<Revocation> Decode(const swarmproof_wire_Revocation& sample);
 
+// What a participant learned from the Credential and Revocation topics, once
+// applied to its Keyring: revocations first, so that a credential revoked in
+// the same batch is never admitted.
+struct TrustUpdates {
+  std::vector<Credential> admitted;     // new to the keyring
+  std::vector<Revocation> revocations;  // applied (newer than the list held)
+  size_t garbled = 0;                   // did not decode
+  size_t refused = 0;                   // not the operator's, not valid now, revoked
+  std::string last_refusal;             // of either kind
+};
+TrustUpdates TakeTrustUpdates(Reader<swarmproof_wire_Credential>& credentials,
+                              Reader<swarmproof_wire_Revocation>& revocations, Keyring& keyring, uint64_t now_unix_ms);
+
 // Who is opening: the receiving participant's id (robots) and credential
 // serial, and the wall clock that credentials' validity is checked against.
 struct Receiver {

@@ -27,15 +27,8 @@ Result<SwarmTrust> SwarmTrust::Open(const dds::Participant& participant, const E
 }
 
 void SwarmTrust::Poll() {
-  const uint64_t now = UnixNowMs();
-  (void)revocations_->TakeEach(4, [&](const swarmproof_wire_Revocation& s) {
-    auto r = dds::Decode(s);
-    if (!r.ok() || !keyring_.Revoke(*r).ok()) ++refused_;
-  });
-  (void)credentials_->TakeEach(256, [&](const swarmproof_wire_Credential& s) {
-    auto c = dds::Decode(s);
-    if (!c.ok() || !keyring_.Admit(*c, now).ok()) ++refused_;
-  });
+  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credentials_, *revocations_, keyring_, UnixNowMs());
+  refused_ += u.garbled + u.refused;
 }
 
 dds::Receiver SwarmTrust::Me() const {
