@@ -91,6 +91,11 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
                  "readings complete operations directly")
       ->check(CLI::IsMember({"none", "foraging", "maze"}))
       ->capture_default_str();
+  app.add_option("--protocol", cl->protocol,
+                 "current: evidence-only replies, applied by every robot that overhears them, busy notices; "
+                 "baseline: the exchange before them (full paths, one verifier per reply), to compare")
+      ->check(CLI::IsMember({"current", "baseline"}))
+      ->capture_default_str();
   app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")
       ->capture_default_str()
       ->check(UnsignedRange(0, UINT64_MAX));
@@ -140,6 +145,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   o.robot.id = o.id;
   if (cl.controller == "foraging") o.robot.controller = MissionKind::kForaging;
   if (cl.controller == "maze") o.robot.controller = MissionKind::kMaze;
+  if (cl.protocol == "baseline") UseBaselineProtocol(&o.robot.sync);
   o.robot.actions = SplitCommas(cl.actions);
   if (o.robot.actions.empty()) return Error{"--actions names no action: a robot must be able to do something"};
   o.network.multicast = cl.multicast;

@@ -23,6 +23,7 @@ struct DaemonCommandLine {
   std::string actions = "stop,carry to target";
   std::string log_level = "info";
   std::string controller = "none";
+  std::string protocol = "current";
   std::vector<std::string> peers;
   bool multicast = false;
   int lease_ms = 0;

@@ -307,9 +307,11 @@ void Daemon::TakeInputs(RobotInput* in) {
     CountDropped(*q, "query");
     for (auto& m : q->messages) in->received.emplace_back(std::move(m.message));
   }
-  if (auto r = dds::TakeOpened(*reply_reader_, 1024, keyring_, me); r.ok()) {
+  if (auto r = dds::TakeReplies(*reply_reader_, 1024, keyring_, me); r.ok()) {
     CountDropped(*r, "proof reply");
     for (auto& m : r->messages) in->received.emplace_back(std::move(m.message));
+    // Unauthenticated: the core checks each against the tree, nothing more.
+    for (auto& m : r->overheard) in->received.emplace_back(std::move(m));
   }
 }
 
@@ -391,6 +393,13 @@ void Daemon::Iterate(uint64_t wall_ms) {
     if (e.kind == SyncEvent::Kind::kLearned && accepted_at_ms_.size() < dds::kMaxAcceptedTimes) {
       accepted_at_ms_.push_back(in.now_ms);
     }
+  }
+  // And one time and size per proof sent, for AC_sent at F_t.
+  for (const PeerMessage& m : out.sync.messages) {
+    const auto* reply = std::get_if<ProofReply>(&m);
+    if (reply == nullptr || reply->kind != ReplyKind::kProof || sent_at_ms_.size() >= dds::kMaxAcceptedTimes) continue;
+    sent_at_ms_.push_back(in.now_ms);
+    sent_bytes_.push_back(static_cast<uint32_t>(ProofBytes(*reply)));
   }
   LogEvents(out);
   Publish(out);
@@ -489,11 +498,25 @@ void Daemon::LogEvents(const RobotOutput& out) {
   for (const SyncEvent& e : out.sync.events) {
     switch (e.kind) {
       case SyncEvent::Kind::kLearned:
-        spdlog::info("proof of operation {} from robot {} accepted (i = {}/{})", e.index, e.peer, e.index + 1, st.size());
+        if (e.detail.empty()) {
+          spdlog::info("proof of operation {} from robot {} accepted (i = {}/{})", e.index, e.peer, e.index + 1,
+                       st.size());
+        } else {
+          // Its sender is only a claim: only the robot it was for can check the MAC.
+          spdlog::info("proof of operation {} overheard (a reply said to be from robot {}) accepted (i = {}/{})",
+                       e.index, e.peer, e.index + 1, st.size());
+        }
+        break;
+      case SyncEvent::Kind::kNotice:
+        spdlog::debug("robot {}: {}", e.peer, e.detail);
         break;
       case SyncEvent::Kind::kRejected:
         if (e.reason == Rejection::kOutOfRange || e.reason == Rejection::kForeignMission) {
           spdlog::trace("message from robot {} dropped: {}", e.peer, RejectionName(e.reason));
+        } else if (e.reason == Rejection::kDuplicate) {
+          // Honest too: an overheard reply may bring an operation first.
+          spdlog::debug("message from robot {} rejected: {}{}{}", e.peer, RejectionName(e.reason),
+                        e.detail.empty() ? "" : ": ", e.detail);
         } else {
           spdlog::warn("message from robot {} rejected: {}{}{}", e.peer, RejectionName(e.reason),
                        e.detail.empty() ? "" : ": ", e.detail);
@@ -573,6 +596,12 @@ void Daemon::PublishStatus() {
     r.messages_received = c.messages_received;
     r.finished_ms = finished_ms_;
     r.accepted_at_ms = accepted_at_ms_;
+    r.proof_bytes_sent = c.proof_bytes_sent;
+    r.overheard_accepted = c.overheard_accepted;
+    r.notices_sent = c.notices_sent;
+    r.suspensions = c.suspensions;
+    r.sent_at_ms = sent_at_ms_;
+    r.sent_bytes = sent_bytes_;
   }
   r.samples_refused = refused_;
   if (auto s = dds::WriteSealed(*status_writer_, r, sealer_); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());

@@ -126,6 +126,8 @@ class Daemon {
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
   std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
+  std::vector<uint64_t> sent_at_ms_;      // robot time of each proof sent, the first kMaxAcceptedTimes
+  std::vector<uint32_t> sent_bytes_;      // and its proof bytes
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
   Sealer sealer_;
   Keyring keyring_;

@@ -51,6 +51,25 @@ inline std::optional<uint64_t> ProofsAcceptedByFinish(std::span<const AcceptedPr
   return by_finish;
 }
 
+// One robot's report of the proofs it sent: how many, and the time and
+// proof bytes (evidence and path) of each.
+struct SentProofs {
+  uint64_t total = 0;
+  std::vector<uint64_t> times_ms;
+  std::vector<uint32_t> bytes;  // as many as times_ms
+};
+
+// AC_sent at F_t: the proof bytes sent before `finish_ms` (a proof sent at
+// F_t itself came too late to count); nullopt when a report is not complete.
+inline std::optional<uint64_t> ProofBytesSentByFinish(std::span<const SentProofs> robots, uint64_t finish_ms) {
+  uint64_t bytes = 0;
+  for (const SentProofs& r : robots) {
+    if (r.times_ms.size() != r.total || r.bytes.size() != r.times_ms.size()) return std::nullopt;
+    for (size_t i = 0; i < r.times_ms.size(); ++i) bytes += r.times_ms[i] < finish_ms ? r.bytes[i] : 0;
+  }
+  return bytes;
+}
+
 }  // namespace swarmproof
 
 #endif  // SWARMPROOF_METRICS_ACCEPTED_BY_FINISH_H_

@@ -29,6 +29,11 @@ MissionTree MissionTree::Encode(const Mission& mission, unsigned threads) {
 }
 
 bool MissionTree::Matches(TreeHasher& hasher, uint64_t index, const OperationHashes& evidence) const {
+  // Digests of the wrong size are refused before hashing: H(0x00 || h_s ||
+  // h_a) alone cannot tell a 31-byte h_s and a 33-byte h_a from the true
+  // pair, so bytes moved across the boundary would match the leaf.
+  const size_t h = hasher.digest_size();
+  if (evidence.h_s.size() != h || evidence.h_a.size() != h || (evidence.h_l && evidence.h_l->size() != h)) return false;
   return OperationLeafHash(hasher, evidence) == tree_.leaf(index);
 }
 

@@ -49,7 +49,8 @@ class MissionTree {
   Digest root() const { return tree_.root(); }
   const MerkleTree& tree() const { return tree_; }
 
-  // True iff `evidence` is operation `index` of this mission.
+  // True iff `evidence` is operation `index` of this mission: every digest
+  // of the mission's size, and their leaf hash is leaf `index`.
   // REQUIRES: index < size()
   bool Matches(TreeHasher& hasher, uint64_t index, const OperationHashes& evidence) const;
 

@@ -144,9 +144,22 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         if (k + 1 == n && !result.finished && !excluded[r]) {
           result.finished = true;
           result.finish_ms = now;
-          uint64_t accepted = 0;
-          for (size_t h = 0; h < robots.size(); ++h) accepted += excluded[h] ? 0 : robots[h].counters().proofs_accepted;
+          uint64_t accepted = 0, sent_bytes = 0;
+          for (size_t h = 0; h < robots.size(); ++h) {
+            if (excluded[h]) continue;
+            accepted += robots[h].counters().proofs_accepted;
+            sent_bytes += robots[h].counters().proof_bytes_sent;
+          }
           result.ac_at_finish = accepted * proof_bytes;
+          result.proof_bytes_at_finish = sent_bytes;
+        }
+      }
+      if (!excluded[r]) {
+        for (const SyncEvent& e : out.sync.events) {
+          const size_t peer = static_cast<size_t>(e.peer) - 1;  // robot ids are index + 1
+          if (e.kind == SyncEvent::Kind::kPeerSuspended && peer < excluded.size() && !excluded[peer]) {
+            ++result.honest_suspended;
+          }
         }
       }
       (void)ApplyWorldAction(w, r, out.control.action, out.control.colour, out.control.point.x(),
@@ -192,6 +205,9 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     result.sent_paper_bytes += c.paper_bytes_sent;
     result.proofs_accepted += c.proofs_accepted;
     result.proofs_rejected += c.proofs_rejected;
+    result.proof_bytes_sent += c.proof_bytes_sent;
+    result.overheard_accepted += c.overheard_accepted;
+    result.notices_sent += c.notices_sent;
     for (size_t k = 0; k < kRejectionKinds; ++k) result.rejected[k] += c.rejected[k];
     result.false_accepted += FalseRecords(truth, robot.state());
     honest_performed.push_back(robot.state().performed());
@@ -200,6 +216,11 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   result.tampered = excluded;
   result.paper_bytes = result.proofs_accepted * proof_bytes;
   result.equitability = ShannonEquitability(honest_performed);
+  std::vector<uint64_t> performers;
+  for (uint64_t k : honest_performed) {
+    if (k > 0) performers.push_back(k);
+  }
+  result.equitability_performers = ShannonEquitability(performers);
   return result;
 }
 

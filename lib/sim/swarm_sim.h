@@ -81,11 +81,17 @@ struct SwarmSimResult {
   uint64_t paper_bytes = 0;        // AC at the end of the run, bytes (paper accounting)
   uint64_t sent_paper_bytes = 0;   // proofs sent x P_l |H|
   uint64_t wire_bytes = 0;         // every message as encoded on the wire
+  uint64_t proof_bytes_at_finish = 0;  // AC_sent: evidence and path bytes sent by F_t (ProofBytes)
+  uint64_t proof_bytes_sent = 0;   // the same over the whole run
+  uint64_t overheard_accepted = 0; // proofs accepted from replies addressed to another robot
+  uint64_t notices_sent = 0;       // busy / answered / nothing notices
+  uint64_t honest_suspended = 0;   // times an honest robot suspended an honest peer
   uint64_t messages_dropped = 0;
   uint64_t proofs_rejected = 0;
   std::vector<uint64_t> performed;  // operations each robot performed itself
   std::vector<uint64_t> final_index;
-  double equitability = 0;          // I_e (NaN for one robot)
+  double equitability = 0;          // I_e with S = R_n, the paper's definition (NaN for one robot)
+  double equitability_performers = 0;  // I_e with S = the robots that performed at least one operation
   uint64_t robot_ticks = 0;
   std::vector<bool> tampered;        // per robot: tampered or idle, left out of the figures
   uint64_t false_accepted = 0;       // operations honest robots hold with evidence not the mission's

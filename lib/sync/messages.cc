@@ -8,6 +8,7 @@ namespace {
 class CdrSize {
  public:
   void Align(size_t a) { n_ = (n_ + a - 1) / a * a; }
+  void U8() { n_ += 1; }
   void U32() { Align(4); n_ += 4; }
   void U64() { Align(8); n_ += 8; }
   void F64() { U64(); }
@@ -47,6 +48,7 @@ void AddMessage(CdrSize& c, const PeerMessage& m) {
     c.U32();
     c.F64();
     c.F64();
+    c.U8();  // want_paths
   } else if (const auto* r = std::get_if<ProofReply>(&m)) {
     c.U32();
     c.U32();
@@ -61,6 +63,8 @@ void AddMessage(CdrSize& c, const PeerMessage& m) {
     for (const Digest& d : r->proof.inclusion.path) c.Hash(d);
     c.F64();
     c.F64();
+    c.U8();   // kind
+    c.U32();  // retry_after_ms
   }
 }
 
@@ -80,6 +84,14 @@ size_t SealedWireSize(const PeerMessage& m, size_t tag_bytes) {
   c.U64();  // seq
   c.Octets(tag_bytes);
   return c.total();
+}
+
+size_t ProofBytes(const ProofReply& r) {
+  if (r.kind != ReplyKind::kProof) return 0;
+  const OperationHashes& e = r.proof.evidence;
+  size_t bytes = e.h_s.size() + e.h_a.size() + (e.h_l ? e.h_l->size() : 0);
+  for (const Digest& d : r.proof.inclusion.path) bytes += d.size();
+  return bytes;
 }
 
 }  // namespace swarmproof

@@ -40,7 +40,11 @@ struct Beacon {
 };
 
 // "Send me proofs of operations [start, start + count)." Addressed to one
-// prover; others in range ignore it.
+// prover; others in range ignore it. A verifier that holds the whole tree
+// needs only the evidence (h_s, h_a [, h_l]) of each operation: it compares
+// the leaf hash with its own copy. One that holds only a root (or the
+// authors' `paper` scheme, as the paper has it) sets `want_paths` and gets
+// every inclusion path as well.
 struct ProofQuery {
   RobotId from = 0;
   RobotId to = 0;
@@ -49,9 +53,22 @@ struct ProofQuery {
   uint64_t start = 0;
   uint32_t count = 0;
   Position position;
+  bool want_paths = false;
 };
 
-// One proof, answering query `query_id`.
+// What a reply says. The numeric values travel on the wire: never reuse one.
+enum class ReplyKind : uint8_t {
+  kProof = 0,     // `proof` is one operation's proof (its path empty unless asked for)
+  kBusy = 1,      // the query is beyond the prover's budget: ask again after retry_after_ms
+  kAnswered = 2,  // these operations were proved moments ago where the asker could hear
+                  // them: ask again after retry_after_ms if still needed
+  kNothing = 3,   // the prover holds none of the operations asked for
+};
+inline constexpr uint8_t kMaxReplyKind = 3;
+
+// One proof, answering query `query_id`, or a notice (any other kind) that
+// no proof is coming for it. A notice carries no evidence and no path; its
+// proof.inclusion holds the prover's own index and the tree's size.
 struct ProofReply {
   RobotId from = 0;
   RobotId to = 0;
@@ -59,6 +76,8 @@ struct ProofReply {
   uint32_t query_id = 0;
   OperationProof proof;
   Position position;
+  ReplyKind kind = ReplyKind::kProof;
+  uint32_t retry_after_ms = 0;  // notices only
 };
 
 using PeerMessage = std::variant<Beacon, ProofQuery, ProofReply>;
@@ -76,6 +95,10 @@ size_t WireSize(const PeerMessage& m);
 // MACed): what swarmd really writes. tests/platform/dds/wire_size_test.cc
 // checks both against Cyclone's serialiser.
 size_t SealedWireSize(const PeerMessage& m, size_t tag_bytes);
+
+// The proof bytes a reply carries: its evidence and its path (what AC_sent
+// counts), 0 for a notice.
+size_t ProofBytes(const ProofReply& r);
 
 }  // namespace swarmproof
 

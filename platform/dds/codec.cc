@@ -121,6 +121,18 @@ Status Check(const swarmproof_wire_ProofReply& s) {
   constexpr std::string_view kType = "ProofReply";
   if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
   const uint32_t n = s.root._length;
+  if (s.kind > kMaxReplyKind) return Error{"ProofReply: kind " + std::to_string(s.kind) + " is unknown"};
+  if (s.kind != static_cast<uint8_t>(ReplyKind::kProof)) {
+    // A notice carries no hash at all.
+    if (s.h_s._length != 0 || s.h_a._length != 0 || s.h_l._length != 0 || s.path._length != 0) {
+      return Error{"ProofReply: a notice (kind " + std::to_string(s.kind) + ") carries hashes"};
+    }
+    if (s.size == 0) return Error{"ProofReply: size is 0"};
+    if (s.index > s.size) {
+      return Error{"ProofReply: a notice's index " + std::to_string(s.index) + " is above size " + std::to_string(s.size)};
+    }
+    return CheckPosition(kType, s.x, s.y);
+  }
   if (Status st = CheckSameLength(kType, "h_s", s.h_s, n); !st.ok()) return st;
   if (Status st = CheckSameLength(kType, "h_a", s.h_a, n); !st.ok()) return st;
   if (Status st = CheckSequence(kType, "h_l", s.h_l._length, s.h_l._buffer, kMaxHashLength); !st.ok()) return st;
@@ -174,6 +186,22 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
   if (s.accepted_at_ms._length > s.proofs_received) {
     return Error{"RobotStatus: " + std::to_string(s.accepted_at_ms._length) + " acceptance times for " +
                  std::to_string(s.proofs_received) + " proofs received"};
+  }
+  if (Status st = CheckSequence(kType, "sent_at_ms", s.sent_at_ms._length, s.sent_at_ms._buffer, kMaxAcceptedTimes);
+      !st.ok()) {
+    return st;
+  }
+  if (Status st = CheckSequence(kType, "sent_bytes", s.sent_bytes._length, s.sent_bytes._buffer, kMaxAcceptedTimes);
+      !st.ok()) {
+    return st;
+  }
+  if (s.sent_at_ms._length != s.sent_bytes._length) {
+    return Error{"RobotStatus: " + std::to_string(s.sent_at_ms._length) + " send times but " +
+                 std::to_string(s.sent_bytes._length) + " sizes"};
+  }
+  if (s.sent_at_ms._length > s.proofs_sent) {
+    return Error{"RobotStatus: " + std::to_string(s.sent_at_ms._length) + " send times for " +
+                 std::to_string(s.proofs_sent) + " proofs sent"};
   }
   return CheckPosition(kType, s.x, s.y);
 }
@@ -303,6 +331,7 @@ Result<ProofQuery> Decode(const swarmproof_wire_ProofQuery& s) {
   m.start = s.start;
   m.count = s.count;
   m.position = {s.x, s.y};
+  m.want_paths = s.want_paths;
   return m;
 }
 
@@ -321,6 +350,8 @@ Result<ProofReply> Decode(const swarmproof_wire_ProofReply& s) {
   m.proof.inclusion.path.reserve(s.path._length);
   for (uint32_t i = 0; i < s.path._length; ++i) m.proof.inclusion.path.push_back(ToDigest(s.path._buffer[i]));
   m.position = {s.x, s.y};
+  m.kind = static_cast<ReplyKind>(s.kind);
+  m.retry_after_ms = s.retry_after_ms;
   return m;
 }
 
@@ -359,6 +390,14 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.refused_version = s.refused_version;
   m.refused_root = ToDigest(s.refused_root);
   m.refused_reason = s.refused_reason;
+  m.proof_bytes_sent = s.proof_bytes_sent;
+  m.overheard_accepted = s.overheard_accepted;
+  m.notices_sent = s.notices_sent;
+  m.suspensions = s.suspensions;
+  if (s.sent_at_ms._length > 0) {
+    m.sent_at_ms.assign(s.sent_at_ms._buffer, s.sent_at_ms._buffer + s.sent_at_ms._length);
+    m.sent_bytes.assign(s.sent_bytes._buffer, s.sent_bytes._buffer + s.sent_bytes._length);
+  }
   return m;
 }
 
@@ -439,6 +478,7 @@ Result<Encoded<swarmproof_wire_ProofQuery>> Encode(const ProofQuery& m) {
   s.count = m.count;
   s.x = m.position.x;
   s.y = m.position.y;
+  s.want_paths = m.want_paths;
   return Checked(std::move(encoded));
 }
 
@@ -467,6 +507,8 @@ Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& m) {
   s.path = dds_sequence_swarmproof_wire_Hash{length, length, hashes.data(), false};
   s.x = m.position.x;
   s.y = m.position.y;
+  s.kind = static_cast<uint8_t>(m.kind);
+  s.retry_after_ms = m.retry_after_ms;
   return Checked(std::move(encoded));
 }
 
@@ -519,6 +561,18 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   // A reason is a log line: cut, not refused, and a NUL ends it early.
   const std::string_view reason(m.refused_reason.data(), std::min(m.refused_reason.size(), kMaxRefusalLength));
   std::memcpy(s.refused_reason, reason.data(), reason.size());  // the rest is zero
+  s.proof_bytes_sent = m.proof_bytes_sent;
+  s.overheard_accepted = m.overheard_accepted;
+  s.notices_sent = m.notices_sent;
+  s.suspensions = m.suspensions;
+  if (m.sent_at_ms.size() > kMaxAcceptedTimes || m.sent_bytes.size() != m.sent_at_ms.size()) {
+    return Error{"RobotStatus: " + std::to_string(m.sent_at_ms.size()) + " send times and " +
+                 std::to_string(m.sent_bytes.size()) + " sizes (at most " + std::to_string(kMaxAcceptedTimes) +
+                 ", the same number)"};
+  }
+  const auto sends = static_cast<uint32_t>(m.sent_at_ms.size());
+  s.sent_at_ms = dds_sequence_unsigned_long_long{sends, sends, const_cast<uint64_t*>(m.sent_at_ms.data()), false};
+  s.sent_bytes = dds_sequence_unsigned_long{sends, sends, const_cast<uint32_t*>(m.sent_bytes.data()), false};
   return Checked(std::move(encoded));
 }
 

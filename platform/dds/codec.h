@@ -77,6 +77,13 @@ struct StatusReport {
   uint64_t refused_version = 0;
   Digest refused_root;
   std::string refused_reason;
+  uint64_t proof_bytes_sent = 0;
+  uint64_t overheard_accepted = 0;
+  uint64_t notices_sent = 0;
+  uint64_t suspensions = 0;
+  // The robot's time and proof bytes of each proof it sent, as accepted_at_ms.
+  std::vector<uint64_t> sent_at_ms;
+  std::vector<uint32_t> sent_bytes;
 };
 
 // From the bridge: where robot `robot` is at simulation tick `tick`.

@@ -37,6 +37,7 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_ProofQuery& s) {
   w.U32(s.count);
   w.F64(s.x);
   w.F64(s.y);
+  w.U8(s.want_paths ? 1 : 0);
   return std::move(w).Finish();
 }
 
@@ -55,6 +56,8 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_ProofReply& s) {
   for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
   w.F64(s.x);
   w.F64(s.y);
+  w.U8(s.kind);
+  w.U32(s.retry_after_ms);
   return std::move(w).Finish();
 }
 
@@ -85,6 +88,12 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
   w.U64(s.refused_version);
   PutHash(w, s.refused_root);
   PutText(w, s.refused_reason);
+  for (uint64_t v : {s.proof_bytes_sent, s.overheard_accepted, s.notices_sent, s.suspensions}) w.U64(v);
+  // Each sequence by its own length: this runs before the sample is checked.
+  w.U32(s.sent_at_ms._length);
+  for (uint32_t i = 0; i < s.sent_at_ms._length; ++i) w.U64(s.sent_at_ms._buffer[i]);
+  w.U32(s.sent_bytes._length);
+  for (uint32_t i = 0; i < s.sent_bytes._length; ++i) w.U32(s.sent_bytes._buffer[i]);
   return std::move(w).Finish();
 }
 
@@ -553,6 +562,28 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
   auto m = Decode(s);
   if (!m.ok()) return Garbled(m.failure());
   return m;
+}
+
+Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,
+                               const Receiver& receiver) {
+  ReplyBatch batch;
+  Result<size_t> taken = reader.TakeEach(max, [&](const swarmproof_wire_ProofReply& sample) {
+    if (sample.to != receiver.id) {
+      auto decoded = Decode(sample);
+      if (!decoded.ok()) {
+        ++batch.garbled;
+        batch.last_garbled = decoded.error();
+      } else if (decoded->kind == ReplyKind::kProof) {
+        batch.overheard.push_back(std::move(decoded).value());
+      } else {
+        ++batch.not_for_us;
+      }
+      return;
+    }
+    AddOpened<ProofReply>(batch, Open(sample, keyring, receiver));
+  });
+  if (!taken.ok()) return Error{taken.error()};
+  return batch;
 }
 
 }  // namespace swarmproof::dds

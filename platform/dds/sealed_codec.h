@@ -8,7 +8,7 @@
 //   RobotStatus    signed    all fields                  -
 //   WorldStatus    signed    all fields                  -
 //   ProofQuery     MAC       all fields                  -
-//   ProofReply     MAC       all fields                  -
+//   ProofReply     MAC       all fields                  -   (overheard: none, see TakeReplies)
 //   Pose           MAC       all fields                  -
 //   SensorEvent    box       robot                       SensorEventContent
 //   Perception     box       robot                       PerceptionContent
@@ -126,6 +126,22 @@ struct OpenedBatch {
   std::string last_refusal;
 };
 
+// Files one opening's outcome in `batch`.
+template <typename Message>
+void AddOpened(OpenedBatch<Message>& batch, Result<Opened<Message>> opened) {
+  if (opened.ok()) {
+    batch.messages.push_back(std::move(opened).value());
+  } else if (opened.Is(ErrorCode::kNotFound)) {
+    ++batch.not_for_us;
+  } else if (opened.Is(ErrorCode::kCorruption)) {
+    ++batch.garbled;
+    batch.last_garbled = opened.error();
+  } else {
+    ++batch.refused;
+    batch.last_refusal = opened.error();
+  }
+}
+
 // Takes up to `max` samples (zero-copy) and opens each.
 // REQUIRES: max >= 1
 template <typename Wire>
@@ -133,23 +149,25 @@ auto TakeOpened(Reader<Wire>& reader, size_t max, Keyring& keyring, const Receiv
     -> Result<OpenedBatch<std::decay_t<decltype(Open(std::declval<const Wire&>(), keyring, receiver)->message)>>> {
   using Message = std::decay_t<decltype(Open(std::declval<const Wire&>(), keyring, receiver)->message)>;
   OpenedBatch<Message> batch;
-  Result<size_t> taken = reader.TakeEach(max, [&](const Wire& sample) {
-    auto opened = Open(sample, keyring, receiver);
-    if (opened.ok()) {
-      batch.messages.push_back(std::move(opened).value());
-    } else if (opened.Is(ErrorCode::kNotFound)) {
-      ++batch.not_for_us;
-    } else if (opened.Is(ErrorCode::kCorruption)) {
-      ++batch.garbled;
-      batch.last_garbled = opened.error();
-    } else {
-      ++batch.refused;
-      batch.last_refusal = opened.error();
-    }
-  });
+  Result<size_t> taken =
+      reader.TakeEach(max, [&](const Wire& sample) { AddOpened(batch, Open(sample, keyring, receiver)); });
   if (!taken.ok()) return Error{taken.error()};
   return batch;
 }
+
+// Replies. Those addressed to this robot are opened as TakeOpened opens
+// them (MAC, sender). A proof addressed to another robot is decoded (the
+// codec's checks) but cannot be authenticated: only the two robots of a link
+// hold its key. It goes to `overheard`, for the core to check against its
+// own tree (SyncEngine applies one only when it is its very next operation,
+// never judges a peer by one, and bounds how many it checks); a notice
+// addressed to another is of no use and is counted as not for us.
+struct ReplyBatch : OpenedBatch<ProofReply> {
+  std::vector<ProofReply> overheard;
+};
+// REQUIRES: max >= 1
+Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,
+                               const Receiver& receiver);
 
 }  // namespace swarmproof::dds
 

@@ -157,18 +157,20 @@ TEST_P(AdversaryModeTest, HonestVerifierAcceptsNothingFalseAndStillCompletes) {
   EXPECT_EQ(b.FalseRecords(b.prover()), 0u);
   EXPECT_EQ(b.FalseRecords(b.tampered()), 0u);
   EXPECT_GT(b.QueriesTo(1, kTampered), 0u) << "the tampered robot's claim made the verifier ask it first";
-  for (const OperationRecord& r : v.state().records()) {
-    if (r.origin == Origin::kLearned) {
-      EXPECT_NE(r.from, kTampered) << "it never holds what the verifier lacks";
-    }
-  }
+  // What the verifier holds from the tampered robot, if anything, came in
+  // replies it overheard (true ones: FalseRecords is 0 above); a reply
+  // addressed to the verifier itself never got a false operation in.
   const SyncCounters& c = v.counters();
   const SyncCounters& p = b.prover().counters();
   for (Rejection why : x.kinds) {
     EXPECT_GT(c.rejected[Kind(why)] + p.rejected[Kind(why)], 0u) << RejectionName(why);
   }
   if (x.mode == AdversaryMode::kHighClaim) {
-    EXPECT_TRUE(b.Suspended(1, kTampered)) << "a claim never proved gets the claimant ignored";
+    // A first silence is let go (an honest answer may be lost at the edge of
+    // range); the claimant is asked once more at most, and a second silence
+    // gets it ignored (tests/sync/sync_engine_test.cc: the verifier here is
+    // done before that second query's time-out).
+    EXPECT_LE(b.QueriesTo(1, kTampered), 2u);
     EXPECT_EQ(c.proofs_rejected, 0u);
   }
   EXPECT_EQ(b.prover().state().performed(), kProverHolds);

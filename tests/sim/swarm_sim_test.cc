@@ -42,7 +42,10 @@ TEST(SwarmSimTest, ForagingFourWithFourRobotsCompletesAndSyncs) {
   EXPECT_EQ(r.proofs_accepted, 3u * 4u);
   EXPECT_EQ(r.paper_bytes, PaperAcUpperLimit(4, 4, 32));
   EXPECT_LE(r.ac_at_finish, r.paper_bytes);
-  EXPECT_GE(r.proofs_sent, r.proofs_accepted);
+  // A proof is accepted from a reply sent to the robot, or overheard.
+  EXPECT_GE(r.proofs_sent, r.proofs_accepted - r.overheard_accepted);
+  EXPECT_LT(r.proofs_sent, r.proofs_accepted) << "overheard replies saved some";
+  EXPECT_EQ(r.honest_suspended, 0u);
   EXPECT_EQ(r.proofs_rejected, 0u);
 }
 

@@ -125,7 +125,10 @@ struct AttackResult {
   bool suspended_event = false;
 };
 
-AttackResult Attack(std::shared_ptr<const MissionTree> tree, Forger forger, uint64_t already = 0, int steps = 20) {
+// With `strip_paths`, every forged reply goes out as evidence only, as the
+// tree-holding verifier's replies now do: each forgery must fail that way too.
+AttackResult Attack(std::shared_ptr<const MissionTree> tree, Forger forger, uint64_t already = 0, int steps = 20,
+                    bool strip_paths = false) {
   Node v(2, tree, {0, 0});
   v.CompleteUpTo(already, Evidence(tree->size()));
   uint64_t now = 0;
@@ -140,7 +143,10 @@ AttackResult Attack(std::shared_ptr<const MissionTree> tree, Forger forger, uint
     for (const auto& e : out.events) result.suspended_event |= e.kind == SyncEvent::Kind::kPeerSuspended;
     for (const auto& m : out.messages) {
       if (const auto* q = std::get_if<ProofQuery>(&m); q && q->to == forger.id) {
-        for (auto& r : forger.forge(*q)) to_verifier.push_back(r);
+        for (auto& r : forger.forge(*q)) {
+          if (strip_paths) r.proof.inclusion.path.clear();
+          to_verifier.push_back(r);
+        }
       }
     }
     now += 100;
@@ -161,12 +167,17 @@ class ForgedProofTest : public ::testing::Test {
   std::vector<OperationHashes> ev = Evidence(kN);
   Forger forger{66, 5, {0.2, 0.2}, nullptr};
 
-  void ExpectRejected(Rejection why, uint64_t already = 0) {
-    const AttackResult r = Attack(tree, forger, already);
-    EXPECT_EQ(r.verifier_index, already) << "a forged proof was applied";
-    EXPECT_GT(r.counters.rejected[static_cast<size_t>(why)], 0u) << RejectionName(why);
-    EXPECT_EQ(r.counters.proofs_accepted, 0u);
-    EXPECT_GT(r.counters.proofs_rejected, 0u);
+  // Each forgery, with its path and then as evidence only.
+  void ExpectRejected(Rejection why, uint64_t already = 0, bool also_stripped = true) {
+    for (bool strip : {false, true}) {
+      if (strip && !also_stripped) continue;
+      SCOPED_TRACE(strip ? "evidence only" : "with its path");
+      const AttackResult r = Attack(tree, forger, already, 20, strip);
+      EXPECT_EQ(r.verifier_index, already) << "a forged proof was applied";
+      EXPECT_GT(r.counters.rejected[static_cast<size_t>(why)], 0u) << RejectionName(why);
+      EXPECT_EQ(r.counters.proofs_accepted, 0u);
+      EXPECT_GT(r.counters.proofs_rejected, 0u);
+    }
   }
 };
 
@@ -253,7 +264,56 @@ TEST_F(ForgedProofTest, OversizedPath) {
     while (p.inclusion.path.size() <= kMaxPathLength) p.inclusion.path.push_back(p.inclusion.path[0]);
     return std::vector<ProofReply>{Reply(q, forger, p)};
   };
-  ExpectRejected(Rejection::kOversized);
+  ExpectRejected(Rejection::kOversized, 0, /*also_stripped=*/false);  // stripped, it is a true proof
+}
+
+// H(0x00 || h_s || h_a) alone cannot tell where h_s ends: the true bytes
+// split at another place match the leaf unless digest sizes are checked.
+TEST_F(ForgedProofTest, EvidenceBytesMovedAcrossTheBoundary) {
+  forger.forge = [&](const ProofQuery& q) {
+    std::vector<ProofReply> out;
+    for (size_t cut : {31u, 33u, 0u, 64u}) {
+      std::vector<uint8_t> bytes(ev[q.start].h_s.data(), ev[q.start].h_s.data() + 32);
+      bytes.insert(bytes.end(), ev[q.start].h_a.data(), ev[q.start].h_a.data() + 32);
+      OperationProof p = tree->Prove(q.start, ev[q.start]);
+      p.evidence.h_s = Digest({bytes.data(), cut});
+      p.evidence.h_a = Digest({bytes.data() + cut, 64 - cut});
+      out.push_back(Reply(q, forger, p));
+    }
+    return out;
+  };
+  ExpectRejected(Rejection::kInvalidProof);
+}
+
+// A forged notice: "nothing here" from a robot that beaconed more. It is
+// suspended at once, not after a query's time-out.
+TEST_F(ForgedProofTest, NothingHeldFromARobotThatClaimedMore) {
+  forger.forge = [&](const ProofQuery& q) {
+    ProofReply r = Reply(q, forger, {});
+    r.kind = ReplyKind::kNothing;
+    r.proof.inclusion = {0, kN, {}};
+    return std::vector<ProofReply>{r};
+  };
+  const AttackResult r = Attack(tree, forger, 0, 5);
+  EXPECT_TRUE(r.suspended_event);
+  EXPECT_EQ(r.counters.suspensions, 1u) << "one query, one suspension, well inside the 3 s time-out";
+  EXPECT_EQ(r.verifier_index, 0u);
+}
+
+// "Busy" forever: the verifier waits as told, but never longer than
+// max_retry_after_ms, and never suspends (so a liar gains no more than it
+// does with silence); an unknown kind is ignored.
+TEST_F(ForgedProofTest, BusyForeverIsHonouredWithinItsBound) {
+  forger.forge = [&](const ProofQuery& q) {
+    ProofReply r = Reply(q, forger, {});
+    r.kind = ReplyKind::kBusy;
+    r.retry_after_ms = 4000000000u;
+    return std::vector<ProofReply>{r};
+  };
+  const AttackResult r = Attack(tree, forger, 0, 200);  // 20 s
+  EXPECT_EQ(r.verifier_index, 0u);
+  EXPECT_EQ(r.counters.queries_sent, 4u) << "asked at 0 s, then every 5 s (max_retry_after_ms)";
+  EXPECT_EQ(r.counters.retries_honoured, 4u);
 }
 
 TEST_F(ForgedProofTest, UnsolicitedValidProofIsNotApplied) {
@@ -265,13 +325,70 @@ TEST_F(ForgedProofTest, UnsolicitedValidProofIsNotApplied) {
   EXPECT_EQ(v.engine.counters().rejected[static_cast<size_t>(Rejection::kUnsolicited)], 1u);
 }
 
+// Replies addressed to another robot: applied when they are exactly our next
+// operation and check against our tree; everything else is ignored without
+// holding anything against the sender, whose identity nobody but the
+// addressee can check over DDS.
+TEST_F(ForgedProofTest, OverheardRepliesAreCheckedAndNeverJudgeTheirSender) {
+  Node v(2, tree, {0, 0});
+  SyncOutput out;
+  auto overhear = [&](OperationProof p, uint64_t now) {
+    v.engine.Receive(ProofReply{66, 9, tree->root(), 1, std::move(p), {0.1, 0}}, now, v.position, v.state, v.hasher,
+                     &out);
+  };
+  auto evidence_only = [&](uint64_t k, OperationHashes e) {
+    OperationProof p;
+    p.evidence = e;
+    p.inclusion = {k, kN, {}};
+    return p;
+  };
+  overhear(evidence_only(0, ev[1]), 0);       // another operation's evidence
+  overhear(evidence_only(0, {ev[0].h_a, ev[0].h_s, std::nullopt}), 0);  // h_s and h_a swapped
+  overhear(evidence_only(1, ev[1]), 0);       // true, but not our next
+  overhear(tree->Prove(3, ev[3]), 0);         // true, with a path, not our next
+  EXPECT_EQ(v.state.index(), 0u);
+  overhear(evidence_only(0, ev[0]), 0);       // true and next: applied
+  overhear(tree->Prove(1, ev[1]), 0);         // with its path: applied
+  EXPECT_EQ(v.state.index(), 2u);
+  EXPECT_EQ(v.state.records()[1].origin, Origin::kLearned);
+  EXPECT_EQ(v.engine.counters().overheard_accepted, 2u);
+  EXPECT_EQ(v.engine.counters().overheard_ignored, 4u);
+  EXPECT_EQ(v.engine.counters().suspensions, 0u);
+  EXPECT_EQ(v.engine.counters().proofs_rejected, 0u);
+  for (const auto& e : out.events) EXPECT_NE(e.kind, SyncEvent::Kind::kPeerSuspended);
+}
+
+// What unasked replies can make a robot spend: only its next operation is
+// hashed, and at most overheard_per_second of those a second.
+TEST_F(ForgedProofTest, OverheardChecksAreBounded) {
+  SyncConfig config;
+  config.overheard_per_second = 10;
+  Node v(2, tree, {0, 0}, config);
+  SyncOutput out;
+  OperationProof forged;
+  forged.evidence = ev[1];  // wrong for operation 0: each one costs a check
+  forged.inclusion = {0, kN, {}};
+  for (int i = 0; i < 1000; ++i) {
+    v.engine.Receive(ProofReply{66, 9, tree->root(), 1, forged, {0.1, 0}}, 0, v.position, v.state, v.hasher, &out);
+  }
+  EXPECT_EQ(v.engine.counters().overheard_ignored, 1000u);
+  // A true reply now waits for the bucket (it is empty), a second later it is checked.
+  OperationProof good;
+  good.evidence = ev[0];
+  good.inclusion = {0, kN, {}};
+  v.engine.Receive(ProofReply{66, 9, tree->root(), 1, good, {0.1, 0}}, 0, v.position, v.state, v.hasher, &out);
+  EXPECT_EQ(v.state.index(), 0u) << "more than 10 checks in the first second";
+  v.engine.Receive(ProofReply{66, 9, tree->root(), 1, good, {0.1, 0}}, 1000, v.position, v.state, v.hasher, &out);
+  EXPECT_EQ(v.state.index(), 1u);
+}
+
 // A peer that claims operations it cannot prove is suspended, and the
 // verifier then syncs from an honest peer instead.
 TEST(SyncEngineTest, LiarIsSuspendedAndHonestPeerStillSyncs) {
   auto tree = MakeTree(10);
   const auto ev = Evidence(10);
   Forger liar{66, 10, {0.2, 0.2}, [](const ProofQuery&) { return std::vector<ProofReply>{}; }};
-  AttackResult r = Attack(tree, liar, 0, 60);
+  AttackResult r = Attack(tree, liar, 0, 100);  // two silences: the first is let go
   EXPECT_EQ(r.verifier_index, 0u);
   EXPECT_TRUE(r.suspended_event);
 
@@ -317,6 +434,7 @@ TEST(SyncEngineTest, QueriesAreAnsweredWithinRateLimits) {
   SyncConfig config;
   config.queries_per_second_per_peer = 5;
   config.queries_per_second_total = 8;
+  config.notices = false;  // the same queries again and again would be "answered"
   Node prover(1, tree, {0, 0}, config);
   prover.CompleteUpTo(8, Evidence(8));
   auto flood = [&](RobotId from, int count, uint64_t now) {
@@ -335,6 +453,148 @@ TEST(SyncEngineTest, QueriesAreAnsweredWithinRateLimits) {
   flood(9, 100, 1000);  // a second later the buckets have refilled
   EXPECT_EQ(prover.engine.counters().queries_answered, 13u);
   EXPECT_EQ(prover.engine.counters().rejected[static_cast<size_t>(Rejection::kRateLimited)], 300u - 13u);
+}
+
+// Over budget, a prover says "busy, ask again in t" once per asker and t,
+// with t the time its buckets need for one more query; the asker's queries
+// before then get nothing.
+TEST(SyncEngineTest, OverBudgetAProverSaysBusyOnce) {
+  auto tree = MakeTree(8);
+  SyncConfig config;
+  config.queries_per_second_per_peer = 2;
+  Node prover(1, tree, {0, 0}, config);
+  prover.CompleteUpTo(8, Evidence(8));
+  SyncOutput out;
+  for (uint32_t i = 0; i < 10; ++i) {
+    prover.engine.Receive(ProofQuery{7, 1, tree->root(), i, i % 8, 1, {0, 0}}, 0, prover.position, prover.state,
+                          prover.hasher, &out);
+  }
+  std::vector<ProofReply> notices;
+  for (const auto& m : out.messages) {
+    if (const auto* r = std::get_if<ProofReply>(&m); r && r->kind != ReplyKind::kProof) notices.push_back(*r);
+  }
+  EXPECT_EQ(prover.engine.counters().queries_answered, 2u);
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_EQ(notices[0].kind, ReplyKind::kBusy);
+  EXPECT_EQ(notices[0].query_id, 2u);
+  EXPECT_EQ(notices[0].retry_after_ms, 500u) << "one token at 2 a second";
+  EXPECT_TRUE(notices[0].proof.evidence.h_s.empty());
+  EXPECT_EQ(ProofBytes(notices[0]), 0u);
+}
+
+// Replies carry the evidence alone unless the verifier asks for paths (as
+// the `paper` scheme always does); either way the verifier syncs.
+TEST(SyncEngineTest, RepliesCarryEvidenceOnlyUnlessPathsAreAsked) {
+  const size_t n = 16;
+  for (bool want : {false, true}) {
+    auto tree = MakeTree(n);
+    SyncConfig config;
+    config.want_paths = want;
+    Node prover(1, tree, {0, 0}), verifier(2, tree, {0.5, 0}, config);
+    prover.CompleteUpTo(n, Evidence(n));
+    uint64_t now = 0;
+    RunSwarm({&prover, &verifier}, &now, 100);
+    EXPECT_EQ(verifier.state.index(), n);
+    EXPECT_EQ(prover.engine.counters().proof_bytes_sent, n * (want ? 64 + 4 * 32 : 64));
+    EXPECT_EQ(prover.engine.counters().paper_bytes_sent, n * PaperProofBytes(n, 32)) << "the paper's count stays";
+  }
+  Mission m;
+  for (size_t i = 0; i < n; ++i) m.operations.push_back({"cell " + std::to_string(i), "stop", std::nullopt});
+  m.scheme = TreeScheme::kPaper;
+  auto paper = std::make_shared<const MissionTree>(MissionTree::Encode(m));
+  Node prover(1, paper, {0, 0}), verifier(2, paper, {0.5, 0});
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_TRUE(prover.state.Complete(prover.hasher, HashOperation(prover.hasher.hasher(), m.operations[i]),
+                                      Origin::kPerformed, 1).ok());
+  }
+  uint64_t now = 0;
+  RunSwarm({&prover, &verifier}, &now, 100);
+  EXPECT_EQ(verifier.state.index(), n);
+  EXPECT_EQ(prover.engine.counters().proof_bytes_sent, n * (64 + 4 * 32)) << "the paper's scheme sends paths";
+}
+
+// Two verifiers beside one prover: the second learns from the replies to
+// the first, and the prover does not prove the same operations twice.
+TEST(SyncEngineTest, NeighboursLearnFromOverheardReplies) {
+  const size_t n = 8;
+  auto tree = MakeTree(n);
+  Node prover(1, tree, {0, 0}), a(2, tree, {0.3, 0}), b(3, tree, {0, 0.3});
+  prover.CompleteUpTo(n, Evidence(n));
+  uint64_t now = 0;
+  RunSwarm({&prover, &a, &b}, &now, 100);
+  EXPECT_EQ(a.state.index(), n);
+  EXPECT_EQ(b.state.index(), n);
+  EXPECT_EQ(prover.engine.counters().proofs_sent, n) << "one reply per operation for both";
+  EXPECT_EQ(a.engine.counters().proofs_accepted + b.engine.counters().proofs_accepted, 2 * n);
+  EXPECT_EQ(a.engine.counters().overheard_accepted + b.engine.counters().overheard_accepted, n);
+  EXPECT_EQ(a.engine.counters().suspensions + b.engine.counters().suspensions, 0u);
+  EXPECT_EQ(a.engine.counters().proofs_rejected + b.engine.counters().proofs_rejected, 0u)
+      << "an asked-for proof that an overheard one brought first is redundant, not refused";
+  // The same swarm with issue 13's protocol off proves everything twice.
+  SyncConfig off;
+  off.apply_overheard = false;
+  off.notices = false;
+  Node p2(1, tree, {0, 0}, off), a2(2, tree, {0.3, 0}, off), b2(3, tree, {0, 0.3}, off);
+  p2.CompleteUpTo(n, Evidence(n));
+  now = 0;
+  RunSwarm({&p2, &a2, &b2}, &now, 100);
+  EXPECT_EQ(p2.engine.counters().proofs_sent, 2 * n);
+}
+
+// A prover with a tiny budget and many askers: everyone syncs, and nobody
+// suspends the honest prover (busy notices pace the askers).
+TEST(SyncEngineTest, AnHonestProverOverBudgetIsNeverSuspended) {
+  const size_t n = 24;
+  auto tree = MakeTree(n);
+  SyncConfig tight;
+  tight.queries_per_second_total = 1;
+  tight.queries_per_second_per_peer = 1;
+  tight.max_proofs_per_query = 2;
+  Node prover(1, tree, {0, 0}, tight);
+  prover.CompleteUpTo(n, Evidence(n));
+  std::vector<std::unique_ptr<Node>> askers;
+  std::vector<Node*> all{&prover};
+  for (RobotId id = 2; id < 8; ++id) {
+    // Spread on a circle 0.9 m wide around the prover: each hears the
+    // prover, not all hear each other's replies... but all hear the prover's.
+    const double a = static_cast<double>(id) * 1.1;
+    askers.push_back(std::make_unique<Node>(id, tree, Position{0.45 * std::cos(a), 0.45 * std::sin(a)}));
+    all.push_back(askers.back().get());
+  }
+  uint64_t now = 0;
+  RunSwarm(all, &now, 1200);
+  for (const auto& v : askers) {
+    EXPECT_EQ(v->state.index(), n) << "robot " << v->engine.self();
+    EXPECT_EQ(v->engine.counters().suspensions, 0u) << "robot " << v->engine.self();
+  }
+  EXPECT_GT(prover.engine.counters().notices_sent, 0u) << "the budget was reached";
+}
+
+// Silence from a prover is let go once (a verifier driving away loses the
+// answer), and the prover is not asked again until heard again; a second
+// silence within suspend_ms suspends it. Without notices (the baseline
+// protocol) the first silence suspends, as before.
+TEST(SyncEngineTest, ASilenceIsForgivenOnceThenTheProverIsSuspended) {
+  auto tree = MakeTree(6);
+  for (bool notices : {true, false}) {
+    SyncConfig config;
+    config.notices = notices;
+    Node v(2, tree, {0, 0}, config);
+    uint64_t now = 0;
+    SyncOutput out;
+    auto beacon = [&] { v.engine.Receive(Beacon{66, tree->root(), 6, {0.2, 0}}, now, v.position, v.state, v.hasher, &out); };
+    beacon();
+    for (; now <= 3000; now += 100) v.engine.Tick(now, v.position, v.state, &out);
+    EXPECT_EQ(v.engine.counters().suspensions, notices ? 0u : 1u);
+    if (!notices) continue;
+    EXPECT_FALSE(v.engine.querying()) << "not asked again before it is heard again";
+    EXPECT_EQ(v.engine.counters().queries_sent, 1u);
+    beacon();  // heard again: asked again, and silent again
+    EXPECT_TRUE(v.engine.querying());
+    for (; now <= 6100; now += 100) v.engine.Tick(now, v.position, v.state, &out);
+    EXPECT_EQ(v.engine.counters().suspensions, 1u);
+    EXPECT_EQ(v.engine.counters().queries_sent, 2u);
+  }
 }
 
 TEST(SyncEngineTest, QueryCountIsClampedToTheLimit) {

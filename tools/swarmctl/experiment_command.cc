@@ -43,6 +43,7 @@ struct ExperimentOptions {
   double drop = 0;
   double delay = 0;
   std::string maze_path;  // empty: the shipped maze.json
+  std::string protocol = "current";
   bool quiet = false;
   bool force = false;
   bool json = false;
@@ -126,6 +127,7 @@ int RunExperiment(const ExperimentOptions& o) {
     sc.seed = o.seed + static_cast<uint64_t>(run);
     sc.drop_probability = o.drop;
     sc.delay_probability = o.delay;
+    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
     auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
     if (!r.ok()) return Error{r.error()};
     robot_ticks += r->robot_ticks;
@@ -141,7 +143,8 @@ int RunExperiment(const ExperimentOptions& o) {
   // runs.csv: one row per run.
   std::ostringstream runs_csv;
   runs_csv << "kind,n,robots,run,seed,finished,F_t_s,synced,synced_s,AC_bytes,AC_end_bytes,AC_ul_bytes,proofs_sent,"
-              "proofs_accepted,bytes_sent,I_e,ops_per_robot\n";
+              "proofs_accepted,bytes_sent,I_e,ops_per_robot,AC_sent_bytes,proof_bytes_end,overheard_accepted,"
+              "applied_per_reply,notices_sent,honest_suspended,I_e_performers\n";
   for (const Row& r : rows) {
     const Config& c = configs[r.config];
     const auto& x = r.result;
@@ -151,16 +154,21 @@ int RunExperiment(const ExperimentOptions& o) {
              << ',' << (x.finished ? Num(x.finish_ms / 1000.0) : "") << ',' << (x.synced ? 1 : 0) << ','
              << (x.synced ? Num(x.synced_ms / 1000.0) : "") << ',' << x.ac_at_finish << ',' << x.paper_bytes << ','
              << PaperAcUpperLimit(c.robots, c.n, 32) << ',' << x.proofs_sent << ',' << x.proofs_accepted << ','
-             << x.wire_bytes << ',' << Num(x.equitability) << ',' << ops << '\n';
+             << x.wire_bytes << ',' << Num(x.equitability) << ',' << ops << ',' << x.proof_bytes_at_finish << ','
+             << x.proof_bytes_sent << ',' << x.overheard_accepted << ','
+             << Num(x.proofs_sent ? static_cast<double>(x.proofs_accepted) / static_cast<double>(x.proofs_sent) : NAN)
+             << ',' << x.notices_sent << ',' << x.honest_suspended << ',' << Num(x.equitability_performers) << '\n';
   }
   // summary.csv and ps.csv: per configuration.
   std::ostringstream summary, ps;
   summary << "kind,n,robots,runs,finished_fraction,F_t_mean_s,F_t_sd_s,AC_mean_bytes,AC_sd_bytes,AC_end_mean_bytes,"
-             "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd\n";
+             "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd,AC_sent_mean_bytes,AC_sent_sd_bytes,applied_per_reply_mean,"
+             "honest_suspended,I_e_performers_mean,I_e_performers_sd\n";
   ps << "kind,n,robots,t_s,P_s\n";
   const double cap_s = world::WorldConfig{}.time_cap_ms() / 1000.0;
   for (size_t ci = 0; ci < configs.size(); ++ci) {
-    std::vector<double> ft, ac, ac_end, bytes, ie, finish_times;
+    std::vector<double> ft, ac, ac_end, bytes, ie, finish_times, ac_sent, per_reply, ie_performers;
+    uint64_t honest_suspended = 0;
     size_t finished = 0;
     for (const Row& r : rows) {
       if (r.config != ci) continue;
@@ -174,13 +182,18 @@ int RunExperiment(const ExperimentOptions& o) {
       ac_end.push_back(static_cast<double>(x.paper_bytes));
       bytes.push_back(static_cast<double>(x.wire_bytes));
       if (!std::isnan(x.equitability)) ie.push_back(x.equitability);
+      if (!std::isnan(x.equitability_performers)) ie_performers.push_back(x.equitability_performers);
+      ac_sent.push_back(static_cast<double>(x.proof_bytes_at_finish));
+      if (x.proofs_sent > 0) per_reply.push_back(static_cast<double>(x.proofs_accepted) / static_cast<double>(x.proofs_sent));
+      honest_suspended += x.honest_suspended;
     }
     const Config& c = configs[ci];
     summary << o.kind << ',' << c.n << ',' << c.robots << ',' << o.runs << ','
             << Num(static_cast<double>(finished) / o.runs) << ',' << Num(Mean(ft)) << ',' << Num(Sd(ft)) << ','
             << Num(Mean(ac)) << ',' << Num(Sd(ac)) << ',' << Num(Mean(ac_end)) << ','
             << PaperAcUpperLimit(c.robots, c.n, 32) << ',' << Num(Mean(bytes)) << ',' << Num(Mean(ie)) << ','
-            << Num(Sd(ie)) << '\n';
+            << Num(Sd(ie)) << ',' << Num(Mean(ac_sent)) << ',' << Num(Sd(ac_sent)) << ',' << Num(Mean(per_reply)) << ','
+            << honest_suspended << ',' << Num(Mean(ie_performers)) << ',' << Num(Sd(ie_performers)) << '\n';
     // P_s(tau <= t) = |{j : r_j <= t}| / k, every 10 s up to TC.
     for (double t = 0; t <= cap_s + 1e-9; t += 10) {
       size_t k = 0;
@@ -198,6 +211,7 @@ int RunExperiment(const ExperimentOptions& o) {
   const double rate = static_cast<double>(robot_ticks.load()) / seconds;
   if (o.json) {
     std::printf("%s\n", nlohmann::json{{"kind", o.kind},
+                                       {"protocol", o.protocol},
                                        {"runs", total},
                                        {"configurations", configs.size()},
                                        {"seconds", seconds},
@@ -239,6 +253,12 @@ void RegisterExperimentCommands(CLI::App& app) {
     cmd->add_option("--drop", o->drop, "Probability that a delivery of a message is lost")->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--delay", o->delay, "Probability that a message waits another tick, repeatedly")
         ->check(CLI::Range(0.0, 0.99));
+    cmd->add_option("--protocol", o->protocol,
+                    "current: replies carry the evidence alone, are applied by every robot that overhears them, "
+                    "and provers say when they are busy; baseline: the exchange before that (full paths, one "
+                    "verifier per reply, silence over budget), for comparison with the same seeds")
+        ->check(CLI::IsMember({"current", "baseline"}))
+        ->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });

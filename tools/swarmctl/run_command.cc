@@ -49,6 +49,7 @@ struct RunOptions {
   uint64_t seed = 1;
   bool lockstep = false;
   bool sequential = false;  // lockstep robot by robot, as the in-process runner
+  std::string protocol = "current";
   double speed = 0;  // > 0: real time x speed
   uint32_t domain = 42;
   std::string out_dir;
@@ -215,7 +216,8 @@ int RunSwarm(const RunOptions& o) {
     auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
                              "--credential", dir + "/credentials/robot-" + std::to_string(r),
                              "--state-dir", dir + "/robot-" + std::to_string(r),
-                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions},
+                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions,
+                             "--protocol", o.protocol},
                             dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -327,6 +329,8 @@ int RunSwarm(const RunOptions& o) {
   size_t performer = 0;  // in `acceptances`
   std::vector<uint64_t> performed;
   std::vector<AcceptedProofs> acceptances;
+  std::vector<SentProofs> sends;
+  uint64_t proof_bytes_end = 0, overheard = 0, notices = 0, suspensions = 0;
   json per_robot = json::array();
   bool every_robot_all = seen.robots.size() == o.robots;
   for (const auto& [id, r] : seen.robots) {
@@ -335,6 +339,11 @@ int RunSwarm(const RunOptions& o) {
       performer = acceptances.size();
     }
     acceptances.push_back({r.proofs_received, r.accepted_at_ms});
+    sends.push_back({r.proofs_sent, r.sent_at_ms, r.sent_bytes});
+    proof_bytes_end += r.proof_bytes_sent;
+    overheard += r.overheard_accepted;
+    notices += r.notices_sent;
+    suspensions += r.suspensions;
     accepted += r.proofs_received;
     sent += r.proofs_sent;
     sent_paper += r.paper_bytes_sent;
@@ -347,9 +356,16 @@ int RunSwarm(const RunOptions& o) {
                          {"proofs_sent", r.proofs_sent}, {"proofs_received", r.proofs_received},
                          {"proofs_rejected", r.proofs_rejected}, {"bytes_sent", r.bytes_sent},
                          {"finished_ms", r.finished_ms}, {"samples_refused", r.samples_refused},
-                         {"accepted_at_ms", r.accepted_at_ms}});
+                         {"accepted_at_ms", r.accepted_at_ms}, {"proof_bytes_sent", r.proof_bytes_sent},
+                         {"overheard_accepted", r.overheard_accepted}, {"notices_sent", r.notices_sent},
+                         {"suspensions", r.suspensions}});
   }
   const double ie = ShannonEquitability(performed);
+  std::vector<uint64_t> performers;
+  for (uint64_t k : performed) {
+    if (k > 0) performers.push_back(k);
+  }
+  const double ie_performers = ShannonEquitability(performers);
   const uint64_t ac_end = accepted * proof_bytes;
   const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
   const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
@@ -365,6 +381,10 @@ int RunSwarm(const RunOptions& o) {
   const uint64_t accepted_at_finish = by_finish.value_or(0);
   const uint64_t ac = at_finish ? accepted_at_finish * proof_bytes : ac_end;
   const char* ac_counted_at = at_finish ? "F_t" : "end";
+  // AC_sent: the proof bytes really sent, by F_t on the same terms.
+  const std::optional<uint64_t> sent_by_finish =
+      finished && seen.robots.size() == o.robots ? ProofBytesSentByFinish(sends, finish_ms) : std::nullopt;
+  const uint64_t ac_sent = sent_by_finish.value_or(proof_bytes_end);
   const char* mode = o.speed > 0 ? "realtime" : "lockstep";
   json record{{"mission", o.mission_path},
               {"kind", kind},
@@ -374,6 +394,7 @@ int RunSwarm(const RunOptions& o) {
               {"seed", o.seed},
               {"mode", mode},
               {"sequential", o.sequential},
+              {"protocol", o.protocol},
               {"domain", o.domain},
               {"finished", finished},
               {"F_t_s", finished ? json(finish_ms / 1000.0) : json(nullptr)},
@@ -391,7 +412,15 @@ int RunSwarm(const RunOptions& o) {
               {"proofs_sent_paper_bytes", sent_paper},
               {"bytes_sent", wire},
               {"proofs_rejected", rejected},
+              {"AC_sent_bytes", ac_sent},
+              {"AC_sent_counted_at", sent_by_finish ? "F_t" : "end"},
+              {"proof_bytes_sent", proof_bytes_end},
+              {"overheard_accepted", overheard},
+              {"applied_per_reply", sent ? json(static_cast<double>(accepted) / static_cast<double>(sent)) : json(nullptr)},
+              {"notices_sent", notices},
+              {"suspensions", suspensions},
               {"I_e", std::isnan(ie) ? json(nullptr) : json(ie)},
+              {"I_e_performers", std::isnan(ie_performers) ? json(nullptr) : json(ie_performers)},
               {"world_deliveries", seen.world.deliveries},
               {"samples_refused_by_robots", refused_by_robots},
               {"samples_refused_by_observer", trust->refused()},
@@ -423,13 +452,21 @@ int RunSwarm(const RunOptions& o) {
     std::printf("proofs       %llu accepted%s, %llu sent\n", static_cast<unsigned long long>(accepted),
                 at_finish ? (" (" + std::to_string(accepted_at_finish) + " by F_t)").c_str() : "",
                 static_cast<unsigned long long>(sent));
+    std::printf("AC_sent      %llu proof bytes really sent %s (evidence%s), %llu in all; %llu proofs applied from "
+                "overheard replies, %.2f applied per reply sent\n",
+                static_cast<unsigned long long>(ac_sent), sent_by_finish ? "by F_t" : "over the whole run",
+                tree.scheme() == TreeScheme::kPaper ? " and paths" : " alone between tree-holding robots",
+                static_cast<unsigned long long>(proof_bytes_end), static_cast<unsigned long long>(overheard),
+                sent ? static_cast<double>(accepted) / static_cast<double>(sent) : 0.0);
+    std::printf("peers        %llu suspensions (of any robot, by any robot), %llu busy/answered/nothing notices\n",
+                static_cast<unsigned long long>(suspensions), static_cast<unsigned long long>(notices));
     std::printf("bytes sent   %llu on the wire (every message), %llu proofs rejected\n",
                 static_cast<unsigned long long>(wire), static_cast<unsigned long long>(rejected));
     std::printf("trust        %llu sample(s) dropped at the trust boundary by the robots (from senders not enrolled, or "
                 "not heard from yet; forged, replayed, garbled), %llu by this run\n",
                 static_cast<unsigned long long>(refused_by_robots), static_cast<unsigned long long>(trust->refused()));
     if (std::isnan(ie)) std::printf("I_e          undefined for one robot\n");
-    else std::printf("I_e          %.3f\n", ie);
+    else std::printf("I_e          %.3f (S = R_n); %.3f over the robots that performed an operation\n", ie, ie_performers);
     std::printf("operations   ");
     for (const auto& [id, r] : seen.robots) std::printf("r%u:%llu ", id, static_cast<unsigned long long>(r.operations_performed));
     std::printf("\nrecord       %s/run.json%s%s\n", dir.c_str(), picture_note.empty() ? "" : ", picture ", picture_note.c_str());
@@ -454,6 +491,11 @@ void RegisterRunCommand(CLI::App& app) {
       "run", "Run a simulated swarm on this machine: one swarmd per robot and the sim-bridge over DDS on loopback");
   run->add_option("--mission", o->mission_path, "Mission file (foraging or maze)")->required()->check(CLI::ExistingFile);
   run->add_option("--robots", o->robots, "Number of robots")->capture_default_str()->check(UnsignedRange(1, kMaxRobots));
+  run->add_option("--protocol", o->protocol,
+                  "The robots' exchange: current, or baseline (before evidence-only and overheard replies), as "
+                  "`swarmctl experiment --protocol`")
+      ->check(CLI::IsMember({"current", "baseline"}))
+      ->capture_default_str();
   run->add_option("--seed", o->seed, "Seed of the world and the robots' random walks")
       ->capture_default_str()
       ->check(UnsignedRange(0, UINT64_MAX));
