@@ -14,6 +14,7 @@
 #   adversary tampered robots, for tests and the attack experiments
 #   sim       the in-process swarm runner
 #   audit     the captured-robot attacker (exhaustive search of a tree)
+#   view      swarmctl view's decisions: the state folded from samples, replay, homography, origins, client bounds
 add_subdirectory(util)
 add_subdirectory(crypto)
 add_subdirectory(trust)
@@ -27,3 +28,4 @@ add_subdirectory(lockstep)
 add_subdirectory(adversary)
 add_subdirectory(sim)
 add_subdirectory(audit)
+add_subdirectory(view)

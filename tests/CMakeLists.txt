@@ -95,6 +95,12 @@ swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.c
 target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${SWARMPROOF_SOURCE_ROOT}/missions")
 swarmproof_test(audit_alphabet_test SRCS audit/alphabet_test.cc DEPS audit UNIT)
 swarmproof_test(audit_token_mission_sim_test SRCS audit/token_mission_sim_test.cc DEPS audit sim UNIT)
+swarmproof_test(view_view_model_test SRCS view/view_model_test.cc DEPS view UNIT)
+swarmproof_test(view_view_record_test SRCS view/view_record_test.cc DEPS view UNIT)
+swarmproof_test(view_replay_clock_test SRCS view/replay_clock_test.cc DEPS view UNIT)
+swarmproof_test(view_homography_test SRCS view/homography_test.cc DEPS view UNIT)
+swarmproof_test(view_origin_test SRCS view/origin_test.cc DEPS view UNIT)
+swarmproof_test(view_client_queue_test SRCS view/client_queue_test.cc DEPS view UNIT)
 
 get_property(unit_tests GLOBAL PROPERTY SWARMPROOF_UNIT_TESTS)
 add_custom_target(unit_tests DEPENDS ${unit_tests})

@@ -20,6 +20,8 @@ packages=(
   iproute2 nftables                 # the lossy-LAN test: namespaces, packet loss
   tcpdump                           # the eavesdropping test: every packet of a run
   clang-14 libclang-rt-14-dev llvm-14   # tools/fuzz.sh: libFuzzer, ASan/UBSan, llvm-symbolizer
+  libcpp-httplib-dev                # swarmctl view: the local web server
+  chromium chromium-driver python3-selenium   # the live view's browser test (headless)
 )
 
 missing=()

@@ -366,10 +366,12 @@ void Daemon::Iterate(uint64_t wall_ms) {
   TakeInputs(&in);
   if (perception) {
     MoveTo({perception->sense.perception.pose.x, perception->sense.perception.pose.y});
+    theta_ = perception->sense.perception.pose.theta;
     in.position = position_;
     in.sense = &perception->sense;
   }
   in.now_ms = clock_.Now(wall_ms);
+  now_ms_ = clock_.following_bridge() ? in.now_ms : 0;  // the view's time is the bridge's only
   RobotOutput out;
   if (options_.tampering) options_.tampering->Step(robot_, in, &out);
   else robot_.Step(in, &out);
@@ -391,6 +393,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
     if (e.kind == SyncEvent::Kind::kLearned && accepted_at_ms_.size() < dds::kMaxAcceptedTimes) {
       accepted_at_ms_.push_back(in.now_ms);
     }
+    NoteExchange(e, in.now_ms);
   }
   LogEvents(out);
   Publish(out);
@@ -549,6 +552,19 @@ void Daemon::WritePeer(const PeerMessage& m) {
   seal_bytes_sent_ += SealedWireSize(m, tag) - WireSize(m);
 }
 
+void Daemon::NoteExchange(const SyncEvent& e, uint64_t now_ms) {
+  if (e.kind == SyncEvent::Kind::kPeerSuspended) ++suspensions_;
+  // A proof judged: accepted, or a reply refused (not a beacon or a query
+  // dropped for range, mission or rate).
+  const bool judged = e.kind == SyncEvent::Kind::kLearned ||
+                      (e.kind == SyncEvent::Kind::kRejected && e.reason != Rejection::kOutOfRange &&
+                       e.reason != Rejection::kForeignMission && e.reason != Rejection::kRateLimited);
+  if (!judged) return;
+  ++exchanges_total_;
+  exchanges_.push_back({e.peer, e.index, now_ms, e.kind == SyncEvent::Kind::kLearned});
+  if (exchanges_.size() > dds::kMaxStatusExchanges) exchanges_.pop_front();
+}
+
 void Daemon::PublishStatus() {
   last_status_ms_ = NowMs();
   dds::StatusReport r;
@@ -575,6 +591,12 @@ void Daemon::PublishStatus() {
     r.accepted_at_ms = accepted_at_ms_;
   }
   r.samples_refused = refused_;
+  r.theta = theta_;
+  if (auto cs = robot_.controller_state()) r.controller_state = static_cast<uint32_t>(*cs) + 1;
+  r.time_ms = now_ms_;
+  r.suspensions = suspensions_;
+  r.exchanges_total = exchanges_total_;
+  r.exchanges.assign(exchanges_.begin(), exchanges_.end());
   if (auto s = dds::WriteSealed(*status_writer_, r, sealer_); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
 }
 

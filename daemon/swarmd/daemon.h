@@ -25,6 +25,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -99,6 +100,7 @@ class Daemon {
   void WritePeer(const PeerMessage& m);
   void ReleaseDelayed();
   void LogEvents(const RobotOutput& out);
+  void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out);
@@ -126,6 +128,13 @@ class Daemon {
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
   std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
+  // For `swarmctl view` (RobotStatus): the heading from the last Perception,
+  // the robot's time, peers suspended, and the latest proofs judged.
+  double theta_ = 0;
+  uint64_t now_ms_ = 0;
+  uint64_t suspensions_ = 0;
+  uint64_t exchanges_total_ = 0;
+  std::deque<dds::StatusReport::Exchange> exchanges_;  // the latest kMaxStatusExchanges
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
   Sealer sealer_;
   Keyring keyring_;

@@ -66,6 +66,11 @@ class Robot {
   // REQUIRES: has_mission()
   const MissionState& state() const { return *state_; }
   const SyncCounters& counters() const { return sync_.counters(); }
+  // The controller's state; none without a controller.
+  std::optional<Controller::State> controller_state() const {
+    if (!controller_) return std::nullopt;
+    return controller_->state();
+  }
 
   // The paper's Check: does sensing `reading` let this robot perform its
   // working operation, and with which evidence? Does not change the state.

@@ -29,6 +29,10 @@ struct EncodeAccess {
   static PerceptionStorage& perception_storage(Encoded<Wire>& encoded) {
     return encoded.perception_;
   }
+  template <typename Wire>
+  static std::vector<swarmproof_wire_ProofExchange>& exchanges(Encoded<Wire>& encoded) {
+    return encoded.exchanges_;
+  }
 };
 
 namespace {
@@ -175,6 +179,18 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
     return Error{"RobotStatus: " + std::to_string(s.accepted_at_ms._length) + " acceptance times for " +
                  std::to_string(s.proofs_received) + " proofs received"};
   }
+  if (Status st = CheckSequence(kType, "exchanges", s.exchanges._length, s.exchanges._buffer, kMaxStatusExchanges);
+      !st.ok()) {
+    return st;
+  }
+  if (s.exchanges._length > s.exchanges_total) {
+    return Error{"RobotStatus: " + std::to_string(s.exchanges._length) + " exchanges listed of " +
+                 std::to_string(s.exchanges_total) + " in all"};
+  }
+  if (s.controller_state > kMaxControllerState) {
+    return Error{"RobotStatus: controller_state " + std::to_string(s.controller_state) + " is unknown"};
+  }
+  if (Status st = CheckFinite(kType, "theta", {s.theta}); !st.ok()) return st;
   return CheckPosition(kType, s.x, s.y);
 }
 
@@ -359,6 +375,16 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.refused_version = s.refused_version;
   m.refused_root = ToDigest(s.refused_root);
   m.refused_reason = s.refused_reason;
+  m.theta = s.theta;
+  m.controller_state = s.controller_state;
+  m.time_ms = s.time_ms;
+  m.suspensions = s.suspensions;
+  m.exchanges_total = s.exchanges_total;
+  m.exchanges.reserve(s.exchanges._length);
+  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
+    const auto& e = s.exchanges._buffer[i];
+    m.exchanges.push_back({e.prover, e.index, e.at_ms, e.accepted});
+  }
   return m;
 }
 
@@ -519,6 +545,20 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   // A reason is a log line: cut, not refused, and a NUL ends it early.
   const std::string_view reason(m.refused_reason.data(), std::min(m.refused_reason.size(), kMaxRefusalLength));
   std::memcpy(s.refused_reason, reason.data(), reason.size());  // the rest is zero
+  s.theta = m.theta;
+  s.controller_state = m.controller_state;
+  s.time_ms = m.time_ms;
+  s.suspensions = m.suspensions;
+  s.exchanges_total = m.exchanges_total;
+  if (m.exchanges.size() > kMaxStatusExchanges) {
+    return Error{"RobotStatus: " + std::to_string(m.exchanges.size()) + " exchanges, above " +
+                 std::to_string(kMaxStatusExchanges)};
+  }
+  // The wire's layout, not the core's: the sample owns a copy, kept with it.
+  auto& wire = EncodeAccess::exchanges(encoded);
+  for (const auto& e : m.exchanges) wire.push_back({e.prover, e.index, e.at_ms, e.accepted});
+  const auto count = static_cast<uint32_t>(wire.size());
+  s.exchanges = dds_sequence_swarmproof_wire_ProofExchange{count, count, wire.data(), false};
   return Checked(std::move(encoded));
 }
 

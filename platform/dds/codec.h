@@ -46,6 +46,8 @@ inline constexpr size_t kSignatureLength = 64;         // Ed25519
 inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
 inline constexpr size_t kMaxAcceptedTimes = 256;       // sequence<unsigned long long, 256> accepted_at_ms
 inline constexpr size_t kMaxRefusalLength = 128;       // string<128> refused_reason
+inline constexpr size_t kMaxStatusExchanges = 16;      // sequence<ProofExchange, 16> exchanges
+inline constexpr uint32_t kMaxControllerState = 6;     // RobotStatus.controller_state: 0 none, State + 1
 static_assert(kMaxHashLength == kMaxDigestSize);
 static_assert(sizeof(swarmproof_wire_SensorEventContent::sensor) == kMaxSensorLength + 1);
 static_assert(sizeof(swarmproof_wire_RobotStatus::refused_reason) == kMaxRefusalLength + 1);
@@ -77,6 +79,23 @@ struct StatusReport {
   uint64_t refused_version = 0;
   Digest refused_root;
   std::string refused_reason;
+  // For `swarmctl view`, secret-free: heading (rad), controller state (0
+  // none, else Controller::State + 1, at most kMaxControllerState), the
+  // robot's time, the peers suspended so far, and the latest proofs judged
+  // as verifier (at most kMaxStatusExchanges, oldest first; the last is
+  // number exchanges_total, so exchanges.size() <= exchanges_total).
+  double theta = 0;
+  uint32_t controller_state = 0;
+  uint64_t time_ms = 0;
+  uint64_t suspensions = 0;
+  struct Exchange {
+    RobotId prover = 0;
+    uint64_t index = 0;
+    uint64_t at_ms = 0;
+    bool accepted = false;
+  };
+  uint64_t exchanges_total = 0;
+  std::vector<Exchange> exchanges;
 };
 
 // From the bridge: where robot `robot` is at simulation tick `tick`.
@@ -156,6 +175,7 @@ class Encoded {
   Wire sample_{};
   std::vector<swarmproof_wire_Hash> path_hashes_;
   PerceptionStorage perception_;
+  std::vector<swarmproof_wire_ProofExchange> exchanges_;  // a RobotStatus's
 };
 
 // Decoding: a copy of the sample's contents that owns its memory, or why the

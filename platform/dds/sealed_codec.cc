@@ -85,6 +85,17 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
   w.U64(s.refused_version);
   PutHash(w, s.refused_root);
   PutText(w, s.refused_reason);
+  w.F64(s.theta);
+  w.U32(s.controller_state);
+  for (uint64_t v : {s.time_ms, s.suspensions, s.exchanges_total}) w.U64(v);
+  w.U32(s.exchanges._length);
+  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
+    const auto& e = s.exchanges._buffer[i];
+    w.U32(e.prover);
+    w.U64(e.index);
+    w.U64(e.at_ms);
+    w.U8(e.accepted ? 1 : 0);
+  }
   return std::move(w).Finish();
 }
 

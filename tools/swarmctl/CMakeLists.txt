@@ -5,7 +5,7 @@ swarmproof_component(NAME swarmctl KIND EXECUTABLE
   SRCS main.cc mission_io.cc mission_commands.cc bench_table1.cc key_commands.cc swarm_commands.cc run_command.cc
        run_picture.cc experiment_command.cc attack_command.cc audit_command.cc tokens_command.cc
        trust_commands.cc trust_io.cc completion_command.cc
-  DEPS platform dds trust sim audit adversary robot sync mission metrics world merkle crypto util
+  DEPS platform dds trust sim audit adversary robot sync mission metrics world merkle crypto util view
   EXTERNAL CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 # Where the default missions are: installed beside the program, else this
 # source tree's (a build that was never installed).
