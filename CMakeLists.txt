@@ -44,6 +44,8 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # swarmctl view's web server
 
 set(SWARMPROOF_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 include(cmake/swarmproof.cmake)

@@ -227,6 +227,25 @@ foreach(job IN ITEMS foraging4 maze16 runjson)
   set_tests_properties(swarm_run_${job} PROPERTIES TIMEOUT 500)
 endforeach()
 
+# swarmctl view in headless Chromium against a live 8-robot foraging run and
+# its replay (Debian's python3-selenium: Debian's interpreter); skips, saying
+# why, without chromium and chromium-driver.
+find_program(SWARMPROOF_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+swarmproof_allocate_domains(domain 1)
+add_test(NAME view_browser_test
+         COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/view_browser_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(view_browser_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+
+# The view's server under a client that stops reading, clients beyond the
+# bound, other origins: the swarm's side keeps up and other pages keep
+# getting updates.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME view_slow_client_test
+         COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/view_slow_client_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(view_slow_client_test PROPERTIES TIMEOUT 300)
+
 # README's by-hand workflow, exactly as written (it uses domain 232, which
 # no other test takes).
 add_test(NAME readme_by_hand_test
@@ -288,8 +307,7 @@ set_tests_properties(lossy_lan_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 150)
 # ---- tools/: the statistics of tools/agreement.py against hand-worked
 # values, and tools/plot-figures.py on a quick real `swarmctl experiment`
 # (skips without Debian's matplotlib).
-# Debian's own interpreter: python3-scipy and python3-matplotlib are its modules.
-find_program(SWARMPROOF_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# Debian's own interpreter (found above): python3-scipy and python3-matplotlib are its modules.
 add_test(NAME agreement_stats_test
          COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/agreement_stats_test.py
                  ${SWARMPROOF_SOURCE_ROOT}/tools)

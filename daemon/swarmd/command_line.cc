@@ -77,6 +77,10 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   app.add_option("--status-ms", o.status_ms, "RobotStatus period (for `swarmctl status`)")
       ->capture_default_str()
       ->check(UnsignedRange(1, 3600000));
+  app.add_option("--status-sim-ms", o.status_sim_ms,
+                 "Also a RobotStatus every this much of the bridge's time, for the view's trajectories (0: off)")
+      ->capture_default_str()
+      ->check(UnsignedRange(0, 3600000));
   app.add_option("--interface", o.network.interface,
                  "Network interface for DDS (e.g. wlan0 on a real robot); default lo")->capture_default_str();
   app.add_flag("--multicast", cl->multicast, "Use multicast discovery on --interface (real LANs only)");

@@ -400,7 +400,8 @@ void Daemon::Iterate(uint64_t wall_ms) {
   if (options_.tampering) {
     options_.tampering->AfterPublish({&*beacon_writer_, &*query_writer_, &*reply_writer_}, robot_, position_, wall_ms);
   }
-  if (out.state_changed || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
+  const bool sim_due = options_.status_sim_ms > 0 && now_ms_ >= last_status_sim_ms_ + options_.status_sim_ms;
+  if (out.state_changed || sim_due || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
 }
 
 void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out,
@@ -567,6 +568,7 @@ void Daemon::NoteExchange(const SyncEvent& e, uint64_t now_ms) {
 
 void Daemon::PublishStatus() {
   last_status_ms_ = NowMs();
+  last_status_sim_ms_ = now_ms_;
   dds::StatusReport r;
   r.robot = options_.id;
   r.position = position_;

@@ -62,6 +62,10 @@ struct DaemonOptions {
   double cell_size_m = 1.0;  // REQUIRES: >= sync.comm_range_m
   uint64_t tick_ms = 100;
   uint64_t status_ms = 500;
+  // Also a RobotStatus every this much of the bridge's time (0: only
+  // status_ms), so that a view's trajectories do not depend on how fast a
+  // lockstep run goes.
+  uint64_t status_sim_ms = 0;
   RobotConfig robot;
   LinkFaultConfig link_faults;  // testing: injected into outgoing peer messages
   // Testing: null for an honest robot (always, in swarmd); else the tampered
@@ -132,6 +136,7 @@ class Daemon {
   // the robot's time, peers suspended, and the latest proofs judged.
   double theta_ = 0;
   uint64_t now_ms_ = 0;
+  uint64_t last_status_sim_ms_ = 0;
   uint64_t suspensions_ = 0;
   uint64_t exchanges_total_ = 0;
   std::deque<dds::StatusReport::Exchange> exchanges_;  // the latest kMaxStatusExchanges

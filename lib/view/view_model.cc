@@ -65,7 +65,11 @@ void ViewModel::Apply(const RobotSample& s, bool take_exchanges) {
   }
   r.last = s;
   r.last.exchanges.clear();  // kept as lines, not per robot
-  const bool moved = r.trail.empty() || std::hypot(s.x - r.trail.back().x, s.y - r.trail.back().y) >= config_.trail_step_m;
+  // Before its first Perception a robot has no time and no place of its own
+  // (it reports where it was started, 0 before the bridge says): no trail.
+  const bool placed = s.time_ms > 0;
+  const bool moved =
+      placed && (r.trail.empty() || std::hypot(s.x - r.trail.back().x, s.y - r.trail.back().y) >= config_.trail_step_m);
   if (moved) {
     r.trail.push_back({next_seq_++, s.time_ms, s.x, s.y});
     while (r.trail.size() > config_.trail_points) r.trail.pop_front();
@@ -123,12 +127,15 @@ ViewModel::Counters ViewModel::counters() const {
 namespace {
 
 double Rounded(double v, double unit) { return std::round(v / unit) * unit; }
+// Positions go out in millimetres and headings in milliradians, as integers:
+// shorter than decimals, and what a page draws needs no more.
+int64_t Milli(double v) { return static_cast<int64_t>(std::llround(v * 1000.0)); }
 
 json RobotJson(const RobotSample& s) {
   return {{"id", s.robot},
-          {"x", Rounded(s.x, 1e-4)},
-          {"y", Rounded(s.y, 1e-4)},
-          {"theta", Rounded(s.theta, 1e-3)},
+          {"x_mm", Milli(s.x)},
+          {"y_mm", Milli(s.y)},
+          {"theta_mrad", Milli(s.theta)},
           {"i", s.index},
           {"n", s.size},
           {"state", StateName(s.state)},
@@ -147,7 +154,7 @@ json CountersJson(const ViewModel::Counters& c) {
           {"F_t_ms", c.finished_ms ? json(*c.finished_ms) : json(nullptr)},
           {"AC_bytes", c.ac_bytes},
           {"I_e", c.ie ? json(Rounded(*c.ie, 1e-4)) : json(nullptr)},
-          {"messages_per_s", Rounded(c.messages_per_s, 0.1)},
+          {"messages_per_s", std::llround(c.messages_per_s)},
           {"proofs_accepted", c.proofs_accepted},
           {"proofs_rejected", c.proofs_rejected},
           {"robots_complete", c.robots_complete},
@@ -183,7 +190,7 @@ json ViewModel::Snapshot() const {
   s["lifetime_ms"] = config_.exchange_lifetime_ms;
   json trails = json::array();
   for (const auto& [id, r] : robots_) {
-    for (const auto& p : r.trail) trails.push_back({id, p.t_ms, Rounded(p.x, 1e-3), Rounded(p.y, 1e-3)});
+    for (const auto& p : r.trail) trails.push_back({id, p.t_ms, Milli(p.x), Milli(p.y)});
   }
   s["trail"] = trails;
   return s;
@@ -198,7 +205,7 @@ json ViewModel::Frame(uint64_t* cursor) const {
     auto first = r.trail.end();
     while (first != r.trail.begin() && std::prev(first)->seq > *cursor) --first;
     for (auto it = first; it != r.trail.end(); ++it) {
-      trails.push_back({id, it->t_ms, Rounded(it->x, 1e-3), Rounded(it->y, 1e-3)});
+      trails.push_back({id, it->t_ms, Milli(it->x), Milli(it->y)});
       last = std::max(last, it->seq);
     }
   }

@@ -159,6 +159,8 @@ class ViewModel {
   Counters counters() const;
 
   // The whole state, trails included (what a new page starts from).
+  // Positions are integer millimetres (x_mm, y_mm; trail points [robot,
+  // t_ms, x_mm, y_mm]), headings integer milliradians (theta_mrad).
   nlohmann::json Snapshot() const;
   // The state without trails, plus the trail points after *cursor (updated):
   // what a page that has the earlier ones needs.

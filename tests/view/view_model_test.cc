@@ -98,7 +98,9 @@ TEST(ViewModelTest, CountersFollowTheRobots) {
 
 TEST(ViewModelTest, TrailsKeepMovesAndFramesSendOnlyNewPoints) {
   ViewModel m(ArenaInfo{}, ViewConfig{.trail_points = 3, .trail_step_m = 0.01});
-  m.Apply(Sample(1, 0, 0.10, 0.10));
+  m.Apply(Sample(1, 0, 0.0, 0.0));  // no time yet (before the bridge): not a point
+  EXPECT_TRUE(m.robots().at(1).trail.empty());
+  m.Apply(Sample(1, 50, 0.10, 0.10));
   m.Apply(Sample(1, 100, 0.105, 0.10));  // under a centimetre: not a point
   m.Apply(Sample(1, 200, 0.12, 0.10));
   EXPECT_EQ(m.robots().at(1).trail.size(), 2u);

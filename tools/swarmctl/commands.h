@@ -28,6 +28,8 @@ void RegisterAttackExperiment(CLI::App& experiment);
 // `mission tokens`, added to the "mission" subcommand.
 void RegisterMissionTokensCommand(CLI::App& mission);
 void RegisterAuditCommand(CLI::App& app);
+// `view`: the live view and replays (docs/view.md).
+void RegisterViewCommand(CLI::App& app);
 
 }  // namespace swarmproof::swarmctl
 

@@ -31,7 +31,9 @@
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
 #include "robot/controller.h"
+#include "view/view_record.h"
 #include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/live_view.h"
 #include "tools/swarmctl/trust_io.h"
 #include "tools/swarmctl/mission_io.h"
 #include "tools/swarmctl/run_picture.h"
@@ -57,7 +59,14 @@ struct RunOptions {
   bool json = false;
   bool quiet = false;
   bool force = false;
+  bool view = false;  // serve the live view (docs/view.md) during the run
+  std::string view_listen = "127.0.0.1:0";
+  double view_linger_s = 0;  // keep the view up this long after the run
 };
+
+// A status from every robot every this much simulated time (swarmd
+// --status-sim-ms), whatever the run's pace: the view's trajectories.
+constexpr uint64_t kStatusSimMs = 500;
 
 // swarmctl run starts one swarmd per robot; the arena has room for this many.
 constexpr size_t kMaxRobots = 100;
@@ -101,6 +110,16 @@ Result<OutputDir> PrepareRunDir(const std::string& dir, bool force) {
     if (ec) return Error::IoError(state.string() + ": " + ec.message());
   }
   return out;
+}
+
+// run.json is indented for people, but the view's record (view_record.h) is
+// written on one line: indented, every number of every row would take a line.
+constexpr const char* kViewPlaceholder = "@view-record@";
+std::string RecordText(const json& record, const json& view) {
+  std::string text = record.dump(2) + "\n";
+  const std::string mark = json(kViewPlaceholder).dump();
+  if (const size_t at = text.find(mark); at != std::string::npos) text.replace(at, mark.size(), view.dump());
+  return text;
 }
 
 struct Observed {
@@ -199,6 +218,31 @@ int RunSwarm(const RunOptions& o) {
     PrintError("cannot create DDS readers and writers");
     return kExitUsage;
   }
+  // What the view shows, recorded (compactly) for its replay; with --view,
+  // shown live too. The run is the operator: it holds the plaintext, so its
+  // live view labels; the record never keeps a label.
+  const view::ArenaInfo arena = view::MakeArena(&*mission, mission->kind == MissionKind::kMaze,
+                                                SimulatorTasks(*mission, o.robots, o.seed));
+  view::Recorder recorder(arena);
+  std::unique_ptr<LiveView> live;
+  if (o.view) {
+    auto listen = ParseListen(o.view_listen);
+    if (!listen.ok()) {
+      PrintError(listen.error());
+      return kExitUsage;
+    }
+    ViewServerOptions vo;
+    vo.address = listen->first;
+    vo.port = listen->second;
+    auto started = LiveView::Start(arena, vo);
+    if (!started.ok()) {
+      PrintError(started.error());
+      return kExitUsage;
+    }
+    live = std::move(started).value();
+    std::cerr << "run: view at " << live->server().url() << std::endl;
+    signal(SIGPIPE, SIG_IGN);  // a page that goes away is a failed write, not the end
+  }
 
   signal(SIGINT, OnInterrupt);
   signal(SIGTERM, OnInterrupt);
@@ -215,7 +259,8 @@ int RunSwarm(const RunOptions& o) {
     auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
                              "--credential", dir + "/credentials/robot-" + std::to_string(r),
                              "--state-dir", dir + "/robot-" + std::to_string(r),
-                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions},
+                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions,
+                             "--status-sim-ms", std::to_string(kStatusSimMs)},
                             dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -231,15 +276,22 @@ int RunSwarm(const RunOptions& o) {
     trust->Poll();
     if (auto b = dds::TakeOpened(*status_reader, 256, trust->keyring(), trust->Me()); b.ok()) {
       trust->Count(*b);
-      for (auto& r : b->messages) seen.robots[r.message.robot] = r.message;
+      for (auto& r : b->messages) {
+        recorder.Add(SampleOf(r.message));
+        if (live) live->Add(r.message);
+        seen.robots[r.message.robot] = r.message;
+      }
     }
     if (auto b = dds::TakeOpened(*world_reader, 16, trust->keyring(), trust->Me()); b.ok()) {
       trust->Count(*b);
       for (auto& w : b->messages) {
+        recorder.Add(SampleOf(w.message));
+        if (live) live->Add(w.message);
         seen.world = w.message;
         seen.world_heard = true;
       }
     }
+    if (live) live->Tick();
   };
   auto holding = [&] {
     size_t k = 0;
@@ -319,6 +371,7 @@ int RunSwarm(const RunOptions& o) {
     std::this_thread::sleep_for(milliseconds(50));
   }
   children.StopAll();
+  if (live) live->Tick(/*now=*/true);  // the final state, to every page
 
   // The report.
   const size_t h = DigestSize(tree.algorithm());
@@ -395,8 +448,10 @@ int RunSwarm(const RunOptions& o) {
               {"world_deliveries", seen.world.deliveries},
               {"samples_refused_by_robots", refused_by_robots},
               {"samples_refused_by_observer", trust->refused()},
-              {"per_robot", per_robot}};
-  if (auto s = WriteFileAtomic(dir + "/run.json", record.dump(2) + "\n"); !s.ok()) {
+              {"per_robot", per_robot},
+              {"view", kViewPlaceholder}};
+  const std::string record_text = RecordText(record, recorder.ToJson());
+  if (auto s = WriteFileAtomic(dir + "/run.json", record_text); !s.ok()) {
     PrintError("cannot write the run record: " + s.error());
     return kExitUsage;
   }
@@ -406,7 +461,7 @@ int RunSwarm(const RunOptions& o) {
     if (svg.ok() && WriteFileAtomic(dir + "/run.svg", *svg).ok()) picture_note = dir + "/run.svg";
   }
   if (o.json) {
-    std::cout << record.dump(2) << "\n";
+    std::cout << record_text;
   } else {
     std::printf("mission      %s (%s, n = %llu), %zu robots, seed %llu, %s\n", o.mission_path.c_str(), kind.c_str(),
                 static_cast<unsigned long long>(n), o.robots, static_cast<unsigned long long>(o.seed),
@@ -433,6 +488,17 @@ int RunSwarm(const RunOptions& o) {
     std::printf("operations   ");
     for (const auto& [id, r] : seen.robots) std::printf("r%u:%llu ", id, static_cast<unsigned long long>(r.operations_performed));
     std::printf("\nrecord       %s/run.json%s%s\n", dir.c_str(), picture_note.empty() ? "" : ", picture ", picture_note.c_str());
+  }
+  if (live) {
+    // The record is written: the page may stay on the final state a while.
+    std::fflush(stdout);
+    const auto linger_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(o.view_linger_s));
+    while (Clock::now() < linger_end && !g_interrupted) {
+      std::this_thread::sleep_for(milliseconds(100));
+      live->Tick(/*now=*/true);
+    }
+    live->server().Stop();
   }
   if (finished && every_robot_all) return kExitOk;
   // Say why not, in one line: the exit code alone cannot.
@@ -477,6 +543,13 @@ void RegisterRunCommand(CLI::App& app) {
       ->check(CLI::Range(1, 7 * 24 * 3600));
   run->add_flag("--json", o->json, "Print the run record as JSON");
   run->add_flag("--quiet", o->quiet, "No progress line");
+  run->add_flag("--view", o->view, "Serve the live view during the run and print its URL (swarmctl view's page)");
+  run->add_option("--view-listen", o->view_listen, "With --view: ADDR:PORT to serve on (port 0: any free one)")
+      ->capture_default_str();
+  run->add_option("--view-linger-s", o->view_linger_s,
+                  "With --view: keep serving the final state this long after the run (Ctrl-C ends it sooner)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   run->callback([o] { ExitCode() = RunSwarm(*o); });
 }
 

@@ -22,6 +22,7 @@
 #include "mission/tree_file.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
+#include "tools/swarmctl/network_options.h"
 #include "tools/swarmctl/trust_io.h"
 #include "platform/credentials.h"
 
@@ -30,33 +31,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-struct NetworkOptions {
-  uint32_t domain = 0;
-  std::string interface = "lo";
-  bool multicast = false;
-  std::vector<std::string> peers;
-
-  void Add(CLI::App* cmd) {
-    cmd->add_option("--domain", domain, "DDS domain id of the swarm")
-        ->required()
-        ->envname("SWARMPROOF_DOMAIN")
-        ->check(UnsignedRange(0, 232));
-    cmd->add_option("--interface", interface, "Network interface for DDS (default lo)");
-    cmd->add_flag("--multicast", multicast, "Multicast discovery on --interface (real LANs only)");
-    cmd->add_option("--peer", peers, "Unicast discovery address (repeat)");
-  }
-  Result<dds::Domain> Open() const {
-    dds::NetworkConfig c;
-    c.interface = interface;
-    c.multicast = multicast;
-    if (!peers.empty()) c.peers = peers;
-    else if (multicast) c.peers.clear();
-    auto d = dds::Domain::Create(domain, c);
-    if (!d.ok()) return Error{"DDS domain " + std::to_string(domain) + ": " + d.error()};
-    return d;
-  }
-};
 
 // ---- push ----
 
