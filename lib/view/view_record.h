@@ -10,7 +10,7 @@
 //            "world": [[t_ms, tick, robots, stopped, time_cap 0|1], ...]}
 //
 // Integers only (millimetres, milliradians). A robot's status is kept when
-// anything but its pose changed, when it moved 1 cm or turned 0.05 rad, or
+// anything but its pose changed, when it moved 2 cm or turned 0.05 rad, or
 // every keep_every_ms of swarm time otherwise; a WorldStatus when `stopped`
 // or the cap changed, or every world_every_ms. Every exchange is kept (each
 // status names each one until 16 later ones push it out).
@@ -33,9 +33,9 @@ namespace swarmproof::view {
 inline constexpr const char* kViewRecordFormat = "swarmproof-view-record/1";
 
 struct RecordPolicy {
-  uint64_t keep_every_ms = 1000;
+  uint64_t keep_every_ms = 5000;  // a robot standing still (a maze's builders) costs a row per 5 s
   uint64_t world_every_ms = 1000;
-  double move_m = 0.01;
+  double move_m = 0.02;
   double turn_rad = 0.05;
 };
 

@@ -154,5 +154,27 @@ if [ -e "$work/run-small" ]; then failed=$((failed + 1)); echo "FAIL: run maze t
 check "experiment maze too few robots" 2 "$swarmctl" experiment maze --mission "$missions/maze.json" --robots 8-16 --runs 1 --out "$work/exp-small" --quiet
 expect_grep "experiment maze too few reason" "needs at least 16 robots (each robot stops at the one wall it builds); got 8" "$work/err"
 
+# swarmctl view refuses what it cannot serve with one line, exit 2, before
+# binding anything; a calibration file that is not one is left alone.
+check "view without domain" 2 "$swarmctl" view --listen 127.0.0.1:0 --duration-s 1
+expect_grep "view without domain reason" "needs --domain" "$work/err"
+check "view without credential" 2 env SWARMPROOF_DOMAIN=231 "$swarmctl" view --listen 127.0.0.1:0 --duration-s 1
+expect_grep "view without credential reason" "needs --credential" "$work/err"
+check "view no record" 2 "$swarmctl" view "$work" --listen 127.0.0.1:0
+expect_grep "view no record reason" "run.json" "$work/err"
+printf '{"mission": "m.json"}' >"$work/old-run.json"
+check "view record without view" 2 "$swarmctl" view "$work/old-run.json" --listen 127.0.0.1:0
+expect_grep "view record without view reason" "a run recorded before the view" "$work/err"
+printf 'not a calibration\n' >"$work/notes.txt"
+printf '{"format": "swarmproof-view-record/1", "arena": {"side_m": 2.5, "cells": 5, "target": [2, 2], "maze": false, "tasks": [], "walls": []}, "robots": [], "exchanges": [], "world": []}' >"$work/view-only.json"
+printf '{"view": %s}' "$(cat "$work/view-only.json")" >"$work/empty-run.json"
+check "view bad listen" 2 "$swarmctl" view "$work/empty-run.json" --listen nowhere
+expect_grep "view bad listen reason" "is not ADDR:PORT" "$work/err"
+check "view bad calibration" 2 "$swarmctl" view "$work/empty-run.json" --listen 127.0.0.1:0 --calibration "$work/notes.txt"
+expect_grep "view bad calibration reason" "not a calibration file" "$work/err"
+expect_grep "view bad calibration untouched" "not a calibration" "$work/notes.txt"
+check "view empty replay" 0 "$swarmctl" view "$work/empty-run.json" --listen 127.0.0.1:0 --duration-s 0.5 --json
+expect_grep "view prints its url as json" '"url":"http://127.0.0.1:' "$work/out"
+
 echo "swarmctl_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -175,7 +175,7 @@ Result<view::Timeline> LoadTimeline(const std::string& where) {
   const bool dir = ::stat(where.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
   const std::string path = dir ? where + "/run.json" : where;
   auto text = ReadFileText(path);
-  if (!text.ok()) return text.failure();
+  if (!text.ok()) return text.failure().Wrapped(path + ": ");
   const json record = json::parse(*text, nullptr, false);
   if (record.is_discarded() || !record.is_object()) return Error::Corruption(path + ": not a run record (JSON)");
   auto t = view::ReadTimeline(record.contains("view") ? record["view"] : json());

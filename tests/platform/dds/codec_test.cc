@@ -536,6 +536,56 @@ TEST(DdsCodecTest, GarbledAnnouncementsRefused) {
   ExpectRefused(s, "root");
 }
 
+// What swarmctl view draws (docs/view.md): heading, controller state, time,
+// suspensions and the latest proof exchanges survive the round trip; a list
+// above its bound, longer than the count it claims, an unknown state or a
+// NaN heading is refused.
+TEST(DdsCodecTest, StatusViewFieldsRoundTripAndBadOnesAreRefused) {
+  StatusReport report;
+  report.robot = 2;
+  report.root = MakeDigest(32, 1);
+  report.index = 1;
+  report.size = 4;
+  report.theta = -1.25;
+  report.controller_state = 3;
+  report.time_ms = 12300;
+  report.suspensions = 1;
+  report.exchanges_total = 5;
+  report.exchanges = {{1, 0, 11000, true}, {3, 1, 12000, false}};
+  auto encoded = Encode(report);
+  ASSERT_TRUE(encoded.ok()) << encoded.error();
+  auto back = Decode(encoded->sample());
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(back->theta, -1.25);
+  EXPECT_EQ(back->controller_state, 3u);
+  EXPECT_EQ(back->time_ms, 12300u);
+  EXPECT_EQ(back->suspensions, 1u);
+  EXPECT_EQ(back->exchanges_total, 5u);
+  ASSERT_EQ(back->exchanges.size(), 2u);
+  EXPECT_EQ(back->exchanges[1].prover, 3u);
+  EXPECT_EQ(back->exchanges[1].index, 1u);
+  EXPECT_EQ(back->exchanges[1].at_ms, 12000u);
+  EXPECT_FALSE(back->exchanges[1].accepted);
+  swarmproof_wire_RobotStatus s = encoded->sample();
+  s.exchanges_total = 1;
+  ExpectRefused(s, "exchanges");
+  s = encoded->sample();
+  s.exchanges._length = kMaxStatusExchanges + 1;
+  ExpectRefused(s, "bound");
+  s = encoded->sample();
+  s.exchanges._buffer = nullptr;
+  ExpectRefused(s, "no buffer");
+  s = encoded->sample();
+  s.controller_state = kMaxControllerState + 1;
+  ExpectRefused(s, "controller_state");
+  s = encoded->sample();
+  s.theta = kNaN;
+  ExpectRefused(s, "theta");
+  report.exchanges.assign(kMaxStatusExchanges + 1, {1, 0, 0, true});
+  report.exchanges_total = 100;
+  EXPECT_FALSE(Encode(report).ok());
+}
+
 TEST(DdsCodecTest, GarbledStatusAndBridgeMessagesRefused) {
   StatusReport report;
   report.robot = 1;

@@ -62,8 +62,9 @@
     }
     for (const w of a.walls) {
       el('rect', { x: w.x * cell + 0.01, y: w.y * cell + 0.01, width: cell - 0.02, height: cell - 0.02, class: 'planned' }, walls);
-      const label = a.labels[w.operation] || '';
-      text(walls, `${w.operation + 1}${label ? ': ' + label : ''}`, w.x * cell + cell * 0.08, w.y * cell + cell * 0.85);
+      // The wall's place in the build order, and what its builder reads there.
+      const label = (a.labels[w.operation] || '').split(' -> ')[0];
+      text(walls, `${w.operation + 1}${label ? ' ' + label : ''}`, w.x * cell + cell * 0.08, w.y * cell + cell * 0.85);
     }
     $('secrets').textContent = a.labels.length
       ? 'Labels from the plaintext mission (--mission).'
@@ -142,8 +143,8 @@
   }
 
   function drawBuilt(a) {
-    const g = $('walls');
-    for (const old of g.querySelectorAll('.built')) old.remove();
+    const g = $('built');
+    clear(g);
     const cell = a.side_m / a.cells;
     for (const [x, y] of view.built) el('rect', { x: x * cell, y: y * cell, width: cell, height: cell, class: 'built' }, g);
   }
@@ -191,6 +192,11 @@
     if (!r) return;
     $('replay').hidden = false;
     $('play').textContent = r.playing ? 'pause' : 'play';
+    const speed = $('speed');
+    if (document.activeElement !== speed && speed.value !== String(r.speed)) {
+      const option = Array.from(speed.options).find(o => Number(o.value) === r.speed);
+      if (option) speed.value = option.value;
+    }
     if (!sliding) $('slider').value = r.end_ms > 0 ? Math.round(1000 * r.position_ms / r.end_ms) : 0;
     $('position').textContent = `${(r.position_ms / 1000).toFixed(1)} / ${(r.end_ms / 1000).toFixed(1)} s`;
   }
