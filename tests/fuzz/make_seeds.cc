@@ -146,6 +146,13 @@ void WriteSamples(const fs::path& dir) {
   status.proofs_sent = 4;
   status.proofs_received = 3;
   status.accepted_at_ms = {1200, 1200, 3400};
+  // What swarmctl view draws: heading, controller state, time, exchanges.
+  status.theta = 0.5;
+  status.controller_state = 1;
+  status.time_ms = 3500;
+  status.suspensions = 1;
+  status.exchanges_total = 4;
+  status.exchanges = {{1, 2, 1200, true}, {3, 3, 2000, false}, {1, 4, 3400, true}};
   WriteSample(dir, "RobotStatus", "robot_status", status);
   // A daemon with no mission yet reports an empty root, which Cyclone
   // delivers as a sequence with no buffer: Digest once memcpy'd from null.

@@ -182,6 +182,17 @@ def main():
         errors = severe(driver.get_log("browser"))
         if errors:
             fail(f"console errors on the replay page: {errors}")
+        # Projector mode: no chrome, the arena through the calibration's homography.
+        driver.get(announced["url"] + "?projector=1")
+        wait_for("the projector page", lambda: js(driver, "window.swarmView && window.swarmView.robots.length") == robots, 10)
+        wait_for("the projector's homography", lambda: "matrix3d" in js(
+            driver, "document.getElementById('arena-box').style.transform"), 10)
+        if driver.find_element("id", "panel").is_displayed() or driver.find_element("id", "chrome-top").is_displayed():
+            fail("projector mode shows the page's chrome")
+        driver.save_screenshot(os.path.join(shots, "view-projector.png"))
+        errors = severe(driver.get_log("browser"))
+        if errors:
+            fail(f"console errors on the projector page: {errors}")
         print(f"the replay's final state is the live one: {live['robots_complete']} robots complete, "
               f"F_t {live['F_t_ms']} ms, AC {live['AC_bytes']} B; screenshots in {shots}")
         print("PASS")

@@ -29,8 +29,8 @@ def fail(msg):
     sys.exit(1)
 
 
-def get(url, headers=None, timeout=5):
-    req = urllib.request.Request(url, headers=headers or {})
+def get(url, headers=None, timeout=5, body=None):
+    req = urllib.request.Request(url, headers=headers or {}, data=body)
     try:
         with urllib.request.urlopen(req, timeout=timeout) as r:
             return r.status, r.read()
@@ -101,13 +101,14 @@ def main():
             time.sleep(0.1)
         time.sleep(0.2)
         observer = os.path.join(work, "observer")
+        calibration = os.path.join(work, "corners.json")
         e = subprocess.run([swarmctl, "enroll", "--key", key, "--role", "observer", "--out", observer],
                            capture_output=True, text=True)
         if e.returncode != 0:
             fail(f"enroll: {e.stderr}")
         view = subprocess.Popen(
             [swarmctl, "view", "--domain", domain, "--credential", observer, "--listen", "127.0.0.1:0", "--json",
-             "--max-clients", str(max_clients), "--max-queue-kib", "64"],
+             "--max-clients", str(max_clients), "--max-queue-kib", "64", "--calibration", calibration],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         announced = json.loads(view.stdout.readline())
         url = announced["url"]
@@ -125,6 +126,28 @@ def main():
             if status != 403:
                 fail(f"a request from {what} got {status}, not 403")
         print("other origins and host names: 403")
+
+        # The projector's calibration: saved from the page's own origin only,
+        # and only four corners that make a homography.
+        own = {"Origin": f"http://{host}:{port}", "Content-Type": "application/json"}
+        corners = {"corners": [[0.1, 0.9], [0.9, 0.92], [0.88, 0.1], [0.12, 0.08]]}
+        status, body = get(url + "calibration", own, body=json.dumps(corners).encode())
+        if status != 200 or len(json.loads(body)["matrix"]) != 3:
+            fail(f"saving a calibration: {status} {body!r}")
+        with open(calibration) as f:
+            saved = json.load(f)
+        if saved.get("format") != "swarmproof-view-calibration/1" or saved["corners"] != corners["corners"]:
+            fail(f"the calibration file holds {saved}")
+        evil = dict(own, Origin="http://evil.example")
+        if get(url + "calibration", evil, body=json.dumps({"corners": [[0, 0], [1, 0], [1, 1], [0, 1]]}).encode())[0] != 403:
+            fail("a calibration from another origin was not refused")
+        line = {"corners": [[0, 0], [0.5, 0.5], [1, 1], [0, 1]]}
+        if get(url + "calibration", own, body=json.dumps(line).encode())[0] != 400:
+            fail("three corners on a line were not refused")
+        with open(calibration) as f:
+            if json.load(f) != saved:
+                fail("a refused calibration changed the file")
+        print("calibration: saved from the page's origin; another origin 403, collinear corners 400")
 
         stalled = stalled_stream(host, port)
         stalled_at = time.monotonic()

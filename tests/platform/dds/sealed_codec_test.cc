@@ -60,6 +60,7 @@ struct SealedCodecTest : ::testing::Test {
   Identity robot1 = authority.Robot(1);
   Identity robot2 = authority.Robot(2);
   Identity bridge = authority.Enroll(Role::kBridge, 0, 1000);
+  Identity observer = authority.Enroll(Role::kObserver, 0, 1001);
   Sealer sealer1{robot1, kDomain, 5};
   Sealer bridge_sealer{bridge, kDomain, 6};
   Keyring ring2{authority.public_key(), kDomain, robot2};
@@ -127,6 +128,12 @@ TEST_F(SealedCodecTest, PerceptionsAreSecretAndOnlyTheirRobotOpensThem) {
       Keyring ring3(authority.public_key(), kDomain, authority.Robot(3));
       (void)ring3.Admit(bridge.credential, UnixNowMs());
       EXPECT_TRUE(Open(s, ring3, Receiver{3, 3, UnixNowMs()}).Is(ErrorCode::kNotFound));
+      // Nor an observer (swarmctl view's credential), even posing as robot 2:
+      // it holds no link key of the robot and the bridge.
+      Keyring observer_ring(authority.public_key(), kDomain, observer);
+      (void)observer_ring.Admit(bridge.credential, UnixNowMs());
+      EXPECT_FALSE(Open(s, observer_ring, Receiver{0, observer.credential.serial, UnixNowMs()}).ok());
+      EXPECT_FALSE(Open(s, observer_ring, Receiver{2, observer.credential.serial, UnixNowMs()}).ok());
       auto opened = Open(s, ring2, me2());
       ASSERT_TRUE(opened.ok()) << opened.error();
       batch.messages.push_back(std::move(opened).value());
@@ -142,6 +149,39 @@ TEST_F(SealedCodecTest, PerceptionsAreSecretAndOnlyTheirRobotOpensThem) {
   EXPECT_EQ(back.sense.perception.tasks[0].colour, "magenta");
   EXPECT_EQ(back.sense.carrying, std::optional<std::string>("green"));
   EXPECT_EQ(got.messages[0].sender.role, Role::kBridge);
+}
+
+// What swarmctl view reads: a robot's signed status, its proof exchanges
+// included, opens for an observer; the same status claiming another robot
+// does not.
+TEST_F(SealedCodecTest, AnObserverOpensARobotsStatusWithItsExchanges) {
+  Channel<swarmproof_wire_RobotStatus> c(domain.participant());
+  StatusReport r;
+  r.robot = 1;
+  r.root = Digest(std::vector<uint8_t>(32, 7));
+  r.index = 2;
+  r.size = 4;
+  r.proofs_received = 2;
+  r.theta = 1.5;
+  r.controller_state = 2;
+  r.exchanges_total = 3;
+  r.exchanges = {{2, 0, 100, true}, {3, 1, 200, false}, {2, 1, 300, true}};
+  ASSERT_TRUE(WriteSealed(c.writer, r, sealer1).ok());
+  StatusReport forged = r;
+  forged.robot = 3;
+  ASSERT_TRUE(WriteSealed(c.writer, forged, sealer1).ok());
+  Keyring observer_ring(authority.public_key(), kDomain, observer);
+  ASSERT_TRUE(observer_ring.Admit(robot1.credential, UnixNowMs()).ok());
+  const Receiver me{0, observer.credential.serial, UnixNowMs()};
+  auto got = c.TakeAll(2, [&] { return Must(TakeOpened(c.reader, 16, observer_ring, me)); });
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.refused, 1u);
+  const StatusReport& back = got.messages[0].message;
+  EXPECT_EQ(back.robot, 1u);
+  EXPECT_EQ(back.theta, 1.5);
+  ASSERT_EQ(back.exchanges.size(), 3u);
+  EXPECT_FALSE(back.exchanges[1].accepted);
+  EXPECT_EQ(back.exchanges[2].at_ms, 300u);
 }
 
 TEST_F(SealedCodecTest, ARobotCannotSendPerceptionsAndQueriesForOthersAreSkipped) {
