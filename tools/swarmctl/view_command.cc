@@ -283,7 +283,8 @@ void RegisterViewCommand(CLI::App& app) {
   view->add_option("--credential", o->credential_dir,
                    "Live: an observer's credential directory (swarmctl enroll --role observer)");
   view->add_option("--mission", o->mission_path, "The plaintext mission: label tasks and operations, draw the maze");
-  view->add_option("--seed", o->seed, "Live, with --mission and --robots: the simulator's seed, to draw its tasks");
+  view->add_option("--seed", o->seed, "Live, with --mission and --robots: the simulator's seed, to draw its tasks")
+      ->check(UnsignedRange(0, UINT64_MAX));
   view->add_option("--robots", o->robots, "Live, with --seed: the simulator's robot count")
       ->check(UnsignedRange(1, 1000));
   view->add_option("--listen", o->listen, "ADDR:PORT to serve on (port 0: any free one)")->capture_default_str();
