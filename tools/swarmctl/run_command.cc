@@ -240,7 +240,9 @@ int RunSwarm(const RunOptions& o) {
       return kExitUsage;
     }
     live = std::move(started).value();
-    std::cerr << "run: view at " << live->server().url() << std::endl;
+    // On stderr, at once (stdout is the record's, at the end): a line to read, or with --json one object.
+    if (o.json) std::cerr << json{{"view_url", live->server().url()}}.dump() << std::endl;
+    else std::cerr << "run: view at " << live->server().url() << std::endl;
     signal(SIGPIPE, SIG_IGN);  // a page that goes away is a failed write, not the end
   }
 
