@@ -193,6 +193,33 @@ def main():
         errors = severe(driver.get_log("browser"))
         if errors:
             fail(f"console errors on the projector page: {errors}")
+        # A rejected proof is drawn red, an accepted one green: a record made
+        # by hand, with one of each between two robots.
+        replay.send_signal(signal.SIGINT)
+        replay.wait(timeout=20)
+        made = os.path.join(work, "made-up-run.json")
+        robot = lambda t, r, x: [t, r, x, 500, 0, 0, 2, 1, 0, 0, 0, 0, 0, 0, 0, 32]
+        with open(made, "w") as f:
+            json.dump({"view": {
+                "format": "swarmproof-view-record/1",
+                "arena": {"side_m": 2.5, "cells": 5, "target": [2, 2], "maze": False, "tasks": [], "walls": []},
+                "robots": [robot(100, 1, 500), robot(100, 2, 1500), robot(2000, 1, 500), robot(2000, 2, 1500)],
+                "exchanges": [[1000, 1, 2, 0, 1], [1200, 2, 1, 0, 0]],
+                "world": [[0, 0, 2, 0, 0], [2000, 20, 2, 0, 0]]}}, f)
+        replay = subprocess.Popen([swarmctl, "view", made, "--listen", "127.0.0.1:0", "--json"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        driver.get(json.loads(replay.stdout.readline())["url"])
+        wait_for("the made-up replay's end", lambda: js(
+            driver, "window.swarmView.replay && window.swarmView.replay.position_ms === 2000"), 20)
+        colours = js(driver, "Array.from(document.querySelectorAll('#lines line.exchange'))"
+                             ".map(l => [l.classList.contains('ok'), getComputedStyle(l).stroke])")
+        if sorted(c[0] for c in colours) != [False, True]:
+            fail(f"expected one accepted and one rejected line, got {colours}")
+        red = next(c[1] for c in colours if not c[0])
+        if red != "rgb(215, 48, 39)":
+            fail(f"the rejected proof's line is {red}, not red")
+        driver.save_screenshot(os.path.join(shots, "view-rejected.png"))
+        print(f"a rejected proof's line is red ({red}), an accepted one green")
         print(f"the replay's final state is the live one: {live['robots_complete']} robots complete, "
               f"F_t {live['F_t_ms']} ms, AC {live['AC_bytes']} B; screenshots in {shots}")
         print("PASS")
