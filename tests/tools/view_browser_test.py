@@ -6,7 +6,8 @@ foraging run (`swarmctl run --view`), then against the replay of that run.
 Checks: the page loads with no console error; every robot appears within a
 few seconds; i / n rises to n for every robot; a proof-exchange line is
 drawn; the replay of the finished run reaches the same final state (per
-robot i / n and counters, F_t, AC). Takes screenshots (into SCREENSHOT_DIR,
+robot i / n and counters, F_t, AC); the projector mode loads with its
+homography and no chrome; a rejected proof's line is red. Takes screenshots (into SCREENSHOT_DIR,
 default the test's temporary directory). Exits 77, saying why, where
 Chromium, its driver or selenium is missing.
 
