@@ -25,6 +25,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +62,10 @@ struct DaemonOptions {
   double cell_size_m = 1.0;  // REQUIRES: >= sync.comm_range_m
   uint64_t tick_ms = 100;
   uint64_t status_ms = 500;
+  // Also a RobotStatus every this much of the bridge's time (0: only
+  // status_ms), so that a view's trajectories do not depend on how fast a
+  // lockstep run goes.
+  uint64_t status_sim_ms = 0;
   RobotConfig robot;
   LinkFaultConfig link_faults;  // testing: injected into outgoing peer messages
   // Testing: null for an honest robot (always, in swarmd); else the tampered
@@ -99,6 +104,7 @@ class Daemon {
   void WritePeer(const PeerMessage& m);
   void ReleaseDelayed();
   void LogEvents(const RobotOutput& out);
+  void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out);
@@ -126,6 +132,14 @@ class Daemon {
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
   std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
+  // For `swarmctl view` (RobotStatus): the heading from the last Perception,
+  // the robot's time, peers suspended, and the latest proofs judged.
+  double theta_ = 0;
+  uint64_t now_ms_ = 0;
+  uint64_t last_status_sim_ms_ = 0;
+  uint64_t suspensions_ = 0;
+  uint64_t exchanges_total_ = 0;
+  std::deque<dds::StatusReport::Exchange> exchanges_;  // the latest kMaxStatusExchanges
   std::vector<uint64_t> sent_at_ms_;      // robot time of each proof sent, the first kMaxAcceptedTimes
   std::vector<uint32_t> sent_bytes_;      // and its proof bytes
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()

@@ -29,6 +29,10 @@ struct EncodeAccess {
   static PerceptionStorage& perception_storage(Encoded<Wire>& encoded) {
     return encoded.perception_;
   }
+  template <typename Wire>
+  static std::vector<swarmproof_wire_ProofExchange>& exchanges(Encoded<Wire>& encoded) {
+    return encoded.exchanges_;
+  }
 };
 
 namespace {
@@ -187,6 +191,18 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
     return Error{"RobotStatus: " + std::to_string(s.accepted_at_ms._length) + " acceptance times for " +
                  std::to_string(s.proofs_received) + " proofs received"};
   }
+  if (Status st = CheckSequence(kType, "exchanges", s.exchanges._length, s.exchanges._buffer, kMaxStatusExchanges);
+      !st.ok()) {
+    return st;
+  }
+  if (s.exchanges._length > s.exchanges_total) {
+    return Error{"RobotStatus: " + std::to_string(s.exchanges._length) + " exchanges listed of " +
+                 std::to_string(s.exchanges_total) + " in all"};
+  }
+  if (s.controller_state > kMaxControllerState) {
+    return Error{"RobotStatus: controller_state " + std::to_string(s.controller_state) + " is unknown"};
+  }
+  if (Status st = CheckFinite(kType, "theta", {s.theta}); !st.ok()) return st;
   if (Status st = CheckSequence(kType, "sent_at_ms", s.sent_at_ms._length, s.sent_at_ms._buffer, kMaxAcceptedTimes);
       !st.ok()) {
     return st;
@@ -390,10 +406,19 @@ Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   m.refused_version = s.refused_version;
   m.refused_root = ToDigest(s.refused_root);
   m.refused_reason = s.refused_reason;
+  m.theta = s.theta;
+  m.controller_state = s.controller_state;
+  m.time_ms = s.time_ms;
+  m.suspensions = s.suspensions;
+  m.exchanges_total = s.exchanges_total;
+  m.exchanges.reserve(s.exchanges._length);
+  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
+    const auto& e = s.exchanges._buffer[i];
+    m.exchanges.push_back({e.prover, e.index, e.at_ms, e.accepted});
+  }
   m.proof_bytes_sent = s.proof_bytes_sent;
   m.overheard_accepted = s.overheard_accepted;
   m.notices_sent = s.notices_sent;
-  m.suspensions = s.suspensions;
   if (s.sent_at_ms._length > 0) {
     m.sent_at_ms.assign(s.sent_at_ms._buffer, s.sent_at_ms._buffer + s.sent_at_ms._length);
     m.sent_bytes.assign(s.sent_bytes._buffer, s.sent_bytes._buffer + s.sent_bytes._length);
@@ -561,10 +586,23 @@ Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
   // A reason is a log line: cut, not refused, and a NUL ends it early.
   const std::string_view reason(m.refused_reason.data(), std::min(m.refused_reason.size(), kMaxRefusalLength));
   std::memcpy(s.refused_reason, reason.data(), reason.size());  // the rest is zero
+  s.theta = m.theta;
+  s.controller_state = m.controller_state;
+  s.time_ms = m.time_ms;
+  s.suspensions = m.suspensions;
+  s.exchanges_total = m.exchanges_total;
+  if (m.exchanges.size() > kMaxStatusExchanges) {
+    return Error{"RobotStatus: " + std::to_string(m.exchanges.size()) + " exchanges, above " +
+                 std::to_string(kMaxStatusExchanges)};
+  }
+  // The wire's layout, not the core's: the sample owns a copy, kept with it.
+  auto& wire = EncodeAccess::exchanges(encoded);
+  for (const auto& e : m.exchanges) wire.push_back({e.prover, e.index, e.at_ms, e.accepted});
+  const auto count = static_cast<uint32_t>(wire.size());
+  s.exchanges = dds_sequence_swarmproof_wire_ProofExchange{count, count, wire.data(), false};
   s.proof_bytes_sent = m.proof_bytes_sent;
   s.overheard_accepted = m.overheard_accepted;
   s.notices_sent = m.notices_sent;
-  s.suspensions = m.suspensions;
   if (m.sent_at_ms.size() > kMaxAcceptedTimes || m.sent_bytes.size() != m.sent_at_ms.size()) {
     return Error{"RobotStatus: " + std::to_string(m.sent_at_ms.size()) + " send times and " +
                  std::to_string(m.sent_bytes.size()) + " sizes (at most " + std::to_string(kMaxAcceptedTimes) +

@@ -88,7 +88,18 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
   w.U64(s.refused_version);
   PutHash(w, s.refused_root);
   PutText(w, s.refused_reason);
-  for (uint64_t v : {s.proof_bytes_sent, s.overheard_accepted, s.notices_sent, s.suspensions}) w.U64(v);
+  w.F64(s.theta);
+  w.U32(s.controller_state);
+  for (uint64_t v : {s.time_ms, s.suspensions, s.exchanges_total}) w.U64(v);
+  w.U32(s.exchanges._length);
+  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
+    const auto& e = s.exchanges._buffer[i];
+    w.U32(e.prover);
+    w.U64(e.index);
+    w.U64(e.at_ms);
+    w.U8(e.accepted ? 1 : 0);
+  }
+  for (uint64_t v : {s.proof_bytes_sent, s.overheard_accepted, s.notices_sent}) w.U64(v);
   // Each sequence by its own length: this runs before the sample is checked.
   w.U32(s.sent_at_ms._length);
   for (uint32_t i = 0; i < s.sent_at_ms._length; ++i) w.U64(s.sent_at_ms._buffer[i]);

@@ -60,6 +60,14 @@ class SwarmRunTest(unittest.TestCase):
         per_proof = rec["AC_ul_bytes"] // (n * (robots - 1))
         self.assertEqual(rec["AC_bytes"], rec["proofs_accepted_at_F_t"] * per_proof)
         self.assertGreater(rec["bytes_sent"], 0)
+        # The reply side (issue 13): evidence alone between tree-holding
+        # robots, so 64 bytes per proof sent; some proofs came from replies
+        # overheard; no honest robot ignored another.
+        self.assertEqual(rec["AC_sent_counted_at"], "F_t")
+        self.assertLessEqual(rec["AC_sent_bytes"], rec["proof_bytes_sent"])
+        self.assertEqual(rec["proof_bytes_sent"], 64 * rec["proofs_sent"])
+        self.assertGreaterEqual(rec["proofs_sent"] + rec["overheard_accepted"], rec["proofs_accepted"])
+        self.assertEqual(rec["suspensions"], 0, "an honest run suspends no one")
         self.check_ac_at_finish(rec, n)
 
     def check_ac_at_finish(self, rec, n):
@@ -93,7 +101,8 @@ class SwarmRunTest(unittest.TestCase):
         """Smoke: each swarmd logged as many acceptances as it reports."""
         for r in rec["per_robot"]:
             with open(os.path.join(out, "swarmd-%d.log" % r["robot"])) as f:
-                logged = len(re.findall(r" proof of operation \d+ from robot \d+ accepted ", f.read()))
+                logged = len(re.findall(r" proof of operation \d+ (from robot \d+|overheard \(a reply said to be "
+                                        r"from robot \d+\)) accepted ", f.read()))
             self.assertEqual(logged, r["proofs_received"], "robot %d's log" % r["robot"])
 
     def run_unwritable_record(self, out):
