@@ -152,9 +152,13 @@ def main():
         stalled = stalled_stream(host, port)
         stalled_at = time.monotonic()
         reader = Reader(host, port)
-        reader.pump(3)
+        # The swarm may still be starting (16 daemons, discovery): wait on
+        # progress, with a generous bound, not on a fixed time.
+        deadline = time.monotonic() + 90
+        while len(reader.times) < 5 and time.monotonic() < deadline:
+            reader.pump(1)
         if len(reader.times) < 5:
-            fail(f"the well-behaved client got {len(reader.times)} updates in 3 s")
+            fail(f"the well-behaved client got {len(reader.times)} updates in 90 s")
         # Streams beyond the bound are refused while two are open.
         extra = Reader(host, port)
         sock = socket.create_connection((host, port), timeout=5)
