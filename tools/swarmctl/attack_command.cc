@@ -30,6 +30,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct AttackOptions {
+  std::string protocol = "current";
   uint64_t n = 4;
   uint64_t robots = 8;
   std::string tampered = "0-4";
@@ -173,6 +174,7 @@ int RunAttack(const AttackOptions& o) {
     // Run r of every configuration uses the same seed: the same world and
     // walks, with and without tampered robots.
     sc.seed = o.seed + i % static_cast<size_t>(o.runs);
+    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
     if (c.mode) sc.tampered = LastRobotsTampered(o.robots, c.k, *c.mode);
     for (uint64_t j = 0; c.idle && j < c.k; ++j) sc.idle.push_back(o.robots - 1 - j);
     auto r = RunSwarm(mission, tree, sc);
@@ -298,6 +300,11 @@ void RegisterAttackExperiment(CLI::App& experiment) {
   cmd->add_option("--out", o->out, "Output directory (created, or refilled if this command made it)")->capture_default_str();
   cmd->add_flag("--force", o->force, "Write into a non-empty --out directory this command did not make");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = one per core)")->check(UnsignedRange(0, kMaxThreads));
+  cmd->add_option("--protocol", o->protocol,
+                  "The honest robots' exchange: current, or baseline (before evidence-only and overheard replies), "
+                  "as `swarmctl experiment --protocol`")
+      ->check(CLI::IsMember({"current", "baseline"}))
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "No progress bar");
   cmd->add_flag("--json", o->json, "Print the summary as JSON instead of the table");
   cmd->callback([o] { ExitCode() = RunAttack(*o); });
