@@ -397,10 +397,15 @@ void Daemon::Iterate(uint64_t wall_ms) {
     }
     NoteExchange(e, in.now_ms);
   }
-  // And one time and size per proof sent, for AC_sent at F_t.
+  // And one time and size per proof the core sent, for AC_sent at F_t (a
+  // tampered daemon's seam may add replies of its own: not the core's).
+  uint64_t unrecorded = robot_.counters().proofs_sent - sent_recorded_;
   for (const PeerMessage& m : out.sync.messages) {
     const auto* reply = std::get_if<ProofReply>(&m);
-    if (reply == nullptr || reply->kind != ReplyKind::kProof || sent_at_ms_.size() >= dds::kMaxAcceptedTimes) continue;
+    if (reply == nullptr || reply->kind != ReplyKind::kProof || unrecorded == 0) continue;
+    --unrecorded;
+    ++sent_recorded_;
+    if (sent_at_ms_.size() >= dds::kMaxAcceptedTimes) continue;
     sent_at_ms_.push_back(in.now_ms);
     sent_bytes_.push_back(static_cast<uint32_t>(ProofBytes(*reply)));
   }

@@ -142,6 +142,7 @@ class Daemon {
   std::deque<dds::StatusReport::Exchange> exchanges_;  // the latest kMaxStatusExchanges
   std::vector<uint64_t> sent_at_ms_;      // robot time of each proof sent, the first kMaxAcceptedTimes
   std::vector<uint32_t> sent_bytes_;      // and its proof bytes
+  uint64_t sent_recorded_ = 0;            // proofs sent that the two above have seen
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
   Sealer sealer_;
   Keyring keyring_;
