@@ -57,7 +57,8 @@ World::World(const WorldConfig& config, size_t robots)
       previous_(robots),
       reverted_(robots, 0),
       stopped_(robots, 0),
-      carried_(robots, -1) {}
+      carried_(robots, -1),
+      unacknowledged_(robots) {}
 
 Result<World> World::Create(const WorldConfig& config, size_t robots, std::vector<std::string> task_colours,
                             uint64_t seed) {
@@ -411,7 +412,20 @@ Status World::Release(size_t robot) {
   task.delivered_tick = tick_;
   carried_[robot] = -1;
   deliveries_.push_back(TaskEvent{tick_, robot, t, task.colour});
+  unacknowledged_[robot] = PendingDelivery{t, tick_};
   return OkStatus();
+}
+
+std::optional<PendingDelivery> World::unacknowledged(size_t robot) const {
+  assert(robot < poses_.size());
+  return unacknowledged_[robot];
+}
+
+bool World::AcknowledgeDelivery(size_t robot) {
+  assert(robot < poses_.size());
+  const bool had = unacknowledged_[robot].has_value();
+  unacknowledged_[robot].reset();
+  return had;
 }
 
 void World::DropCarried(size_t robot) {

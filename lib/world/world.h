@@ -26,7 +26,9 @@
 //    they already did before it (only SetPose can make robots overlap);
 //  - a stopped robot never moves again (Step and collisions leave it alone;
 //    only an explicit SetPose can);
-//  - a robot carries at most one task; a consumed task stays consumed.
+//  - a robot carries at most one task; a consumed task stays consumed;
+//  - a robot's unacknowledged delivery, if any, is one of deliveries() by
+//    that robot (its latest).
 //
 // Performance: Step is O(R^2) with no allocation; Sense(robot, out) is O(R)
 // and, reusing `out`, allocates nothing (colour names fit the small-string
@@ -69,6 +71,13 @@ struct Task {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // of the cell
   std::optional<uint64_t> delivered_tick;            // set when consumed
   bool consumed() const { return delivered_tick.has_value(); }
+};
+
+// A delivery its robot has not acknowledged yet (World::unacknowledged):
+// which task (index into World::tasks()) and when (World::tick() then).
+struct PendingDelivery {
+  size_t task = 0;
+  uint64_t tick = 0;
 };
 
 // Where to put a task, for worlds built with explicit tasks (tests, replaying
@@ -170,8 +179,18 @@ class World {
   // and empties the robot's hands. Fails, changing nothing, when: the index is
   // bad; the robot carries nothing; its centre is not inside the target cell;
   // the task was already delivered (by anyone). Others carrying the same
-  // colour keep carrying it but can no longer deliver it.
+  // colour keep carrying it but can no longer deliver it. The delivery is
+  // also the robot's unacknowledged one (replacing any earlier it left
+  // unacknowledged) until AcknowledgeDelivery.
   Status Release(size_t robot);
+  // What `robot` delivered and has not acknowledged: told to the robot in
+  // every Sense until it acknowledges, so that a robot whose process died
+  // between the release and the next perception still learns it delivered
+  // (and records the operation). REQUIRES: robot < robot_count()
+  std::optional<PendingDelivery> unacknowledged(size_t robot) const;
+  // The robot has recorded its delivery: forget it. Returns whether there
+  // was one. REQUIRES: robot < robot_count()
+  bool AcknowledgeDelivery(size_t robot);
   // `robot` abandons what it carries, if anything (e.g. a peer proved the
   // operation already done). Not recorded. REQUIRES: robot < robot_count()
   void DropCarried(size_t robot);
@@ -246,6 +265,7 @@ class World {
   std::vector<uint8_t> reverted_;  // scratch for RevertUnresolved
   std::vector<uint8_t> stopped_;  // uint8_t, not the packed vector<bool>
   std::vector<int32_t> carried_;  // task index, or -1
+  std::vector<std::optional<PendingDelivery>> unacknowledged_;
 
   std::vector<Task> tasks_;
   std::vector<TaskEvent> takes_;

@@ -1,5 +1,6 @@
 #include "world/world_snapshot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -12,12 +13,14 @@ namespace swarmproof::world {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'W', 'P', 'W', 'O', 'R', 'L', 'D'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
+constexpr uint32_t kVersionWithoutAcks = 1;  // still read
 // Bytes per serialized item, to refuse counts the input cannot hold before
 // allocating for them.
 constexpr size_t kRobotBytes = 3 * 8 + 1 + 4;
 constexpr size_t kTaskStateBytes = 1 + 8;
 constexpr size_t kEventBytes = 3 * 8;
+constexpr size_t kPendingBytes = 4 + 8;
 constexpr size_t kTaskIdentityMinBytes = 4 + 2 * 4;
 
 void WriteIdentity(const World& w, ByteWriter& out) {
@@ -149,6 +152,11 @@ std::vector<uint8_t> EncodeWorldSnapshot(const World& w) {
   }
   WriteEvents(w.takes(), out);
   WriteEvents(w.deliveries(), out);
+  for (size_t i = 0; i < w.robot_count(); ++i) {
+    const auto pending = w.unacknowledged(i);
+    out.I32(pending ? static_cast<int32_t>(pending->task) : -1);
+    out.U64(pending ? pending->tick : 0);
+  }
   return AppendChecksum(std::move(out).Finish());
 }
 
@@ -160,8 +168,10 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   if (!HasValidChecksum(bytes)) return Error::Corruption("world snapshot checksum does not match: truncated or corrupt");
   ByteReader in(bytes.first(bytes.size() - kChecksumSize));
   (void)in.Bytes(sizeof kMagic);
-  if (const uint32_t v = in.U32(); v != kVersion) {
-    return Error::Corruption("world snapshot format version " + std::to_string(v) + " is not supported (this build reads " +
+  const uint32_t version = in.U32();
+  if (version != kVersion && version != kVersionWithoutAcks) {
+    return Error::Corruption("world snapshot format version " + std::to_string(version) +
+                             " is not supported (this build reads " + std::to_string(kVersionWithoutAcks) + " and " +
                              std::to_string(kVersion) + ")");
   }
   if (Status s = CheckIdentity(in, *w); !s.ok()) return s;
@@ -207,6 +217,24 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   if (!takes.ok()) return takes.failure();
   auto deliveries = ReadEvents(in, "deliveries", *w, tick);
   if (!deliveries.ok()) return deliveries.failure();
+  std::vector<std::optional<PendingDelivery>> pending(robots);
+  if (version >= kVersion) {
+    if (!in.Has(robots * kPendingBytes)) return Error::Corruption("the snapshot ends inside its state");
+    for (size_t i = 0; i < robots; ++i) {
+      const int32_t task = in.I32();
+      const uint64_t at = in.U64();
+      if (task == -1 && at == 0) continue;
+      // It must be one of this robot's deliveries, of that task at that tick.
+      const bool known = task >= 0 && std::any_of(deliveries->begin(), deliveries->end(), [&](const TaskEvent& d) {
+        return d.robot == i && d.task == static_cast<size_t>(task) && d.tick == at;
+      });
+      if (!known) {
+        return Error::Corruption("the snapshot's robot " + std::to_string(i) +
+                                 " owes an acknowledgement of a delivery it did not make");
+      }
+      pending[i] = PendingDelivery{static_cast<size_t>(task), at};
+    }
+  }
   if (!in.ok()) return Error::Corruption("the snapshot ends inside its state");
   if (in.remaining() != 0) return Error::Corruption("the snapshot has trailing bytes");
   // Every delivered task was delivered once, at its delivery tick, and
@@ -229,6 +257,7 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   for (size_t t = 0; t < tasks; ++t) w->tasks_[t].delivered_tick = delivered[t];
   w->takes_ = std::move(takes).value();
   w->deliveries_ = std::move(deliveries).value();
+  w->unacknowledged_ = std::move(pending);
   return OkStatus();
 }
 

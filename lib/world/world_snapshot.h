@@ -11,7 +11,7 @@
 // tasks, which the snapshot overwrites or checks. Scratch state (the poses
 // at the start of a Step) is not part of it: Step rewrites it before use.
 //
-//   "SWPWORLD" | format version (u32 LE) = 1 |
+//   "SWPWORLD" | format version (u32 LE) = 2 |
 //   identity: robots (u64), arena side (f64), cells per side (i32), target
 //     x, y (i32), robot diameter, top speed, wheel base (f64), tick ms (u32),
 //     O_range, V_range (f64), max sensed obstacles, max visible tasks (u64),
@@ -20,8 +20,13 @@
 //   state: tick, blocked moves (u64); per robot: x, y, theta (f64), stopped
 //     (u8), carried task (i32, -1 none); per task: delivered (u8), delivery
 //     tick (u64); takes and deliveries (u64 count, then tick, robot, task as
-//     u64 each) |
+//     u64 each); per robot: its unacknowledged delivery's task (i32, -1
+//     none) and tick (u64, 0 with none) |
 //   SHA-256 of all bytes before it
+//
+// Version 1 (before unacknowledged deliveries) is still read: it is the
+// same without the last per-robot list, and restores with no robot owing an
+// acknowledgement (a v1 bridge did not tell robots what they delivered).
 //
 // Guarantee: a world restored from Encode(w) behaves as w bit for bit:
 // Sense answers the same and the same calls leave both in the same state
@@ -49,7 +54,8 @@ std::vector<uint8_t> EncodeWorldSnapshot(const World& world);
 // another world, and one whose contents break the world's invariants (a
 // pose outside the walls or not finite, a carried task or an event naming no
 // task or robot, events after the snapshot's tick or out of order, a
-// delivery that does not match its task). REQUIRES: world != nullptr
+// delivery that does not match its task, an unacknowledged delivery that is
+// not one of that robot's deliveries). REQUIRES: world != nullptr
 Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* world);
 
 }  // namespace swarmproof::world

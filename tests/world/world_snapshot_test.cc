@@ -107,6 +107,11 @@ void ExpectSameSenses(const World& a, const World& b) {
     for (size_t k = 0; k < pa.tasks.size(); ++k) EXPECT_EQ(pa.tasks[k].colour, pb.tasks[k].colour);
     EXPECT_EQ(a.carried(i), b.carried(i));
     EXPECT_EQ(a.stopped(i), b.stopped(i));
+    EXPECT_EQ(a.unacknowledged(i).has_value(), b.unacknowledged(i).has_value());
+    if (a.unacknowledged(i) && b.unacknowledged(i)) {
+      EXPECT_EQ(a.unacknowledged(i)->task, b.unacknowledged(i)->task);
+      EXPECT_EQ(a.unacknowledged(i)->tick, b.unacknowledged(i)->tick);
+    }
   }
 }
 
@@ -235,8 +240,8 @@ TEST(WorldSnapshotTest, ContentsThatBreakTheWorldsInvariantsAreRefusedEvenWithAV
   }
   {
     auto b = good;
-    b[8] = 2;
-    refused(b, "version 2 is not supported");
+    b[8] = 3;
+    refused(b, "version 3 is not supported");
   }
   {
     auto b = good;
@@ -245,9 +250,10 @@ TEST(WorldSnapshotTest, ContentsThatBreakTheWorldsInvariantsAreRefusedEvenWithAV
   }
   {
     // The take's robot index (robot 0 took at tick 0): the take list is the
-    // last-but-one list, (tick, robot, task) = (0, 0, 0), then 0 deliveries.
+    // last-but-one list, (tick, robot, task) = (0, 0, 0), then 0 deliveries
+    // and the 3 robots' unacknowledged deliveries, 12 bytes each.
     auto b = good;
-    const size_t deliveries_count = b.size() - 32 - 8;
+    const size_t deliveries_count = b.size() - 32 - 3 * 12 - 8;
     const size_t take_robot = deliveries_count - 16;
     b[take_robot] = 3;
     refused(b, "takes 0 names no robot");
@@ -255,6 +261,61 @@ TEST(WorldSnapshotTest, ContentsThatBreakTheWorldsInvariantsAreRefusedEvenWithAV
   EXPECT_EQ(EncodeWorldSnapshot(target), before);
   EXPECT_TRUE(RestoreWorldSnapshot(good, &target).ok());
   EXPECT_EQ(target.carried(0), "red");
+}
+
+// A world where robot 0 delivered red at tick 1 and has not acknowledged it.
+World WorldOwingAnAcknowledgement(uint64_t seed) {
+  World w = MakeWorld(seed, 3);
+  EXPECT_TRUE(w.SetPose(0, {0.25, 0.25, 0.5}).ok());
+  EXPECT_TRUE(w.Take(0, "red").ok());
+  w.Step(std::vector<MotionCommand>(3));
+  EXPECT_TRUE(w.SetPose(0, {1.25, 1.25, 0.5}).ok());
+  EXPECT_TRUE(w.Release(0).ok());
+  w.Step(std::vector<MotionCommand>(3));
+  return w;
+}
+
+TEST(WorldSnapshotTest, AnUnacknowledgedDeliveryIsRestoredAndOneNotMadeByItsRobotIsRefused) {
+  World w = WorldOwingAnAcknowledgement(3);
+  const std::vector<uint8_t> good = EncodeWorldSnapshot(w);
+  World target = MakeWorld(4, 3);
+  ASSERT_TRUE(RestoreWorldSnapshot(good, &target).ok());
+  ASSERT_TRUE(target.unacknowledged(0).has_value());
+  EXPECT_EQ(target.unacknowledged(0)->task, 0u);
+  EXPECT_EQ(target.unacknowledged(0)->tick, 1u);
+  EXPECT_FALSE(target.unacknowledged(1).has_value());
+  EXPECT_TRUE(target.AcknowledgeDelivery(0));
+
+  // The per-robot list is last: robot 0's (task 0, tick 1), then robots 1
+  // and 2's (-1, 0). Robot 1 owing robot 0's delivery is refused, as is
+  // robot 0 owing it at another tick.
+  const size_t list = good.size() - 32 - 3 * 12;
+  World fresh = MakeWorld(4, 3);
+  const std::vector<uint8_t> before = EncodeWorldSnapshot(fresh);
+  for (const auto& [at, value] : std::vector<std::pair<size_t, uint8_t>>{{list + 12, 0}, {list + 4, 2}}) {
+    auto b = good;
+    if (at == list + 12) std::fill(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(at + 4), 0);
+    b[at] = value;
+    if (at == list + 12) b[list + 16] = 1;  // tick 1
+    const Status s = RestoreWorldSnapshot(Rechecksum(b), &fresh);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().find("owes an acknowledgement of a delivery it did not make"), std::string::npos) << s.error();
+  }
+  EXPECT_EQ(EncodeWorldSnapshot(fresh), before);
+}
+
+TEST(WorldSnapshotTest, AVersionOneSnapshotIsReadWithNoAcknowledgementOwed) {
+  World w = WorldOwingAnAcknowledgement(3);
+  // Version 1: the same bytes without the per-robot list.
+  std::vector<uint8_t> v1 = EncodeWorldSnapshot(w);
+  v1.erase(v1.end() - 32 - 3 * 12, v1.end() - 32);
+  v1[8] = 1;
+  World target = MakeWorld(4, 3);
+  const Status s = RestoreWorldSnapshot(Rechecksum(v1), &target);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(target.deliveries().size(), 1u);
+  EXPECT_EQ(target.pose(0).x, 1.25);
+  for (size_t i = 0; i < 3; ++i) EXPECT_FALSE(target.unacknowledged(i).has_value());
 }
 
 TEST(WorldSnapshotTest, ASnapshotOfAnotherWorldIsRefusedWithTheDifference) {

@@ -490,6 +490,42 @@ TEST(WorldTaskTest, ReleaseOnlyAtTheTargetConsumesTheTask) {
   EXPECT_FALSE(w.Take(2, "green").ok());
 }
 
+TEST(WorldTaskTest, ADeliveryStaysUnacknowledgedUntilItsRobotAcknowledgesIt) {
+  World w = MakeWorld(3, {{"green", {0, 0}}, {"magenta", {4, 4}}});
+  Place(w, 0, {0.25, 0.25, 0.0});
+  Place(w, 1, {2.25, 2.25, 0.0});
+  ASSERT_TRUE(w.Take(0, "green").ok());
+  ASSERT_TRUE(w.Take(1, "magenta").ok());
+  EXPECT_FALSE(w.unacknowledged(0).has_value());  // a take is no delivery
+  EXPECT_FALSE(w.Release(1).ok());                // a refused release neither
+  EXPECT_FALSE(w.unacknowledged(1).has_value());
+
+  for (int i = 0; i < 3; ++i) w.Step(Same(3, {}));
+  Place(w, 0, {1.25, 1.25, 0.0});
+  ASSERT_TRUE(w.Release(0).ok());
+  // Kept across Steps and drops, and for that robot only.
+  for (int i = 0; i < 5; ++i) w.Step(Same(3, {}));
+  w.DropCarried(0);
+  ASSERT_TRUE(w.unacknowledged(0).has_value());
+  EXPECT_EQ(w.unacknowledged(0)->task, 0u);
+  EXPECT_EQ(w.unacknowledged(0)->tick, 3u);
+  EXPECT_FALSE(w.unacknowledged(1).has_value());
+  EXPECT_FALSE(w.unacknowledged(2).has_value());
+
+  EXPECT_FALSE(w.AcknowledgeDelivery(1));  // nothing to acknowledge
+  EXPECT_TRUE(w.AcknowledgeDelivery(0));
+  EXPECT_FALSE(w.unacknowledged(0).has_value());
+  EXPECT_FALSE(w.AcknowledgeDelivery(0));  // twice is harmless
+  EXPECT_EQ(w.deliveries().size(), 1u);    // the record stays
+
+  // The next delivery replaces one left unacknowledged.
+  Place(w, 1, {1.25, 1.25, 0.0});
+  ASSERT_TRUE(w.Release(1).ok());
+  ASSERT_TRUE(w.unacknowledged(1).has_value());
+  EXPECT_EQ(w.unacknowledged(1)->task, 1u);
+  EXPECT_EQ(w.unacknowledged(1)->tick, 8u);
+}
+
 TEST(WorldTaskTest, AStoppedRobotCannotTake) {
   World w = MakeWorld(1, {{"lime", {4, 0}}});
   Place(w, 0, {2.25, 0.25, 0.0});
