@@ -750,8 +750,19 @@ void Bridge::AnswersAgain(size_t index, uint64_t tick) {
 }
 
 void Bridge::ApplyAction(size_t index, const dds::MotionCommand& c) {
-  if (c.action == WorldAction::kNone) return;
+  if (c.action == WorldAction::kNone && !c.acknowledge) return;
   Link& link = *links_[index];
+  if (c.acknowledge) {
+    if (const auto pending = driver_.world().unacknowledged(index)) {
+      spdlog::info("robot {} acknowledged its delivery of {} (tick {})", link.id,
+                   driver_.world().tasks()[pending->task].colour, pending->tick);
+      world_changed_ = true;
+    }
+  }
+  if (c.action == WorldAction::kNone) {
+    (void)driver_.ApplyAction(index, c);
+    return;
+  }
   const bool carried = driver_.world().carried_task(index).has_value();
   const Status s = driver_.ApplyAction(index, c);
   // Dropping nothing changes nothing; any other accepted action does.

@@ -134,7 +134,7 @@ dds::PerceptionReport WorldDriver::Perceive(size_t index) const {
 Status WorldDriver::ApplyAction(size_t index, const dds::MotionCommand& c) {
   // The same rules as RunSwarm's tick (robot/world_actions.h).
   const bool was_stopped = world_.stopped(index);
-  Status s = ApplyWorldAction(world_, index, c.action, c.colour, c.point.x, c.point.y);
+  Status s = ApplyWorldAction(world_, index, c.acknowledge, c.action, c.colour, c.point.x, c.point.y);
   if (c.action == WorldAction::kStop && s.ok() && !was_stopped) {
     const world::Pose p = world_.pose(index);
     stops_.push_back({world_.tick(), static_cast<RobotId>(index + 1), p.x, p.y});

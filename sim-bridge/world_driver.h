@@ -100,9 +100,10 @@ class WorldDriver {
   void Perceive(size_t index, dds::PerceptionReport* out) const;
   dds::PerceptionReport Perceive(size_t index) const;
 
-  // Applies the action of `command` for robot `index` (as swarm_sim.cc); the
-  // world's refusal, if any, is returned for logs and changes nothing.
-  // kNone does nothing. REQUIRES: index < robots()
+  // Applies the acknowledgement and then the action of `command` for robot
+  // `index` (as swarm_sim.cc); the world's refusal of the action, if any, is
+  // returned for logs and changes nothing else. kNone without an
+  // acknowledgement does nothing. REQUIRES: index < robots()
   Status ApplyAction(size_t index, const dds::MotionCommand& command);
   // The wheel command robot `index` executes in the next Step (and after,
   // until set again). REQUIRES: index < robots()

@@ -377,13 +377,21 @@ void Daemon::Iterate(uint64_t wall_ms) {
   RobotOutput out;
   if (options_.tampering) options_.tampering->Step(robot_, in, &out);
   else robot_.Step(in, &out);
-  if (perception) AnswerPerception(*perception, bridge_serial, out);
+  // The state is persisted before the command leaves: its acknowledgement of
+  // a delivery lets the bridge forget it, so the operation must be on disk
+  // first (a failed save withholds the acknowledgement; the bridge repeats
+  // the delivery and the robot tries again).
+  bool persisted = true;
+  if (robot_.has_mission() && out.state_changed) {
+    if (auto s = store_.SaveState(robot_.state()); !s.ok()) {
+      spdlog::error("cannot persist the state: {}", s.error());
+      persisted = false;
+    }
+  }
+  if (perception) AnswerPerception(*perception, bridge_serial, out, persisted);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
     return;
-  }
-  if (out.state_changed) {
-    if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
   }
   for (uint64_t k : out.performed) {
     if (k + 1 == robot_.state().size()) finished_ms_ = in.now_ms;
@@ -476,7 +484,8 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   CountDropped(dropped, "perception");
 }
 
-void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out) {
+void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
+                              bool persisted) {
   // To the bridge that sent the Perception, boxed so that only it reads the action.
   const Credential* bridge = keyring_.BySerial(bridge_serial);
   if (bridge == nullptr) return;  // revoked since
@@ -488,12 +497,21 @@ void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_se
   c.action = out.control.action;
   c.colour = out.control.colour;
   c.point = {out.control.point.x(), out.control.point.y()};
+  c.acknowledge = out.control.acknowledge && persisted;
   if (c.action != WorldAction::kNone) {
     spdlog::debug("tick {}: action {} {}", p.tick, static_cast<int>(c.action), c.colour);
   }
+  if (c.acknowledge && p.sense.delivered && !acknowledged_.contains(*p.sense.delivered)) {
+    // Once per colour: the bridge repeats the delivery until it reads this.
+    acknowledged_.insert(*p.sense.delivered);
+    spdlog::info("tick {}: acknowledged the bridge's delivery of {} (i = {}/{})", p.tick, *p.sense.delivered,
+                 robot_.has_mission() ? robot_.state().index() : 0, robot_.has_mission() ? robot_.state().size() : 0);
+  }
   if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge); !s.ok()) {
     spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
+    return;
   }
+  if (options_.tampering) options_.tampering->AfterCommand(c.action);
 }
 
 void Daemon::LogEvents(const RobotOutput& out) {

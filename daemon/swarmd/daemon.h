@@ -28,6 +28,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -107,7 +108,10 @@ class Daemon {
   void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
-  void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out);
+  // Sends the robot's command for `p`; its acknowledgement of a delivery
+  // only if `persisted` (the step's state is on disk).
+  void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
+                        bool persisted);
   // The perceptions that opened this iteration, with their sealers' serials:
   // first those held back for their sender's credential (see held_perceptions_), then
   // the new ones.
@@ -163,6 +167,7 @@ class Daemon {
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;
+  std::set<std::string> acknowledged_;  // deliveries acknowledged, for logging each once
 
   // Declared after domain_ so that they are destroyed before it.
   std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;

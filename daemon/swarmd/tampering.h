@@ -39,6 +39,9 @@ class Tampering {
   virtual void AfterPublish(const PeerWriters& writers, const Robot& robot, const Position& at, uint64_t wall_ms) {
     (void)writers, (void)robot, (void)at, (void)wall_ms;
   }
+  // After the robot's MotionCommand carrying `action` was written to the
+  // bridge, before the next Perception is taken.
+  virtual void AfterCommand(WorldAction action) { (void)action; }
   // What it does, logged at start, and what it did, logged at stop.
   virtual std::string Describe() const = 0;
   virtual std::string Summary() const = 0;

@@ -105,7 +105,22 @@ Control Controller::Step(uint64_t now_ms, const Sense& sense, Robot& robot) {
     checked_index_ = index;
     checked_.clear();
   }
-  return kind_ == MissionKind::kMaze ? MazeStep(now_ms, sense, robot) : ForagingStep(now_ms, sense, robot);
+  if (kind_ == MissionKind::kMaze) return MazeStep(now_ms, sense, robot);
+  if (sense.delivered) RecordDelivery(*sense.delivered, robot);
+  Control c = ForagingStep(now_ms, sense, robot);
+  c.acknowledge = sense.delivered.has_value();
+  return c;
+}
+
+void Controller::RecordDelivery(const std::string& colour, Robot& robot) {
+  // In Releasing, ForagingStep performs with the evidence it kept, on the
+  // tick it sees empty hands, exactly as without the world's word.
+  if (state_ == State::kReleasing) return;
+  // Otherwise this controller did not see the release (a restarted
+  // process). The delivered colour is evidence like any reading: if it is
+  // the working operation's, the robot performed it; if not (already in the
+  // state, or never this robot's to do), there is nothing to record.
+  if (auto e = robot.Check(colour)) (void)robot.Perform(*e);
 }
 
 Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot) {

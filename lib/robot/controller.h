@@ -11,6 +11,12 @@
 //             Carry to the target cell -> Release -> completed, i + 1 -> Wander
 //   maze      Wander -> (the current cell passes Check) -> GoToCentre -> Stop
 //             -> completed -> Stopped, for good
+// A foraging robot acknowledges every delivery the world tells it of
+// (Sense::delivered) once the operation is in its state: in Releasing it
+// performs it with the evidence it kept, as above; a controller that never
+// saw the release (its process died after sending it and came back with a
+// fresh controller) checks the delivered colour and performs it if it is the
+// working operation; if the state already holds it, it only acknowledges.
 // In any state but Stopped, a proof received meanwhile that the working
 // operation is done (Robot's index moves on) abandons the attempt (the
 // paper's Handle and Stop rules): the robot drops what it carries and wanders.
@@ -49,6 +55,10 @@ class Robot;
 struct Sense {
   world::Perception perception;
   std::optional<std::string> carrying;  // the colour held, if any
+  // A colour this robot delivered that it has not acknowledged yet
+  // (world::World::unacknowledged): the world repeats it in every Sense
+  // until a Control acknowledges it.
+  std::optional<std::string> delivered;
   bool stopped = false;
   Eigen::Vector2d target_centre{1.25, 1.25};  // centre of the target cell
   double cell_size_m = 0.5;
@@ -61,6 +71,9 @@ struct Control {
   WorldAction action = WorldAction::kNone;
   std::string colour;  // for kTake
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // for kStop: where (a cell centre)
+  // The Sense's delivery is recorded in the robot's state: the world may
+  // forget it. The host must persist the state before this leaves the robot.
+  bool acknowledge = false;
 };
 
 struct ControllerConfig {
@@ -93,6 +106,7 @@ class Controller {
   void Abandon(Control* c, const Sense& s);
   std::string CellReading(const world::Cell& c) const;
   Control ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot);
+  void RecordDelivery(const std::string& colour, Robot& robot);
   Control MazeStep(uint64_t now_ms, const Sense& s, Robot& robot);
 
   MissionKind kind_;

@@ -162,7 +162,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
           }
         }
       }
-      (void)ApplyWorldAction(w, r, out.control.action, out.control.colour, out.control.point.x(),
+      (void)ApplyWorldAction(w, r, out.control.acknowledge, out.control.action, out.control.colour, out.control.point.x(),
                              out.control.point.y());
       commands[r] = out.control.motion;
       for (PeerMessage& m : out.sync.messages) {

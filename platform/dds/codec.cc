@@ -272,7 +272,8 @@ Status Check(const swarmproof_wire_PerceptionContent& s) {
     if (Status st = CheckFinite(kType, "task", {t.x, t.y, t.distance, t.bearing}); !st.ok()) return st;
     if (Status st = CheckBoundedString(kType, "task colour", t.colour, sizeof t.colour); !st.ok()) return st;
   }
-  return CheckBoundedString(kType, "carrying", s.carrying, sizeof s.carrying);
+  if (Status st = CheckBoundedString(kType, "carrying", s.carrying, sizeof s.carrying); !st.ok()) return st;
+  return CheckBoundedString(kType, "delivered", s.delivered, sizeof s.delivered);
 }
 
 Status Check(const swarmproof_wire_WorldStatus&) { return OkStatus(); }
@@ -464,6 +465,7 @@ Result<PerceptionReport> Decode(const swarmproof_wire_PerceptionContent& s) {
   }
   if (s.carrying[0] != '\0') m.sense.carrying = std::string(s.carrying);
   m.sense.stopped = s.stopped;
+  if (s.delivered[0] != '\0') m.sense.delivered = std::string(s.delivered);
   m.sense.target_centre = {s.target_x, s.target_y};
   m.sense.cell_size_m = s.cell_size;
   return m;
@@ -476,7 +478,7 @@ Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& s) {
 Result<MotionCommand> Decode(const swarmproof_wire_MotionCommandContent& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
   return MotionCommand{s.robot, s.tick, s.v, s.omega, static_cast<WorldAction>(s.action), std::string(s.colour),
-                       {s.x, s.y}};
+                       {s.x, s.y}, s.ack};
 }
 
 // ---- Encode
@@ -654,6 +656,7 @@ Result<Encoded<swarmproof_wire_MotionCommandContent>> Encode(const MotionCommand
   std::memcpy(s.colour, m.colour.data(), m.colour.size());
   s.x = m.point.x;
   s.y = m.point.y;
+  s.ack = m.acknowledge;
   return Checked(std::move(encoded));
 }
 
@@ -699,6 +702,9 @@ Result<Encoded<swarmproof_wire_PerceptionContent>> Encode(const PerceptionReport
     return Error{"Perception: carried colour too long"};
   }
   s.stopped = m.sense.stopped;
+  if (m.sense.delivered && !copy_string(s.delivered, sizeof s.delivered, *m.sense.delivered)) {
+    return Error{"Perception: delivered colour too long"};
+  }
   s.target_x = m.sense.target_centre.x();
   s.target_y = m.sense.target_centre.y();
   s.cell_size = m.sense.cell_size_m;

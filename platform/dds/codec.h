@@ -129,6 +129,7 @@ struct MotionCommand {
   WorldAction action = WorldAction::kNone;
   std::string colour;  // for kTake; at most kMaxColourLength bytes
   Position point;      // for kStop
+  bool acknowledge = false;  // Control::acknowledge: the delivery is in the robot's persisted state
 };
 
 // From the bridge: what robot `robot` senses at tick `tick`.

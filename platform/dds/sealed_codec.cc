@@ -458,6 +458,7 @@ std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
   w.String(m.colour);
   w.F64(m.point.x);
   w.F64(m.point.y);
+  w.U8(m.acknowledge ? 1 : 0);
   return std::move(w).Finish();
 }
 
@@ -495,6 +496,7 @@ std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s) 
   }
   PutText(w, s.carrying);
   w.U8(s.stopped ? 1 : 0);
+  PutText(w, s.delivered);
   for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
   return std::move(w).Finish();
 }
@@ -523,7 +525,7 @@ Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes) 
   if (!TakeText(r, s.colour, sizeof s.colour)) return BadContent("MotionCommand");
   s.x = r.F64();
   s.y = r.F64();
-  if (!r.ok() || r.remaining() != 0) return BadContent("MotionCommand");
+  if (!TakeBool(r, &s.ack) || !r.ok() || r.remaining() != 0) return BadContent("MotionCommand");
   auto m = Decode(s);
   if (!m.ok()) return Garbled(m.failure());
   return m;
@@ -564,6 +566,7 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
   }
   if (!TakeText(r, s.carrying, sizeof s.carrying)) return BadContent("Perception");
   if (!TakeBool(r, &s.stopped)) return BadContent("Perception");
+  if (!TakeText(r, s.delivered, sizeof s.delivered)) return BadContent("Perception");
   s.target_x = r.F64();
   s.target_y = r.F64();
   s.cell_size = r.F64();

@@ -131,10 +131,15 @@ void WriteSamples(const fs::path& dir) {
   p.tasks.push_back(task);
   perception.sense.carrying = "magenta";
   WriteSample(dir, "PerceptionContent", "perception", perception);
+  perception.sense.carrying.reset();
+  perception.sense.delivered = "magenta";
+  WriteSample(dir, "PerceptionContent", "perception_delivered", perception);
   WriteSample(dir, "MotionCommandContent", "motion_command_take",
               dds::MotionCommand{2, 100, 0.15, 0.2, WorldAction::kTake, "green", {0, 0}});
   WriteSample(dir, "MotionCommandContent", "motion_command_stop",
               dds::MotionCommand{2, 100, 0, 0, WorldAction::kStop, "", {1.25, 0.75}});
+  WriteSample(dir, "MotionCommandContent", "motion_command_ack",
+              dds::MotionCommand{2, 101, 0.15, 0, WorldAction::kNone, "", {0, 0}, true});
   WriteSample(dir, "WorldStatus", "world_status", dds::WorldStatusReport{100, 10000, 16, 15, 3, 2, false});
   dds::StatusReport status;
   status.robot = 2;

@@ -126,6 +126,96 @@ TEST(ForagingControllerTest, ARefusedReleaseIsRetriedAndNeverCompletes) {
   EXPECT_EQ(f.robot->state().index(), 0u);
 }
 
+// Takes green and carries it to the target, up to the release command.
+void CarryGreenToTheTarget(Fixture& f) {
+  Sense s = f.At(0.26, 0.25);
+  Fixture::See(&s, "green", 0, 0);
+  f.Step(s);
+  Sense at_target = f.At(1.25, 1.25);
+  at_target.carrying = "green";
+  f.Step(at_target);  // kGoToTask sees it carried: kCarry
+  ASSERT_EQ(f.Step(at_target).action, WorldAction::kRelease);
+  ASSERT_EQ(f.controller->state(), Controller::State::kReleasing);
+}
+
+Sense Delivered(const Fixture& f, const std::string& colour) {
+  Sense s = f.At(1.25, 1.25);
+  s.delivered = colour;
+  return s;
+}
+
+TEST(ForagingControllerTest, TheReleasingRobotPerformsWithItsEvidenceAndAcknowledges) {
+  Fixture f(MissionKind::kForaging);
+  CarryGreenToTheTarget(f);
+  Control c = f.Step(Delivered(f, "green"));
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  EXPECT_EQ(f.robot->state().performed(), 1u);
+  // Told again (the acknowledgement not read yet): only acknowledged again.
+  c = f.Step(Delivered(f, "green"));
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  EXPECT_EQ(f.robot->state().performed(), 1u);
+  EXPECT_FALSE(f.Step(f.At(1.25, 1.25)).acknowledge) << "nothing to acknowledge";
+}
+
+TEST(ForagingControllerTest, AFreshControllerToldOfADeliveryPerformsTheOperationAndAcknowledges) {
+  Fixture f(MissionKind::kForaging);
+  CarryGreenToTheTarget(f);
+  // The process died after sending the release: a new controller, in
+  // Wander with no evidence, and the state as it was on disk.
+  f.controller.emplace(MissionKind::kForaging, ControllerConfig{}, 5);
+  ASSERT_EQ(f.robot->state().index(), 0u);
+  Control c = f.Step(Delivered(f, "green"));
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.controller->state(), Controller::State::kWander);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  EXPECT_EQ(f.robot->state().performed(), 1u);
+  EXPECT_EQ(f.robot->state().records()[0].evidence, f.evidence[0]);
+}
+
+TEST(ForagingControllerTest, AFreshControllerWhoseStateHoldsTheDeliveryOnlyAcknowledges) {
+  Fixture f(MissionKind::kForaging);
+  CarryGreenToTheTarget(f);
+  f.Step(Delivered(f, "green"));  // performed and persisted; the process died before the command left
+  ASSERT_EQ(f.robot->state().performed(), 1u);
+  f.controller.emplace(MissionKind::kForaging, ControllerConfig{}, 5);
+  Control c = f.Step(Delivered(f, "green"));
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+  EXPECT_EQ(f.robot->state().performed(), 1u);
+}
+
+TEST(ForagingControllerTest, ADeliveryThatIsNotTheWorkingOperationIsAcknowledgedWithoutPerforming) {
+  Fixture f(MissionKind::kForaging);
+  Control c = f.Step(Delivered(f, "blue"));  // operation 1; the robot works on 0
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.robot->state().index(), 0u);
+  EXPECT_EQ(f.robot->state().performed(), 0u);
+  c = f.Step(Delivered(f, "purple"));  // no operation at all
+  EXPECT_TRUE(c.acknowledge);
+  EXPECT_EQ(f.robot->state().performed(), 0u);
+}
+
+TEST(ForagingControllerTest, ARestartedRobotStepReportsTheRecoveredOperationAsPerformedAndChanged) {
+  // Through Robot::Step (its own, fresh controller): what swarmd persists,
+  // logs and acknowledges.
+  Fixture f(MissionKind::kForaging);
+  const Sense s = Delivered(f, "green");
+  RobotInput in;
+  in.now_ms = 100;
+  in.position = {1.25, 1.25};
+  in.sense = &s;
+  RobotOutput out;
+  f.robot->Step(in, &out);
+  EXPECT_TRUE(out.control.acknowledge);
+  EXPECT_TRUE(out.state_changed);
+  ASSERT_EQ(out.performed.size(), 1u);
+  EXPECT_EQ(out.performed[0], 0u);
+  EXPECT_EQ(f.robot->state().index(), 1u);
+}
+
 TEST(MazeControllerTest, CheckStopCompletesAndNeverMovesAgain) {
   Fixture f(MissionKind::kMaze);
   f.Step(f.At(2.3, 0.3));  // cell (4,0) is operation 1, not 0

@@ -257,7 +257,7 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   EXPECT_EQ(pose_back->position, pose.position);
   EXPECT_EQ(pose_back->theta, -3.0);
 
-  const MotionCommand command{2, 78, 0.3, -0.5, WorldAction::kStop, "lime", {1.25, 0.75}};
+  const MotionCommand command{2, 78, 0.3, -0.5, WorldAction::kStop, "lime", {1.25, 0.75}, true};
   auto command_wire = Encode(command);
   ASSERT_TRUE(command_wire.ok()) << command_wire.error();
   auto command_back = Decode(command_wire->sample());
@@ -269,6 +269,10 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   EXPECT_EQ(command_back->action, WorldAction::kStop);
   EXPECT_EQ(command_back->colour, "lime");
   EXPECT_EQ(command_back->point, command.point);
+  EXPECT_TRUE(command_back->acknowledge);
+  auto no_ack = Encode(MotionCommand{2, 79, 0, 0, WorldAction::kNone, "", {}, false});
+  ASSERT_TRUE(no_ack.ok()) << no_ack.error();
+  EXPECT_FALSE(Decode(no_ack->sample())->acknowledge);
 
   PerceptionReport perception;
   perception.robot = 3;
@@ -288,6 +292,7 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   perception.sense.perception.tasks.push_back(task);
   perception.sense.carrying = "green";
   perception.sense.stopped = true;
+  perception.sense.delivered = "cyan";
   auto perception_wire = Encode(perception);
   ASSERT_TRUE(perception_wire.ok()) << perception_wire.error();
   auto perception_back = Decode(perception_wire->sample());
@@ -300,6 +305,13 @@ TEST(DdsCodecTest, BridgeMessagesRoundTrip) {
   EXPECT_EQ(perception_back->sense.perception.tasks[0].colour, "magenta");
   EXPECT_EQ(perception_back->sense.carrying, "green");
   EXPECT_TRUE(perception_back->sense.stopped);
+  EXPECT_EQ(perception_back->sense.delivered, "cyan");
+  perception.sense.delivered.reset();  // empty on the wire: none
+  auto none_wire = Encode(perception);
+  ASSERT_TRUE(none_wire.ok()) << none_wire.error();
+  EXPECT_FALSE(Decode(none_wire->sample())->sense.delivered.has_value());
+  perception.sense.delivered = std::string(40, 'c');
+  EXPECT_FALSE(Encode(perception).ok());
 
   for (const std::string& text :
        {std::string(), std::string("(3,4)"), std::string("gr\xc3\xbcn \xe2\x82\xac \xf0\x9f\xa4\x96"),
@@ -403,6 +415,10 @@ TEST(DdsCodecTest, GarbledBeaconsRefused) {
   swarmproof_wire_Beacon no_buffer = encoded->sample();
   no_buffer.root._buffer = nullptr;
   ExpectRefused(no_buffer, "no buffer");
+  swarmproof_wire_PerceptionContent unterminated_delivery{};
+  unterminated_delivery.cell_size = 0.5;
+  std::memset(unterminated_delivery.delivered, 'c', sizeof unterminated_delivery.delivered);
+  ExpectRefused(unterminated_delivery, "delivered");
   for (double bad : {kNaN, kInf, -kInf}) {
     swarmproof_wire_Beacon s = encoded->sample();
     s.x = bad;

@@ -223,6 +223,27 @@ TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
   bytes[bytes.size() - 2] = 0;  // a NUL inside the string
   EXPECT_TRUE(ParseSensorEventContent(bytes).Is(ErrorCode::kCorruption));
   EXPECT_TRUE(ParsePerceptionContent(std::vector<uint8_t>(5, 0xff)).Is(ErrorCode::kCorruption));
+
+  // The acknowledgement is the command's last byte, 0 or 1 only.
+  c.acknowledge = true;
+  bytes = ContentBytes(c);
+  auto acked = ParseMotionCommandContent(bytes);
+  ASSERT_TRUE(acked.ok()) << acked.error();
+  EXPECT_TRUE(acked->acknowledge);
+  bytes.back() = 2;
+  EXPECT_TRUE(ParseMotionCommandContent(bytes).Is(ErrorCode::kCorruption)) << "ack 2";
+
+  PerceptionReport p;
+  p.robot = 2;
+  p.sense.delivered = "blue";
+  auto perceived = ParsePerceptionContent(ContentBytes(p));
+  ASSERT_TRUE(perceived.ok()) << perceived.error();
+  EXPECT_EQ(perceived->sense.delivered, "blue");
+  EXPECT_FALSE(perceived->sense.carrying.has_value());
+  p.sense.delivered.reset();
+  perceived = ParsePerceptionContent(ContentBytes(p));
+  ASSERT_TRUE(perceived.ok()) << perceived.error();
+  EXPECT_FALSE(perceived->sense.delivered.has_value());
 }
 
 }  // namespace
