@@ -30,6 +30,8 @@ import tempfile
 import time
 import unittest
 
+from swarm_harness import LockstepRun, enroll_lockstep_swarm, read_state_index
+
 BIN_DIR, MISSIONS_DIR, DOMAIN = sys.argv[1], sys.argv[2], int(sys.argv[3])
 del sys.argv[1:4]
 
@@ -43,19 +45,6 @@ DEADLINE_S = 75                 # the mission must be complete by then
 with open(os.path.join(MISSIONS_DIR, MISSION)) as f:
     COLOURS = json.load(f)["foraging"]["colours"]
 N = len(COLOURS)
-
-
-def read_state_index(path):
-    """The index i a state file holds, or None when there is none or it is
-    not a whole file (bad magic or checksum: layout in sync/mission_state.h)."""
-    try:
-        with open(path, "rb") as f:
-            b = f.read()
-    except FileNotFoundError:
-        return None
-    if len(b) < 56 + 32 or b[:8] != b"SWPSTATE" or hashlib.sha256(b[:-32]).digest() != b[-32:]:
-        return None
-    return struct.unpack_from("<Q", b, 48)[0]
 
 
 def read_checkpoint_tick(path):
@@ -79,74 +68,8 @@ def read_checkpoint_tick(path):
     return struct.unpack_from("<Q", b, at)[0]
 
 
-class Run:
-    """One swarm: robots 1..ROBOTS, each with a state dir and one log file
-    per incarnation, and the bridge."""
-
-    def __init__(self, d, seed):
-        self.d = d
-        self.seed = seed
-        self.robots = {}       # id -> Popen
-        self.incarnation = {}  # id -> count of starts
-        self.bridge = None
-        self.bridge_starts = 0
-        self.ctl = os.path.join(BIN_DIR, "swarmctl")
-
-    def path(self, *p):
-        return os.path.join(self.d, *p)
-
-    def state(self, r):
-        return self.path("state-%d" % r, "state.bin")
-
-    def log_path(self, r, k=None):
-        return self.path("swarmd-%d.%d.log" % (r, self.incarnation[r] if k is None else k))
-
-    def start_robot(self, r):
-        self.incarnation[r] = self.incarnation.get(r, 0) + 1
-        args = [os.path.join(BIN_DIR, "swarmd"), "--id", str(r), "--domain", str(DOMAIN), "--credential",
-                self.path("credentials", "robot-%d" % r), "--state-dir", self.path("state-%d" % r), "--controller", "foraging",
-                "--actions", "carry to target", "--seed", str(self.seed * 1000003 + r),
-                "--position", "%g,%g" % (0.3 + 0.35 * r, 1.25), "--log-level", "info"]
-        with open(self.log_path(r), "w") as log:
-            self.robots[r] = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT)
-
-    def kill_robot(self, r):
-        p = self.robots.pop(r)
-        p.send_signal(signal.SIGKILL)
-        p.wait(timeout=20)
-
-    def bridge_log(self, k=None):
-        return self.path("sim-bridge.%d.log" % (self.bridge_starts if k is None else k))
-
-    def start_bridge(self, resume):
-        self.bridge_starts += 1
-        args = [os.path.join(BIN_DIR, "sim-bridge"), "--domain", str(DOMAIN), "--robots", str(ROBOTS), "--seed",
-                str(self.seed), "--mission-kind", "foraging", "--colours", ",".join(COLOURS), "--lockstep",
-                "--answer-timeout-ms", str(ANSWER_TIMEOUT_MS), "--wait-robots-ms", "5000",
-                "--checkpoint", self.path("world.ckpt"), "--checkpoint-every", str(CHECKPOINT_EVERY),
-                "--record", self.path("world.json"), "--credential", self.path("credentials", "bridge")]
-        if resume:
-            args.append("--resume")
-        with open(self.bridge_log(), "w") as log:
-            self.bridge = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT)
-
-    def kill_bridge(self):
-        self.bridge.send_signal(signal.SIGKILL)
-        self.bridge.wait(timeout=20)
-        self.bridge = None
-
-    def close(self):
-        procs = list(self.robots.values()) + ([self.bridge] if self.bridge else [])
-        for p in procs:
-            p.send_signal(signal.SIGTERM)
-        for p in procs:
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-        self.robots.clear()
-        self.bridge = None
+def Run(d, seed):
+    return LockstepRun(BIN_DIR, DOMAIN, d, seed, ROBOTS, COLOURS, ANSWER_TIMEOUT_MS, CHECKPOINT_EVERY)
 
 
 def read(path):
@@ -174,14 +97,7 @@ class CrashTest(unittest.TestCase):
 
     def scenario(self, run, rng, seed, no_faults):
         ctx = "seed %d, logs in %s" % (seed, run.d)
-        subprocess.run([run.ctl, "keygen", "-o", run.path("operator")], check=True, capture_output=True)
-        for name, role, rid in [("robot-%d" % r, "robot", r) for r in range(1, ROBOTS + 1)] + [("bridge", "bridge", None)]:
-            args = [run.ctl, "enroll", "--key", run.path("operator.key"), "--role", role, "--out",
-                    run.path("credentials", name), "--serial", str(rid or 1000)]
-            subprocess.run(args + (["--id", str(rid)] if rid else []), check=True, capture_output=True)
-        tree = run.path("mission.tree")
-        subprocess.run([run.ctl, "mission", "encode", os.path.join(MISSIONS_DIR, MISSION), "-o", tree], check=True,
-                       capture_output=True)
+        tree = enroll_lockstep_swarm(run.ctl, run.path, ROBOTS, os.path.join(MISSIONS_DIR, MISSION))
         for r in range(1, ROBOTS + 1):
             run.start_robot(r)
         push = subprocess.run([run.ctl, "push", tree, "--key", run.path("operator.key"), "--version", "1", "--domain",

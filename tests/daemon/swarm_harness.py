@@ -3,12 +3,55 @@ real Cyclone DDS on loopback, driven and observed with swarmctl.
 
 Each test uses its own DDS domain id, so tests can run in parallel.
 """
+import hashlib
 import json
 import os
 import signal
+import struct
 import subprocess
 import tempfile
 import time
+
+
+def terminate(procs):
+    """SIGTERM to every process, then waits for each (SIGKILL after 10 s)."""
+    for p in procs:
+        p.send_signal(signal.SIGTERM)
+    for p in procs:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def read_state_index(path):
+    """The index i a state file holds, or None when there is none or it is
+    not a whole file (bad magic or checksum: layout in sync/mission_state.h)."""
+    try:
+        with open(path, "rb") as f:
+            b = f.read()
+    except FileNotFoundError:
+        return None
+    if len(b) < 56 + 32 or b[:8] != b"SWPSTATE" or hashlib.sha256(b[:-32]).digest() != b[-32:]:
+        return None
+    return struct.unpack_from("<Q", b, 48)[0]
+
+
+def enroll_lockstep_swarm(ctl, path, robots, mission_file):
+    """For a swarm run by hand (swarmd processes and a sim-bridge started by
+    the test): the operator's key at path("operator"), credentials for robots
+    1..robots (serial = id) and the bridge (serial 1000) under
+    path("credentials", name), and mission_file encoded to path("mission.tree"),
+    which it returns."""
+    subprocess.run([ctl, "keygen", "-o", path("operator")], check=True, capture_output=True)
+    for name, role, rid in [("robot-%d" % r, "robot", r) for r in range(1, robots + 1)] + [("bridge", "bridge", None)]:
+        args = [ctl, "enroll", "--key", path("operator.key"), "--role", role, "--out", path("credentials", name),
+                "--serial", str(rid or 1000)]
+        subprocess.run(args + (["--id", str(rid)] if rid else []), check=True, capture_output=True)
+    tree = path("mission.tree")
+    subprocess.run([ctl, "mission", "encode", mission_file, "-o", tree], check=True, capture_output=True)
+    return tree
 
 
 class Swarm:
@@ -97,12 +140,79 @@ class Swarm:
             return f.read()
 
     def close(self):
-        for robot in list(self.procs):
-            p = self.procs.pop(robot)
-            p.send_signal(signal.SIGTERM)
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
+        terminate(list(self.procs.values()))
+        self.procs.clear()
         self.tmp.cleanup()
+
+
+class LockstepRun:
+    """One swarm run by hand in directory d (see enroll_lockstep_swarm): robots
+    1..robots, each with a state dir and one log file per incarnation, and a
+    sim-bridge in lockstep on `colours`, checkpointing every
+    `checkpoint_every` ticks (None: no checkpoint)."""
+
+    def __init__(self, bin_dir, domain, d, seed, robots, colours, answer_timeout_ms, checkpoint_every=None):
+        self.bin_dir = bin_dir
+        self.domain = domain
+        self.d = d
+        self.seed = seed
+        self.robot_count = robots
+        self.colours = colours
+        self.answer_timeout_ms = answer_timeout_ms
+        self.checkpoint_every = checkpoint_every
+        self.robots = {}       # id -> Popen
+        self.incarnation = {}  # id -> count of starts
+        self.bridge = None
+        self.bridge_starts = 0
+        self.ctl = os.path.join(bin_dir, "swarmctl")
+
+    def path(self, *p):
+        return os.path.join(self.d, *p)
+
+    def state(self, r):
+        return self.path("state-%d" % r, "state.bin")
+
+    def log_path(self, r, k=None):
+        return self.path("swarmd-%d.%d.log" % (r, self.incarnation[r] if k is None else k))
+
+    def start_robot(self, r, program="swarmd", extra=()):
+        self.incarnation[r] = self.incarnation.get(r, 0) + 1
+        args = [os.path.join(self.bin_dir, program), "--id", str(r), "--domain", str(self.domain), "--credential",
+                self.path("credentials", "robot-%d" % r), "--state-dir", self.path("state-%d" % r), "--controller", "foraging",
+                "--actions", "carry to target", "--seed", str(self.seed * 1000003 + r),
+                "--position", "%g,%g" % (0.3 + 0.35 * r, 1.25), "--log-level", "info"] + list(extra)
+        with open(self.log_path(r), "w") as log:
+            self.robots[r] = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT)
+
+    def kill_robot(self, r):
+        p = self.robots.pop(r)
+        p.send_signal(signal.SIGKILL)
+        p.wait(timeout=20)
+
+    def bridge_log(self, k=None):
+        return self.path("sim-bridge.%d.log" % (self.bridge_starts if k is None else k))
+
+    def start_bridge(self, resume):
+        self.bridge_starts += 1
+        args = [os.path.join(self.bin_dir, "sim-bridge"), "--domain", str(self.domain), "--robots",
+                str(self.robot_count), "--seed", str(self.seed), "--mission-kind", "foraging", "--colours",
+                ",".join(self.colours), "--lockstep", "--answer-timeout-ms", str(self.answer_timeout_ms),
+                "--wait-robots-ms", "5000", "--record", self.path("world.json"), "--credential",
+                self.path("credentials", "bridge")]
+        if self.checkpoint_every is not None:
+            args += ["--checkpoint", self.path("world.ckpt"), "--checkpoint-every", str(self.checkpoint_every)]
+        if resume:
+            args.append("--resume")
+        with open(self.bridge_log(), "w") as log:
+            self.bridge = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT)
+
+    def kill_bridge(self):
+        self.bridge.send_signal(signal.SIGKILL)
+        self.bridge.wait(timeout=20)
+        self.bridge = None
+
+    def close(self):
+        procs = list(self.robots.values()) + ([self.bridge] if self.bridge else [])
+        terminate(procs)
+        self.robots.clear()
+        self.bridge = None

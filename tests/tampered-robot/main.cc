@@ -2,11 +2,16 @@
 // takes every swarmd option, plus --adversary: the robot claims every
 // operation, never performs one, and attacks its peers in that mode
 // (lib/adversary/adversary.h), or, in mode "malformed", also writes samples
-// the codec must refuse (malformed_samples.h) straight to DDS.
+// the codec must refuse (malformed_samples.h) straight to DDS. Or, with
+// --crash-after-release instead, the robot is honest and the daemon kills
+// itself (SIGKILL) right after it wrote its first MotionCommand carrying a
+// release, before it takes the next Perception: the crash window between a
+// delivery and the perception that shows it (tests/daemon/delivery_crash_test.py).
 //
 // Built from tests/ and marked TESTONLY: no production program can link it.
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +76,24 @@ class AdversaryTampering : public Tampering {
   uint64_t last_malformed_ms_ = 0;
 };
 
+// An honest robot whose daemon dies at the release.
+class CrashAfterReleaseTampering : public Tampering {
+ public:
+  void Step(Robot& robot, const RobotInput& in, RobotOutput* out) override { robot.Step(in, out); }
+
+  void AfterCommand(WorldAction action) override {
+    if (action != WorldAction::kRelease) return;
+    spdlog::warn("crash-after-release: the release is written; killing this process before the next perception");
+    spdlog::default_logger()->flush();
+    std::raise(SIGKILL);
+  }
+
+  std::string Describe() const override {
+    return "crash after release: an honest robot whose daemon kills itself right after its first release command";
+  }
+  std::string Summary() const override { return "(crash after release): no release was sent"; }
+};
+
 }  // namespace
 }  // namespace swarmproof
 
@@ -84,17 +107,29 @@ int main(int argc, char** argv) {
   for (auto m : AllAdversaryModes()) modes.emplace_back(AdversaryModeName(m));
   modes.emplace_back("malformed");
   std::string mode;
-  app.add_option("--adversary", mode,
-                 "The tampered robot's mode (lib/adversary/adversary.h; malformed: high claims, plus samples the codec "
-                 "must refuse)")
-      ->required()
-      ->check(CLI::IsMember(modes));
+  auto* adversary = app.add_option("--adversary", mode,
+                                   "The tampered robot's mode (lib/adversary/adversary.h; malformed: high claims, plus "
+                                   "samples the codec must refuse)")
+                        ->check(CLI::IsMember(modes));
+  bool crash_after_release = false;
+  auto* crash = app.add_flag("--crash-after-release", crash_after_release,
+                             "An honest robot; the daemon kills itself (SIGKILL) right after it sends its first "
+                             "release, before it takes the next Perception");
+  adversary->excludes(crash);
   CLI11_PARSE(app, argc, argv);
+  if (mode.empty() && !crash_after_release) {
+    spdlog::critical("one of --adversary and --crash-after-release is required");
+    return 2;
+  }
   auto options = FinishDaemonOptions(cl);
   if (!options.ok()) {
     spdlog::critical("{}", options.error());
     return 2;
   }
-  options->tampering = std::make_shared<AdversaryTampering>(mode, options->robot.seed * 1000003 + options->id);
+  if (crash_after_release) {
+    options->tampering = std::make_shared<CrashAfterReleaseTampering>();
+  } else {
+    options->tampering = std::make_shared<AdversaryTampering>(mode, options->robot.seed * 1000003 + options->id);
+  }
   return RunDaemon(std::move(options).value());
 }
