@@ -380,15 +380,15 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // The state is persisted before the command leaves: its acknowledgement of
   // a delivery lets the bridge forget it, so the operation must be on disk
   // first (a failed save withholds the acknowledgement; the bridge repeats
-  // the delivery and the robot tries again).
-  bool persisted = true;
-  if (robot_.has_mission() && out.state_changed) {
-    if (auto s = store_.SaveState(robot_.state()); !s.ok()) {
-      spdlog::error("cannot persist the state: {}", s.error());
-      persisted = false;
-    }
+  // the delivery and the save is tried again every step until it succeeds:
+  // the state in memory is ahead of the disk meanwhile).
+  if (robot_.has_mission() && (out.state_changed || state_unsaved_)) {
+    const Status s = store_.SaveState(robot_.state());
+    if (!s.ok() && (out.state_changed || !state_unsaved_)) spdlog::error("cannot persist the state: {}", s.error());
+    if (s.ok() && state_unsaved_) spdlog::info("the state is persisted again");
+    state_unsaved_ = !s.ok();
   }
-  if (perception) AnswerPerception(*perception, bridge_serial, out, persisted);
+  if (perception) AnswerPerception(*perception, bridge_serial, out, !state_unsaved_);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
     return;

@@ -167,6 +167,7 @@ class Daemon {
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;
+  bool state_unsaved_ = false;          // the last save failed: no acknowledgement until one succeeds
   std::set<std::string> acknowledged_;  // deliveries acknowledged, for logging each once
 
   // Declared after domain_ so that they are destroyed before it.
