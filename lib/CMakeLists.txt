@@ -13,6 +13,7 @@
 #   lockstep  the sim-bridge's bookkeeping of which robots answer which tick
 #   adversary tampered robots, for tests and the attack experiments
 #   sim       the in-process swarm runner
+#   profile   world profiles: every setting of a run, from one JSON file
 #   audit     the captured-robot attacker (exhaustive search of a tree)
 add_subdirectory(util)
 add_subdirectory(crypto)
@@ -26,4 +27,5 @@ add_subdirectory(robot)
 add_subdirectory(lockstep)
 add_subdirectory(adversary)
 add_subdirectory(sim)
+add_subdirectory(profile)
 add_subdirectory(audit)

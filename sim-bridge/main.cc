@@ -18,6 +18,7 @@
 #include "platform/command_line.h"
 #include "platform/output_file.h"
 #include "platform/credentials.h"
+#include "platform/world_profile_file.h"
 #include "sim-bridge/bridge.h"
 
 namespace {
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   using swarmproof::bridge::Mode;
   BridgeOptions o;
   swarmproof::world::WorldConfig& wc = o.world.config;
-  std::string colours, tasks, mission_kind = "foraging", target, log_level = "info";
+  std::string colours, tasks, mission_kind = "foraging", target, log_level = "info", profile_path;
   std::string tracker_listen = o.tracker_listen.ToString(), command_to = o.command_to.ToString();
   std::vector<std::string> peers;
   bool multicast = false, lockstep = false, tracker = false, resume = false, resume_or_fresh = false;
@@ -79,28 +80,29 @@ int main(int argc, char** argv) {
   app.add_option("--tasks", tasks, "Foraging tasks at given cells: colour@x,y;colour@x,y;... (cells from (0,0) bottom left)")
       ->excludes(colours_opt);
 
-  app.add_option("--tick-ms", wc.tick_ms, "Simulated time per tick, ms")->capture_default_str()->check(CLI::Range(1, 60000));
+  std::vector<CLI::Option*> world_opts;
+  world_opts.push_back(app.add_option("--tick-ms", wc.tick_ms, "Simulated time per tick, ms")->capture_default_str()->check(CLI::Range(1, 60000)));
   app.add_option("--time-cap-s", time_cap_s, "Time cap TC: the run stops when simulated time reaches it, s")
       ->capture_default_str()
       ->check(swarmproof::RealRange(0.001, 1e9));
-  app.add_option("--arena-side-m", wc.arena.side_m, "Side of the square arena, m")
+  world_opts.push_back(app.add_option("--arena-side-m", wc.arena.side_m, "Side of the square arena, m")
       ->capture_default_str()
-      ->check(swarmproof::RealRange(0.01, 1000));
-  app.add_option("--cells-per-side", wc.arena.cells_per_side, "Grid cells per side")->capture_default_str()->check(CLI::Range(1, 256));
-  app.add_option("--target", target, "Target cell x,y (default the centre cell (2,2))");
-  app.add_option("--robot-diameter-m", wc.robot_diameter_m, "Robot diameter, m")
+      ->check(swarmproof::RealRange(0.01, 1000)));
+  world_opts.push_back(app.add_option("--cells-per-side", wc.arena.cells_per_side, "Grid cells per side")->capture_default_str()->check(CLI::Range(1, 256)));
+  world_opts.push_back(app.add_option("--target", target, "Target cell x,y (default the centre cell (2,2))"));
+  world_opts.push_back(app.add_option("--robot-diameter-m", wc.robot_diameter_m, "Robot diameter, m")
       ->capture_default_str()
-      ->check(swarmproof::RealRange(0.001, 10));
-  app.add_option("--max-speed-mps", wc.max_speed_mps, "Top wheel speed, m/s")
+      ->check(swarmproof::RealRange(0.001, 10)));
+  world_opts.push_back(app.add_option("--max-speed-mps", wc.max_speed_mps, "Top wheel speed, m/s")
       ->capture_default_str()
-      ->check(swarmproof::RealRange(0.001, 100));
-  app.add_option("--obstacle-range-m", wc.obstacle_range_m, "O_range: obstacles sensed within this gap, m")
+      ->check(swarmproof::RealRange(0.001, 100)));
+  world_opts.push_back(app.add_option("--obstacle-range-m", wc.obstacle_range_m, "O_range: obstacles sensed within this gap, m")
       ->capture_default_str()
-      ->check(swarmproof::RealRange(0, 100));
-  app.add_option("--vision-range-m", wc.vision_range_m, "V_range: task cells seen within this distance, m")
+      ->check(swarmproof::RealRange(0, 100)));
+  world_opts.push_back(app.add_option("--vision-range-m", wc.vision_range_m, "V_range: task cells seen within this distance, m")
       ->capture_default_str()
-      ->check(swarmproof::RealRange(0, 100));
-  app.add_flag("--place-outside-target", wc.place_outside_target, "Place no robot in the target cell at start");
+      ->check(swarmproof::RealRange(0, 100)));
+  world_opts.push_back(app.add_flag("--place-outside-target", wc.place_outside_target, "Place no robot in the target cell at start"));
 
   auto* lockstep_opt = app.add_flag("--lockstep", lockstep, "Advance a tick when every answering robot answered it (the default)");
   app.add_flag("--sequential", o.sequential,
@@ -143,6 +145,12 @@ int main(int argc, char** argv) {
                "is reported and moved aside to FILE.corrupt)")
       ->needs(checkpoint_opt)
       ->excludes(resume_opt);
+  auto* profile_opt = app.add_option("--profile", profile_path,
+                                     "World profile (swarmctl run --profile): arena, start placement, body, sensing, "
+                                     "tick and time cap from this file instead of the options above (--time-cap-s "
+                                     "still overrides its cap)")
+                          ->check(CLI::ExistingFile);
+  for (CLI::Option* w : world_opts) profile_opt->excludes(w);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -179,6 +187,12 @@ int main(int argc, char** argv) {
     o.speed = speed;
   }
   if (o.sequential && o.mode != Mode::kLockstep) return fail("--sequential is a lockstep option");
+  if (!profile_path.empty()) {
+    auto profile = swarmproof::LoadWorldProfile(profile_path);
+    if (!profile.ok()) return fail(profile.error());
+    wc = profile->world;
+    if (app.count("--time-cap-s") == 0) time_cap_s = static_cast<double>(wc.time_cap_s);
+  }
   // The world keeps whole seconds; the bridge stops at the exact cap.
   if (!(time_cap_s > 0) || !std::isfinite(time_cap_s) || time_cap_s > 1e9) {
     return fail("--time-cap-s must be positive");

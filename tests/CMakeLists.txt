@@ -11,11 +11,21 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # hand.
 set(SWARMPROOF_TEST_DOMAIN_FIRST 1 CACHE STRING "First DDS domain id the tests may use")
 set(SWARMPROOF_TEST_DOMAIN_LAST 199 CACHE STRING "Last DDS domain id the tests may use")
+# SWARMPROOF_TEST_DOMAIN_WRAP=ON lets a range too small for every test start
+# over at its first id (with a warning): tests that then share ids must not
+# run at the same time (ctest -j1 for those), so it is off by default.
+option(SWARMPROOF_TEST_DOMAIN_WRAP "Reuse the test domain range from its start when it runs out" OFF)
 set_property(GLOBAL PROPERTY SWARMPROOF_NEXT_TEST_DOMAIN ${SWARMPROOF_TEST_DOMAIN_FIRST})
 function(swarmproof_allocate_domains out count)
   get_property(next GLOBAL PROPERTY SWARMPROOF_NEXT_TEST_DOMAIN)
   math(EXPR after "${next} + ${count}")
   math(EXPR limit "${SWARMPROOF_TEST_DOMAIN_LAST} + 1")
+  if(after GREATER limit AND SWARMPROOF_TEST_DOMAIN_WRAP)
+    message(WARNING "test DDS domain ids ${SWARMPROOF_TEST_DOMAIN_FIRST}..${SWARMPROOF_TEST_DOMAIN_LAST} ran out; "
+                    "reusing them from the start (tests sharing ids must not run at once)")
+    set(next ${SWARMPROOF_TEST_DOMAIN_FIRST})
+    math(EXPR after "${next} + ${count}")
+  endif()
   if(after GREATER limit)
     message(FATAL_ERROR "the tests need more DDS domain ids than ${SWARMPROOF_TEST_DOMAIN_FIRST}.."
                         "${SWARMPROOF_TEST_DOMAIN_LAST} (asked for ${count} more at ${next})")
@@ -91,6 +101,11 @@ swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS rob
 swarmproof_test(lockstep_lockstep_tracker_test SRCS lockstep/lockstep_tracker_test.cc DEPS lockstep UNIT)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
 swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
+swarmproof_test(robot_controller_models_test SRCS robot/controller_models_test.cc DEPS robot UNIT)
+swarmproof_test(sim_profile_settings_test SRCS sim/profile_settings_test.cc DEPS sim UNIT)
+swarmproof_test(world_start_circle_test SRCS world/start_circle_test.cc DEPS world UNIT)
+swarmproof_test(profile_world_profile_test SRCS profile/world_profile_test.cc DEPS profile UNIT)
+target_compile_definitions(profile_world_profile_test PRIVATE SWARMPROOF_MISSIONS_DIR="${SWARMPROOF_SOURCE_ROOT}/missions")
 swarmproof_test(audit_exhaustive_search_test SRCS audit/exhaustive_search_test.cc DEPS audit UNIT)
 target_compile_definitions(audit_exhaustive_search_test PRIVATE SWARMPROOF_MISSIONS_DIR="${SWARMPROOF_SOURCE_ROOT}/missions")
 swarmproof_test(audit_alphabet_test SRCS audit/alphabet_test.cc DEPS audit UNIT)
@@ -213,7 +228,7 @@ set_tests_properties(swarm_revoked_robot_is_ignored_while_the_others_sync
 
 # ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
 # processes over DDS.
-foreach(job IN ITEMS foraging4 maze16 runjson)
+foreach(job IN ITEMS foraging4 maze16 runjson profile)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_run_${job}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py

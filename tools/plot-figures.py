@@ -177,10 +177,18 @@ def n_colours(ns):
     return {n: cmap(i % 10) for i, n in enumerate(ns)}
 
 
+# Set from --prefix and --label: every figure's file name starts with PREFIX,
+# and a figure says which world profile its runs used.
+PREFIX = ""
+LABEL = ""
+
+
 def save(fig, out_dir, name, svg):
     written = []
+    if LABEL:
+        fig.text(0.005, 0.995, f"world profile: {LABEL}", ha="left", va="top", fontsize=8, color="0.3")
     for ext in ("png", "svg") if svg else ("png",):
-        path = os.path.join(out_dir, f"{name}.{ext}")
+        path = os.path.join(out_dir, f"{PREFIX}{name}.{ext}")
         fig.savefig(path, dpi=120)
         written.append(path)
     import matplotlib.pyplot as plt
@@ -442,6 +450,28 @@ def plot_maze(exp, out_dir, svg):
 
 # ---------------------------------------------------------------- main
 
+def plot_profiles(base, other, labels, out_dir, svg):
+    """F_t against R_n under two world profiles, every n (foraging) and the maze, side by side."""
+    import matplotlib.pyplot as plt
+    kinds = [k for k in ("foraging", "maze") if k in base and k in other]
+    fig, axes = plt.subplots(1, len(kinds), figsize=(6.5 * len(kinds), 4.8), squeeze=False)
+    for ax, kind in zip(axes[0], kinds):
+        colours = n_colours(sorted(set(base[kind].ns) | set(other[kind].ns)))
+        for exp, style, label in ((base[kind], "-", labels[0]), (other[kind], "--", labels[1])):
+            for n in exp.ns:
+                x, y = exp.series(n, "F_t_mean_s")
+                ax.plot(x, y, style, marker="o", ms=3, color=colours[n],
+                        label=f"n = {n}, {label}" if kind == "foraging" else label)
+        ax.set_yscale("log")
+        ax.set_xlabel("$R_n$")
+        ax.set_ylabel("$F_t$ (s), mean over finished runs")
+        ax.set_title(f"{kind}: {labels[0]} (solid) against {labels[1]} (dashed)", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    return save(fig, out_dir, "profiles-ft", svg)
+
+
 def int_list(text):
     try:
         values = [int(v) for v in text.split(",") if v.strip()]
@@ -469,7 +499,23 @@ def main(argv):
                         help="the R_n of the detailed P_s panels, up to three (default 16,4,2, as the paper)")
     parser.add_argument("--ac-n", type=int_list, default=[2, 4, 6, 8], metavar="LIST",
                         help="the n of the AC / I_e panels (default 2,4,6,8, as the paper)")
+    parser.add_argument("--prefix", default="", metavar="TEXT",
+                        help="start every figure's file name with this (e.g. authors-code-)")
+    parser.add_argument("--label", default="", metavar="NAME",
+                        help="the world profile the runs used, written on every figure")
+    parser.add_argument("--versus", metavar="DIR",
+                        help="a second directory laid out like docs/data (another world profile's runs): "
+                             "adds profiles-ft.png, F_t under both, beside each other")
+    parser.add_argument("--labels", default="paper-text,authors-code", metavar="A,B",
+                        help="the two profiles' names for --versus (default paper-text,authors-code)")
     args = parser.parse_args(argv)
+    global PREFIX, LABEL
+    PREFIX, LABEL = args.prefix, args.label
+    if args.versus and not args.data:
+        parser.error("--versus needs --data (both in docs/data's layout)")
+    labels = args.labels.split(",")
+    if len(labels) != 2 or not all(labels):
+        parser.error("--labels wants two names, like paper-text,authors-code")
     if args.data and (args.foraging or args.maze):
         parser.error("give either --data or --foraging/--maze, not both")
     if not (args.data or args.foraging or args.maze):
@@ -477,6 +523,7 @@ def main(argv):
 
     try:
         experiments = load(args)
+        versus = load(argparse.Namespace(data=args.versus)) if args.versus else None
     except InputError as e:
         fail(str(e))
     try:
@@ -500,6 +547,9 @@ def main(argv):
             written += plot_foraging_ac_ie(f, args.out, args.svg, args.ac_n)
         if "maze" in experiments:
             written += plot_maze(experiments["maze"], args.out, args.svg)
+        if versus:
+            PREFIX, LABEL = "", ""
+            written += plot_profiles(experiments, versus, labels, args.out, args.svg)
     except OSError as e:
         fail(f"{e.filename or args.out}: {e.strerror}")
     for path in written:

@@ -13,6 +13,7 @@
 #include "platform/file_io.h"
 #include "platform/credentials.h"
 #include "platform/keys.h"
+#include "platform/world_profile_file.h"
 
 namespace swarmproof {
 namespace {
@@ -62,13 +63,13 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   app.add_option("--position", cl->position, "Start position x,y in metres, until poses arrive from the bridge");
   app.add_option("--actions", cl->actions, "Comma-separated actions this robot can perform (at least one)")
       ->capture_default_str();
-  app.add_option("--comm-range", o.robot.sync.comm_range_m, "C_range: peers farther than this (m) are not heard")
+  auto* range_opt = app.add_option("--comm-range", o.robot.sync.comm_range_m, "C_range: peers farther than this (m) are not heard")
       ->capture_default_str()
       ->check(RealRange(0.001, 1e6));
   app.add_option("--cell-size", o.cell_size_m, "Side of a DDS partition cell (m), at least --comm-range")
       ->capture_default_str()
       ->check(RealRange(0.001, 1e6));
-  app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")
+  auto* beacon_opt = app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")
       ->capture_default_str()
       ->check(UnsignedRange(1, 3600000));
   app.add_option("--tick-ms", o.tick_ms, "Step period when nothing arrives")
@@ -94,6 +95,12 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   app.add_option("--seed", o.robot.seed, "Seed of the controller's random walk")
       ->capture_default_str()
       ->check(UnsignedRange(0, UINT64_MAX));
+  app.add_option("--profile", cl->profile_path,
+                 "World profile (swarmctl run --profile): C_range, beacon period, query time-out, the loss of "
+                 "received messages and the controller's constants from this file")
+      ->check(CLI::ExistingFile)
+      ->excludes(range_opt)
+      ->excludes(beacon_opt);
   // Testing: faults in the robot's own outgoing peer messages (sync/link_faults.h).
   app.add_option("--inject-delay-ms", faults.mean_delay_ms,
                  "Testing: hold each outgoing beacon, query and proof for a random delay of this mean, ms "
@@ -136,6 +143,17 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
     o.start_position = {std::stod(xy[0]), std::stod(xy[1])};
   } catch (const std::exception&) {
     return Error{"--position must be x,y in metres, got \"" + cl.position + "\""};
+  }
+  if (!cl.profile_path.empty()) {
+    auto profile = LoadWorldProfile(cl.profile_path);
+    if (!profile.ok()) return Error{profile.error()};
+    o.robot.sync.comm_range_m = profile->sync.comm_range_m;
+    o.robot.sync.beacon_period_ms = profile->sync.beacon_period_ms;
+    o.robot.sync.query_timeout_ms = profile->sync.query_timeout_ms;
+    o.robot.control = profile->control;
+    o.receive_loss = profile->loss;
+    o.receive_loss_beacons_only = profile->loss_beacons_only;
+    if (o.cell_size_m < o.robot.sync.comm_range_m) o.cell_size_m = o.robot.sync.comm_range_m;
   }
   o.robot.id = o.id;
   if (cl.controller == "foraging") o.robot.controller = MissionKind::kForaging;

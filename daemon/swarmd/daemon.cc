@@ -23,6 +23,7 @@ Daemon::Daemon(DaemonOptions options, dds::Domain domain, StateStore store)
       position_(options_.start_position),
       cell_(CellOf(position_, options_.cell_size_m)),
       start_(std::chrono::steady_clock::now()),
+      loss_rng_((options_.robot.seed * 1000003 + options_.id) ^ 0x6c6f73735f726e67ULL),
       sealer_(options_.identity, options_.domain, NewSession()),
       keyring_(options_.operator_key, options_.domain, options_.identity) {}
 
@@ -201,6 +202,9 @@ int Daemon::Run() {
                  c.released > 0 ? static_cast<double>(c.total_delay_ms) / static_cast<double>(c.released) : 0.0,
                  c.max_delay_ms, link_faults_->queued());
   }
+  if (options_.receive_loss > 0) {
+    spdlog::info("profile loss: {} received {} lost", lost_, options_.receive_loss_beacons_only ? "beacons" : "messages");
+  }
   if (options_.tampering) spdlog::warn("TAMPERED ROBOT: {}", options_.tampering->Summary());
   spdlog::info("stopping");
   return 0;
@@ -301,16 +305,29 @@ void Daemon::TakeInputs(RobotInput* in) {
   }
   if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) {
     CountDropped(*b, "beacon");
-    for (auto& m : b->messages) in->received.emplace_back(std::move(m.message));
+    for (auto& m : b->messages) {
+      if (!Lost(true)) in->received.emplace_back(std::move(m.message));
+    }
   }
   if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) {
     CountDropped(*q, "query");
-    for (auto& m : q->messages) in->received.emplace_back(std::move(m.message));
+    for (auto& m : q->messages) {
+      if (!Lost(false)) in->received.emplace_back(std::move(m.message));
+    }
   }
   if (auto r = dds::TakeOpened(*reply_reader_, 1024, keyring_, me); r.ok()) {
     CountDropped(*r, "proof reply");
-    for (auto& m : r->messages) in->received.emplace_back(std::move(m.message));
+    for (auto& m : r->messages) {
+      if (!Lost(false)) in->received.emplace_back(std::move(m.message));
+    }
   }
+}
+
+bool Daemon::Lost(bool beacon) {
+  if (!(options_.receive_loss > 0) || (options_.receive_loss_beacons_only && !beacon)) return false;
+  if (loss_rng_.UniformDouble() >= options_.receive_loss) return false;
+  ++lost_;
+  return true;
 }
 
 void Daemon::MoveTo(const Position& p) {

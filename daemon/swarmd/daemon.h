@@ -63,6 +63,11 @@ struct DaemonOptions {
   uint64_t status_ms = 500;
   RobotConfig robot;
   LinkFaultConfig link_faults;  // testing: injected into outgoing peer messages
+  // A world profile's loss (swarmctl run --profile): each received peer
+  // message (or only each beacon) is discarded with this probability, as the
+  // in-process bus loses each delivery. Seeded from robot.seed and id.
+  double receive_loss = 0;
+  bool receive_loss_beacons_only = false;
   // Testing: null for an honest robot (always, in swarmd); else the tampered
   // robot's behaviour (daemon/swarmd/tampering.h).
   std::shared_ptr<Tampering> tampering;
@@ -94,6 +99,8 @@ class Daemon {
   template <typename Batch>
   void CountDropped(const Batch& batch, const char* what);
   void TakeInputs(RobotInput* in);
+  // Whether a received message is lost to options_.receive_loss.
+  bool Lost(bool beacon);
   void MoveTo(const Position& p);
   void Publish(const RobotOutput& out);
   void WritePeer(const PeerMessage& m);
@@ -127,6 +134,8 @@ class Daemon {
   uint64_t finished_ms_ = 0;
   std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
   std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
+  world::Rng loss_rng_;                     // options_.receive_loss's draws
+  uint64_t lost_ = 0;                       // received messages discarded by it
   Sealer sealer_;
   Keyring keyring_;
   uint64_t refused_ = 0;      // samples that failed the trust boundary

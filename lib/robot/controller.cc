@@ -35,28 +35,47 @@ bool Controller::Blocked(const world::Perception& p, double* turn_sign) {
   return false;
 }
 
+Control Controller::RandomTwist() {
+  Control c;
+  const double u_forward = config_.twist_forward_uniform ? rng_.UniformDouble() : 1.0;
+  const double u_turn = rng_.UniformDouble();
+  c.motion = {config_.cruise_mps * u_forward, config_.twist_omega_radps * (u_turn - 0.5)};
+  return c;
+}
+
+bool Controller::BackOff(uint64_t now_ms, const world::Perception& p, Control* c) {
+  if (back_off_since_ms_ == UINT64_MAX) {
+    if (p.obstacles.empty()) return false;
+    back_off_since_ms_ = now_ms;
+  } else {
+    const double span = static_cast<double>(config_.back_off_max_ms - config_.back_off_min_ms);
+    const double length = static_cast<double>(config_.back_off_min_ms) + rng_.UniformDouble() * span;
+    if (static_cast<double>(now_ms - back_off_since_ms_) > length) {
+      back_off_since_ms_ = UINT64_MAX;
+      return false;
+    }
+  }
+  if (p.obstacles.empty()) {
+    c->motion = {0, config_.turn_radps};
+  } else {
+    const double bearing = p.obstacles[0].bearing_rad;  // the nearest
+    if (std::abs(bearing) < config_.back_off_cone_rad) {
+      c->motion = {-config_.cruise_mps, 0};
+    } else {
+      c->motion = {0, bearing < 0 ? -config_.turn_radps : config_.turn_radps};
+    }
+  }
+  return true;
+}
+
 Control Controller::Wander(uint64_t now_ms, const world::Perception& p) {
   Control c;
-  if (now_ms < escape_until_ms_) {
-    // Backing out of a pocket (walls and robots all round), turning a little.
-    c.motion = {-0.5 * config_.cruise_mps, escape_turn_};
+  if (config_.avoid == AvoidModel::kBackOff) {
+    if (BackOff(now_ms, p, &c)) return c;
+  } else if (TurnAway(now_ms, p, &c)) {
     return c;
   }
-  double away = 1;
-  if (Blocked(p, &away)) {
-    if (blocked_since_ms_ == UINT64_MAX) blocked_since_ms_ = now_ms;
-    if (now_ms - blocked_since_ms_ >= config_.stuck_ms) {
-      escape_until_ms_ = now_ms + config_.escape_ms;
-      escape_turn_ = rng_.UniformReal(-1.0, 1.0);
-      blocked_since_ms_ = UINT64_MAX;
-      avoid_sign_ = 0;
-    }
-    c.motion = {0, away * config_.turn_radps};
-    turning_ = false;  // once clear, a fresh straight run
-    phase_end_ms_ = 0;
-    return c;
-  }
-  blocked_since_ms_ = UINT64_MAX;
+  if (config_.wander == WanderModel::kRandomTwist) return RandomTwist();
   if (now_ms >= phase_end_ms_) {
     turning_ = !turning_ && phase_end_ms_ != 0;
     if (turning_) {
@@ -71,6 +90,30 @@ Control Controller::Wander(uint64_t now_ms, const world::Perception& p) {
   c.motion = turning_ ? world::MotionCommand{0, turn_sign_ * config_.turn_radps}
                       : world::MotionCommand{config_.cruise_mps, 0};
   return c;
+}
+
+bool Controller::TurnAway(uint64_t now_ms, const world::Perception& p, Control* c) {
+  if (now_ms < escape_until_ms_) {
+    // Backing out of a pocket (walls and robots all round), turning a little.
+    c->motion = {-0.5 * config_.cruise_mps, escape_turn_};
+    return true;
+  }
+  double away = 1;
+  if (Blocked(p, &away)) {
+    if (blocked_since_ms_ == UINT64_MAX) blocked_since_ms_ = now_ms;
+    if (now_ms - blocked_since_ms_ >= config_.stuck_ms) {
+      escape_until_ms_ = now_ms + config_.escape_ms;
+      escape_turn_ = rng_.UniformReal(-1.0, 1.0);
+      blocked_since_ms_ = UINT64_MAX;
+      avoid_sign_ = 0;
+    }
+    c->motion = {0, away * config_.turn_radps};
+    turning_ = false;  // once clear, a fresh straight run
+    phase_end_ms_ = 0;
+    return true;
+  }
+  blocked_since_ms_ = UINT64_MAX;
+  return false;
 }
 
 Control Controller::SteerTo(const world::Perception& p, const Eigen::Vector2d& goal) {
@@ -226,6 +269,18 @@ Control Controller::MazeStep(uint64_t now_ms, const Sense& s, Robot& robot) {
     }
   }
   return Wander(now_ms, p);
+}
+
+Status ValidateControllerConfig(const ControllerConfig& c) {
+  auto ok = [](double v) { return v >= 0 && std::isfinite(v); };
+  if (!ok(c.cruise_mps) || !ok(c.approach_mps)) return Error{"speeds must be finite and >= 0"};
+  if (!(c.turn_radps > 0) || !std::isfinite(c.turn_radps)) return Error{"turn rate must be positive and finite"};
+  if (!ok(c.twist_omega_radps)) return Error{"random-twist turn rate must be finite and >= 0"};
+  if (!ok(c.avoid_cone_rad) || !ok(c.back_off_cone_rad)) return Error{"avoidance cones must be finite and >= 0"};
+  if (!ok(c.arrive_m) || !ok(c.heading_gain)) return Error{"arrive distance and heading gain must be finite and >= 0"};
+  if (c.run_min_ms > c.run_max_ms) return Error{"run length: min above max"};
+  if (c.back_off_min_ms > c.back_off_max_ms) return Error{"back-off length: min above max"};
+  return OkStatus();
 }
 
 Status CheckSwarmCanComplete(const Mission& mission, uint64_t robots) {

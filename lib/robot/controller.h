@@ -63,6 +63,22 @@ struct Control {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // for kStop: where (a cell centre)
 };
 
+// How Wander moves. kRunAndTurn: ours, straight runs and turns on the spot
+// (above). kRandomTwist: the authors' published code's random walk, a fresh
+// command every step: forward cruise_mps x U (or cruise_mps, when
+// twist_forward_uniform is off), turning twist_omega_radps x (U - 0.5), U
+// uniform in [0, 1) drawn each time.
+enum class WanderModel : uint8_t { kRunAndTurn, kRandomTwist };
+// How Wander avoids obstacles. kTurnAway: ours (above). kBackOff: the
+// authors' published code's AVOID state: any obstacle sensed, at any bearing,
+// starts a back-off that ends at the first step at which the time spent in it
+// exceeds a duration drawn afresh, uniformly in [back_off_min_ms,
+// back_off_max_ms], at every step; meanwhile, with an obstacle sensed, the
+// robot reverses at cruise_mps when the nearest is within back_off_cone_rad
+// of its heading and otherwise turns towards it at turn_radps; with none
+// sensed it turns on the spot at turn_radps.
+enum class AvoidModel : uint8_t { kTurnAway, kBackOff };
+
 struct ControllerConfig {
   double cruise_mps = 0.15;         // the e-puck's top speed
   double approach_mps = 0.10;       // when steering to a point
@@ -75,7 +91,18 @@ struct ControllerConfig {
   double arrive_m = 0.04;           // a point counts as reached within this
   double heading_gain = 3.0;        // omega = gain * heading error, when steering
   std::string cell_reading = "({x},{y})";  // maze: how a cell is read, as the mission encodes it
+  WanderModel wander = WanderModel::kRunAndTurn;
+  bool twist_forward_uniform = true;    // kRandomTwist: forward speed cruise_mps x U
+  double twist_omega_radps = 0.30;      // kRandomTwist: turning this x (U - 0.5)
+  AvoidModel avoid = AvoidModel::kTurnAway;
+  uint64_t back_off_min_ms = 1000;      // kBackOff: its length, drawn at every step
+  uint64_t back_off_max_ms = 2500;
+  double back_off_cone_rad = 0.5;       // kBackOff: reverse when the obstacle is this close to ahead
 };
+
+// Checks the bounds the controller relies on (finite, non-negative speeds
+// and rates, min <= max durations), with a one-line reason.
+Status ValidateControllerConfig(const ControllerConfig& config);
 
 class Controller {
  public:
@@ -88,6 +115,11 @@ class Controller {
 
  private:
   Control Wander(uint64_t now_ms, const world::Perception& p);
+  Control RandomTwist();
+  // kBackOff: true, with the command in *c, while backing off.
+  bool BackOff(uint64_t now_ms, const world::Perception& p, Control* c);
+  // kTurnAway: true, with the command in *c, while escaping or turning away.
+  bool TurnAway(uint64_t now_ms, const world::Perception& p, Control* c);
   Control SteerTo(const world::Perception& p, const Eigen::Vector2d& goal);
   bool Blocked(const world::Perception& p, double* turn_sign);
   void Abandon(Control* c, const Sense& s);
@@ -108,6 +140,7 @@ class Controller {
   uint64_t blocked_since_ms_ = UINT64_MAX;
   uint64_t escape_until_ms_ = 0;
   double escape_turn_ = 0;
+  uint64_t back_off_since_ms_ = UINT64_MAX;  // kBackOff: when the back-off began (none: UINT64_MAX)
   // The attempt in progress.
   std::optional<OperationHashes> evidence_;
   uint64_t attempt_index_ = 0;

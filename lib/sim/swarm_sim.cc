@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
@@ -117,7 +118,10 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         if (r == f.sender) continue;
         const world::Pose p = w.pose(r);
         if (std::hypot(p.x - f.from.x, p.y - f.from.y) > range) continue;
-        if (config.drop_probability > 0 && bus_rng.UniformDouble() < config.drop_probability) {
+        const bool lossy = !config.drop_beacons_only || std::holds_alternative<Beacon>(f.message);
+        ++result.deliveries_in_range;
+        result.lossy_deliveries += lossy ? 1 : 0;
+        if (lossy && config.drop_probability > 0 && bus_rng.UniformDouble() < config.drop_probability) {
           ++result.messages_dropped;
           continue;
         }

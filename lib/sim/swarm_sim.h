@@ -49,7 +49,12 @@ struct SwarmSimConfig {
   world::WorldConfig world;
   SyncConfig sync;
   ControllerConfig control;
-  double drop_probability = 0;   // each delivery of each message
+  double drop_probability = 0;   // each delivery of each message (of drop_beacons_only: each beacon)
+  // Loss only on beacons, the robots' presence announcements: queries and
+  // proofs in range always arrive. The authors' published code loses its
+  // range-and-bearing messages, which carry only the sender's id, and moves
+  // the tree's data over another, lossless channel.
+  bool drop_beacons_only = false;
   double delay_probability = 0;  // a delivered message waits one more tick, repeatedly
   bool stop_at_finish = false;   // end at F_t instead of when all robots are synced
   // Tampered robots: which (0-based, distinct, fewer than `robots`) and how.
@@ -82,6 +87,8 @@ struct SwarmSimResult {
   uint64_t sent_paper_bytes = 0;   // proofs sent x P_l |H|
   uint64_t wire_bytes = 0;         // every message as encoded on the wire
   uint64_t messages_dropped = 0;
+  uint64_t deliveries_in_range = 0;  // (message, receiver in range) pairs the bus tried
+  uint64_t lossy_deliveries = 0;     // of those, the ones the loss applied to (all, or beacons only)
   uint64_t proofs_rejected = 0;
   std::vector<uint64_t> performed;  // operations each robot performed itself
   std::vector<uint64_t> final_index;

@@ -117,21 +117,34 @@ Status World::PlaceRobots(Rng& rng) {
   const double lo = radius_;
   const double hi = arena_.side_m() - radius_;
   const double min_d2 = 4 * radius_ * radius_;
+  auto clear_of_earlier = [&](size_t i, double x, double y) {
+    for (size_t j = 0; j < i; ++j) {
+      const double dx = poses_[j].x - x;
+      const double dy = poses_[j].y - y;
+      if (dx * dx + dy * dy < min_d2) return false;  // touching is allowed; overlap is not
+    }
+    return true;
+  };
+  const double circle_r = config_.start_circle_radius_m;
   for (size_t i = 0; i < poses_.size(); ++i) {
     bool placed = false;
+    if (circle_r > 0) {
+      const double a = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(poses_.size());
+      const double x = std::clamp(config_.start_circle_x_m + circle_r * std::cos(a), lo, hi);
+      const double y = std::clamp(config_.start_circle_y_m + circle_r * std::sin(a), lo, hi);
+      const double theta = rng.UniformReal(-std::numbers::pi, std::numbers::pi);
+      if (clear_of_earlier(i, x, y)) {
+        poses_[i] = Pose{x, y, WrapAngle(theta)};
+        placed = true;
+      }
+    }
     for (uint32_t attempt = 0; attempt < config_.placement_attempts && !placed; ++attempt) {
       // Always draw all three numbers, so the stream consumed per attempt is fixed.
       const double x = rng.UniformReal(lo, hi);
       const double y = rng.UniformReal(lo, hi);
       const double theta = rng.UniformReal(-std::numbers::pi, std::numbers::pi);
       if (config_.place_outside_target && arena_.IsTarget(arena_.CellOf(x, y))) continue;
-      bool clear = true;
-      for (size_t j = 0; j < i && clear; ++j) {
-        const double dx = poses_[j].x - x;
-        const double dy = poses_[j].y - y;
-        clear = dx * dx + dy * dy >= min_d2;  // touching is allowed; overlap is not
-      }
-      if (!clear) continue;
+      if (!clear_of_earlier(i, x, y)) continue;
       poses_[i] = Pose{x, y, WrapAngle(theta)};
       placed = true;
     }

@@ -16,8 +16,8 @@
 // with GCC -O0/-O2 and Clang -O2 on one machine). What could break that: a
 // different libm (std::sin/cos/atan2 may differ in the last bit), or flags
 // that re-associate or fuse floating point (-ffast-math, -ffp-contract=fast
-// with FMA hardware). Placement (Create) uses no libm and is the same
-// everywhere.
+// with FMA hardware). Uniform placement (Create) uses no libm and is the same
+// everywhere; placement on a start circle uses std::cos/sin.
 //
 // Invariants, after Create and after every call:
 //  - every robot centre is inside [r, side - r]^2 (r the radius): no robot
@@ -121,7 +121,7 @@ class World {
  public:
   // A world of `robots` robots placed uniformly at random (non-overlapping,
   // inside the walls, uniform headings, outside the target cell if
-  // config.place_outside_target) and one task per colour on distinct
+  // config.place_outside_target), or on the config's start circle, and one task per colour on distinct
   // non-target cells drawn uniformly. Fails, with the reason, on an invalid
   // config, empty or repeated colours, more colours than non-target cells, or
   // when placement runs out of attempts.

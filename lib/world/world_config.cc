@@ -28,6 +28,16 @@ Status ValidateWorldConfig(const WorldConfig& c) {
   if (!NonNegative(c.collision_slop_m) || c.collision_slop_m >= 0.01 * c.robot_diameter_m) {
     return Error{"collision slop must be >= 0 and well below the robot diameter"};
   }
+  if (!NonNegative(c.start_circle_radius_m)) return Error{"start circle radius must be >= 0"};
+  if (c.start_circle_radius_m > 0) {
+    const double lo = 0.5 * c.robot_diameter_m, hi = c.arena.side_m - lo;
+    for (const double x : {c.start_circle_x_m - c.start_circle_radius_m, c.start_circle_x_m + c.start_circle_radius_m}) {
+      if (!(x >= lo && x <= hi)) return Error{"start circle does not fit inside the arena's walls"};
+    }
+    for (const double y : {c.start_circle_y_m - c.start_circle_radius_m, c.start_circle_y_m + c.start_circle_radius_m}) {
+      if (!(y >= lo && y <= hi)) return Error{"start circle does not fit inside the arena's walls"};
+    }
+  }
   if (c.placement_attempts == 0) return Error{"placement_attempts must be >= 1"};
   return OkStatus();
 }

@@ -72,6 +72,15 @@ struct WorldConfig {
   // Initial placement (ours): uniform over the arena, or with every robot's
   // centre outside the target cell when this is set.
   bool place_outside_target = false;
+  // Initial placement on a circle instead (the authors' published code, a
+  // world profile's `start`): when start_circle_radius_m > 0, robot i of N
+  // starts at centre + r (cos 2 pi i / N, sin 2 pi i / N), heading drawn
+  // uniformly. A slot that would overlap a robot placed before it (the circle
+  // is too small for N discs) falls back to the uniform placement above, as a
+  // simulator's refused move leaves the robot where it was first put.
+  double start_circle_radius_m = 0;
+  double start_circle_x_m = 1.25;
+  double start_circle_y_m = 1.25;
   // Rejection-sampling attempts per robot before World::Create gives up (the
   // arena holds 64 e-pucks with room to spare; this only bounds absurd asks).
   uint32_t placement_attempts = 100000;

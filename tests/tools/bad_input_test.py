@@ -157,6 +157,34 @@ CASES = [
     ("enroll an unknown role", [SWARMCTL, "enroll", "--key", "op.key", "--role", "operator", "--out", "new"], 2,
      r"--role"),
     ("status without the operator's key", [SWARMCTL, "status", "--once", "--domain", D], 2, r"--operator-key"),
+    # World profiles (missions/profiles): refused in one line naming the file and the field, by every
+    # program that reads one, before anything starts.
+    ("experiment --profile out of range", [SWARMCTL, "experiment", "foraging", "--n", "2", "--robots", "1", "--runs",
+                                           "1", "--profile", "lossy.json", "--out", "x"], 2,
+     r"lossy\.json: field \"communication\.loss\": must be a number in \[0, 1\]"),
+    ("experiment --profile missing a field", [SWARMCTL, "experiment", "maze", "--profile", "short.json", "--out", "x"],
+     2, r"short\.json: field \"controller\.cruise_mps\" is missing"),
+    ("experiment --profile unknown field", [SWARMCTL, "experiment", "foraging", "--profile", "extra.json", "--out",
+                                            "x"], 2, r"extra\.json: unknown field \"sensing\.sonar_m\""),
+    ("experiment --profile not JSON", [SWARMCTL, "experiment", "foraging", "--profile", "m.tree.txt", "--out", "x"],
+     2, r"m\.tree\.txt: not valid JSON"),
+    ("experiment --profile missing file", [SWARMCTL, "experiment", "foraging", "--profile", "none.json", "--out", "x"],
+     2, r"--profile"),
+    ("experiment --drop with a lossy profile", [SWARMCTL, "experiment", "foraging", "--profile", "authors.json",
+                                                "--drop", "0.1", "--out", "x"], 2,
+     r"authors\.json: the profile sets a loss \(communication\.loss\); give it there or with --drop"),
+    ("run --profile out of range", [SWARMCTL, "run", "--mission", "f.json", "--profile", "lossy.json", "--out", "x",
+                                    "--domain", D], 2, r"lossy\.json: field \"communication\.loss\""),
+    ("swarmd --profile out of range", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--profile",
+                                       "lossy.json"], 2, r"lossy\.json: field \"communication\.loss\""),
+    ("swarmd --profile with --comm-range", [SWARMD, "--id", "1", "--domain", D, "--credential", "cred-1", "--profile",
+                                            "authors.json", "--comm-range", "2"], 2, r"--profile.*--comm-range|--comm-range.*--profile"),
+    ("bridge --profile out of range", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1",
+                                       "--mission-kind", "maze", "--profile", "lossy.json"], 2,
+     r"lossy\.json: field \"communication\.loss\""),
+    ("bridge --profile with --arena-side-m", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1",
+                                              "--profile", "authors.json", "--arena-side-m", "3"], 2,
+     r"--profile.*--arena-side-m|--arena-side-m.*--profile"),
     # sim-bridge.
     ("bridge --cells-per-side 100000", [BRIDGE, "--credential", "cred-bridge", "--domain", D, "--robots", "1", "--cells-per-side", "100000"], 2,
      r"--cells-per-side"),
@@ -186,6 +214,18 @@ def make_fixture(work):
     os.makedirs(os.path.join(work, "notes"))
     with open(os.path.join(work, "notes", "todo.txt"), "w") as f:
         f.write("my notes\n")
+    with open(os.path.join(MISSIONS_DIR, "profiles", "paper-text.json")) as f:
+        profile = json.load(f)
+    shutil.copy(os.path.join(MISSIONS_DIR, "profiles", "authors-code.json"), os.path.join(work, "authors.json"))
+    for name, edit in (("lossy.json", lambda p: p["communication"].update(loss=2)),
+                       ("short.json", lambda p: p["controller"].pop("cruise_mps")),
+                       ("extra.json", lambda p: p["sensing"].update(sonar_m=1))):
+        edited = json.loads(json.dumps(profile))
+        edit(edited)
+        with open(os.path.join(work, name), "w") as f:
+            json.dump(edited, f)
+    with open(os.path.join(work, "m.tree.txt"), "w") as f:
+        f.write("not a profile\n")
     os.makedirs(os.path.join(work, "emptydir"))
     os.symlink("emptydir", os.path.join(work, "dirlink"))
     for args in (["mission", "encode", "old.json", "-o", "old.tree"], ["keygen", "-o", "op"], ["keygen", "-o", "other"],

@@ -4,7 +4,9 @@ on the bridge's clock.
 
 Usage: swarm_run_test.py BIN_DIR MISSIONS_DIR DOMAIN CASE
 CASE is foraging4 (foraging, n = 4, 4 robots), maze16 (the 16-wall maze,
-16 robots) or runjson (a run whose record cannot be written).
+16 robots), runjson (a run whose record cannot be written) or profile (a
+world profile, missions/profiles/authors-code.json, taken by `swarmctl run
+--profile` and `swarmctl experiment --profile` alike).
 """
 import json
 import os
@@ -28,8 +30,8 @@ def command(mission, robots, seed, out, *extra):
             "--quiet", "--timeout-s", "400"] + list(extra)
 
 
-def run(mission, robots, seed, out):
-    r = subprocess.run(command(mission, robots, seed, out), capture_output=True, text=True, timeout=480)
+def run(mission, robots, seed, out, *extra):
+    r = subprocess.run(command(mission, robots, seed, out, *extra), capture_output=True, text=True, timeout=480)
     try:
         record = json.loads(r.stdout)
     except ValueError:
@@ -121,10 +123,52 @@ class SwarmRunTest(unittest.TestCase):
         self.assertIn("run.json", lines[0])
         self.assertEqual(stdout, "", "no record printed as if it had been written")
 
+    def run_profile(self, out):
+        """swarmctl run --profile hands the file to the sim-bridge and every
+        swarmd: the robots start on its circle, C_range and the loss are its,
+        and TC is its 21,000 s; swarmctl experiment --profile takes the same
+        file, and --profile paper-text.json is exactly no profile."""
+        profile = os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")
+        rc, rec = run("foraging-2.json", 4, 5, os.path.join(out, "dds"), "--profile", profile)
+        self.check_common(rc, rec, 2, 4)
+        self.assertEqual(rec["profile"], "authors-code")
+        self.assertEqual(rec["time_cap_s"], 21000)
+        with open(os.path.join(out, "dds", "world.json")) as f:
+            world = json.load(f)
+        for t in world["trajectories"]:
+            t_ms, x, y = t["points"][0]
+            self.assertAlmostEqual(((x - 1.25) ** 2 + (y - 1.25) ** 2) ** 0.5, 0.30, places=2, msg=t)
+        self.assertEqual(world["config"]["time_cap_ms"], 21000 * 1000)
+        lost = 0
+        for r in rec["per_robot"]:
+            with open(os.path.join(out, "dds", "swarmd-%d.log" % r["robot"])) as f:
+                m = re.search(r"profile loss: (\d+) received beacons lost", f.read())
+            self.assertIsNotNone(m, "robot %d logs its profile loss" % r["robot"])
+            lost += int(m.group(1))
+        self.assertGreater(lost, 0)
+        swarmctl = os.path.join(BIN_DIR, "swarmctl")
+        summaries = {}
+        for name, extra in (("authors", ["--profile", profile]),
+                            ("paper", ["--profile", os.path.join(MISSIONS_DIR, "profiles", "paper-text.json")]),
+                            ("none", [])):
+            d = os.path.join(out, "exp-" + name)
+            r = subprocess.run([swarmctl, "experiment", "foraging", "--n", "2", "--robots", "4", "--runs", "3",
+                                "--threads", "1", "--quiet", "--json", "--out", d] + extra,
+                               capture_output=True, text=True, timeout=300)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(json.loads(r.stdout)["profile"], "authors-code" if name == "authors" else "paper-text")
+            with open(os.path.join(d, "runs.csv")) as f:
+                summaries[name] = f.read()
+        self.assertEqual(summaries["paper"], summaries["none"], "paper-text.json is the default, to the byte")
+        self.assertNotEqual(summaries["authors"], summaries["none"])
+
     def test_case(self):
         with tempfile.TemporaryDirectory(prefix="swarm-run-") as out:
             if CASE == "runjson":
                 self.run_unwritable_record(out)
+                return
+            if CASE == "profile":
+                self.run_profile(out)
                 return
             if CASE == "foraging4":
                 rc, rec = run("foraging-4.json", 4, 3, out)

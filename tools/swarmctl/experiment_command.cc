@@ -19,8 +19,10 @@
 
 #include "platform/file_io.h"
 #include "platform/output_file.h"
+#include "platform/world_profile_file.h"
 #include "metrics/communication.h"
 #include "robot/controller.h"
+#include "profile/world_profile.h"
 #include "sim/swarm_sim.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/experiment_stats.h"
@@ -43,6 +45,7 @@ struct ExperimentOptions {
   double drop = 0;
   double delay = 0;
   std::string maze_path;  // empty: the shipped maze.json
+  std::string profile_path;  // empty: the built-in defaults (paper-text)
   bool quiet = false;
   bool force = false;
   bool json = false;
@@ -63,6 +66,15 @@ struct Row {
 };
 
 int RunExperiment(const ExperimentOptions& o) {
+  auto profile = LoadWorldProfile(o.profile_path);
+  if (!profile.ok()) {
+    PrintError(profile.error());
+    return kExitUsage;
+  }
+  if (o.drop > 0 && profile->loss > 0) {
+    PrintError(o.profile_path + ": the profile sets a loss (communication.loss); give it there or with --drop, not both");
+    return kExitUsage;
+  }
   auto robot_counts = ParseList(o.robots, "robots", 1, kMaxSimRobots);
   if (!robot_counts.ok()) {
     PrintError(robot_counts.error());
@@ -124,7 +136,11 @@ int RunExperiment(const ExperimentOptions& o) {
     SwarmSimConfig sc;
     sc.robots = configs[ci].robots;
     sc.seed = o.seed + static_cast<uint64_t>(run);
-    sc.drop_probability = o.drop;
+    sc.world = profile->world;
+    sc.sync = profile->sync;
+    sc.control = profile->control;
+    sc.drop_probability = o.drop > 0 ? o.drop : profile->loss;
+    sc.drop_beacons_only = o.drop > 0 ? false : profile->loss_beacons_only;
     sc.delay_probability = o.delay;
     auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
     if (!r.ok()) return Error{r.error()};
@@ -158,7 +174,7 @@ int RunExperiment(const ExperimentOptions& o) {
   summary << "kind,n,robots,runs,finished_fraction,F_t_mean_s,F_t_sd_s,AC_mean_bytes,AC_sd_bytes,AC_end_mean_bytes,"
              "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd\n";
   ps << "kind,n,robots,t_s,P_s\n";
-  const double cap_s = world::WorldConfig{}.time_cap_ms() / 1000.0;
+  const double cap_s = profile->world.time_cap_ms() / 1000.0;
   for (size_t ci = 0; ci < configs.size(); ++ci) {
     std::vector<double> ft, ac, ac_end, bytes, ie, finish_times;
     size_t finished = 0;
@@ -202,6 +218,7 @@ int RunExperiment(const ExperimentOptions& o) {
                                        {"configurations", configs.size()},
                                        {"seconds", seconds},
                                        {"threads", threads},
+                                       {"profile", profile->name},
                                        {"robot_ticks_per_s", rate},
                                        {"outputs", {o.out + "/runs.csv", o.out + "/summary.csv", o.out + "/ps.csv"}}}
                              .dump()
@@ -239,6 +256,10 @@ void RegisterExperimentCommands(CLI::App& app) {
     cmd->add_option("--drop", o->drop, "Probability that a delivery of a message is lost")->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--delay", o->delay, "Probability that a message waits another tick, repeatedly")
         ->check(CLI::Range(0.0, 0.99));
+    cmd->add_option("--profile", o->profile_path,
+                    "World profile: every setting of the world, robots and controllers (default: the built-in "
+                    "paper-text settings, missions/profiles/paper-text.json)")
+        ->check(CLI::ExistingFile);
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });

@@ -20,6 +20,7 @@
 #include "platform/file_io.h"
 #include "platform/credentials.h"
 #include "platform/output_file.h"
+#include "platform/world_profile_file.h"
 #include "platform/keys.h"
 #include "platform/process.h"
 #include "platform/dds/codec.h"
@@ -52,7 +53,8 @@ struct RunOptions {
   double speed = 0;  // > 0: real time x speed
   uint32_t domain = 42;
   std::string out_dir;
-  double time_cap_s = 5100;
+  double time_cap_s = 0;  // 0: the profile's (5,100 s without one)
+  std::string profile_path;  // empty: the built-in paper-text settings
   int wall_timeout_s = 1800;
   bool json = false;
   bool quiet = false;
@@ -109,7 +111,16 @@ struct Observed {
   bool world_heard = false;
 };
 
-int RunSwarm(const RunOptions& o) {
+int RunSwarm(const RunOptions& given) {
+  RunOptions o = given;
+  // The world profile: sim-bridge and every swarmd read the same file.
+  auto profile = LoadWorldProfile(o.profile_path);
+  if (!profile.ok()) {
+    PrintError(profile.error());
+    return kExitUsage;
+  }
+  if (!(o.time_cap_s > 0)) o.time_cap_s = static_cast<double>(profile->world.time_cap_s);
+  if (!o.profile_path.empty()) o.profile_path = std::filesystem::absolute(o.profile_path).string();
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
     PrintError(mission.error());
@@ -212,11 +223,13 @@ int RunSwarm(const RunOptions& o) {
   // (lib/sim/swarm_sim.cc), so one seed means the same world and walks in both.
   if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
   for (size_t r = 1; r <= o.robots; ++r) {
-    auto pid = SpawnProcess({bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
-                             "--credential", dir + "/credentials/robot-" + std::to_string(r),
-                             "--state-dir", dir + "/robot-" + std::to_string(r),
-                             "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)), "--actions", actions},
-                            dir + "/swarmd-" + std::to_string(r) + ".log");
+    std::vector<std::string> args = {bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
+                                     "--credential", dir + "/credentials/robot-" + std::to_string(r),
+                                     "--state-dir", dir + "/robot-" + std::to_string(r),
+                                     "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)),
+                                     "--actions", actions};
+    if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
+    auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
       return kExitUsage;
@@ -275,6 +288,7 @@ int RunSwarm(const RunOptions& o) {
   if (o.speed > 0) bridge_args.insert(bridge_args.end(), {"--speed", std::to_string(o.speed)});
   else bridge_args.push_back("--lockstep");
   if (o.sequential) bridge_args.push_back("--sequential");
+  if (!o.profile_path.empty()) bridge_args.insert(bridge_args.end(), {"--profile", o.profile_path});
   auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
   if (!bridge.ok()) {
     PrintError(bridge.error());
@@ -378,6 +392,7 @@ int RunSwarm(const RunOptions& o) {
               {"finished", finished},
               {"F_t_s", finished ? json(finish_ms / 1000.0) : json(nullptr)},
               {"time_cap_s", o.time_cap_s},
+              {"profile", profile->name},
               {"simulated_s", seen.world.time_ms / 1000.0},
               {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
               {"every_robot_holds_all", every_robot_all},
@@ -469,9 +484,14 @@ void RegisterRunCommand(CLI::App& app) {
                   "Directory for logs, the run record and the picture (default runs/KIND-R-seedS): created, or "
                   "refilled if an earlier run made it; a non-empty directory of anything else needs --force");
   run->add_flag("--force", o->force, "Write into a non-empty --out directory that no run made (nothing is removed)");
-  run->add_option("--time-cap-s", o->time_cap_s, "Time cap TC, simulated seconds")
-      ->capture_default_str()
+  run->add_option("--time-cap-s", o->time_cap_s,
+                  "Time cap TC, simulated seconds (default: the profile's; 5100 without --profile)")
       ->check(RealRange(0.001, 1e9));
+  run->add_option("--profile", o->profile_path,
+                  "World profile (missions/profiles/*.json): every setting of the world, the robots' range and loss "
+                  "and the controllers, given to sim-bridge and every swarmd (default: the built-in paper-text "
+                  "settings)")
+      ->check(CLI::ExistingFile);
   run->add_option("--timeout-s", o->wall_timeout_s, "Give up after this much wall time")
       ->capture_default_str()
       ->check(CLI::Range(1, 7 * 24 * 3600));
