@@ -17,7 +17,8 @@ Setting groups (the profile's fields each takes from the other profile):
 
 Usage: profile-sensitivity.py --swarmctl BIN --out DIR [--base FILE]
          [--other FILE] [--n 2,8] [--robots 16] [--runs 100] [--threads 1]
-The profiles it makes and every run's CSVs are kept under --out.
+The profiles it makes and every run's CSVs are kept under --out. Runs end at
+F_t (--stop-at-finish): F_t does not depend on what happens after it.
 """
 import argparse
 import copy
@@ -89,7 +90,7 @@ def main():
     for name, path in variants:
         out = os.path.join(a.out, "runs-" + name.split(" (")[0].replace(" ", "-"))
         cmd = [a.swarmctl, "experiment", "foraging", "--n", a.n, "--robots", a.robots, "--runs", a.runs,
-               "--threads", a.threads, "--quiet", "--profile", path, "--out", out]
+               "--threads", a.threads, "--quiet", "--stop-at-finish", "--profile", path, "--out", out]
         print("+ " + " ".join(cmd), file=sys.stderr)
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         results.append((name, summary(out)))

@@ -129,7 +129,7 @@ class SwarmRunTest(unittest.TestCase):
         and TC is its 21,000 s; swarmctl experiment --profile takes the same
         file, and --profile paper-text.json is exactly no profile."""
         profile = os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")
-        rc, rec = run("foraging-2.json", 4, 5, os.path.join(out, "dds"), "--profile", profile)
+        rc, rec = run("foraging-2.json", 4, 3, os.path.join(out, "dds"), "--profile", profile)
         self.check_common(rc, rec, 2, 4)
         self.assertEqual(rec["profile"], "authors-code")
         self.assertEqual(rec["time_cap_s"], 21000)

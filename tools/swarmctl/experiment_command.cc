@@ -47,6 +47,7 @@ struct ExperimentOptions {
   std::string maze_path;  // empty: the shipped maze.json
   std::string profile_path;  // empty: the built-in defaults (paper-text)
   bool quiet = false;
+  bool stop_at_finish = false;
   bool force = false;
   bool json = false;
 };
@@ -142,6 +143,7 @@ int RunExperiment(const ExperimentOptions& o) {
     sc.drop_probability = o.drop > 0 ? o.drop : profile->loss;
     sc.drop_beacons_only = o.drop > 0 ? false : profile->loss_beacons_only;
     sc.delay_probability = o.delay;
+    sc.stop_at_finish = o.stop_at_finish;
     auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
     if (!r.ok()) return Error{r.error()};
     robot_ticks += r->robot_ticks;
@@ -260,6 +262,9 @@ void RegisterExperimentCommands(CLI::App& app) {
                     "World profile: every setting of the world, robots and controllers (default: the built-in "
                     "paper-text settings, missions/profiles/paper-text.json)")
         ->check(CLI::ExistingFile);
+    cmd->add_flag("--stop-at-finish", o->stop_at_finish,
+                  "End each run at F_t, not once every robot holds every operation (faster when syncing is slow; "
+                  "synced is then empty and AC_end is AC at F_t)");
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });
