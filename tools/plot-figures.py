@@ -186,7 +186,7 @@ LABEL = ""
 def save(fig, out_dir, name, svg):
     written = []
     if LABEL:
-        fig.text(0.005, 0.995, f"world profile: {LABEL}", ha="left", va="top", fontsize=8, color="0.3")
+        fig.text(0.005, 0.005, f"world profile: {LABEL}", ha="left", va="bottom", fontsize=8, color="0.3")
     for ext in ("png", "svg") if svg else ("png",):
         path = os.path.join(out_dir, f"{PREFIX}{name}.{ext}")
         fig.savefig(path, dpi=120)

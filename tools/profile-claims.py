@@ -62,12 +62,20 @@ def claims(d):
     worst = min(d.fs.values(), key=lambda r: num(r["finished_fraction"]))
     out.append("%d of %d foraging runs finished, the slowest at %.0f s; lowest P_s at TC: %.2f (n = %s, R_n = %s)" % (
         len(done), len(runs), slowest, num(worst["finished_fraction"]), worst["n"], worst["robots"]))
-    ac = [num(d.fs[(8, r)]["AC_mean_bytes"]) for r in (2, 4, 8, 16)] + [num(d.fs[(2, 16)]["AC_mean_bytes"])]
-    out.append("n = 8: AC at F_t %.0f B (R_n = 2), %.0f B (4), %.0f B (8), %.0f B (16); n = 2, R_n = 16: %.0f B"
-               % tuple(ac))
-    out.append("n = 8: I_e %.2f (R_n = 2), %.2f (4), %.2f (16); n = 2: %.2f (2), %.2f (16)" % (
-        num(d.fs[(8, 2)]["I_e_mean"]), num(d.fs[(8, 4)]["I_e_mean"]), num(d.fs[(8, 16)]["I_e_mean"]),
-        num(d.fs[(2, 2)]["I_e_mean"]), num(d.fs[(2, 16)]["I_e_mean"])))
+    # AC at F_t over the finished runs (summary.csv's mean counts an unfinished run's AC as 0).
+    def ac(n, robots):
+        v = [num(r["AC_bytes"]) for r in runs if r["finished"] == "1" and int(r["n"]) == n and int(r["robots"]) == robots]
+        return sum(v) / len(v) if v else math.nan
+    out.append("AC at F_t over finished runs, n = 8: %.0f B (R_n = 2), %.0f B (4), %.0f B (8), %.0f B (16); "
+               "n = 2, R_n = 16: %.0f B" % (ac(8, 2), ac(8, 4), ac(8, 8), ac(8, 16), ac(2, 16)))
+    def ie(n, robots):
+        v = [num(r["I_e"]) for r in runs if r["finished"] == "1" and int(r["n"]) == n and int(r["robots"]) == robots]
+        v = [x for x in v if not math.isnan(x)]
+        return sum(v) / len(v) if v else math.nan
+    out.append("n = 8: I_e %.2f (R_n = 2), %.2f (4), %.2f (16); n = 2: %.2f (2), %.2f (16); over finished runs only, "
+               "n = 8: %.2f (2), %.2f (4), %.2f (16)" % (
+                   num(d.fs[(8, 2)]["I_e_mean"]), num(d.fs[(8, 4)]["I_e_mean"]), num(d.fs[(8, 16)]["I_e_mean"]),
+                   num(d.fs[(2, 2)]["I_e_mean"]), num(d.fs[(2, 16)]["I_e_mean"]), ie(8, 2), ie(8, 4), ie(8, 16)))
     builders = {}
     for r in d.mr:
         counts = [int(c) for c in r["ops_per_robot"].split(";") if c]

@@ -15,6 +15,9 @@ Setting groups (the profile's fields each takes from the other profile):
   time cap       time.time_cap_s
   all            the other profile whole
 
+--show ie prints I_e instead, for every (n, R_n) run (e.g. --n 8 --robots 2,16:
+which setting turns the I_e trend).
+
 Usage: profile-sensitivity.py --swarmctl BIN --out DIR [--base FILE]
          [--other FILE] [--n 2,8] [--robots 16] [--runs 100] [--threads 1]
 The profiles it makes and every run's CSVs are kept under --out. Runs end at
@@ -58,8 +61,16 @@ def summary(out):
     rows = {}
     with open(os.path.join(out, "summary.csv")) as f:
         for r in csv.DictReader(f):
-            rows[int(r["n"])] = r
+            rows[(int(r["n"]), int(r["robots"]))] = r
     return rows
+
+
+def ie_table(results, keys):
+    """I_e (S = R_n, mean over the runs) per (n, R_n), one row per setting group."""
+    print("| switched on | " + " | ".join("I_e n = %d, R_n = %d" % k for k in keys) + " |")
+    print("|---" * (len(keys) + 1) + "|")
+    for name, rows in results:
+        print("| %s | %s |" % (name, " | ".join("%.2f" % float(rows[k]["I_e_mean"]) for k in keys)))
 
 
 def main():
@@ -72,6 +83,8 @@ def main():
     ap.add_argument("--robots", default="16")
     ap.add_argument("--runs", default="100")
     ap.add_argument("--threads", default="1")
+    ap.add_argument("--show", choices=["ft", "ie"], default="ft",
+                    help="the table: F_t (default, for one R_n) or I_e (every n and R_n asked for)")
     a = ap.parse_args()
     with open(a.base) as f:
         base = json.load(f)
@@ -95,6 +108,10 @@ def main():
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         results.append((name, summary(out)))
     ns = [int(x) for x in a.n.split(",")]
+    if a.show == "ie":
+        ie_table(results, sorted(results[0][1].keys()))
+        return
+    robots = int(a.robots)
     head = "| switched on | " + " | ".join("F_t n = %d (s), mean (sd) [finished]" % n for n in ns)
     if len(ns) == 2:
         head += " | n = %d / n = %d" % (ns[1], ns[0])
@@ -103,12 +120,12 @@ def main():
     for name, rows in results:
         cells = []
         for n in ns:
-            r = rows[n]
+            r = rows[(n, robots)]
             cells.append("%.0f (%.0f) [%.2f]" % (float(r["F_t_mean_s"]), float(r["F_t_sd_s"]),
                                                 float(r["finished_fraction"])))
         line = "| %s | %s" % (name, " | ".join(cells))
         if len(ns) == 2:
-            line += " | %.1f" % (float(rows[ns[1]]["F_t_mean_s"]) / float(rows[ns[0]]["F_t_mean_s"]))
+            line += " | %.1f" % (float(rows[(ns[1], robots)]["F_t_mean_s"]) / float(rows[(ns[0], robots)]["F_t_mean_s"]))
         print(line + " |")
 
 

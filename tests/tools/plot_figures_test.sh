@@ -62,6 +62,19 @@ for f in summary ps runs; do cp "$tmp/maze/$f.csv" "$tmp/data/maze-$f.csv"; done
 check_png "$tmp/figs2/maze.png"
 ! compgen -G "$tmp/figs2/foraging-*" >/dev/null || fail "foraging figures drawn without foraging data"
 
+# 2b. Two world profiles from the same script: --prefix and --label name a
+# profile's figures, --versus draws both profiles' F_t side by side.
+mkdir -p "$tmp/data2"
+for half in foraging maze; do
+  for f in summary ps runs; do cp "$tmp/$half/$f.csv" "$tmp/data2/$half-$f.csv"; done
+done
+"$python" "$script" --data "$tmp/data2" --versus "$tmp/data2" --labels one,two --prefix two- --label two \
+  --out "$tmp/figs3" >/dev/null 2>"$tmp/err" || fail "plot-figures --versus failed: $(cat "$tmp/err")"
+for name in "${figures[@]}"; do check_png "$tmp/figs3/two-$name.png"; done
+check_png "$tmp/figs3/profiles-ft.png"
+"$python" "$script" --foraging "$tmp/foraging" --versus "$tmp/data2" --out "$tmp/figs4" >/dev/null 2>&1 &&
+  fail "--versus without --data was accepted"
+
 # 3. Bad input: exit 1, one line on stderr that names the file and the
 # problem, and no figure drawn.
 # expect_refusal WHAT PATTERN: runs the script on $tmp/bad.
