@@ -34,9 +34,10 @@ def evenness(counts):
 class Data:
     def __init__(self, d):
         self.fs = {(int(r["n"]), int(r["robots"])): r for r in read(os.path.join(d, "foraging-summary.csv"))}
-        self.ms = {int(r["robots"]): r for r in read(os.path.join(d, "maze-summary.csv"))}
+        maze = os.path.join(d, "maze-summary.csv")
+        self.ms = {int(r["robots"]): r for r in read(maze)} if os.path.exists(maze) else None
         self.fr = read(os.path.join(d, "foraging-runs.csv"))
-        self.mr = read(os.path.join(d, "maze-runs.csv"))
+        self.mr = read(os.path.join(d, "maze-runs.csv")) if self.ms else []
 
     def ft(self, n, r):
         return num(self.fs[(n, r)]["F_t_mean_s"])
@@ -76,6 +77,8 @@ def claims(d):
                "n = 8: %.2f (2), %.2f (4), %.2f (16)" % (
                    num(d.fs[(8, 2)]["I_e_mean"]), num(d.fs[(8, 4)]["I_e_mean"]), num(d.fs[(8, 16)]["I_e_mean"]),
                    num(d.fs[(2, 2)]["I_e_mean"]), num(d.fs[(2, 16)]["I_e_mean"]), ie(8, 2), ie(8, 4), ie(8, 16)))
+    if d.ms is None:
+        return out + ["(the maze half has not been run)"] * 3
     builders = {}
     for r in d.mr:
         counts = [int(c) for c in r["ops_per_robot"].split(";") if c]
