@@ -19,8 +19,10 @@
 
 #include "platform/file_io.h"
 #include "platform/output_file.h"
+#include "platform/world_profile_file.h"
 #include "metrics/communication.h"
 #include "robot/controller.h"
+#include "profile/world_profile.h"
 #include "sim/swarm_sim.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/experiment_stats.h"
@@ -44,7 +46,9 @@ struct ExperimentOptions {
   double delay = 0;
   std::string maze_path;  // empty: the shipped maze.json
   std::string protocol = "current";
+  std::string profile_path;  // empty: the built-in defaults (paper-text)
   bool quiet = false;
+  bool stop_at_finish = false;
   bool force = false;
   bool json = false;
 };
@@ -64,6 +68,15 @@ struct Row {
 };
 
 int RunExperiment(const ExperimentOptions& o) {
+  auto profile = LoadWorldProfile(o.profile_path);
+  if (!profile.ok()) {
+    PrintError(profile.error());
+    return kExitUsage;
+  }
+  if (o.drop > 0 && profile->loss > 0) {
+    PrintError(o.profile_path + ": the profile sets a loss (communication.loss); give it there or with --drop, not both");
+    return kExitUsage;
+  }
   auto robot_counts = ParseList(o.robots, "robots", 1, kMaxSimRobots);
   if (!robot_counts.ok()) {
     PrintError(robot_counts.error());
@@ -125,9 +138,14 @@ int RunExperiment(const ExperimentOptions& o) {
     SwarmSimConfig sc;
     sc.robots = configs[ci].robots;
     sc.seed = o.seed + static_cast<uint64_t>(run);
-    sc.drop_probability = o.drop;
+    sc.world = profile->world;
+    sc.sync = profile->sync;
+    sc.control = profile->control;
+    sc.drop_probability = o.drop > 0 ? o.drop : profile->loss;
+    sc.drop_beacons_only = o.drop > 0 ? false : profile->loss_beacons_only;
     sc.delay_probability = o.delay;
     if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
+    sc.stop_at_finish = o.stop_at_finish;
     auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
     if (!r.ok()) return Error{r.error()};
     robot_ticks += r->robot_ticks;
@@ -165,7 +183,7 @@ int RunExperiment(const ExperimentOptions& o) {
              "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd,AC_sent_mean_bytes,AC_sent_sd_bytes,applied_per_reply_mean,"
              "honest_suspended,I_e_performers_mean,I_e_performers_sd\n";
   ps << "kind,n,robots,t_s,P_s\n";
-  const double cap_s = world::WorldConfig{}.time_cap_ms() / 1000.0;
+  const double cap_s = profile->world.time_cap_ms() / 1000.0;
   for (size_t ci = 0; ci < configs.size(); ++ci) {
     std::vector<double> ft, ac, ac_end, bytes, ie, finish_times, ac_sent, per_reply, ie_performers;
     uint64_t honest_suspended = 0;
@@ -216,6 +234,7 @@ int RunExperiment(const ExperimentOptions& o) {
                                        {"configurations", configs.size()},
                                        {"seconds", seconds},
                                        {"threads", threads},
+                                       {"profile", profile->name},
                                        {"robot_ticks_per_s", rate},
                                        {"outputs", {o.out + "/runs.csv", o.out + "/summary.csv", o.out + "/ps.csv"}}}
                              .dump()
@@ -259,6 +278,13 @@ void RegisterExperimentCommands(CLI::App& app) {
                     "verifier per reply, silence over budget), for comparison with the same seeds")
         ->check(CLI::IsMember({"current", "baseline"}))
         ->capture_default_str();
+    cmd->add_option("--profile", o->profile_path,
+                    "World profile: every setting of the world, robots and controllers (default: the built-in "
+                    "paper-text settings, missions/profiles/paper-text.json)")
+        ->check(CLI::ExistingFile);
+    cmd->add_flag("--stop-at-finish", o->stop_at_finish,
+                  "End each run at F_t, not once every robot holds every operation (faster when syncing is slow; "
+                  "synced is then empty and AC_end is AC at F_t)");
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });
