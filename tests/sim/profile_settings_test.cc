@@ -47,7 +47,12 @@ TEST(ProfileSettingsTest, BeaconOnlyLossSparesQueriesAndProofs) {
   const double rate = static_cast<double>(r->messages_dropped) / static_cast<double>(r->lossy_deliveries);
   EXPECT_NEAR(rate, 0.85, 0.01);
   EXPECT_TRUE(r->finished);
-  EXPECT_EQ(r->proofs_sent, r->proofs_accepted) << "no proof lost on the way in range";
+  // Every proof sent reaches every robot in range: each robot accepts each
+  // operation once, from a reply to it or one it overheard.
+  EXPECT_TRUE(r->synced);
+  EXPECT_EQ(r->proofs_accepted, 7u * 4u) << "each robot accepted each operation it did not perform once";
+  EXPECT_EQ(r->proofs_rejected, 0u) << "no proof lost or refused on the way in range";
+  EXPECT_GE(r->proofs_sent + r->overheard_accepted, r->proofs_accepted);
 }
 
 // Two robots on a start circle of radius d / 2 stand d apart; with C_range
