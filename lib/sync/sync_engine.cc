@@ -237,8 +237,7 @@ void SyncEngine::OnQuery(const ProofQuery& q, uint64_t now_ms, const Position& h
     // "Busy" once per peer and wait: a verifier that honours it never hears
     // silence; one that does not gets nothing more until the wait is over.
     if (config_.notices && now_ms >= p.busy_told_until_ms) {
-      auto wait_ms = [now_ms](double tokens, double rate) -> uint64_t {
-        (void)now_ms;
+      auto wait_ms = [](double tokens, double rate) -> uint64_t {
         if (tokens >= 1.0 || rate <= 0) return 0;
         return static_cast<uint64_t>(std::ceil((1.0 - tokens) / rate * 1000.0));
       };

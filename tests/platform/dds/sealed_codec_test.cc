@@ -210,6 +210,50 @@ TEST_F(SealedCodecTest, ARobotCannotSendPerceptionsAndQueriesForOthersAreSkipped
   EXPECT_EQ(qs.messages[0].message.to, 2u);
 }
 
+// Replies: one for this robot is opened under its MAC (and refused when the
+// MAC is another link's); a proof for another robot comes out as overheard,
+// unauthenticated, for the core to check against its tree; a notice for
+// another robot is of no use and is only counted.
+TEST_F(SealedCodecTest, RepliesForUsAreOpenedAndProofsForOthersAreOverheard) {
+  Channel<swarmproof_wire_ProofReply> replies(domain.participant());
+  Identity robot5 = authority.Robot(5);
+  ProofReply r;
+  r.from = 1;
+  r.root = Digest(std::vector<uint8_t>(32, 7));
+  r.query_id = 1;
+  r.proof.evidence = {Digest(std::vector<uint8_t>(32, 1)), Digest(std::vector<uint8_t>(32, 2)), std::nullopt};
+  r.proof.inclusion = {0, 4, {}};
+  r.to = 5;
+  ASSERT_TRUE(WriteSealed(replies.writer, r, sealer1, robot5.credential).ok());  // overheard
+  ProofReply notice = r;
+  notice.kind = ReplyKind::kBusy;
+  notice.proof.evidence = {};
+  notice.retry_after_ms = 200;
+  ASSERT_TRUE(WriteSealed(replies.writer, notice, sealer1, robot5.credential).ok());  // not for us
+  r.to = 2;
+  ASSERT_TRUE(WriteSealed(replies.writer, r, sealer1, robot5.credential).ok());  // for us, another link's MAC
+  ASSERT_TRUE(WriteSealed(replies.writer, r, sealer1, robot2.credential).ok());  // for us
+  ReplyBatch all;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (std::chrono::steady_clock::now() < deadline &&
+         all.messages.size() + all.overheard.size() + all.refused + all.not_for_us < 4) {
+    ReplyBatch b = Must(TakeReplies(replies.reader, 16, ring2, me2()));
+    all.messages.insert(all.messages.end(), b.messages.begin(), b.messages.end());
+    all.overheard.insert(all.overheard.end(), b.overheard.begin(), b.overheard.end());
+    all.refused += b.refused;
+    all.not_for_us += b.not_for_us;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_EQ(all.messages.size(), 1u);
+  EXPECT_EQ(all.messages[0].message.to, 2u);
+  EXPECT_EQ(all.messages[0].sender.serial, robot1.credential.serial);
+  ASSERT_EQ(all.overheard.size(), 1u);
+  EXPECT_EQ(all.overheard[0].to, 5u);
+  EXPECT_EQ(all.overheard[0].proof.evidence, r.proof.evidence);
+  EXPECT_EQ(all.not_for_us, 1u);
+  EXPECT_EQ(all.refused, 1u);
+}
+
 TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
   MotionCommand c{2, 9, 0.1, -0.2, WorldAction::kTake, "green", {1.25, 0.75}};
   auto back = ParseMotionCommandContent(ContentBytes(c));
