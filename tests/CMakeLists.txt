@@ -308,7 +308,7 @@ swarmproof_allocate_domains(domain 1)
 add_test(NAME swarm_crash_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/crash_test.py
                  $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
-set_tests_properties(swarm_crash_test PROPERTIES TIMEOUT 150)
+set_tests_properties(swarm_crash_test PROPERTIES TIMEOUT 240)
 # The foraging crash window (issue 18): a swarmd killed right after its
 # release (swarmd-tampered --crash-after-release) records the operation once
 # restarted, from the bridge's word on what it delivered.
@@ -316,7 +316,7 @@ swarmproof_allocate_domains(domain 1)
 add_test(NAME swarm_delivery_crash_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/delivery_crash_test.py
                  $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
-set_tests_properties(swarm_delivery_crash_test PROPERTIES TIMEOUT 150)
+set_tests_properties(swarm_delivery_crash_test PROPERTIES TIMEOUT 240)
 
 # ---- A lossy LAN: three hosts as network namespaces on a bridge, 20% of UDP
 # dropped by nftables, DDS multicast over each host's veth (three domains).

@@ -40,7 +40,8 @@ MISSION = "foraging-8.json"
 CHECKPOINT_EVERY = 20           # ticks
 ANSWER_TIMEOUT_MS = 500         # a dead robot stalls the bridge this long
 FAULTS_UNTIL_S = 40             # no new faults after this (wall, from the world's start)
-DEADLINE_S = 75                 # the mission must be complete by then
+STALL_S = 30                    # the mission fails if neither the world nor any robot moves this long
+LIMIT_S = 200                   # and must be complete by then whatever the load (ctest's TIMEOUT is above)
 
 with open(os.path.join(MISSIONS_DIR, MISSION)) as f:
     COLOURS = json.load(f)["foraging"]["colours"]
@@ -153,9 +154,22 @@ class CrashTest(unittest.TestCase):
         events = 0
         schedule = rng.randint(10, 14)      # fault events in all
         bridge_event = rng.randrange(2, 5)  # the bridge dies at this one
-        while time.time() - t0 < DEADLINE_S:
+        # Waits on progress, not on a quiet machine: under load the lockstep
+        # world runs slower, so the bound is a stall (neither the world's
+        # checkpointed tick nor any robot's persisted index moved for
+        # STALL_S), with LIMIT_S as the last resort.
+        progress = None
+        progress_at = time.time()
+        stalled = False
+        while time.time() - t0 < LIMIT_S:
             now = sample()
             if done(now):
+                break
+            mark = (read_checkpoint_tick(run.path("world.ckpt")), tuple(sorted((r, i) for r, i in now.items())))
+            if mark != progress:
+                progress, progress_at = mark, time.time()
+            elif time.time() - progress_at > STALL_S:
+                stalled = True
                 break
             if no_faults or events >= schedule or time.time() - t0 > FAULTS_UNTIL_S:
                 time.sleep(0.1)
@@ -209,8 +223,8 @@ class CrashTest(unittest.TestCase):
                 checks.append((r, run.incarnation[r], persisted, r == corrupt))
         wall = time.time() - t0
         now = sample()
-        self.assertTrue(done(now), "the mission did not complete within %d s: state files %s (%s)" % (
-            DEADLINE_S, now, ctx))
+        self.assertTrue(done(now), "the mission did not complete (%s after %.0f s): state files %s (%s)" % (
+            "no progress for %d s" % STALL_S if stalled else "the %d s limit" % LIMIT_S, wall, now, ctx))
         run.close()
 
         # Every restart: the index persisted before it, resumed as such, or

@@ -30,7 +30,7 @@ import tempfile
 import time
 import unittest
 
-from swarm_harness import LockstepRun, enroll_lockstep_swarm, read_state_index
+from swarm_harness import LockstepRun, enroll_lockstep_swarm, read_state_index, wait_on_progress
 
 BIN_DIR, MISSIONS_DIR, DOMAIN = sys.argv[1], sys.argv[2], int(sys.argv[3])
 del sys.argv[1:4]
@@ -40,8 +40,9 @@ CRASHING = 1                    # the robot whose daemon dies at its release
 MISSION = "foraging-4.json"
 SEED = 11
 ANSWER_TIMEOUT_MS = 500         # a dead robot stalls the bridge this long
-CRASH_BY_S = 60                 # robot 1 must have released (and died) by then
-DEADLINE_S = 90                 # the mission must be complete by then
+CRASH_BY_S = 120                # robot 1 must have released (and died) by then (generous: under load)
+STALL_S = 60                    # the mission fails if no robot's index moves this long
+LIMIT_S = 200                   # and must be complete by then whatever the load (ctest's TIMEOUT is above)
 
 with open(os.path.join(MISSIONS_DIR, MISSION)) as f:
     COLOURS = json.load(f)["foraging"]["colours"]
@@ -116,13 +117,10 @@ class DeliveryCrashTest(unittest.TestCase):
 
         # The same robot again: plain swarmd, same state dir and credential.
         run.start_robot(CRASHING)
-        while time.time() - t0 < DEADLINE_S:
-            if all(read_state_index(run.state(r)) == N for r in run.incarnation):
-                break
-            time.sleep(0.2)
+        indices = lambda: tuple(read_state_index(run.state(r)) for r in sorted(run.incarnation))
+        why = wait_on_progress(lambda: all(i == N for i in indices()), indices, STALL_S, LIMIT_S)
         now = {r: read_state_index(run.state(r)) for r in run.incarnation}
-        self.assertTrue(all(i == N for i in now.values()),
-                        "the mission did not complete within %d s: state files %s (%s)" % (DEADLINE_S, now, ctx))
+        self.assertIsNone(why, "the mission did not complete (%s): state files %s (%s)" % (why, now, ctx))
 
         log = read(run.log_path(CRASHING, 2))
         self.assertRegex(log, r"resumed mission \w+ version 1: i = %d/%d" % (k, N), ctx)

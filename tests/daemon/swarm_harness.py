@@ -38,6 +38,26 @@ def read_state_index(path):
     return struct.unpack_from("<Q", b, 48)[0]
 
 
+def wait_on_progress(done, mark, stall_s, limit_s, poll_s=0.2):
+    """Waits until done() holds, for as long as mark() keeps changing: gives
+    up when mark() has not changed for stall_s, or after limit_s in all.
+    Under load a run is slower, not stuck, so tests bound stalls, not
+    durations. Returns None when done, else why it gave up."""
+    start = last_change = time.time()
+    last = mark()
+    while not done():
+        now = time.time()
+        if now - start > limit_s:
+            return "not done after the %d s limit" % limit_s
+        m = mark()
+        if m != last:
+            last, last_change = m, now
+        elif now - last_change > stall_s:
+            return "no progress for %d s (after %.0f s)" % (stall_s, now - start)
+        time.sleep(poll_s)
+    return None
+
+
 def enroll_lockstep_swarm(ctl, path, robots, mission_file):
     """For a swarm run by hand (swarmd processes and a sim-bridge started by
     the test): the operator's key at path("operator"), credentials for robots
