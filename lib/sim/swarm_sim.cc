@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <variant>
 
 #include "metrics/communication.h"
@@ -102,6 +103,8 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   std::vector<std::vector<PeerMessage>> inbox(config.robots);
   std::vector<world::MotionCommand> commands(config.robots);
   std::vector<Sense> senses(config.robots);
+  std::vector<uint32_t> near;
+  const bool range_is_finite = range >= 0 && std::isfinite(range);  // else every robot is a candidate
 
   while (!w.reached_time_cap()) {
     const uint64_t now = w.time_ms();
@@ -114,7 +117,16 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         in_flight[keep++] = std::move(f);
         continue;
       }
-      for (size_t r = 0; r < config.robots; ++r) {
+      // Only robots the grid puts near the sender's position, in index order:
+      // the same robots, and the same draws of the bus's stream, as a loop
+      // over every robot.
+      if (range_is_finite) {
+        w.RobotsNear(f.from.x, f.from.y, range, &near);
+      } else {
+        near.resize(config.robots);
+        std::iota(near.begin(), near.end(), 0u);
+      }
+      for (const uint32_t r : near) {
         if (r == f.sender) continue;
         const world::Pose p = w.pose(r);
         if (std::hypot(p.x - f.from.x, p.y - f.from.y) > range) continue;

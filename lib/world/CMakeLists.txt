@@ -1,4 +1,4 @@
 swarmproof_component(NAME world KIND STATIC
-  SRCS world_config.cc world.cc world_snapshot.cc
+  SRCS world_config.cc world.cc world_snapshot.cc neighbour_grid.cc
   DEPS crypto util
   EXTERNAL Eigen3::Eigen)

@@ -58,7 +58,29 @@ World::World(const WorldConfig& config, size_t robots)
       reverted_(robots, 0),
       stopped_(robots, 0),
       carried_(robots, -1),
-      unacknowledged_(robots) {}
+      unacknowledged_(robots) {
+  // Cells as wide as the sensing reach (surface gap <= obstacle range): a
+  // Sense box then spans at most 3 x 3 cells, and a contact box (the
+  // diameter) no more.
+  grid_.Reset(arena_.side_m(), 2 * radius_ + config_.obstacle_range_m, robots);
+  near_.reserve(robots);
+}
+
+template <typename Visit>
+void World::ForEachLaterNeighbour(size_t i, double reach, Visit visit) {
+  size_t after = i;
+  for (bool again = true; again;) {
+    again = false;
+    grid_.Near(poses_[i].x, poses_[i].y, reach, &near_);  // capacity R: never allocates
+    for (auto it = std::upper_bound(near_.begin(), near_.end(), after); it != near_.end(); ++it) {
+      after = *it;
+      if (visit(static_cast<size_t>(*it))) {
+        again = true;
+        break;
+      }
+    }
+  }
+}
 
 Result<World> World::Create(const WorldConfig& config, size_t robots, std::vector<std::string> task_colours,
                             uint64_t seed) {
@@ -118,8 +140,12 @@ Status World::PlaceRobots(Rng& rng) {
   const double lo = radius_;
   const double hi = arena_.side_m() - radius_;
   const double min_d2 = 4 * radius_ * radius_;
+  // Only robots already placed are in the grid.
+  std::vector<uint32_t> near;
   auto clear_of_earlier = [&](size_t i, double x, double y) {
-    for (size_t j = 0; j < i; ++j) {
+    (void)i;
+    grid_.Near(x, y, 2 * radius_, &near);
+    for (const uint32_t j : near) {
       const double dx = poses_[j].x - x;
       const double dy = poses_[j].y - y;
       if (dx * dx + dy * dy < min_d2) return false;  // touching is allowed; overlap is not
@@ -136,6 +162,7 @@ Status World::PlaceRobots(Rng& rng) {
       const double theta = rng.UniformReal(-std::numbers::pi, std::numbers::pi);
       if (clear_of_earlier(i, x, y)) {
         poses_[i] = Pose{x, y, WrapAngle(theta)};
+        Reindex(i);
         placed = true;
       }
     }
@@ -147,6 +174,7 @@ Status World::PlaceRobots(Rng& rng) {
       if (config_.place_outside_target && arena_.IsTarget(arena_.CellOf(x, y))) continue;
       if (!clear_of_earlier(i, x, y)) continue;
       poses_[i] = Pose{x, y, WrapAngle(theta)};
+      Reindex(i);
       placed = true;
     }
     if (!placed) {
@@ -183,6 +211,7 @@ void World::ResolveContacts() {
   const double trigger2 = trigger * trigger;
   for (size_t i = 0; i < n; ++i) {
     if (!stopped_[i]) ClampInsideWalls(i);
+    Reindex(i);  // Step moved it
   }
   // The separation of i and j: unit vector from i to j and the depth of
   // overlap, or nothing when they are not deeper than the slop.
@@ -241,11 +270,13 @@ void World::ResolveContacts() {
   for (int pass = 0; pass < config_.collision_iterations; ++pass) {
     bool any = false;
     for (size_t i = 0; i < n; ++i) {
-      for (size_t j = i + 1; j < n; ++j) {
-        if (stopped_[i] && stopped_[j]) continue;  // nothing can move
+      // Overlap needs |dx|, |dy| < trigger: the grid finds every such j.
+      ForEachLaterNeighbour(i, trigger, [&](size_t j) {
+        if (stopped_[i] && stopped_[j]) return false;  // nothing can move
         const auto o = overlap(i, j);
-        if (!o) continue;
+        if (!o) return false;
         any = true;
+        const double ix = poses_[i].x, iy = poses_[i].y;
         if (stopped_[i]) {
           push_off_fixed(j, i);
         } else if (stopped_[j]) {
@@ -259,7 +290,10 @@ void World::ResolveContacts() {
           if (i_pinned && !j_pinned) push_off_fixed(j, i);
           if (j_pinned && !i_pinned) push_off_fixed(i, j);
         }
-      }
+        Reindex(i);
+        Reindex(j);
+        return poses_[i].x != ix || poses_[i].y != iy;
+      });
     }
     if (!any) return;
   }
@@ -278,25 +312,29 @@ void World::RevertUnresolved(double trigger2) {
   // robot's position is always from before.
   const size_t n = poses_.size();
   std::fill(reverted_.begin(), reverted_.end(), 0);
+  const double trigger = std::sqrt(trigger2);
   for (bool again = true; again;) {
     again = false;
     for (size_t i = 0; i < n; ++i) {
-      for (size_t j = i + 1; j < n; ++j) {
+      ForEachLaterNeighbour(i, trigger, [&](size_t j) {
         const bool i_can = !stopped_[i] && !reverted_[i];
         const bool j_can = !stopped_[j] && !reverted_[j];
-        if (!i_can && !j_can) continue;
+        if (!i_can && !j_can) return false;
         const double dx = poses_[j].x - poses_[i].x;
         const double dy = poses_[j].y - poses_[i].y;
-        if (dx * dx + dy * dy >= trigger2) continue;
+        if (dx * dx + dy * dy >= trigger2) return false;
+        const double ix = poses_[i].x, iy = poses_[i].y;
         for (const size_t k : {i, j}) {
           if (stopped_[k] || reverted_[k]) continue;
           poses_[k].x = previous_[k].x;
           poses_[k].y = previous_[k].y;
           reverted_[k] = 1;
           ++blocked_moves_;
+          Reindex(k);
         }
         again = true;
-      }
+        return poses_[i].x != ix || poses_[i].y != iy;
+      });
     }
   }
 }
@@ -342,19 +380,28 @@ void World::Sense(size_t robot, Perception* out) const {
   // robots in range.
   const double reach = 2 * radius_ + range;
   const double reach2 = reach * reach;
-  for (size_t j = 0; j < poses_.size(); ++j) {
-    if (j == robot) continue;
+  auto sense_robot = [&](size_t j) {
+    if (j == robot) return;
     const double dx = poses_[j].x - me.x;
     const double dy = poses_[j].y - me.y;
     const double d2 = dx * dx + dy * dy;
-    if (d2 > reach2) continue;
+    if (d2 > reach2) return;
     const double gap = std::sqrt(d2) - 2 * radius_;
-    if (gap > range) continue;
+    if (gap > range) return;
     InsertNearest(out->obstacles, max_obstacles, std::max(gap, 0.0), [&](Obstacle& o) {
       o.kind = ObstacleKind::kRobot;
       o.robot = j;
       o.bearing_rad = WrapAngle(std::atan2(dy, dx) - me.theta);
     });
+  };
+  // Candidates on the stack (Sense is const and may run concurrently); a
+  // crowd too big for it (only SetPose can pile robots up) scans them all.
+  std::array<uint32_t, 128> near;
+  const size_t count = grid_.Near(me.x, me.y, reach, near);
+  if (count <= near.size()) {
+    for (size_t k = 0; k < count; ++k) sense_robot(near[k]);
+  } else {
+    for (size_t j = 0; j < poses_.size(); ++j) sense_robot(j);
   }
 
   // Tasks: a consumed task shows nothing.
@@ -481,6 +528,7 @@ Status World::SetPose(size_t robot, Pose pose) {
                  ") puts the robot into a wall"};
   }
   poses_[robot] = Pose{pose.x, pose.y, WrapAngle(pose.theta)};
+  Reindex(robot);
   return OkStatus();
 }
 

@@ -30,10 +30,14 @@
 //  - a robot's unacknowledged delivery, if any, is one of deliveries() by
 //    that robot (its latest).
 //
-// Performance: Step is O(R^2) with no allocation; Sense(robot, out) is O(R)
-// and, reusing `out`, allocates nothing (colour names fit the small-string
-// buffer, or reuse the slot's). Data is kept in flat arrays by robot. About
-// 8 million robot-ticks (Sense + Step) per second and core at R = 16.
+// Performance: robots are kept in a NeighbourGrid (world/neighbour_grid.h),
+// so Step and Sense(robot, out) look only at robots nearby: O(R) and O(1) per
+// robot at a fixed density, not O(R^2) and O(R) (a crowd of more than 128
+// robots within one sensing box falls back to the scan of every robot). Both
+// visit robots in index order, as the all-pairs loops they replaced did, so
+// results are bit for bit the same. Neither allocates (Sense reusing `out`;
+// colour names fit the small-string buffer, or reuse the slot's). Data is
+// kept in flat arrays by robot.
 //
 // Thread-safety: none for mutation; const methods may run concurrently.
 #ifndef SWARMPROOF_WORLD_WORLD_H_
@@ -52,6 +56,7 @@
 #include "world/arena.h"
 #include "world/fixed_vector.h"
 #include "world/kinematics.h"
+#include "world/neighbour_grid.h"
 #include "util/rng.h"
 #include "world/world_config.h"
 
@@ -225,6 +230,14 @@ class World {
   // REQUIRES: a, b < robot_count()
   double Distance(size_t a, size_t b) const;
 
+  // Every robot whose centre may be within `reach` of (x, y) on each axis: a
+  // superset of those within distance `reach`, ascending, into *out (cleared
+  // first). For range filters that visit robots in index order, like the
+  // in-process bus. REQUIRES: reach >= 0, out != nullptr
+  void RobotsNear(double x, double y, double reach, std::vector<uint32_t>* out) const {
+    grid_.Near(x, y, reach, out);
+  }
+
   // The centre of cell (cx, cy) of this world's grid. REQUIRES: inside the grid
   Eigen::Vector2d CellCentre(int cx, int cy) const { return arena_.CellCentre(Cell{cx, cy}); }
 
@@ -248,6 +261,14 @@ class World {
   void ResolveContacts();
   void RevertUnresolved(double trigger2);
   void ClampInsideWalls(size_t robot);
+  // The grid follows poses_: call after any change of a robot's position.
+  void Reindex(size_t robot) { grid_.Move(robot, poses_[robot].x, poses_[robot].y); }
+  // Calls visit(j) for every j > i that may be within `reach` of robot i on
+  // each axis, ascending, as a loop over every j > i would reach them. visit
+  // returns whether it moved robot i (then the grid is asked again around
+  // i's new place, for the j still to come); it must Reindex what it moves.
+  template <typename Visit>
+  void ForEachLaterNeighbour(size_t i, double reach, Visit visit);
   std::optional<size_t> FindTask(std::string_view colour) const;
   Status CheckRobot(size_t robot) const;
 
@@ -263,6 +284,8 @@ class World {
   std::vector<Pose> poses_;
   std::vector<Pose> previous_;     // poses_ at the start of the Step in progress
   std::vector<uint8_t> reverted_;  // scratch for RevertUnresolved
+  NeighbourGrid grid_;             // robots by cell; placed robots only
+  std::vector<uint32_t> near_;     // scratch for ForEachLaterNeighbour, capacity R
   std::vector<uint8_t> stopped_;  // uint8_t, not the packed vector<bool>
   std::vector<int32_t> carried_;  // task index, or -1
   std::vector<std::optional<PendingDelivery>> unacknowledged_;

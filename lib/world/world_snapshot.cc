@@ -252,6 +252,7 @@ Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
   w->tick_ = tick;
   w->blocked_moves_ = blocked;
   w->poses_ = std::move(poses);
+  for (size_t i = 0; i < w->poses_.size(); ++i) w->Reindex(i);
   w->stopped_ = std::move(stopped);
   w->carried_ = std::move(carried);
   for (size_t t = 0; t < tasks; ++t) w->tasks_[t].delivered_tick = delivered[t];

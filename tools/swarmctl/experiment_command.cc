@@ -47,6 +47,7 @@ struct ExperimentOptions {
   std::string maze_path;  // empty: the shipped maze.json
   std::string protocol = "current";
   std::string profile_path;  // empty: the built-in defaults (paper-text)
+  double arena_side_m = 0;   // 0: the profile's
   bool quiet = false;
   bool stop_at_finish = false;
   bool force = false;
@@ -77,6 +78,7 @@ int RunExperiment(const ExperimentOptions& o) {
     PrintError(o.profile_path + ": the profile sets a loss (communication.loss); give it there or with --drop, not both");
     return kExitUsage;
   }
+  if (o.arena_side_m > 0) profile->world.arena.side_m = o.arena_side_m;  // same grid of cells, each bigger
   auto robot_counts = ParseList(o.robots, "robots", 1, kMaxSimRobots);
   if (!robot_counts.ok()) {
     PrintError(robot_counts.error());
@@ -282,6 +284,10 @@ void RegisterExperimentCommands(CLI::App& app) {
                     "World profile: every setting of the world, robots and controllers (default: the built-in "
                     "paper-text settings, missions/profiles/paper-text.json)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--arena-side", o->arena_side_m,
+                    "Side of the square arena in metres, its 5 x 5 cells scaled with it (default: the profile's, "
+                    "2.5): e.g. 62.5 holds 10,000 robots at the density of 16 in the paper's arena")
+        ->check(CLI::Range(0.1, 1000.0));
     cmd->add_flag("--stop-at-finish", o->stop_at_finish,
                   "End each run at F_t, not once every robot holds every operation (faster when syncing is slow; "
                   "synced is then empty and AC_end is AC at F_t)");

@@ -25,8 +25,9 @@ namespace swarmproof::swarmctl {
 // The most worker threads an experiment takes: more than any machine here
 // has cores, and far from what the process's stack space allows.
 inline constexpr uint64_t kMaxThreads = 256;
-// The largest swarm the in-process experiments simulate.
-inline constexpr uint64_t kMaxSimRobots = 1000;
+// The largest swarm the in-process experiments simulate (10,000 fits, at the
+// paper's density, in an arena of --arena-side 62.5).
+inline constexpr uint64_t kMaxSimRobots = 10000;
 
 // Calls job(i) once for every i in [0, total), on `threads` threads (0: one
 // per core). The progress bar is drawn only on a terminal. REQUIRES: job(i) touches only what belongs to run i. Returns
