@@ -8,9 +8,23 @@
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
 #include "robot/world_actions.h"
+#include "world/neighbour_grid.h"
 
 namespace swarmproof {
 namespace {
+
+// std::hypot(dx, dy) > range, without hypot where the squared distance is
+// clearly on one side: hypot is slow, and the bus asks this of every
+// candidate of every message. Within a relative 1e-9 of the bound (where the
+// squared form might round the other way) hypot decides, so the answer is
+// hypot's, exactly.
+bool OutOfRange(double dx, double dy, double range) {
+  const double d2 = dx * dx + dy * dy;
+  const double lo = range * (1 - 1e-9), hi = range * (1 + 1e-9);
+  if (d2 < lo * lo) return false;
+  if (d2 > hi * hi) return true;
+  return std::hypot(dx, dy) > range;
+}
 
 struct InFlight {
   PeerMessage message;
@@ -105,11 +119,18 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   std::vector<Sense> senses(config.robots);
   std::vector<uint32_t> near;
   const bool range_is_finite = range >= 0 && std::isfinite(range);  // else every robot is a candidate
+  // Receivers by cell of C_range: a query touches 3 x 3 cells. Cells of the
+  // world's own grid (sensing reach) would be ~40 times as many to visit.
+  world::NeighbourGrid bus_grid;
+  if (range_is_finite) bus_grid.Reset(config.world.arena.side_m, std::max(range, 0.05), config.robots);
 
   while (!w.reached_time_cap()) {
     const uint64_t now = w.time_ms();
     // Deliver what is due: to every robot in range of where the sender was.
     for (auto& box : inbox) box.clear();
+    if (range_is_finite && !in_flight.empty()) {
+      for (size_t r = 0; r < config.robots; ++r) bus_grid.Move(r, w.pose(r).x, w.pose(r).y);
+    }
     size_t keep = 0;
     for (size_t k = 0; k < in_flight.size(); ++k) {
       InFlight& f = in_flight[k];
@@ -121,7 +142,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       // the same robots, and the same draws of the bus's stream, as a loop
       // over every robot.
       if (range_is_finite) {
-        w.RobotsNear(f.from.x, f.from.y, range, &near);
+        bus_grid.Near(f.from.x, f.from.y, range, &near);
       } else {
         near.resize(config.robots);
         std::iota(near.begin(), near.end(), 0u);
@@ -129,7 +150,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       for (const uint32_t r : near) {
         if (r == f.sender) continue;
         const world::Pose p = w.pose(r);
-        if (std::hypot(p.x - f.from.x, p.y - f.from.y) > range) continue;
+        if (OutOfRange(p.x - f.from.x, p.y - f.from.y, range)) continue;
         const bool lossy = !config.drop_beacons_only || std::holds_alternative<Beacon>(f.message);
         ++result.deliveries_in_range;
         result.lossy_deliveries += lossy ? 1 : 0;

@@ -28,6 +28,7 @@ std::string_view RejectionName(Rejection r) {
 
 void SyncEngine::Reset() {
   peers_.clear();
+  max_claimed_index_ = 0;
   outstanding_.reset();
   satisfied_.reset();
   last_beacon_ms_.reset();
@@ -149,6 +150,7 @@ Status SyncEngine::CheckProof(const ProofReply& r, const MissionState& state, Tr
 void SyncEngine::OnBeacon(const Beacon& b, uint64_t now_ms, const MissionState& state) {
   Peer& p = PeerEntry(b.from, now_ms);
   p.claimed_index = std::min(b.index, state.size());  // a hint, clamped to what can exist
+  max_claimed_index_ = std::max(max_claimed_index_, p.claimed_index);
   if (p.heard_ms != 0 && now_ms > p.heard_ms) {
     p.speed_mps = Distance(p.heard_at, b.position) * 1000.0 / static_cast<double>(now_ms - p.heard_ms);
   }
@@ -168,6 +170,11 @@ bool SyncEngine::StillInRangeForAnAnswer(const Peer& p, uint64_t now_ms, const P
 
 void SyncEngine::MaybeQuery(uint64_t now_ms, const Position& here, const MissionState& state, SyncOutput* out) {
   if (outstanding_ || state.done()) return;
+  // Nobody ever claimed more than this robot holds: the loop below would pick
+  // no one. Checked first because it is the common case, and the loop is
+  // over every peer this robot has heard (issue 15's profile: a third of the
+  // in-process runner's time at 10,000 robots).
+  if (max_claimed_index_ <= state.index()) return;
   // The peer that claims most, heard recently and not suspended, is asked.
   const uint64_t fresh_ms = 2 * config_.beacon_period_ms + config_.query_timeout_ms;
   RobotId best = 0;

@@ -226,6 +226,9 @@ class SyncEngine {
   SyncConfig config_;
   SyncCounters counters_;
   std::map<RobotId, Peer> peers_;
+  // At least every peer's claimed_index (claims only lowered are left in):
+  // a bound that lets MaybeQuery skip its loop when no one can be asked.
+  uint64_t max_claimed_index_ = 0;
   std::optional<Outstanding> outstanding_;
   struct Satisfied {
     RobotId peer;

@@ -56,14 +56,17 @@ World::World(const WorldConfig& config, size_t robots)
       poses_(robots),
       previous_(robots),
       reverted_(robots, 0),
+      visit_(robots, 0),
+      touched_(robots, 0),
       stopped_(robots, 0),
       carried_(robots, -1),
       unacknowledged_(robots) {
   // Cells as wide as the sensing reach (surface gap <= obstacle range): a
   // Sense box then spans at most 3 x 3 cells, and a contact box (the
   // diameter) no more.
-  grid_.Reset(arena_.side_m(), 2 * radius_ + config_.obstacle_range_m, robots);
+  grid_.Reset(arena_.side_m(), 2 * (2 * radius_ + config_.obstacle_range_m), robots);
   near_.reserve(robots);
+  near_moved_.reserve(robots);
 }
 
 template <typename Visit>
@@ -267,16 +270,40 @@ void World::ResolveContacts() {
     along = centre + (along >= centre ? 1.0 : -1.0) * std::sqrt(room);
     ClampInsideWalls(robot);
   };
+  // Which robots a pass must visit. The first pass visits every robot (Step
+  // moved them all). A pair that overlaps when a later pass reaches it either
+  // overlapped when the previous pass checked it, or one of the two moved
+  // since: so a later pass need only visit the robots that moved or touched
+  // in the previous pass, or move in this one before their turn, and the
+  // robots with a lower index in range of those. Every other pair is
+  // skipped where the pass over every pair would have found no overlap and
+  // done nothing: the same pushes in the same order, at the cost of the
+  // robots in contact rather than of the swarm.
+  std::fill(visit_.begin(), visit_.end(), 1);
   for (int pass = 0; pass < config_.collision_iterations; ++pass) {
     bool any = false;
+    std::fill(touched_.begin(), touched_.end(), 0);
     for (size_t i = 0; i < n; ++i) {
+      if (!visit_[i]) continue;
+      // A robot k moved while visiting i: pairs (m, k) and (k, m) still to
+      // come this pass may overlap now.
+      auto moved = [&](size_t k) {
+        touched_[k] = 1;
+        if (k > i) visit_[k] = 1;
+        grid_.Near(poses_[k].x, poses_[k].y, trigger, &near_moved_);
+        for (const uint32_t m : near_moved_) {
+          if (m > i) visit_[m] = 1;
+        }
+      };
       // Overlap needs |dx|, |dy| < trigger: the grid finds every such j.
       ForEachLaterNeighbour(i, trigger, [&](size_t j) {
         if (stopped_[i] && stopped_[j]) return false;  // nothing can move
         const auto o = overlap(i, j);
         if (!o) return false;
         any = true;
+        touched_[i] = touched_[j] = 1;
         const double ix = poses_[i].x, iy = poses_[i].y;
+        const double jx = poses_[j].x, jy = poses_[j].y;
         if (stopped_[i]) {
           push_off_fixed(j, i);
         } else if (stopped_[j]) {
@@ -292,10 +319,22 @@ void World::ResolveContacts() {
         }
         Reindex(i);
         Reindex(j);
-        return poses_[i].x != ix || poses_[i].y != iy;
+        const bool i_moved = poses_[i].x != ix || poses_[i].y != iy;
+        if (i_moved) moved(i);
+        if (poses_[j].x != jx || poses_[j].y != jy) moved(j);
+        return i_moved;
       });
     }
     if (!any) return;
+    std::fill(visit_.begin(), visit_.end(), 0);
+    for (size_t d = 0; d < n; ++d) {
+      if (!touched_[d]) continue;
+      visit_[d] = 1;
+      grid_.Near(poses_[d].x, poses_[d].y, trigger, &near_moved_);
+      for (const uint32_t m : near_moved_) {
+        if (m < d) visit_[m] = 1;
+      }
+    }
   }
   RevertUnresolved(trigger2);
 }

@@ -230,14 +230,6 @@ class World {
   // REQUIRES: a, b < robot_count()
   double Distance(size_t a, size_t b) const;
 
-  // Every robot whose centre may be within `reach` of (x, y) on each axis: a
-  // superset of those within distance `reach`, ascending, into *out (cleared
-  // first). For range filters that visit robots in index order, like the
-  // in-process bus. REQUIRES: reach >= 0, out != nullptr
-  void RobotsNear(double x, double y, double reach, std::vector<uint32_t>* out) const {
-    grid_.Near(x, y, reach, out);
-  }
-
   // The centre of cell (cx, cy) of this world's grid. REQUIRES: inside the grid
   Eigen::Vector2d CellCentre(int cx, int cy) const { return arena_.CellCentre(Cell{cx, cy}); }
 
@@ -286,6 +278,9 @@ class World {
   std::vector<uint8_t> reverted_;  // scratch for RevertUnresolved
   NeighbourGrid grid_;             // robots by cell; placed robots only
   std::vector<uint32_t> near_;     // scratch for ForEachLaterNeighbour, capacity R
+  std::vector<uint32_t> near_moved_;  // scratch for ResolveContacts, capacity R
+  std::vector<uint8_t> visit_;        // scratch for ResolveContacts: robots this pass visits
+  std::vector<uint8_t> touched_;      // scratch for ResolveContacts: moved or in contact this pass
   std::vector<uint8_t> stopped_;  // uint8_t, not the packed vector<bool>
   std::vector<int32_t> carried_;  // task index, or -1
   std::vector<std::optional<PendingDelivery>> unacknowledged_;
