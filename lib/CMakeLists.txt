@@ -16,6 +16,7 @@
 #   profile   world profiles: every setting of a run, from one JSON file
 #   audit     the captured-robot attacker (exhaustive search of a tree)
 #   view      swarmctl view's decisions: the state folded from samples, replay, homography, origins, client bounds
+#   receipt   job receipts: robots' signed performance records, assembled and checked against the customer's tree
 add_subdirectory(util)
 add_subdirectory(crypto)
 add_subdirectory(trust)
@@ -31,3 +32,4 @@ add_subdirectory(sim)
 add_subdirectory(profile)
 add_subdirectory(audit)
 add_subdirectory(view)
+add_subdirectory(receipt)

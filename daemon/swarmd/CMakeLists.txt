@@ -2,7 +2,7 @@
 # (tests/tampered-robot) is the same daemon with another robot inside.
 swarmproof_component(NAME swarmd KIND STATIC
   SRCS daemon.cc state_store.cc command_line.cc
-  DEPS dds platform trust robot sync mission crypto util
+  DEPS dds platform receipt trust robot sync mission crypto util
   EXTERNAL spdlog::spdlog CLI11::CLI11)
 add_executable(swarmd main.cc)
 target_link_libraries(swarmd PRIVATE swarmproof_swarmd)

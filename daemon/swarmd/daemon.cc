@@ -7,6 +7,7 @@
 
 #include "platform/credentials.h"
 #include "platform/dds/contract.h"
+#include "receipt/receipt.h"
 
 namespace swarmproof {
 namespace {
@@ -69,6 +70,7 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(command_topic_, dds::Topic<swarmproof_wire_MotionCommand>::Create(p), "command topic"));
   SWARMD_TRY(mk(credential_topic_, dds::Topic<swarmproof_wire_Credential>::Create(p), "credential topic"));
   SWARMD_TRY(mk(revocation_topic_, dds::Topic<swarmproof_wire_Revocation>::Create(p), "revocation topic"));
+  SWARMD_TRY(mk(record_topic_, dds::Topic<swarmproof_wire_PerformanceRecord>::Create(p), "record topic"));
 
   // Partitions and QoS by contract (platform/dds/topics.h): cell types in
   // our cell (writers) and the 3 x 3 around it (readers), the bridge's and
@@ -93,6 +95,8 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(credential_reader_, ContractReader(*credential_topic_, here), "credential reader"));
   SWARMD_TRY(mk(revocation_writer_, ContractWriter(*revocation_topic_, here), "revocation writer"));
   SWARMD_TRY(mk(revocation_reader_, ContractReader(*revocation_topic_, here), "revocation reader"));
+  SWARMD_TRY(mk(record_writer_, ContractWriter(*record_topic_, here), "record writer"));
+  SWARMD_TRY(mk(record_reader_, ContractReader(*record_topic_, here), "record reader"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
   SWARMD_TRY(waitset_->Attach(*beacon_reader_));
@@ -134,6 +138,18 @@ Status Daemon::Restore() {
                    (*rev)->serials.size());
       if (auto s = dds::WriteRevocation(*revocation_writer_, **rev); !s.ok()) spdlog::warn("republishing: {}", s.error());
     }
+  }
+  // The records next: they are signed statements that stand on their own,
+  // whichever mission is held now.
+  if (auto recs = store_.LoadRecords(); !recs.ok()) {
+    if (!recs.Is(ErrorCode::kCorruption)) return unreadable(recs.failure());
+    spdlog::error("{}; the records other robots relay come back when republished", recs.error());
+  } else {
+    for (const PerformanceRecord& r : *recs) {
+      if (record_keys_.insert({r.root.hex(), r.robot, r.index}).second) records_.push_back(r);
+      if (auto s = dds::WritePerformanceRecord(*record_writer_, r); !s.ok()) spdlog::warn("republishing: {}", s.error());
+    }
+    if (!records_.empty()) spdlog::info("{} performance record(s) held and republished", records_.size());
   }
   auto ann = store_.LoadAnnouncement();
   if (!ann.ok() && !ann.Is(ErrorCode::kCorruption)) return unreadable(ann.failure());
@@ -250,6 +266,74 @@ void Daemon::TakeAnnouncements() {
   }
 }
 
+void Daemon::RecordPerformance(uint64_t k, uint64_t now_ms) {
+  const MissionState& st = robot_.state();
+  if (k >= st.index()) return;  // REQUIRES of the state: only completed ones
+  PerformanceRecord r;
+  r.root = st.tree().root();
+  r.size = st.size();
+  r.index = k;
+  r.robot = options_.id;
+  r.serial = options_.identity.credential.serial;
+  r.at_ms = now_ms;
+  r.evidence = st.records()[k].evidence;
+  auto signed_record = SignPerformanceRecord(std::move(r), options_.identity.signing_key);
+  if (!signed_record.ok()) {
+    spdlog::error("cannot sign the record of operation {}: {}", k, signed_record.error());
+    return;
+  }
+  KeepRecord(*signed_record, true);
+}
+
+void Daemon::KeepRecord(const PerformanceRecord& r, bool own) {
+  if (!record_keys_.insert({r.root.hex(), r.robot, r.index}).second) return;
+  records_.push_back(r);
+  // On disk before on the wire, as the state: a record the swarm heard of
+  // is one this robot still has after a crash.
+  if (auto s = store_.SaveRecords(records_); !s.ok()) spdlog::error("cannot persist the records: {}", s.error());
+  if (auto s = dds::WritePerformanceRecord(*record_writer_, r); !s.ok()) {
+    spdlog::warn("cannot publish the record of operation {}: {}", r.index, s.error());
+  }
+  if (own) spdlog::debug("signed the record of operation {}", r.index);
+  else spdlog::debug("relaying robot {}'s record of operation {}", r.robot, r.index);
+}
+
+void Daemon::TakeRecords() {
+  std::deque<PerformanceRecord> candidates;
+  candidates.swap(pending_records_);
+  auto taken = record_reader_->TakeEach(64, [&](const swarmproof_wire_PerformanceRecord& s) {
+    auto r = dds::Decode(s);
+    if (!r.ok()) {
+      ++garbled_;
+      spdlog::warn("dropped a garbled performance record: {}", r.error());
+      return;
+    }
+    candidates.push_back(std::move(r).value());
+  });
+  if (!taken.ok()) spdlog::warn("{}", taken.error());
+  for (PerformanceRecord& r : candidates) {
+    // Only the mission held is relayed: a record of another is not this
+    // swarm's work now, and an outsider's flood of them costs nothing kept.
+    // Before the mission or the signer's credential arrives, held for a
+    // while (a joiner hears the transient-local records first).
+    if (robot_.has_mission() && !(r.root == robot_.state().tree().root())) continue;
+    if (record_keys_.contains({r.root.hex(), r.robot, r.index})) continue;
+    auto signer = dds::CheckRecordSigner(r, keyring_);
+    if (!robot_.has_mission() || signer.Is(ErrorCode::kNotFound)) {
+      if (pending_records_.size() >= kMaxPendingRecords) pending_records_.pop_front();
+      pending_records_.push_back(std::move(r));
+      continue;
+    }
+    Status fits = signer.ok() ? CheckRecordForTree(r, robot_.state().tree(), **signer) : signer.failure();
+    if (!fits.ok()) {
+      ++refused_;
+      spdlog::warn("refused robot {}'s record of operation {}: {}", r.robot, r.index, fits.error());
+      continue;
+    }
+    KeepRecord(r, false);
+  }
+}
+
 dds::Receiver Daemon::Me() const {
   return dds::Receiver{options_.id, options_.identity.credential.serial, UnixNowMs()};
 }
@@ -355,6 +439,7 @@ void Daemon::MoveTo(const Position& p) {
 void Daemon::Iterate(uint64_t wall_ms) {
   TakeTrust();
   TakeAnnouncements();
+  TakeRecords();
   // Time comes only from the enrolled bridge: a Perception that does not
   // open is not stepped on.
   std::vector<dds::PerceptionReport> perceptions;
@@ -414,6 +499,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
   for (uint64_t k : out.performed) {
     if (k + 1 == robot_.state().size()) finished_ms_ = in.now_ms;
+    RecordPerformance(k, in.now_ms);
   }
   // One time per proof accepted (each kLearned is one proofs_accepted), so
   // that swarmctl run can count AC at F_t on the bridge's clock; past the

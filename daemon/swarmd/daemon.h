@@ -2,11 +2,18 @@
 // (robot/robot.h) and the outside: DDS topics in, DDS topics out, the state
 // directory on disk, the log. It decides nothing about the mission itself.
 //
-// Each iteration: take the announcements, poses, sensor events and peer
+// Each iteration: take the announcements, performance records, poses, sensor events and peer
 // messages that arrived; step the Robot; persist its state if it changed
 // (before anything is sent, so nothing the swarm heard of is lost in a
 // crash); log what happened; publish the Robot's messages in the partition
 // of the robot's current cell; now and then publish a RobotStatus.
+//
+// Performance records (receipt/performance_record.h): for each operation it
+// performs, the robot signs a record with its credential key at the step's
+// time, persists it (records.bin) and publishes it; it keeps and republishes
+// every other robot's record it can check (for the mission it holds), so
+// that `swarmctl receipt collect` finds a record while any robot that heard
+// it lives. A restart republishes them all.
 // With injected link faults (testing: options.link_faults), peer messages
 // pass through LinkFaults first and are written when due, on the wall clock.
 //
@@ -30,6 +37,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "crypto/ed25519.h"
@@ -97,6 +105,12 @@ class Daemon {
   Status Restore();
   void Iterate(uint64_t now_ms);
   void TakeAnnouncements();
+  // Checks, keeps and relays the records other robots published.
+  void TakeRecords();
+  // Signs and keeps the record of operation k, performed at `now_ms`.
+  void RecordPerformance(uint64_t k, uint64_t now_ms);
+  // Keeps `r` (persisted, then published) if it is not held yet.
+  void KeepRecord(const PerformanceRecord& r, bool own);
   // Believes the credentials and revocations the operator signed; keeps and
   // republishes a newer revocation list.
   void TakeTrust();
@@ -177,6 +191,13 @@ class Daemon {
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;
+  // Performance records held (own and relayed), by (root, robot, operation),
+  // and others' records whose signer's credential had not arrived yet
+  // (retried each iteration; at most kMaxPendingRecords, the oldest dropped).
+  std::vector<PerformanceRecord> records_;
+  std::set<std::tuple<std::string, uint32_t, uint64_t>> record_keys_;
+  std::deque<PerformanceRecord> pending_records_;
+  static constexpr size_t kMaxPendingRecords = 256;
   bool state_unsaved_ = false;          // the last save failed: no acknowledgement until one succeeds
   std::set<std::string> acknowledged_;  // deliveries acknowledged, for logging each once
 
@@ -209,6 +230,9 @@ class Daemon {
   std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
   std::optional<dds::Writer<swarmproof_wire_Revocation>> revocation_writer_;
   std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
+  std::optional<dds::Topic<swarmproof_wire_PerformanceRecord>> record_topic_;
+  std::optional<dds::Writer<swarmproof_wire_PerformanceRecord>> record_writer_;
+  std::optional<dds::Reader<swarmproof_wire_PerformanceRecord>> record_reader_;
   std::optional<dds::WaitSet> waitset_;
 };
 

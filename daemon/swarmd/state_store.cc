@@ -8,6 +8,7 @@ namespace {
 constexpr char kAnnouncement[] = "mission.ann";
 constexpr char kRevocation[] = "revoked.bin";
 constexpr char kState[] = "state.bin";
+constexpr char kRecords[] = "records.bin";
 constexpr size_t kMaxFile = size_t{64} << 20;
 
 }  // namespace
@@ -76,6 +77,23 @@ Result<std::optional<MissionState>> StateStore::LoadState(std::shared_ptr<const 
     return s.failure().Wrapped(Path(kState) + ": ", " (moved aside)");
   }
   return std::optional<MissionState>(std::move(s).value());
+}
+
+Result<std::vector<PerformanceRecord>> StateStore::LoadRecords() {
+  auto bytes = Read(kRecords);
+  if (!bytes.ok()) return bytes.failure();
+  if (!bytes->has_value()) return std::vector<PerformanceRecord>();
+  auto r = DecodeRecordFile(**bytes);
+  if (!r.ok()) {
+    Quarantine(kRecords);
+    return r.failure().Wrapped(Path(kRecords) + ": ", " (moved aside)");
+  }
+  return r;
+}
+
+Status StateStore::SaveRecords(std::span<const PerformanceRecord> records) {
+  if (!enabled()) return OkStatus();
+  return WriteFileAtomic(*fs_, Path(kRecords), EncodeRecordFile(records));
 }
 
 Status StateStore::SaveAnnouncement(const MissionAnnouncement& a) {

@@ -4,7 +4,11 @@
 //   revoked.bin  the operator's newest revocation list the robot applied
 //                (trust/revocation.h), so that a restart keeps refusing
 //                whom the operator revoked even if nobody republishes it
-// Both are replaced atomically (write, fsync, rename, fsync the directory),
+//   records.bin  the performance records (receipt/performance_record.h)
+//                this robot signed, and those of others it checked and
+//                relays; a directory without one (from before receipts)
+//                holds none
+// Each is replaced atomically (write, fsync, rename, fsync the directory),
 // state.bin on every change, so a robot killed at any moment restarts with
 // every operation it had. A file that fails its checks (kCorruption) is moved
 // aside (to NAME.corrupt) and reported, never trusted and never fatal. A file
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include "mission/announcement.h"
+#include "receipt/performance_record.h"
 #include "trust/revocation.h"
 #include "platform/file_system.h"
 #include "sync/mission_state.h"
@@ -48,6 +53,9 @@ class StateStore {
   Status SaveAnnouncement(const MissionAnnouncement& a);
   Status SaveRevocation(const Revocation& r);
   Status SaveState(const MissionState& s);
+  // Empty when there is no records.bin; errors as LoadAnnouncement's.
+  Result<std::vector<PerformanceRecord>> LoadRecords();
+  Status SaveRecords(std::span<const PerformanceRecord> records);
   // Moves a refused file aside so the next start does not trip over it.
   void Quarantine(const std::string& name);
 

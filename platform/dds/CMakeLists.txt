@@ -28,5 +28,5 @@ endif()
 
 swarmproof_component(NAME dds KIND STATIC
   SRCS config.cc entities.cc codec.cc sealed_codec.cc topics.cc
-  DEPS trust robot sync mission crypto util
+  DEPS receipt trust robot sync mission crypto util
   EXTERNAL swarmproof_wire CycloneDDS::ddsc)

@@ -320,6 +320,32 @@ Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& 
   return w.Write(sample);
 }
 
+Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r) {
+  const std::vector<uint8_t> bytes = EncodePerformanceRecord(r);
+  if (bytes.size() > kMaxPerformanceRecordBytes) return Error{"PerformanceRecord: too large"};
+  swarmproof_wire_PerformanceRecord sample{r.robot, r.index, BorrowBytes(bytes)};
+  return w.Write(sample);
+}
+
+Result<PerformanceRecord> Decode(const swarmproof_wire_PerformanceRecord& s) {
+  if (s.bytes._length > kMaxPerformanceRecordBytes || s.bytes._buffer == nullptr) {
+    return Error::Corruption("PerformanceRecord: garbled length");
+  }
+  auto r = DecodePerformanceRecord(std::span<const uint8_t>(s.bytes._buffer, s.bytes._length));
+  if (!r.ok()) return Error::Corruption("PerformanceRecord: " + r.error());
+  if (r->robot != s.robot || r->index != s.index) {
+    return Error::Corruption("PerformanceRecord: keyed by another robot or operation than it holds");
+  }
+  return r;
+}
+
+Result<const Credential*> CheckRecordSigner(const PerformanceRecord& r, const Keyring& keyring) {
+  const Credential* c = keyring.BySerial(r.serial);
+  if (c == nullptr) return Error::NotFound("no believed credential has serial " + std::to_string(r.serial));
+  if (auto s = CheckPerformanceRecord(r, *c); !s.ok()) return s.failure();
+  return c;
+}
+
 Result<Credential> Decode(const swarmproof_wire_Credential& s) {
   if (s.bytes._length != kCredentialSize || s.bytes._buffer == nullptr) {
     return Error::Corruption("Credential: " + std::to_string(s.bytes._length) + " bytes, not " +

@@ -14,6 +14,19 @@
 //   Perception     box       robot                       PerceptionContent
 //   MotionCommand  box       robot                       MotionCommandContent
 //   Credential, Revocation, MissionAnnouncement: operator-signed already.
+//   PerformanceRecord: robot-signed already (lib/receipt/performance_record.h).
+//     The record's own signature, by the performer's credential key, is what
+//     the customer checks offline, long after any seal's freshness matters;
+//     a seal would be a second signature by the same key over the same
+//     bytes. A replayed record is the same fact again and is dropped as a
+//     duplicate. Any robot may write one (robots relay every record they
+//     checked); a reader believes one only if the credential its serial
+//     names is admitted (operator-signed, not revoked), is a robot's, names
+//     the record's robot, and made the signature: a record signed by
+//     another robot than the one it names, or by a key no credential names,
+//     is refused. Anyone may read: a record shows (h_s, h_a) of a performed
+//     operation, which every proof reply already shows in clear, and who
+//     performed it when, which beacons and statuses already show.
 //
 // What is signed or MACed is the message's canonical bytes (its fields in
 // IDL order, little-endian, digests and strings length-prefixed), not the
@@ -36,6 +49,7 @@
 
 #include "platform/dds/codec.h"
 #include "platform/dds/entities.h"
+#include "receipt/performance_record.h"
 #include "trust/credential.h"
 #include "trust/revocation.h"
 #include "trust/seal.h"
@@ -61,11 +75,21 @@ Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand
                    const Credential& to);
 Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c);
 Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& r);
+Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r);
 
 // The operator-signed types decode only; the reader checks the signature
 // with its Keyring (Admit, Revoke).
 Result<Credential> Decode(const swarmproof_wire_Credential& sample);
 Result<Revocation> Decode(const swarmproof_wire_Revocation& sample);
+// Decodes only (kCorruption); CheckRecordSigner checks the signature.
+Result<PerformanceRecord> Decode(const swarmproof_wire_PerformanceRecord& sample);
+
+inline constexpr size_t kMaxPerformanceRecordBytes = 512;  // sequence<octet, 512> bytes
+
+// The record's signer, as a reader must check it (see the table above):
+// kNotFound when no admitted credential has its serial (not heard from yet,
+// or revoked), kMismatch when it is not the robot named or not its key.
+Result<const Credential*> CheckRecordSigner(const PerformanceRecord& r, const Keyring& keyring);
 
 // What a participant learned from the Credential and Revocation topics, once
 // applied to its Keyring: revocations first, so that a credential revoked in

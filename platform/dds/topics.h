@@ -17,6 +17,7 @@
 //   MotionCommand        robot N -> bridge             kRobot                Reliable(8)
 //   RobotStatus          robot -> swarmctl             kStatus               BestEffortLatest
 //   WorldStatus          bridge -> swarmctl            kStatus               BestEffortLatest
+//   PerformanceRecord    robots -> robots, swarmctl    kMission              ReliableTransientLocal
 //
 // Partition rules (WriterPartitions / ReaderPartitions, from the endpoint
 // owner's Place):
@@ -31,10 +32,11 @@
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement,
-// Credential and Revocation are the only transient-local types (a late
-// joiner must get the mission, the credentials of those it will hear from,
-// and what the operator revoked; for every other type an old sample is
-// worthless or harmful); the programs
+// Credential, Revocation and PerformanceRecord are the only transient-local
+// types (a late joiner must get the mission, the credentials of those it
+// will hear from, what the operator revoked, and, for a receipt, the work
+// done before it joined; for every other type an old sample is worthless
+// or harmful); the programs
 // (daemon/, sim-bridge/, tools/) make every endpoint from this table
 // (platform/dds/contract.h) and name no preset or partition themselves; only
 // the tests of the wrappers do.
@@ -132,6 +134,12 @@ SWARMPROOF_WIRE_TRAITS(Perception, "swarmproof_Perception", QosSpec::Reliable(8)
 SWARMPROOF_WIRE_TRAITS(RobotStatus, "swarmproof_RobotStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus);
 SWARMPROOF_WIRE_TRAITS(WorldStatus, "swarmproof_WorldStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus);
 
+// Performance records: each robot's own and every one it checked, for
+// robots and `swarmctl receipt collect` that join later (keyed by robot and
+// operation: one instance per performance, so a writer keeps them all).
+SWARMPROOF_WIRE_TRAITS(PerformanceRecord, "swarmproof_PerformanceRecord", QosSpec::ReliableTransientLocal(),
+                       PartitionRule::kMission);
+
 #undef SWARMPROOF_WIRE_TRAITS
 
 // Every wire type that travels as a topic, with its contract, in the order
@@ -144,6 +152,7 @@ inline constexpr WireContract kWireContracts[] = {
     WireTraits<swarmproof_wire_Pose>::kContract,          WireTraits<swarmproof_wire_SensorEvent>::kContract,
     WireTraits<swarmproof_wire_Perception>::kContract,    WireTraits<swarmproof_wire_MotionCommand>::kContract,
     WireTraits<swarmproof_wire_RobotStatus>::kContract,   WireTraits<swarmproof_wire_WorldStatus>::kContract,
+    WireTraits<swarmproof_wire_PerformanceRecord>::kContract,
 };
 
 inline constexpr const char* kMissionPartition = "mission";

@@ -33,7 +33,7 @@ using AllWireTypes =
                swarmproof_wire_MissionAnnouncement, swarmproof_wire_Credential, swarmproof_wire_Revocation,
                swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
                swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
-               swarmproof_wire_WorldStatus>;
+               swarmproof_wire_WorldStatus, swarmproof_wire_PerformanceRecord>;
 
 // The struct names of the IDL that are topics: every struct that no other
 // struct uses as a member (SensedObstacle and SensedTask are parts of a
@@ -111,12 +111,12 @@ TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForThe
     EXPECT_EQ(history, DDS_HISTORY_KEEP_LAST);
     EXPECT_EQ(depth, c.qos.depth);
     EXPECT_GE(depth, 1);
-    // Documented in topics.h: the mission, the credentials and the
-    // revocations are what a late joiner must still get; any other old
-    // sample is worthless or harmful.
+    // Documented in topics.h: the mission, the credentials, the
+    // revocations and the performance records are what a late joiner must
+    // still get; any other old sample is worthless or harmful.
     const std::string name = c.topic_name;
     const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_Credential" ||
-                         name == "swarmproof_Revocation";
+                         name == "swarmproof_Revocation" || name == "swarmproof_PerformanceRecord";
     EXPECT_EQ(durability == DDS_DURABILITY_TRANSIENT_LOCAL, mission);
     EXPECT_EQ(c.partitions == PartitionRule::kMission, mission);
   }
