@@ -150,6 +150,7 @@ AssembledReceipt AssembleReceipt(const MissionTree& tree, const MissionAnnouncem
   rc.hash = tree.algorithm();
   rc.root = tree.root();
   rc.size = tree.size();
+  rc.operator_key = operator_key;
   rc.announcement_version = announcement.version;
   rc.announcement_signature = announcement.signature;
   std::map<uint64_t, const Credential*> believed;
@@ -296,6 +297,7 @@ std::string ReceiptToJson(const Receipt& rc, int indent) {
   j["hash"] = HashAlgorithmName(rc.hash);
   j["root"] = rc.root.hex();
   j["size"] = rc.size;
+  j["operator_key"] = BytesHex(rc.operator_key);
   j["announcement"] = {{"version", rc.announcement_version}, {"signature", BytesHex(rc.announcement_signature)}};
   j["credentials"] = json::array();
   for (const Credential& c : rc.credentials) j["credentials"].push_back(BytesHex(EncodeCredential(c)));
@@ -332,6 +334,10 @@ Result<Receipt> ParseReceipt(std::string_view text) {
   const size_t n = top.ok() ? Hasher(rc.hash).digest_size() : 32;
   rc.root = top.Hash("root", n);
   rc.size = top.Uint("size");
+  if (const std::vector<uint8_t> key = top.Bytes("operator_key"); top.ok()) {
+    if (key.size() != rc.operator_key.size()) top.Fail("\"operator_key\" is not a 32-byte key");
+    else std::copy(key.begin(), key.end(), rc.operator_key.begin());
+  }
   if (const json* a = top.Get("announcement")) {
     Fields f(*a, "receipt: announcement", &error);
     rc.announcement_version = f.Uint("version");

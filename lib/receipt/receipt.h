@@ -26,7 +26,7 @@
 //
 // JSON form (lowercase hex for every hash, key and signature):
 //   {"format": "swarmproof-receipt-v1", "scheme", "hash", "root", "size",
-//    "announcement": {"version", "signature"},
+//    "operator_key", "announcement": {"version", "signature"},
 //    "credentials": [hex of the credential's binary form, ...],
 //    "operations": [{"index", "root", "size", "robot", "serial", "at_ms",
 //                    "h_s", "h_a", ["h_l"], "signature", "path": [...]}, ...]}
@@ -65,6 +65,9 @@ struct Receipt {
   HashAlgorithm hash = HashAlgorithm::kSha256;
   Digest root;
   uint64_t size = 0;
+  // The operator's public key as the collector trusted it: what a customer
+  // who brings no key of their own is told the receipt was checked against.
+  Ed25519PublicKey operator_key{};
   uint64_t announcement_version = 0;
   std::vector<uint8_t> announcement_signature;
   std::vector<Credential> credentials;

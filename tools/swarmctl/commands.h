@@ -18,6 +18,8 @@ void RegisterMissionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
 void RegisterKeyCommands(CLI::App& app);
 void RegisterTrustCommands(CLI::App& app);
+// `receipt collect` and `receipt verify`: job receipts (lib/receipt/receipt.h).
+void RegisterReceiptCommands(CLI::App& app);
 // Last: it describes every command registered before it.
 void RegisterCompletionCommand(CLI::App& app);
 void RegisterSwarmCommands(CLI::App& app);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterMissionTokensCommand(*app.get_subcommand("mission"));
   swarmproof::swarmctl::RegisterAuditCommand(app);
   swarmproof::swarmctl::RegisterViewCommand(app);
+  swarmproof::swarmctl::RegisterReceiptCommands(app);
   swarmproof::swarmctl::RegisterCompletionCommand(app);
   if (auto rc = swarmproof::ParseCommandLine(app, "swarmctl", argc, argv)) return *rc;
   return swarmproof::swarmctl::ExitCode();

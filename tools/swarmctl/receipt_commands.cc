@@ -1,0 +1,348 @@
+// swarmctl receipt collect | verify: the customer's proof that the job was
+// done (lib/receipt/receipt.h). `collect` gathers, over DDS, the operator's
+// announcement, the robots' performance records and their credentials, and
+// writes a receipt; `verify` checks one offline, against the customer's own
+// tree (and plaintext mission), with no DDS at all.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "mission/tree_file.h"
+#include "platform/dds/contract.h"
+#include "platform/dds/sealed_codec.h"
+#include "platform/file_io.h"
+#include "platform/keys.h"
+#include "platform/output_file.h"
+#include "receipt/receipt.h"
+#include "tools/swarmctl/commands.h"
+#include "tools/swarmctl/mission_io.h"
+#include "tools/swarmctl/network_options.h"
+#include "tools/swarmctl/trust_io.h"
+
+namespace swarmproof::swarmctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using nlohmann::json;
+
+std::string Ops(const std::vector<uint64_t>& v) {
+  std::string out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i == 20) return out + ", ... (" + std::to_string(v.size()) + " in all)";
+    out += (i ? ", " : "") + std::to_string(v[i]);
+  }
+  return out;
+}
+
+json ByRobot(const std::map<uint32_t, uint64_t>& m) {
+  json j = json::object();
+  for (const auto& [robot, n] : m) j[std::to_string(robot)] = n;
+  return j;
+}
+
+std::string ByRobotText(const std::map<uint32_t, uint64_t>& m) {
+  std::string out;
+  for (const auto& [robot, n] : m) out += (out.empty() ? "" : ", ") + std::to_string(robot) + " (" + std::to_string(n) + ")";
+  return out.empty() ? "none" : out;
+}
+
+// ---- collect ----
+
+struct CollectOptions {
+  NetworkOptions net;
+  std::string out;
+  std::string operator_key;
+  std::string credential_dir;
+  std::string tree_path;
+  int timeout_s = 120;
+  bool force = false;
+  bool json = false;
+};
+
+int RunCollect(const CollectOptions& o) {
+  auto operator_key = ObserverOperatorKey(o.operator_key, o.credential_dir);
+  if (!operator_key.ok()) {
+    PrintError(operator_key.error());
+    return kExitUsage;
+  }
+  std::optional<Digest> want_root;
+  std::vector<std::string> inputs;
+  if (!o.tree_path.empty()) {
+    auto loaded = LoadTreeOrMission(o.tree_path);
+    if (!loaded.ok()) {
+      PrintError(loaded.error());
+      return kExitUsage;
+    }
+    want_root = loaded->tree.root();
+    inputs.push_back(o.tree_path);
+  }
+  // Before any waiting, so that a refused target costs nothing.
+  auto target = CheckOutputFile(o.out, o.force, inputs);
+  if (!target.ok()) {
+    PrintError(target.error());
+    return kExitUsage;
+  }
+  auto domain = o.net.Open();
+  if (!domain.ok()) {
+    PrintError(domain.error());
+    return kExitUsage;
+  }
+  auto trust = SwarmTrust::Open(domain->participant(), *operator_key, o.net.domain);
+  auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
+  auto record_topic = dds::Topic<swarmproof_wire_PerformanceRecord>::Create(domain->participant());
+  if (!trust.ok() || !mission_topic.ok() || !record_topic.ok()) {
+    PrintError(!trust.ok() ? trust.error() : !mission_topic.ok() ? mission_topic.error() : record_topic.error());
+    return kExitUsage;
+  }
+  auto mission_reader = dds::ContractReader(*mission_topic);
+  auto record_reader = dds::ContractReader(*record_topic);
+  if (!mission_reader.ok() || !record_reader.ok()) {
+    PrintError(!mission_reader.ok() ? mission_reader.error() : record_reader.error());
+    return kExitUsage;
+  }
+
+  // The mission: the newest announcement the operator signed (of the
+  // customer's tree, with --tree).
+  std::optional<MissionAnnouncement> announcement;
+  std::shared_ptr<const MissionTree> tree;
+  size_t announcements_refused = 0;
+  std::string last_announcement_refusal;
+  // Every record heard, checked when assembled (a record may arrive before
+  // its signer's credential).
+  std::vector<PerformanceRecord> records;
+  std::set<std::vector<uint8_t>> heard;
+  size_t garbled = 0;
+  auto poll = [&] {
+    trust->Poll();
+    if (auto batch = dds::TakeDecoded(*mission_reader, 8); batch.ok()) {
+      for (const auto& w : batch->messages) {
+        const MissionAnnouncement& a = w;
+        if (want_root && !(a.root == *want_root)) continue;
+        if (announcement && a.version <= announcement->version) continue;
+        auto verdict = CheckAnnouncement(a, *operator_key, std::nullopt);
+        if (!verdict.ok()) {
+          ++announcements_refused;
+          last_announcement_refusal = verdict.error();
+          continue;
+        }
+        announcement = a;
+        tree = verdict->tree;
+      }
+    }
+    (void)record_reader->TakeEach(256, [&](const swarmproof_wire_PerformanceRecord& s) {
+      auto r = dds::Decode(s);
+      if (!r.ok()) {
+        ++garbled;
+        return;
+      }
+      if (heard.insert(EncodePerformanceRecord(*r)).second) records.push_back(std::move(r).value());
+    });
+  };
+  auto assemble = [&] {
+    std::vector<Credential> credentials;
+    std::set<uint64_t> serials;
+    for (const PerformanceRecord& r : records) {
+      if (!serials.insert(r.serial).second) continue;
+      if (const Credential* c = trust->keyring().BySerial(r.serial)) credentials.push_back(*c);
+    }
+    return AssembleReceipt(*tree, *announcement, records, credentials, *operator_key);
+  };
+
+  const bool progress = isatty(STDERR_FILENO) == 1 && !o.json;
+  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  std::optional<AssembledReceipt> assembled;
+  uint64_t shown = UINT64_MAX;
+  for (;;) {
+    poll();
+    if (announcement) {
+      assembled = assemble();
+      const uint64_t have = tree->size() - assembled->missing.size();
+      if (progress && have != shown) {
+        std::fprintf(stderr, "\rcollecting mission %s: %llu/%llu operations", announcement->root.hex().substr(0, 12).c_str(),
+                     static_cast<unsigned long long>(have), static_cast<unsigned long long>(tree->size()));
+        std::fflush(stderr);
+        shown = have;
+      }
+      if (assembled->missing.empty()) break;
+    }
+    if (Clock::now() >= deadline) break;
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  if (progress && shown != UINT64_MAX) std::fprintf(stderr, "\n");
+  if (!announcement) {
+    std::string why = announcements_refused > 0 ? " (refused " + std::to_string(announcements_refused) +
+                                                      ": " + last_announcement_refusal + ")"
+                                                : "";
+    PrintError("no mission announcement signed by the operator's key" +
+               std::string(want_root ? " for the tree of " + o.tree_path : "") + " was heard on domain " +
+               std::to_string(o.net.domain) + " within --timeout-s " + std::to_string(o.timeout_s) + why);
+    return kExitNegative;
+  }
+  if (!assembled->missing.empty()) {
+    std::string why = "not every operation's record was heard within --timeout-s " + std::to_string(o.timeout_s) +
+                      ": " + std::to_string(assembled->missing.size()) + " of " + std::to_string(tree->size()) +
+                      " missing, operation(s) " + Ops(assembled->missing) + " (nothing written)";
+    if (assembled->refused > 0) why += "; refused " + std::to_string(assembled->refused) + ": " + assembled->last_refusal;
+    PrintError(why);
+    if (o.json) {
+      std::cout << json{{"written", false}, {"root", announcement->root.hex()}, {"operations", tree->size()},
+                        {"missing", assembled->missing}}
+                       .dump(2)
+                << "\n";
+    }
+    return kExitNegative;
+  }
+  const Receipt& receipt = assembled->receipt;
+  if (auto s = WriteOutputFile(*target, ReceiptToJson(receipt) + "\n"); !s.ok()) {
+    PrintError(s.error());
+    return kExitUsage;
+  }
+  std::map<uint32_t, uint64_t> by_robot;
+  for (const ReceiptEntry& e : receipt.entries) ++by_robot[e.record.robot];
+  if (o.json) {
+    (target->to_stdout() ? std::cerr : std::cout)
+        << json{{"written", true},
+                {"receipt", o.out},
+                {"root", receipt.root.hex()},
+                {"version", receipt.announcement_version},
+                {"operations", receipt.size},
+                {"by_robot", ByRobot(by_robot)},
+                {"missing", json::array()}}
+               .dump(2)
+        << "\n";
+  } else {
+    (target->to_stdout() ? std::cerr : std::cout)
+        << "wrote " << o.out << ": every one of the " << receipt.size << " operations of mission "
+        << receipt.root.hex() << " (version " << receipt.announcement_version << "), by robot(s) "
+        << ByRobotText(by_robot) << "\n";
+  }
+  return kExitOk;
+}
+
+// ---- verify ----
+
+struct VerifyOptions {
+  std::string receipt_path;
+  std::string tree_path;
+  std::string mission_path;
+  std::string operator_key;
+  bool json = false;
+};
+
+int RunVerifyReceipt(const VerifyOptions& o) {
+  auto unreadable = [&](const std::string& e) {
+    if (o.json) std::cout << json{{"error", e}}.dump(2) << "\n";
+    else PrintError(e);
+    return kExitUsage;
+  };
+  auto text = ReadFileText(o.receipt_path, size_t{1} << 30);
+  if (!text.ok()) return unreadable(o.receipt_path + ": " + text.error());
+  auto receipt = ParseReceipt(*text);
+  if (!receipt.ok()) return unreadable(o.receipt_path + ": " + receipt.error());
+  auto tree = LoadTreeOrMission(o.tree_path);
+  if (!tree.ok()) return unreadable(tree.error());
+  std::optional<Mission> mission;
+  if (!o.mission_path.empty()) {
+    auto m = LoadMission(o.mission_path);
+    if (!m.ok()) return unreadable(m.error());
+    mission = std::move(m).value();
+  }
+  // Without a key of the customer's own, the one the receipt names: the
+  // report says so, since anyone can make a receipt under a key of theirs.
+  Ed25519PublicKey key = receipt->operator_key;
+  const bool own_key = !o.operator_key.empty();
+  if (own_key) {
+    auto k = ReadPublicKeyPem(o.operator_key);
+    if (!k.ok()) return unreadable(o.operator_key + ": " + k.error());
+    key = *k;
+  }
+  const std::vector<uint8_t> tree_file = EncodeTreeFile(tree->tree);
+  const ReceiptReport report = VerifyReceipt(*receipt, tree->tree, tree_file, key, mission ? &*mission : nullptr);
+  if (o.json) {
+    std::cout << json{{"valid", report.valid()},
+                      {"root", tree->tree.root().hex()},
+                      {"operations", report.operations},
+                      {"proven", report.proven},
+                      {"missing", report.missing},
+                      {"doubled", report.doubled},
+                      {"mission_checked", report.mission_checked},
+                      {"operator_key", own_key ? "given" : "the receipt's own"},
+                      {"by_robot", ByRobot(report.by_robot)},
+                      {"first_ms", report.first_ms},
+                      {"last_ms", report.last_ms},
+                      {"problems", report.problems}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "receipt " << o.receipt_path << " for mission " << tree->tree.root().hex() << " ("
+              << report.operations << " operations): " << (report.valid() ? "VALID" : "NOT VALID") << "\n";
+    std::cout << "  " << report.proven << " of " << report.operations
+              << " operations proven by a signed record and an inclusion proof; by robot(s) "
+              << ByRobotText(report.by_robot) << "; bridge time " << report.first_ms << " to " << report.last_ms
+              << " ms\n";
+    std::cout << "  sensor inputs and actions: "
+              << (report.mission_checked ? "checked against " + o.mission_path : "not checked (no --mission)") << "\n";
+    std::cout << "  operator key: "
+              << (own_key ? o.operator_key
+                          : "the one the receipt names (pass --operator-key to check against the operator's own)")
+              << "\n";
+    for (const std::string& p : report.problems) std::cout << "  refused: " << p << "\n";
+  }
+  return report.valid() ? kExitOk : kExitNegative;
+}
+
+}  // namespace
+
+void RegisterReceiptCommands(CLI::App& app) {
+  CLI::App* receipt = app.add_subcommand(
+      "receipt", "Job receipts: collect from the swarm the signed record of every operation, and verify one offline");
+  receipt->require_subcommand(1);
+
+  auto co = std::make_shared<CollectOptions>();
+  CLI::App* collect = receipt->add_subcommand(
+      "collect",
+      "Gather, over DDS, the operator's signed announcement, every operation's performance record (signed by the "
+      "robot that did it) and the robots' credentials, and write a receipt; waits until every operation is there "
+      "(exit 0) or --timeout-s (exit 1, naming the missing operations, writing nothing)");
+  collect->add_option("-o,--out", co->out, "The receipt file to write (JSON), or - for standard output")->required();
+  collect->add_flag("--force", co->force, "Replace an existing file at --out");
+  collect->add_option("--timeout-s", co->timeout_s, "How long to wait for every operation's record")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 7 * 24 * 3600));
+  collect->add_option("--operator-key", co->operator_key,
+                      "The operator's public key (PEM): only its announcement and the robots it enrolled count");
+  collect->add_option("--credential", co->credential_dir, "Or a credential directory, whose operator.pub is used");
+  collect->add_option("--tree", co->tree_path, "Collect for this tree (or mission) only; default: the newest mission");
+  collect->add_flag("--json", co->json, "Print {written, receipt, root, operations, by_robot, missing} as JSON");
+  co->net.Add(collect);
+  collect->callback([co] { ExitCode() = RunCollect(*co); });
+
+  auto vo = std::make_shared<VerifyOptions>();
+  CLI::App* verify = receipt->add_subcommand(
+      "verify",
+      "Check a receipt offline: every inclusion proof against the tree's root, every record's signature against a "
+      "credential the operator's key issued, the operator's announcement of this tree, every operation present "
+      "exactly once, and with --mission each h_s and h_a against the plaintext. Exit 0 only if all hold; 1 with "
+      "the reasons; 2 if a file cannot be read");
+  verify->add_option("RECEIPT", vo->receipt_path, "The receipt (from `receipt collect`)")->required();
+  verify->add_option("--tree", vo->tree_path, "Your tree file (or mission file), the one you handed over")
+      ->required();
+  verify->add_option("--mission", vo->mission_path, "Your plaintext mission: check each h_s and h_a against it");
+  verify->add_option("--operator-key", vo->operator_key,
+                     "The operator's public key (PEM); default: the key the receipt names, which proves less");
+  verify->add_flag("--json", vo->json, "Print {valid, proven, missing, doubled, problems, ...} as JSON");
+  verify->callback([vo] { ExitCode() = RunVerifyReceipt(*vo); });
+}
+
+}  // namespace swarmproof::swarmctl
