@@ -262,6 +262,15 @@ add_test(NAME view_slow_client_test
                  $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(view_slow_client_test PROPERTIES TIMEOUT 300)
 
+# Job receipts: README's receipt workflow as written against a real swarm,
+# the receipt forged every way and refused offline; collect waiting for, and
+# naming, what is missing, and a receipt that outlives its performer.
+swarmproof_allocate_domains(domain 2)
+add_test(NAME receipt_workflow_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/receipt_workflow_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT} ${domain})
+set_tests_properties(receipt_workflow_test PROPERTIES TIMEOUT 240)
+
 # README's by-hand workflow, exactly as written (it uses domain 232, which
 # no other test takes).
 add_test(NAME readme_by_hand_test

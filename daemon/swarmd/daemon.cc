@@ -145,9 +145,19 @@ Status Daemon::Restore() {
     if (!recs.Is(ErrorCode::kCorruption)) return unreadable(recs.failure());
     spdlog::error("{}; the records other robots relay come back when republished", recs.error());
   } else {
-    for (const PerformanceRecord& r : *recs) {
-      if (record_keys_.insert({r.root.hex(), r.robot, r.index}).second) records_.push_back(r);
-      if (auto s = dds::WritePerformanceRecord(*record_writer_, r); !s.ok()) spdlog::warn("republishing: {}", s.error());
+    // Checked again: the file's checksum is no signature.
+    for (const SignedRecord& r : *recs) {
+      auto signer = dds::CheckRecordSigner(r, keyring_, UnixNowMs());
+      if (!signer.ok()) {
+        spdlog::warn("held record of operation {} by robot {} not kept: {}", r.record.index, r.record.robot,
+                     signer.error());
+        continue;
+      }
+      if (!record_keys_.insert({r.record.root.hex(), r.record.robot, r.record.index}).second) continue;
+      records_.push_back(r);
+      if (auto s = dds::WritePerformanceRecord(*record_writer_, r.record, r.signer); !s.ok()) {
+        spdlog::warn("republishing: {}", s.error());
+      }
     }
     if (!records_.empty()) spdlog::info("{} performance record(s) held and republished", records_.size());
   }
@@ -282,16 +292,17 @@ void Daemon::RecordPerformance(uint64_t k, uint64_t now_ms) {
     spdlog::error("cannot sign the record of operation {}: {}", k, signed_record.error());
     return;
   }
-  KeepRecord(*signed_record, true);
+  KeepRecord({std::move(signed_record).value(), options_.identity.credential}, true);
 }
 
-void Daemon::KeepRecord(const PerformanceRecord& r, bool own) {
+void Daemon::KeepRecord(const SignedRecord& sr, bool own) {
+  const PerformanceRecord& r = sr.record;
   if (!record_keys_.insert({r.root.hex(), r.robot, r.index}).second) return;
-  records_.push_back(r);
+  records_.push_back(sr);
   // On disk before on the wire, as the state: a record the swarm heard of
   // is one this robot still has after a crash.
   if (auto s = store_.SaveRecords(records_); !s.ok()) spdlog::error("cannot persist the records: {}", s.error());
-  if (auto s = dds::WritePerformanceRecord(*record_writer_, r); !s.ok()) {
+  if (auto s = dds::WritePerformanceRecord(*record_writer_, r, sr.signer); !s.ok()) {
     spdlog::warn("cannot publish the record of operation {}: {}", r.index, s.error());
   }
   if (own) spdlog::debug("signed the record of operation {}", r.index);
@@ -299,7 +310,7 @@ void Daemon::KeepRecord(const PerformanceRecord& r, bool own) {
 }
 
 void Daemon::TakeRecords() {
-  std::deque<PerformanceRecord> candidates;
+  std::deque<SignedRecord> candidates;
   candidates.swap(pending_records_);
   auto taken = record_reader_->TakeEach(64, [&](const swarmproof_wire_PerformanceRecord& s) {
     auto r = dds::Decode(s);
@@ -311,17 +322,18 @@ void Daemon::TakeRecords() {
     candidates.push_back(std::move(r).value());
   });
   if (!taken.ok()) spdlog::warn("{}", taken.error());
-  for (PerformanceRecord& r : candidates) {
+  for (SignedRecord& sr : candidates) {
+    const PerformanceRecord& r = sr.record;
     // Only the mission held is relayed: a record of another is not this
     // swarm's work now, and an outsider's flood of them costs nothing kept.
     // Before the mission or the signer's credential arrives, held for a
     // while (a joiner hears the transient-local records first).
     if (robot_.has_mission() && !(r.root == robot_.state().tree().root())) continue;
     if (record_keys_.contains({r.root.hex(), r.robot, r.index})) continue;
-    auto signer = dds::CheckRecordSigner(r, keyring_);
+    auto signer = dds::CheckRecordSigner(sr, keyring_, UnixNowMs());
     if (!robot_.has_mission() || signer.Is(ErrorCode::kNotFound)) {
       if (pending_records_.size() >= kMaxPendingRecords) pending_records_.pop_front();
-      pending_records_.push_back(std::move(r));
+      pending_records_.push_back(std::move(sr));
       continue;
     }
     Status fits = signer.ok() ? CheckRecordForTree(r, robot_.state().tree(), **signer) : signer.failure();
@@ -330,7 +342,7 @@ void Daemon::TakeRecords() {
       spdlog::warn("refused robot {}'s record of operation {}: {}", r.robot, r.index, fits.error());
       continue;
     }
-    KeepRecord(r, false);
+    KeepRecord({r, **signer}, false);
   }
 }
 

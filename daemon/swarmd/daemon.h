@@ -110,7 +110,7 @@ class Daemon {
   // Signs and keeps the record of operation k, performed at `now_ms`.
   void RecordPerformance(uint64_t k, uint64_t now_ms);
   // Keeps `r` (persisted, then published) if it is not held yet.
-  void KeepRecord(const PerformanceRecord& r, bool own);
+  void KeepRecord(const SignedRecord& r, bool own);
   // Believes the credentials and revocations the operator signed; keeps and
   // republishes a newer revocation list.
   void TakeTrust();
@@ -194,9 +194,9 @@ class Daemon {
   // Performance records held (own and relayed), by (root, robot, operation),
   // and others' records whose signer's credential had not arrived yet
   // (retried each iteration; at most kMaxPendingRecords, the oldest dropped).
-  std::vector<PerformanceRecord> records_;
+  std::vector<SignedRecord> records_;
   std::set<std::tuple<std::string, uint32_t, uint64_t>> record_keys_;
-  std::deque<PerformanceRecord> pending_records_;
+  std::deque<SignedRecord> pending_records_;
   static constexpr size_t kMaxPendingRecords = 256;
   bool state_unsaved_ = false;          // the last save failed: no acknowledgement until one succeeds
   std::set<std::string> acknowledged_;  // deliveries acknowledged, for logging each once

@@ -79,10 +79,10 @@ Result<std::optional<MissionState>> StateStore::LoadState(std::shared_ptr<const 
   return std::optional<MissionState>(std::move(s).value());
 }
 
-Result<std::vector<PerformanceRecord>> StateStore::LoadRecords() {
+Result<std::vector<SignedRecord>> StateStore::LoadRecords() {
   auto bytes = Read(kRecords);
   if (!bytes.ok()) return bytes.failure();
-  if (!bytes->has_value()) return std::vector<PerformanceRecord>();
+  if (!bytes->has_value()) return std::vector<SignedRecord>();
   auto r = DecodeRecordFile(**bytes);
   if (!r.ok()) {
     Quarantine(kRecords);
@@ -91,7 +91,7 @@ Result<std::vector<PerformanceRecord>> StateStore::LoadRecords() {
   return r;
 }
 
-Status StateStore::SaveRecords(std::span<const PerformanceRecord> records) {
+Status StateStore::SaveRecords(std::span<const SignedRecord> records) {
   if (!enabled()) return OkStatus();
   return WriteFileAtomic(*fs_, Path(kRecords), EncodeRecordFile(records));
 }

@@ -54,8 +54,8 @@ class StateStore {
   Status SaveRevocation(const Revocation& r);
   Status SaveState(const MissionState& s);
   // Empty when there is no records.bin; errors as LoadAnnouncement's.
-  Result<std::vector<PerformanceRecord>> LoadRecords();
-  Status SaveRecords(std::span<const PerformanceRecord> records);
+  Result<std::vector<SignedRecord>> LoadRecords();
+  Status SaveRecords(std::span<const SignedRecord> records);
   // Moves a refused file aside so the next start does not trip over it.
   void Quarantine(const std::string& name);
 

@@ -121,19 +121,20 @@ Result<PerformanceRecord> DecodePerformanceRecord(std::span<const uint8_t> bytes
   return r;
 }
 
-std::vector<uint8_t> EncodeRecordFile(std::span<const PerformanceRecord> records) {
+std::vector<uint8_t> EncodeRecordFile(std::span<const SignedRecord> records) {
   ByteWriter w;
   w.Raw(std::string_view(kFileMagic, 8));
   w.U32(static_cast<uint32_t>(records.size()));
-  for (const PerformanceRecord& r : records) {
-    const std::vector<uint8_t> b = EncodePerformanceRecord(r);
-    w.U32(static_cast<uint32_t>(b.size()));
+  for (const SignedRecord& r : records) {
+    const std::vector<uint8_t> b = EncodePerformanceRecord(r.record);
+    w.U32(static_cast<uint32_t>(b.size() + kCredentialSize));
     w.Bytes(b);
+    w.Bytes(EncodeCredential(r.signer));
   }
   return AppendChecksum(std::move(w).Finish());
 }
 
-Result<std::vector<PerformanceRecord>> DecodeRecordFile(std::span<const uint8_t> bytes) {
+Result<std::vector<SignedRecord>> DecodeRecordFile(std::span<const uint8_t> bytes) {
   if (bytes.size() < 8 + 4 + kChecksumSize ||
       std::string_view(reinterpret_cast<const char*>(bytes.data()), 8) != std::string_view(kFileMagic, 8)) {
     return Error::Corruption("not a records file (bad magic or too short)");
@@ -142,13 +143,16 @@ Result<std::vector<PerformanceRecord>> DecodeRecordFile(std::span<const uint8_t>
   ByteReader in(bytes.first(bytes.size() - kChecksumSize).subspan(8));
   const uint32_t count = in.U32();
   if (count > kMaxRecordsInFile) return Error::Corruption("records file: " + std::to_string(count) + " records");
-  std::vector<PerformanceRecord> out;
+  std::vector<SignedRecord> out;
   for (uint32_t i = 0; i < count; ++i) {
     const uint32_t n = in.U32();
-    if (!in.Has(n)) return Error::Corruption("records file: truncated at record " + std::to_string(i));
-    auto r = DecodePerformanceRecord(in.Bytes(n));
+    if (!in.Has(n) || n < kCredentialSize) return Error::Corruption("records file: truncated at record " + std::to_string(i));
+    const auto entry = in.Bytes(n);
+    auto r = DecodePerformanceRecord(entry.first(n - kCredentialSize));
     if (!r.ok()) return r.failure().Wrapped("records file: record " + std::to_string(i) + ": ");
-    out.push_back(std::move(r).value());
+    auto c = DecodeCredential(entry.last(kCredentialSize));
+    if (!c.ok()) return c.failure().Wrapped("records file: record " + std::to_string(i) + "'s credential: ");
+    out.push_back({std::move(r).value(), std::move(c).value()});
   }
   if (!in.ok() || in.remaining() != 0) return Error::Corruption("records file: trailing bytes");
   return out;

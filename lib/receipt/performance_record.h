@@ -78,11 +78,24 @@ std::vector<uint8_t> EncodePerformanceRecord(const PerformanceRecord& r);
 // signature.
 Result<PerformanceRecord> DecodePerformanceRecord(std::span<const uint8_t> bytes);
 
+// A record with the credential of its signer, as robots keep and relay it:
+// the signer's own Credential sample dies with it, the record must not.
+struct SignedRecord {
+  PerformanceRecord record;
+  Credential signer;
+
+  friend bool operator==(const SignedRecord& a, const SignedRecord& b) {
+    return a.record == b.record && EncodeCredential(a.signer) == EncodeCredential(b.signer);
+  }
+};
+
 // A robot's records.bin: "SWPRECS1" | count u32 | count x (length u32 |
-// record) | SHA-256 of all bytes before it. Decoding refuses the whole file
-// on any error (checksum, truncation, a bad record), with the reason.
-std::vector<uint8_t> EncodeRecordFile(std::span<const PerformanceRecord> records);
-Result<std::vector<PerformanceRecord>> DecodeRecordFile(std::span<const uint8_t> bytes);
+// record | credential) | SHA-256 of all bytes before it, length counting
+// both. Decoding refuses the whole file on any error (checksum,
+// truncation, a bad record or credential), with the reason; it checks no
+// signature (the daemon checks them again).
+std::vector<uint8_t> EncodeRecordFile(std::span<const SignedRecord> records);
+Result<std::vector<SignedRecord>> DecodeRecordFile(std::span<const uint8_t> bytes);
 
 }  // namespace swarmproof
 

@@ -320,29 +320,37 @@ Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& 
   return w.Write(sample);
 }
 
-Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r) {
+Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r,
+                              const Credential& signer) {
   const std::vector<uint8_t> bytes = EncodePerformanceRecord(r);
+  const std::vector<uint8_t> credential = EncodeCredential(signer);
   if (bytes.size() > kMaxPerformanceRecordBytes) return Error{"PerformanceRecord: too large"};
-  swarmproof_wire_PerformanceRecord sample{r.robot, r.index, BorrowBytes(bytes)};
+  swarmproof_wire_PerformanceRecord sample{r.robot, r.index, BorrowBytes(bytes), BorrowBytes(credential)};
   return w.Write(sample);
 }
 
-Result<PerformanceRecord> Decode(const swarmproof_wire_PerformanceRecord& s) {
-  if (s.bytes._length > kMaxPerformanceRecordBytes || s.bytes._buffer == nullptr) {
-    return Error::Corruption("PerformanceRecord: garbled length");
+Result<SignedRecord> Decode(const swarmproof_wire_PerformanceRecord& s) {
+  if (s.bytes._length > kMaxPerformanceRecordBytes || s.bytes._buffer == nullptr ||
+      s.credential._length != kCredentialSize || s.credential._buffer == nullptr) {
+    return Error::Corruption("PerformanceRecord: garbled lengths");
   }
   auto r = DecodePerformanceRecord(std::span<const uint8_t>(s.bytes._buffer, s.bytes._length));
   if (!r.ok()) return Error::Corruption("PerformanceRecord: " + r.error());
   if (r->robot != s.robot || r->index != s.index) {
     return Error::Corruption("PerformanceRecord: keyed by another robot or operation than it holds");
   }
-  return r;
+  auto c = DecodeCredential(std::span<const uint8_t>(s.credential._buffer, s.credential._length));
+  if (!c.ok()) return Error::Corruption("PerformanceRecord: its credential: " + c.error());
+  return SignedRecord{std::move(r).value(), std::move(c).value()};
 }
 
-Result<const Credential*> CheckRecordSigner(const PerformanceRecord& r, const Keyring& keyring) {
-  const Credential* c = keyring.BySerial(r.serial);
-  if (c == nullptr) return Error::NotFound("no believed credential has serial " + std::to_string(r.serial));
-  if (auto s = CheckPerformanceRecord(r, *c); !s.ok()) return s.failure();
+Result<const Credential*> CheckRecordSigner(const SignedRecord& s, Keyring& keyring, uint64_t now_unix_ms) {
+  const Credential* c = keyring.BySerial(s.record.serial);
+  if (c == nullptr && s.signer.serial == s.record.serial && !keyring.IsRevoked(s.signer.serial)) {
+    if (keyring.Admit(s.signer, now_unix_ms).ok()) c = keyring.BySerial(s.record.serial);
+  }
+  if (c == nullptr) return Error::NotFound("no believed credential has serial " + std::to_string(s.record.serial));
+  if (auto st = CheckPerformanceRecord(s.record, *c); !st.ok()) return st.failure();
   return c;
 }
 

@@ -20,8 +20,10 @@
 //     a seal would be a second signature by the same key over the same
 //     bytes. A replayed record is the same fact again and is dropped as a
 //     duplicate. Any robot may write one (robots relay every record they
-//     checked); a reader believes one only if the credential its serial
-//     names is admitted (operator-signed, not revoked), is a robot's, names
+//     checked), with the signer's credential beside it, since the signer's
+//     own Credential sample dies with it; a reader believes one only if the
+//     credential its serial names is admitted (operator-signed, not
+//     revoked), is a robot's, names
 //     the record's robot, and made the signature: a record signed by
 //     another robot than the one it names, or by a key no credential names,
 //     is refused. Anyone may read: a record shows (h_s, h_a) of a performed
@@ -75,21 +77,26 @@ Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand
                    const Credential& to);
 Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c);
 Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& r);
-Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r);
+// A record travels with its signer's credential (see the table above).
+Status WritePerformanceRecord(Writer<swarmproof_wire_PerformanceRecord>& w, const PerformanceRecord& r,
+                              const Credential& signer);
 
 // The operator-signed types decode only; the reader checks the signature
 // with its Keyring (Admit, Revoke).
 Result<Credential> Decode(const swarmproof_wire_Credential& sample);
 Result<Revocation> Decode(const swarmproof_wire_Revocation& sample);
-// Decodes only (kCorruption); CheckRecordSigner checks the signature.
-Result<PerformanceRecord> Decode(const swarmproof_wire_PerformanceRecord& sample);
+// Decodes only (kCorruption): the carried credential is not checked;
+// CheckRecordSigner checks the signatures.
+Result<SignedRecord> Decode(const swarmproof_wire_PerformanceRecord& sample);
 
 inline constexpr size_t kMaxPerformanceRecordBytes = 512;  // sequence<octet, 512> bytes
 
-// The record's signer, as a reader must check it (see the table above):
-// kNotFound when no admitted credential has its serial (not heard from yet,
-// or revoked), kMismatch when it is not the robot named or not its key.
-Result<const Credential*> CheckRecordSigner(const PerformanceRecord& r, const Keyring& keyring);
+// The record's signer, as a reader must check it (see the table above): the
+// credential the keyring believes under the record's serial, else the one
+// carried, once the keyring admits it (operator-signed, valid now, not
+// revoked). kNotFound when neither is believed, kMismatch when the record is
+// not that robot's or not by its key.
+Result<const Credential*> CheckRecordSigner(const SignedRecord& s, Keyring& keyring, uint64_t now_unix_ms);
 
 // What a participant learned from the Credential and Revocation topics, once
 // applied to its Keyring: revocations first, so that a credential revoked in

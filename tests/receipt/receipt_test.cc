@@ -103,7 +103,8 @@ TEST_F(ReceiptTest, RecordsRoundTripAndCheckOnlyAgainstTheirSigner) {
 }
 
 TEST_F(ReceiptTest, RecordFilesRoundTripAndRefuseAnyDamage) {
-  const std::vector<PerformanceRecord> records = HonestRecords();
+  std::vector<SignedRecord> records;
+  for (const PerformanceRecord& r : HonestRecords()) records.push_back({r, r.robot == 1 ? robot1_.credential : robot2_.credential});
   const std::vector<uint8_t> file = EncodeRecordFile(records);
   auto back = DecodeRecordFile(file);
   ASSERT_TRUE(back.ok()) << back.error();

@@ -118,9 +118,10 @@ int RunCollect(const CollectOptions& o) {
   std::shared_ptr<const MissionTree> tree;
   size_t announcements_refused = 0;
   std::string last_announcement_refusal;
-  // Every record heard, checked when assembled (a record may arrive before
-  // its signer's credential).
+  // Every record heard, checked when assembled, by the credential it
+  // carries or the one its signer published (whose robot may be gone).
   std::vector<PerformanceRecord> records;
+  std::map<uint64_t, Credential> carried;
   std::set<std::vector<uint8_t>> heard;
   size_t garbled = 0;
   auto poll = [&] {
@@ -146,7 +147,14 @@ int RunCollect(const CollectOptions& o) {
         ++garbled;
         return;
       }
-      if (heard.insert(EncodePerformanceRecord(*r)).second) records.push_back(std::move(r).value());
+      if (heard.insert(EncodePerformanceRecord(r->record)).second) {
+        // Only an operator-signed one may take a serial's place: a forged
+        // credential sent first must not shut out the real one.
+        if (Ed25519Verify(*operator_key, CredentialSignedBytes(r->signer), r->signer.signature)) {
+          carried.emplace(r->signer.serial, r->signer);
+        }
+        records.push_back(std::move(r->record));
+      }
     });
   };
   auto assemble = [&] {
@@ -154,7 +162,13 @@ int RunCollect(const CollectOptions& o) {
     std::set<uint64_t> serials;
     for (const PerformanceRecord& r : records) {
       if (!serials.insert(r.serial).second) continue;
-      if (const Credential* c = trust->keyring().BySerial(r.serial)) credentials.push_back(*c);
+      // AssembleReceipt believes only what the operator signed; the keyring
+      // knows what the operator revoked.
+      if (const Credential* c = trust->keyring().BySerial(r.serial)) {
+        credentials.push_back(*c);
+      } else if (auto it = carried.find(r.serial); it != carried.end() && !trust->keyring().IsRevoked(r.serial)) {
+        credentials.push_back(it->second);
+      }
     }
     return AssembleReceipt(*tree, *announcement, records, credentials, *operator_key);
   };
