@@ -110,6 +110,44 @@ TEST(StateStoreTest, TheRevocationListIsKeptAndAGarbledOneMovedAside) {
   EXPECT_NE(std::find(fs.List(kDir).begin(), fs.List(kDir).end(), "revoked.bin.corrupt"), fs.List(kDir).end());
 }
 
+TEST(StateStoreTest, RecordsAreKeptAndADirectoryFromBeforeRecordsHoldsNone) {
+  FaultInjectingFileSystem fs;
+  StateStore store = Open(fs);
+  Fixture f;
+  // A state directory from before receipts: an announcement and a state, no
+  // records.bin.
+  ASSERT_TRUE(store.SaveAnnouncement(f.ann).ok());
+  ASSERT_TRUE(store.SaveState(f.State(2)).ok());
+  auto none = store.LoadRecords();
+  ASSERT_TRUE(none.ok()) << none.error();
+  EXPECT_TRUE(none->empty());
+  Credential signer;
+  signer.id = 1;
+  signer.serial = 1;
+  signer.signature.assign(kEd25519SignatureSize, 5);
+  PerformanceRecord r;
+  r.root = f.tree->root();
+  r.size = f.tree->size();
+  r.index = 1;
+  r.robot = 1;
+  r.serial = 1;
+  r.evidence = f.evidence[1];
+  const SignedRecord held = {*SignPerformanceRecord(r, Key()), signer};
+  ASSERT_TRUE(store.SaveRecords(std::vector<SignedRecord>{held}).ok());
+  fs.Settle();
+  StateStore reopened = Open(fs);
+  auto back = reopened.LoadRecords();
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(*back, std::vector<SignedRecord>{held});
+  auto state = reopened.LoadState(f.tree);
+  ASSERT_TRUE(state.ok() && state->has_value());
+  EXPECT_EQ((*state)->index(), 2u);
+  Put(fs, "records.bin", "garbage");
+  auto garbled = reopened.LoadRecords();
+  EXPECT_EQ(garbled.code(), ErrorCode::kCorruption);
+  EXPECT_NE(std::find(fs.List(kDir).begin(), fs.List(kDir).end(), "records.bin.corrupt"), fs.List(kDir).end());
+}
+
 TEST(StateStoreTest, AFileThatCannotBeReadIsAnIoErrorAndLeftAsItWas) {
   FaultInjectingFileSystem fs;
   StateStore store = Open(fs);

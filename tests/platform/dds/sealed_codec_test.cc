@@ -254,6 +254,46 @@ TEST_F(SealedCodecTest, RepliesForUsAreOpenedAndProofsForOthersAreOverheard) {
   EXPECT_EQ(all.refused, 1u);
 }
 
+// Performance records carry their own signature and their signer's
+// credential: a reader that never heard the signer's Credential sample still
+// checks them, and refuses one re-signed by another robot, one carrying a
+// credential the operator did not sign, and one of a revoked robot.
+TEST_F(SealedCodecTest, PerformanceRecordsAreCheckedByTheCredentialTheyCarry) {
+  Channel<swarmproof_wire_PerformanceRecord> c(domain.participant());
+  PerformanceRecord r;
+  r.root = Digest(std::vector<uint8_t>(32, 7));
+  r.size = 4;
+  r.index = 2;
+  r.robot = 3;
+  r.evidence = {Digest(std::vector<uint8_t>(32, 1)), Digest(std::vector<uint8_t>(32, 2)), std::nullopt};
+  const Identity robot3 = authority.Robot(3);
+  r.serial = robot3.credential.serial;
+  const PerformanceRecord good = *SignPerformanceRecord(r, robot3.signing_key);
+  const PerformanceRecord by_other = *SignPerformanceRecord(r, robot2.signing_key);
+  Credential forged = robot3.credential;
+  forged.signing_key = robot2.credential.signing_key;  // robot 2's key under robot 3's name
+  ASSERT_TRUE(WritePerformanceRecord(c.writer, good, robot3.credential).ok());
+  std::vector<SignedRecord> got;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (got.empty() && std::chrono::steady_clock::now() < deadline) {
+    (void)c.reader.TakeEach(8, [&](const swarmproof_wire_PerformanceRecord& s) { got.push_back(Must(Decode(s))); });
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].record, good);
+  // ring2 has never admitted robot 3: the carried credential does it.
+  ASSERT_EQ(ring2.BySerial(robot3.credential.serial), nullptr);
+  auto signer = CheckRecordSigner(got[0], ring2, UnixNowMs());
+  ASSERT_TRUE(signer.ok()) << signer.error();
+  EXPECT_EQ((*signer)->id, 3u);
+  EXPECT_TRUE(CheckRecordSigner({by_other, robot3.credential}, ring2, UnixNowMs()).Is(ErrorCode::kMismatch));
+  Keyring fresh{authority.public_key(), kDomain, robot2};
+  EXPECT_TRUE(CheckRecordSigner({*SignPerformanceRecord(r, robot2.signing_key), forged}, fresh, UnixNowMs())
+                  .Is(ErrorCode::kNotFound));
+  ASSERT_TRUE(fresh.Revoke(*SignRevocation(1, {robot3.credential.serial}, authority.key())).ok());
+  EXPECT_TRUE(CheckRecordSigner(got[0], fresh, UnixNowMs()).Is(ErrorCode::kNotFound));
+}
+
 TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
   MotionCommand c{2, 9, 0.1, -0.2, WorldAction::kTake, "green", {1.25, 0.75}};
   auto back = ParseMotionCommandContent(ContentBytes(c));
