@@ -62,9 +62,9 @@ done
 # The sources whose coverage --coverage reports for each target.
 declare -A covered=(
   [inclusion_proof]="lib/merkle/inclusion_proof.cc lib/mission/mission_tree.cc"
-  [proof_json]="lib/mission/proof_json.cc"
+  [proof_json]="lib/mission/proof_json.cc lib/receipt/receipt.cc"
   [tree_file]="lib/mission/tree_file.cc"
-  [state_file]="lib/sync/mission_state.cc"
+  [state_file]="lib/sync/mission_state.cc lib/receipt/performance_record.cc"
   [announcement_file]="lib/mission/announcement.cc"
   [mission]="lib/mission/mission.cc"
   [tracker_line]="sim-bridge/tracker_line.cc"

@@ -15,6 +15,9 @@ using nlohmann::json;
 
 constexpr char kFormat[] = "swarmproof-receipt-v1";
 
+// A string from a file as a JSON string: quoted, escaped, on one line.
+std::string Quoted(const std::string& s) { return json(s).dump(-1, ' ', false, json::error_handler_t::replace); }
+
 std::string Hex(std::span<const uint8_t> b) { return Digest(b.first(std::min(b.size(), kMaxDigestSize))).hex(); }
 
 std::string BytesHex(std::span<const uint8_t> b) {
@@ -87,7 +90,7 @@ class Fields {
   void NoOthers() {
     if (!ok()) return;
     for (const auto& [key, value] : j_.items()) {
-      if (!seen_.contains(key)) Fail("unknown field \"" + key + "\"");
+      if (!seen_.contains(key)) Fail("unknown field " + Quoted(key));
     }
   }
 
@@ -256,11 +259,11 @@ ReceiptReport VerifyReceipt(const Receipt& receipt, const MissionTree& tree, std
     if (mission != nullptr) {
       const OperationHashes want = HashOperation(*field_hasher, mission->operations[r.index]);
       if (!(want.h_s == r.evidence.h_s)) {
-        problem(what + ": h_s is not the hash of its sensor input \"" + mission->operations[r.index].sensor + "\"");
+        problem(what + ": h_s is not the hash of its sensor input " + Quoted(mission->operations[r.index].sensor));
         bad = true;
       }
       if (!(want.h_a == r.evidence.h_a)) {
-        problem(what + ": h_a is not the hash of its action \"" + mission->operations[r.index].action + "\"");
+        problem(what + ": h_a is not the hash of its action " + Quoted(mission->operations[r.index].action));
         bad = true;
       }
       if (want.h_l != r.evidence.h_l) {
@@ -327,7 +330,7 @@ Result<Receipt> ParseReceipt(std::string_view text) {
   if (top.ok()) {
     auto s = ParseTreeScheme(scheme);
     auto h = ParseHashAlgorithm(hash);
-    if (!s || !h) top.Fail("unknown scheme \"" + scheme + "\" or hash \"" + hash + "\"");
+    if (!s || !h) top.Fail("unknown scheme " + Quoted(scheme) + " or hash " + Quoted(hash));
     if (s) rc.scheme = *s;
     if (h) rc.hash = *h;
   }

@@ -2,10 +2,12 @@
 // file system, on real DDS on loopback: a corrupt state file is moved aside
 // and the daemon starts (peers rebuild it); a held file that cannot be read
 // fails the start with the I/O error and leaves the state directory exactly
-// as it was, since a daemon running on would overwrite it.
+// as it was, since a daemon running on would overwrite it. The same for the
+// performance records file.
 #include "daemon/swarmd/daemon.h"
 
 #include <gtest/gtest.h>
+
 
 #include "daemon/swarmd/state_store.h"
 #include "platform/file_io.h"
@@ -118,6 +120,32 @@ TEST(DaemonRestoreTest, AnUnreadableAnnouncementFailsTheStartAndIsLeftAlone) {
   EXPECT_NE(d.error().find("mission.ann: cannot read"), std::string::npos) << d.error();
   EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann", "state.bin"}));
   EXPECT_EQ(fs.steps(), 0u);
+}
+
+// records.bin is read as the other files are: a garbled one is moved aside
+// and the daemon starts (the records it relayed come back from peers); one
+// that cannot be read fails the start and is left alone. (That held records
+// are republished after a restart is receipt_workflow_test's: it needs a
+// second process on the domain.)
+TEST(DaemonRestoreTest, AGarbledRecordsFileIsMovedAsideAndAnUnreadableOneFailsTheStart) {
+  FaultInjectingFileSystem fs;
+  Prepare(fs);
+  ASSERT_TRUE(WriteFileAtomic(fs, std::string(kDir) + "/records.bin", std::vector<uint8_t>(40, 7)).ok());
+  fs.Settle();
+  {
+    auto d = Daemon::Create(Options(fs));
+    ASSERT_TRUE(d.ok()) << d.error();
+    EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann", "records.bin.corrupt", "state.bin"}));
+  }
+  ASSERT_TRUE(WriteFileAtomic(fs, std::string(kDir) + "/records.bin", std::vector<uint8_t>(40, 7)).ok());
+  fs.Settle();
+  const uint64_t steps = fs.steps();
+  fs.FailReadsOf(std::string(kDir) + "/records.bin");
+  auto failed = Daemon::Create(Options(fs));
+  ASSERT_FALSE(failed.ok());
+  EXPECT_EQ(failed.code(), ErrorCode::kIoError);
+  EXPECT_NE(failed.error().find("records.bin: cannot read"), std::string::npos) << failed.error();
+  EXPECT_EQ(fs.steps(), steps) << "nothing was written, renamed or removed";
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ add_subdirectory(${SWARMPROOF_SOURCE_ROOT}/sim-bridge sim-bridge EXCLUDE_FROM_AL
 # with the generated wire types, and the tracker lines.
 add_library(fuzz_code STATIC wire_sample.cc)
 target_include_directories(fuzz_code PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fuzz_code PUBLIC swarmproof_mission swarmproof_sync swarmproof_dds swarmproof_bridge)
+target_link_libraries(fuzz_code PUBLIC swarmproof_mission swarmproof_sync swarmproof_receipt swarmproof_dds swarmproof_bridge)
 
 set(SWARMPROOF_FUZZ_TARGETS
   inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr

@@ -5,7 +5,10 @@
 // document has hashes of its algorithm's size and a bounded path; printing
 // it and parsing the print gives the same document and the same print; a
 // proof that verifies against a fixture tree (size bound) is the genuine
-// proof of that tree's operation.
+// proof of that tree's operation. The same text is also read as a job
+// receipt (lib/receipt/receipt.h): a parsed receipt prints and parses back
+// to the same print, and verifying it against a fixture tree never crashes
+// and never calls a receipt valid that holds no record of some operation.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -13,6 +16,8 @@
 #include "fixtures.h"
 #include "fuzz_check.h"
 #include "mission/proof_json.h"
+#include "mission/tree_file.h"
+#include "receipt/receipt.h"
 
 namespace swarmproof::fuzz {
 namespace {
@@ -23,7 +28,22 @@ bool SameDocument(const ProofDocument& a, const ProofDocument& b) {
          a.proof.inclusion.size == b.proof.inclusion.size && a.proof.inclusion.path == b.proof.inclusion.path;
 }
 
+void RunReceipt(std::string_view text) {
+  Result<Receipt> receipt = ParseReceipt(text);
+  if (!receipt.ok()) return CheckRefusal(receipt.error());
+  const std::string printed = ReceiptToJson(*receipt);
+  Result<Receipt> reparsed = ParseReceipt(printed);
+  FUZZ_CHECK(reparsed.ok(), "a parsed receipt, printed, does not parse: " + reparsed.error());
+  FUZZ_CHECK(ReceiptToJson(*reparsed) == printed, "printing a receipt is not stable");
+  const Fixture& fixture = GetFixture(0);
+  const ReceiptReport report =
+      VerifyReceipt(*receipt, *fixture.tree, EncodeTreeFile(*fixture.tree), receipt->operator_key);
+  FUZZ_CHECK(!report.valid() || (report.missing.empty() && report.proven == fixture.tree->size()),
+             "a receipt called valid without a record of every operation");
+}
+
 void Run(std::string_view text) {
+  RunReceipt(text);
   Result<ProofDocument> doc = ParseProofDocument(text);
   if (!doc.ok()) return CheckRefusal(doc.error());
 

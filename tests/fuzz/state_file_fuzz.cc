@@ -4,7 +4,9 @@
 // (checksum.h). Invariants: nothing crashes; every refusal is one line; a
 // state that decodes holds at most the tree's operations, each of whose
 // evidence is that operation, and is exactly the file it came from when
-// encoded again (one state, one file).
+// encoded again (one state, one file). The same input is also read as
+// swarmd's records.bin (lib/receipt/performance_record.h): a records file
+// that decodes is exactly the encoding of its records.
 #include <algorithm>
 #include <cstdint>
 #include <span>
@@ -14,6 +16,7 @@
 #include "checksum.h"
 #include "fixtures.h"
 #include "fuzz_check.h"
+#include "receipt/performance_record.h"
 #include "sync/mission_state.h"
 
 namespace swarmproof::fuzz {
@@ -31,12 +34,22 @@ void DecodeAndCheck(const Fixture& fixture, std::span<const uint8_t> bytes) {
              "a decoded state file is not the encoding of its state (" + std::to_string(bytes.size()) + " bytes)");
 }
 
+void DecodeRecordsAndCheck(std::span<const uint8_t> bytes) {
+  Result<std::vector<SignedRecord>> records = DecodeRecordFile(bytes);
+  if (!records.ok()) return CheckRefusal(records.error());
+  const std::vector<uint8_t> again = EncodeRecordFile(*records);
+  FUZZ_CHECK(std::equal(again.begin(), again.end(), bytes.begin(), bytes.end()),
+             "a decoded records file is not the encoding of its records");
+}
+
 void Run(std::span<const uint8_t> input) {
   const std::optional<std::vector<uint8_t>> fixed = WithChecksumFixed(input);
   for (size_t f = 0; f < kFixtureCount; ++f) {
     DecodeAndCheck(GetFixture(f), input);
     if (fixed) DecodeAndCheck(GetFixture(f), *fixed);
   }
+  DecodeRecordsAndCheck(input);
+  if (fixed) DecodeRecordsAndCheck(*fixed);
 }
 
 }  // namespace

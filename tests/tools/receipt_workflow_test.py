@@ -10,12 +10,16 @@
    fails naming the missing operation, writing nothing; robot 1, which
    performed two operations, is killed; robot 2 performs the last; the
    receipt still holds robot 1's records (robot 2 relays them) and verifies.
+   Robot 1 restarts on its state directory and robot 2 dies: the receipt
+   comes whole from robot 1 (its own records from disk, robot 2's relayed).
 
 Usage: receipt_workflow_test.py BIN_DIR SOURCE_DIR BASE_DOMAIN
 """
 import json
 import os
 import re
+import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -39,6 +43,29 @@ def readme_block():
     return m.group(1)
 
 
+def running_in(d):
+    """The processes whose working directory is d (what the block started)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            if os.path.realpath(os.readlink("/proc/%s/cwd" % pid)) == os.path.realpath(d):
+                found.append(int(pid))
+        except OSError:
+            pass
+    return found
+
+
+def records_held(path):
+    """How many records a records.bin holds (its count field), 0 without one
+    (layout in lib/receipt/performance_record.h)."""
+    try:
+        with open(path, "rb") as f:
+            b = f.read()
+    except FileNotFoundError:
+        return 0
+    return struct.unpack_from("<I", b, 8)[0] if len(b) >= 12 and b[:8] == b"SWPRECS1" else 0
+
+
 def verify(d, receipt, extra=(), json_out=True, tree="job.tree"):
     args = [CTL, "receipt", "verify", receipt, "--tree", tree] + list(extra) + (["--json"] if json_out else [])
     r = subprocess.run(args, cwd=d, capture_output=True, text=True, timeout=60)
@@ -51,9 +78,20 @@ class ReceiptWorkflowTest(unittest.TestCase):
         self.assertNotIn("232", script)
         with tempfile.TemporaryDirectory(prefix="receipt-workflow-") as d:
             env = dict(os.environ, PATH=BIN_DIR + os.pathsep + os.environ["PATH"])
-            r = subprocess.run(["bash", "-e", "-m", "-c", script], cwd=d, env=env, capture_output=True, text=True,
-                               timeout=150)
+            try:
+                r = subprocess.run(["bash", "-e", "-m", "-c", script], cwd=d, env=env, capture_output=True,
+                                   text=True, timeout=150)
+            finally:
+                # A block that failed half-way leaves its daemons running: ours to stop.
+                for _ in range(100):
+                    left = running_in(d)
+                    if not left:
+                        break
+                    time.sleep(0.1)
+                for pid in left:
+                    os.kill(pid, signal.SIGTERM)
             self.assertEqual(r.returncode, 0, "the block failed:\n%s\n%s" % (r.stdout[-3000:], r.stderr[-3000:]))
+            self.assertEqual(left, [], "the block left processes running")
             self.assertIn("VALID", r.stdout)
             self.assertNotIn("NOT VALID", r.stdout)
             with open(os.path.join(d, "receipt.json")) as f:
@@ -152,8 +190,20 @@ class ReceiptWorkflowTest(unittest.TestCase):
             self.assertEqual(out["by_robot"], {"1": 2, "2": 1})
             code, rep = verify(swarm.dir, "receipt.json", ["--mission", "job.json", "--operator-key", "operator.pub"])
             self.assertEqual(code, 0, rep)
-            # Robot 1's records are on its disk too, for its restart.
-            self.assertTrue(os.path.getsize(swarm.path("state-1", "records.bin")) > 0)
+            # Robot 1 restarts on its state directory: it publishes again the
+            # records it signed, and relays robot 2's; then robot 2 dies, and
+            # the receipt comes whole from robot 1 alone.
+            swarm.start(1, 0.2, 0.3)
+            deadline = time.time() + 20
+            while records_held(swarm.path("state-1", "records.bin")) < 3 and time.time() < deadline:
+                time.sleep(0.1)
+            self.assertEqual(records_held(swarm.path("state-1", "records.bin")), 3)
+            swarm.kill(2)
+            again = collect[:-1] + [swarm.path("receipt-2.json"), "--timeout-s", "30", "--json"]
+            r = swarm.swarmctl(again, check=False)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(json.loads(r.stdout)["by_robot"], {"1": 2, "2": 1})
+            self.assertEqual(verify(swarm.dir, "receipt-2.json", ["--operator-key", "operator.pub"])[0], 0)
             # Never over a file it did not make.
             r = swarm.swarmctl(collect + ["--timeout-s", "5"], check=False)
             self.assertEqual(r.returncode, 2, r.stderr)
