@@ -330,8 +330,11 @@ void Daemon::TakeRecords() {
     // while (a joiner hears the transient-local records first).
     if (robot_.has_mission() && !(r.root == robot_.state().tree().root())) continue;
     if (record_keys_.contains({r.root.hex(), r.robot, r.index})) continue;
-    auto signer = dds::CheckRecordSigner(sr, keyring_, UnixNowMs());
-    if (!robot_.has_mission() || signer.Is(ErrorCode::kNotFound)) {
+    // Signatures are checked once there is a mission to check the record
+    // against, not on every iteration before.
+    auto signer = robot_.has_mission() ? dds::CheckRecordSigner(sr, keyring_, UnixNowMs())
+                                       : Result<const Credential*>(Error::NotFound("no mission yet"));
+    if (signer.Is(ErrorCode::kNotFound)) {
       if (pending_records_.size() >= kMaxPendingRecords) pending_records_.pop_front();
       pending_records_.push_back(std::move(sr));
       continue;

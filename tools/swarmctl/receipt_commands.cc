@@ -303,8 +303,8 @@ int RunVerifyReceipt(const VerifyOptions& o) {
               << report.operations << " operations): " << (report.valid() ? "VALID" : "NOT VALID") << "\n";
     std::cout << "  " << report.proven << " of " << report.operations
               << " operations proven by a signed record and an inclusion proof; by robot(s) "
-              << ByRobotText(report.by_robot) << "; bridge time " << report.first_ms << " to " << report.last_ms
-              << " ms\n";
+              << ByRobotText(report.by_robot) << "; performed at " << report.first_ms << " to " << report.last_ms
+              << " ms (the performers' clocks: the bridge's once they follow one)\n";
     std::cout << "  sensor inputs and actions: "
               << (report.mission_checked ? "checked against " + o.mission_path : "not checked (no --mission)") << "\n";
     std::cout << "  operator key: "
