@@ -330,19 +330,23 @@ void Daemon::TakeRecords() {
     // while (a joiner hears the transient-local records first).
     if (robot_.has_mission() && !(r.root == robot_.state().tree().root())) continue;
     if (record_keys_.contains({r.root.hex(), r.robot, r.index})) continue;
-    // Signatures are checked once there is a mission to check the record
-    // against, not on every iteration before.
-    auto signer = robot_.has_mission() ? dds::CheckRecordSigner(sr, keyring_, UnixNowMs())
-                                       : Result<const Credential*>(Error::NotFound("no mission yet"));
-    if (signer.Is(ErrorCode::kNotFound)) {
+    // Checked once there is a mission to check the record against, and then
+    // once: a record carries its signer's credential, so one whose signer is
+    // not believed then (forged, revoked, expired) never will be.
+    if (!robot_.has_mission()) {
       if (pending_records_.size() >= kMaxPendingRecords) pending_records_.pop_front();
       pending_records_.push_back(std::move(sr));
       continue;
     }
+    auto signer = dds::CheckRecordSigner(sr, keyring_, UnixNowMs());
     Status fits = signer.ok() ? CheckRecordForTree(r, robot_.state().tree(), **signer) : signer.failure();
     if (!fits.ok()) {
-      ++refused_;
-      spdlog::warn("refused robot {}'s record of operation {}: {}", r.robot, r.index, fits.error());
+      // Logged as CountDropped logs: a flood of forgeries is not a flood of lines.
+      const uint64_t before = refused_++;
+      if (before == 0 || before / 100 != refused_ / 100) {
+        spdlog::warn("refused a record said to be robot {}'s, of operation {} ({} samples refused so far): {}",
+                     r.robot, r.index, refused_, fits.error());
+      }
       continue;
     }
     KeepRecord({r, **signer}, false);

@@ -192,8 +192,8 @@ class Daemon {
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;
   // Performance records held (own and relayed), by (root, robot, operation),
-  // and others' records whose signer's credential had not arrived yet
-  // (retried each iteration; at most kMaxPendingRecords, the oldest dropped).
+  // and others' records heard before any mission was (checked once one is;
+  // at most kMaxPendingRecords, the oldest dropped).
   std::vector<SignedRecord> records_;
   std::set<std::tuple<std::string, uint32_t, uint64_t>> record_keys_;
   std::deque<SignedRecord> pending_records_;

@@ -66,6 +66,30 @@ def records_held(path):
     return struct.unpack_from("<I", b, 8)[0] if len(b) >= 12 and b[:8] == b"SWPRECS1" else 0
 
 
+def serial_of(credential_path):
+    """A credential file's serial ("SPC1" | role | id u32 | serial u64 ...: lib/trust/credential.h)."""
+    with open(credential_path, "rb") as f:
+        return struct.unpack_from("<Q", f.read(), 9)[0]
+
+
+def sign_record(d, op, key_path):
+    """The Ed25519 signature (hex), by key_path, of the record `op` (a receipt
+    entry) as lib/receipt/performance_record.h lays its signed bytes out;
+    signed with openssl, as a robot holding that key could."""
+    def digest(field):
+        b = bytes.fromhex(field)
+        return bytes([len(b)]) + b
+    body = b"swarmproof-performance-record-v1\0" + digest(op["root"])
+    body += struct.pack("<QQIQQ", op["size"], op["index"], op["robot"], op["serial"], op["at_ms"])
+    body += digest(op["h_s"]) + digest(op["h_a"])
+    body += (b"\1" + digest(op["h_l"])) if "h_l" in op else b"\0"
+    msg = os.path.join(d, "record.bin")
+    with open(msg, "wb") as f:
+        f.write(body)
+    return subprocess.run(["openssl", "pkeyutl", "-sign", "-inkey", key_path, "-rawin", "-in", msg], check=True,
+                          capture_output=True).stdout.hex()
+
+
 def verify(d, receipt, extra=(), json_out=True, tree="job.tree"):
     args = [CTL, "receipt", "verify", receipt, "--tree", tree] + list(extra) + (["--json"] if json_out else [])
     r = subprocess.run(args, cwd=d, capture_output=True, text=True, timeout=60)
@@ -136,6 +160,34 @@ class ReceiptWorkflowTest(unittest.TestCase):
             # A record re-attributed: robot 2's name on robot 1's signature.
             refused(forged("robot.json", lambda doc: doc["operations"][0].update(robot=2)),
                     "operation 0 (robot 2): names robot 2")
+            subprocess.run([CTL, "keygen", "-o", "stranger"], cwd=d, check=True, capture_output=True)
+            # Re-signing as robots do: robot 1's own key over its own record
+            # gives its signature again (Ed25519 is deterministic), so the
+            # forgeries below differ from it only where they mean to.
+            s1, s2 = serial_of(os.path.join(d, "creds/robot-1/credential")), serial_of(os.path.join(d, "creds/robot-2/credential"))
+            self.assertEqual(sign_record(d, good["operations"][0], os.path.join(d, "creds/robot-1/signing.key")),
+                             good["operations"][0]["signature"])
+            with open(os.path.join(d, "creds/robot-2/credential"), "rb") as f:
+                robot2_credential = f.read().hex()
+
+            def resigned(op, key, **fields):
+                def change(doc):
+                    doc["credentials"].append(robot2_credential)
+                    doc["operations"][op].update(fields)
+                    doc["operations"][op]["signature"] = sign_record(d, doc["operations"][op], os.path.join(d, key))
+                return change
+
+            # A record re-signed by another enrolled robot than the one named:
+            # robot 2 signs robot 1's record; or names robot 1 under its own serial.
+            refused(forged("resigned.json", resigned(0, "creds/robot-2/signing.key")),
+                    "operation 0 (robot 1): the signature is not by robot 1 (serial %d)" % s1)
+            refused(forged("serial.json", resigned(0, "creds/robot-2/signing.key", serial=s2)),
+                    "operation 0 (robot 1): names robot 1 (serial %d) but is checked against robot 2" % s2)
+            # A signature by an unenrolled key, under robot 1's name or a serial of its own.
+            refused(forged("unenrolled.json", resigned(1, "stranger.key")),
+                    "operation 1 (robot 1): the signature is not by robot 1")
+            refused(forged("unenrolled-serial.json", resigned(1, "stranger.key", serial=424242)),
+                    "which no credential issued by the operator's key in the receipt has (an unenrolled key)")
             # Another root: the customer's other job's tree.
             with open(os.path.join(d, "other.json"), "w") as f:
                 json.dump({"operations": [{"sensor": "crate %s" % c, "action": "carry to target"} for c in "XYZ"]}, f)
@@ -147,7 +199,6 @@ class ReceiptWorkflowTest(unittest.TestCase):
             refused(forged("announcement.json", lambda doc: doc["announcement"].update(version=2)),
                     "the announcement (version 2) is not signed")
             # Everything under another operator's key: an unenrolled signer.
-            subprocess.run([CTL, "keygen", "-o", "stranger"], cwd=d, check=True, capture_output=True)
             refused("receipt.json", "not issued by the operator's key", extra=("--operator-key", "stranger.pub"))
             # Without a key of one's own, the receipt's own is used, and said so.
             code, rep = verify(d, "receipt.json", ["--mission", "job.json"])
