@@ -21,11 +21,16 @@
 //
 // Where records live (daemon/swarmd): the performer signs a record when it
 // performs, keeps it in its state directory (records.bin, beside state.bin,
-// so older state directories without one still load) and publishes it; every
-// robot keeps and republishes every record it checked (signature against an
-// operator-issued robot credential, for the mission it holds). So a record
-// outlives its performer while any robot that heard it lives, and outlives
-// every process in their state directories. What is lost otherwise: a
+// so older state directories without one still load) and publishes it with
+// its own credential beside it (SignedRecord); every robot keeps and
+// republishes every record it checked (signature against an operator-issued
+// robot credential, for the mission it holds), credential included. So a
+// record, and what checks it, outlive the performer while any robot that
+// heard it lives, and outlive every process in their state directories.
+// Why not inside every proof instead: a proof reply would grow by a record
+// (about 250 bytes, and a signature check for each verifier) on every
+// exchange, for a statement only the customer needs once; relaying costs one
+// sample per robot per operation, once. What is lost otherwise: a
 // record heard by nobody before its performer's state directory is lost is
 // gone for good, since only the performer's key can make it; the receipt
 // then names that operation missing (the work may have been done, but no
