@@ -86,6 +86,7 @@ swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS
 swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission UNIT)
 swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission UNIT)
 swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission UNIT)
+swarmproof_test(receipt_receipt_test SRCS receipt/receipt_test.cc DEPS receipt UNIT)
 swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
 swarmproof_test(world_neighbour_grid_test SRCS world/neighbour_grid_test.cc DEPS world UNIT)
 swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world UNIT)
@@ -261,6 +262,15 @@ add_test(NAME view_slow_client_test
          COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/view_slow_client_test.py
                  $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(view_slow_client_test PROPERTIES TIMEOUT 300)
+
+# Job receipts: README's receipt workflow as written against a real swarm,
+# the receipt forged every way and refused offline; collect waiting for, and
+# naming, what is missing, and a receipt that outlives its performer.
+swarmproof_allocate_domains(domain 2)
+add_test(NAME receipt_workflow_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/receipt_workflow_test.py
+                 $<TARGET_FILE_DIR:swarmctl> ${SWARMPROOF_SOURCE_ROOT} ${domain})
+set_tests_properties(receipt_workflow_test PROPERTIES TIMEOUT 240)
 
 # README's by-hand workflow, exactly as written (it uses domain 232, which
 # no other test takes).
