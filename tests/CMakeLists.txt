@@ -81,6 +81,7 @@ swarmproof_test(trust_credential_test SRCS trust/credential_test.cc DEPS trust U
 swarmproof_test(trust_seal_test SRCS trust/seal_test.cc DEPS trust UNIT)
 swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle UNIT)
 swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle UNIT)
+swarmproof_test(merkle_consistency_proof_test SRCS merkle/consistency_proof_test.cc DEPS merkle UNIT)
 swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission UNIT)
 swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS mission UNIT)
 swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission UNIT)
