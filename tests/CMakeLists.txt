@@ -87,6 +87,7 @@ swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS
 swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission UNIT)
 swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission UNIT)
 swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission UNIT)
+swarmproof_test(mission_mission_update_test SRCS mission/mission_update_test.cc DEPS mission UNIT)
 swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
 swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world UNIT)
 swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world UNIT)

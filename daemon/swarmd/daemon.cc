@@ -210,10 +210,19 @@ int Daemon::Run() {
   return 0;
 }
 
-void Daemon::AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree) {
+void Daemon::AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict) {
+  const std::shared_ptr<const MissionTree>& tree = verdict.tree;
   if (auto s = store_.SaveAnnouncement(a); !s.ok()) spdlog::error("cannot persist the announcement: {}", s.error());
   held_ = a;
-  robot_.SetMission(tree);
+  // CheckAnnouncement checked that the carried operations are the new
+  // tree's; Carry checks each record again, and on any doubt the robot
+  // starts afresh rather than hold what the tree does not prove.
+  if (auto s = robot_.UpdateMission(tree, verdict.carried); !s.ok()) {
+    spdlog::error("cannot carry the held operations over ({}); starting the new version afresh", s.error());
+    robot_.SetMission(tree);
+  } else if (verdict.carried > 0) {
+    spdlog::info("version {} is {}; i = {}/{}", a.version, verdict.how, robot_.state().index(), tree->size());
+  }
   if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
   spdlog::info("accepted mission {} version {} ({} operations, {})", Short(a.root), a.version, tree->size(),
                TreeSchemeName(tree->scheme()));
@@ -235,7 +244,7 @@ void Daemon::TakeAnnouncements() {
   for (const auto& w : batch->messages) {
     const MissionAnnouncement& a = w;
     std::optional<HeldMission> held;
-    if (held_) held = HeldMission{held_->version, held_->root};
+    if (held_) held = HeldMission{held_->version, held_->root, robot_.has_mission() ? robot_.state().shared_tree() : nullptr};
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);
     if (!verdict.ok()) {
       spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
@@ -246,7 +255,7 @@ void Daemon::TakeAnnouncements() {
       continue;
     }
     if (verdict->kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
-    AcceptMission(a, verdict->tree);
+    AcceptMission(a, *verdict);
   }
 }
 

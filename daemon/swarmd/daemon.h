@@ -114,7 +114,7 @@ class Daemon {
   void LogEvents(const RobotOutput& out);
   void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
-  void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
+  void AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict);
   // Sends the robot's command for `p`; its acknowledgement of a delivery
   // only if `persisted` (the step's state is on disk).
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,

@@ -1,15 +1,30 @@
 // Mission announcements: how the operator hands a mission to the swarm, and
 // the rules by which a robot accepts one.
 //
-// An announcement carries a version, the root, the tree file and an Ed25519
-// signature by the operator over
-//   "swarmproof-mission-announcement-v1" 0x00 | version (u64, big-endian) |
-//   root length (1 byte) | root | SHA-256(tree file)
+// An announcement carries a version, the root, the tree file, optionally an
+// update from the version before (mission_update.h) and an Ed25519 signature
+// by the operator over
+//   "swarmproof-mission-announcement-v2" 0x00 | version (u64, big-endian) |
+//   root length (1 byte) | root | SHA-256(tree file) |
+//   0x00 (no update) or 0x01 | length (u16 BE) | EncodeUpdate(update)
+// so the update's kind, the old root and size it starts from, the proof or
+// the carried prefix are all the operator's word. Announcements signed before
+// updates existed ("...-v1", the same bytes up to the tree file's digest)
+// still verify when they carry no update: robots persist them.
+//
 // A robot accepts one only if the signature is the operator's (the key it was
 // started with), the tree file decodes and hashes to the announced root, and
 // the version is not older than the one it holds. The same version with the
 // same root is the mission it already has; the same version with another
 // root is refused (an operator bumps the version to change the mission).
+// What it keeps of its progress (AnnouncementVerdict::carried):
+//   - no update, or no mission held: nothing (a new mission);
+//   - an update from the version it holds: the update must check against
+//     its tree (CheckUpdate: the consistency proof of an append, the carried
+//     prefix of an edit) or the announcement is refused; it keeps `carried`;
+//   - an update from another version than it holds (it missed one): nothing,
+//     as for a new mission; peers prove back what it lost. Only an update
+//     that chains to its own tree lets it keep anything.
 //
 // Versions are bounded by kMaxAnnouncementVersion: one mistyped number (an
 // unsigned -1 is 2^64 - 1) would otherwise leave no higher version, and the
@@ -23,10 +38,12 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "crypto/ed25519.h"
 #include "mission/mission_tree.h"
+#include "mission/mission_update.h"
 #include "util/result.h"
 
 namespace swarmproof {
@@ -35,24 +52,35 @@ struct MissionAnnouncement {
   uint64_t version = 0;
   Digest root;
   std::vector<uint8_t> tree_file;
+  std::optional<MissionUpdate> update;
   std::vector<uint8_t> signature;
 };
 
-std::vector<uint8_t> AnnouncementSignedBytes(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file);
+// The bytes signed, in the current form (v2).
+std::vector<uint8_t> AnnouncementSignedBytes(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file,
+                                             const std::optional<MissionUpdate>& update = std::nullopt);
+// The form before updates (v1), still verified for announcements without one.
+std::vector<uint8_t> AnnouncementSignedBytesV1(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file);
 
-Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key);
+Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key,
+                                             std::optional<MissionUpdate> update = std::nullopt);
 
 inline constexpr uint64_t kMaxAnnouncementVersion = uint64_t{1} << 32;
 
 struct HeldMission {
   uint64_t version = 0;
   Digest root;
+  std::shared_ptr<const MissionTree> tree;  // the held tree; without it no update can be checked
 };
 
 struct AnnouncementVerdict {
   enum class Kind { kNew, kAlreadyHeld };
   Kind kind;
   std::shared_ptr<const MissionTree> tree;  // set for kNew
+  // For kNew: how many leading operations of the held mission carry over
+  // (0 for a new mission), and one line on why, for the log.
+  uint64_t carried = 0;
+  std::string how;
 };
 
 // Applies the acceptance rules above. Errors say why the announcement is

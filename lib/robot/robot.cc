@@ -15,6 +15,17 @@ void Robot::SetMission(std::shared_ptr<const MissionTree> tree, std::optional<Mi
   sync_.Reset();
 }
 
+Status Robot::UpdateMission(std::shared_ptr<const MissionTree> tree, uint64_t carried) {
+  if (!state_ || carried == 0) {
+    SetMission(std::move(tree));
+    return OkStatus();
+  }
+  auto next = MissionState::Carry(tree, *state_, carried);
+  if (!next.ok()) return next.failure();
+  SetMission(std::move(tree), std::move(next).value());
+  return OkStatus();
+}
+
 std::optional<OperationHashes> Robot::Check(const std::string& reading) {
   if (!state_ || state_->done()) return std::nullopt;
   OperationHashes e;

@@ -62,6 +62,12 @@ class Robot {
   // Starts (or replaces) the mission. With `restored`, resumes from a state
   // loaded from disk. REQUIRES: tree != nullptr; restored, if given, is of tree.
   void SetMission(std::shared_ptr<const MissionTree> tree, std::optional<MissionState> restored = std::nullopt);
+  // Moves to the next version of the mission, keeping the first `carried`
+  // operations held (an accepted update, mission/announcement.h). Without a
+  // mission held, or carrying nothing, it is SetMission(tree). Fails, and
+  // keeps the mission it has, if a kept operation is not in the new tree.
+  // REQUIRES: tree != nullptr
+  Status UpdateMission(std::shared_ptr<const MissionTree> tree, uint64_t carried);
   bool has_mission() const { return state_.has_value(); }
   // REQUIRES: has_mission()
   const MissionState& state() const { return *state_; }

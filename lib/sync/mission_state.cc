@@ -1,5 +1,6 @@
 #include "sync/mission_state.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -56,6 +57,19 @@ Status MissionState::Complete(TreeHasher& hasher, const OperationHashes& evidenc
   records_.push_back({evidence, origin, from});
   if (origin == Origin::kPerformed) ++performed_;
   return OkStatus();
+}
+
+Result<MissionState> MissionState::Carry(std::shared_ptr<const MissionTree> tree, const MissionState& from, uint64_t keep) {
+  MissionState next(tree);
+  TreeHasher th(tree->scheme(), tree->algorithm());
+  const uint64_t n = std::min(keep, from.index());
+  for (uint64_t k = 0; k < n; ++k) {
+    const OperationRecord& r = from.records()[k];
+    if (auto s = next.Complete(th, r.evidence, r.origin, r.from); !s.ok()) {
+      return Error::Mismatch("operation " + std::to_string(k) + " held does not carry over: " + s.error());
+    }
+  }
+  return next;
 }
 
 std::vector<uint8_t> EncodeMissionState(const MissionState& state) {

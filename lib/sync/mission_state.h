@@ -51,6 +51,14 @@ class MissionState {
   // the mission is done or the evidence is not that operation.
   Status Complete(TreeHasher& hasher, const OperationHashes& evidence, Origin origin, RobotId from);
 
+  // A state on `tree` that holds the first `keep` operations of `from` (all
+  // it holds, if fewer), with their evidence and origin: how a robot moves
+  // to the next version of its mission (mission_update.h). Each record is
+  // checked again against `tree`; fails, with the operation that does not
+  // match, if one is not the same operation there.
+  // REQUIRES: tree != nullptr
+  static Result<MissionState> Carry(std::shared_ptr<const MissionTree> tree, const MissionState& from, uint64_t keep);
+
   // The proof of completed operation k, to send to a verifier.
   // REQUIRES: k < index()
   OperationProof Prove(uint64_t k) const { return tree_->Prove(k, records_[k].evidence); }

@@ -33,6 +33,10 @@ struct EncodeAccess {
   static std::vector<swarmproof_wire_ProofExchange>& exchanges(Encoded<Wire>& encoded) {
     return encoded.exchanges_;
   }
+  template <typename Wire>
+  static std::vector<uint8_t>& bytes(Encoded<Wire>& encoded) {
+    return encoded.bytes_;
+  }
 };
 
 namespace {
@@ -168,7 +172,7 @@ Status Check(const swarmproof_wire_MissionAnnouncement& s) {
     return Error{"MissionAnnouncement: signature is " + Bytes(s.signature._length) + ", neither empty nor " +
                  Bytes(kSignatureLength)};
   }
-  return OkStatus();
+  return CheckSequence(kType, "update", s.update._length, s.update._buffer, kMaxEncodedUpdateBytes);
 }
 
 Status Check(const swarmproof_wire_RobotStatus& s) {
@@ -379,6 +383,11 @@ Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& s)
   m.root = ToDigest(s.root);
   m.tree_file.assign(s.tree._buffer, s.tree._buffer + s.tree._length);
   if (s.signature._length != 0) m.signature.assign(s.signature._buffer, s.signature._buffer + s.signature._length);
+  if (s.update._length != 0) {
+    auto u = DecodeUpdate(std::span<const uint8_t>(s.update._buffer, s.update._length));
+    if (!u.ok()) return Error{"MissionAnnouncement: " + u.error()};
+    m.update = std::move(u).value();
+  }
   return m;
 }
 
@@ -554,6 +563,11 @@ Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnounc
   s.root = BorrowHash(m.root);
   s.tree = BorrowBytes(m.tree_file);
   s.signature = BorrowBytes(m.signature);
+  if (m.update) {
+    // Moving the vector keeps its heap buffer in place, so the borrow holds.
+    EncodeAccess::bytes(encoded) = EncodeUpdate(*m.update);
+    s.update = BorrowBytes(EncodeAccess::bytes(encoded));
+  }
   return Checked(std::move(encoded));
 }
 

@@ -183,6 +183,7 @@ class Encoded {
   std::vector<swarmproof_wire_Hash> path_hashes_;
   PerceptionStorage perception_;
   std::vector<swarmproof_wire_ProofExchange> exchanges_;  // a RobotStatus's
+  std::vector<uint8_t> bytes_;  // a MissionAnnouncement's encoded update
 };
 
 // Decoding: a copy of the sample's contents that owns its memory, or why the

@@ -42,8 +42,8 @@ void Run(std::span<const uint8_t> input) {
   FUZZ_CHECK(std::equal(again.begin(), again.end(), input.begin(), input.end()),
              "a decoded announcement file is not the encoding of its announcement");
   Check(*a, std::nullopt);
-  Check(*a, HeldMission{a->version, a->root});
-  if (a->version > 0) Check(*a, HeldMission{a->version - 1, a->root});
+  Check(*a, HeldMission{a->version, a->root, nullptr});
+  if (a->version > 0) Check(*a, HeldMission{a->version - 1, a->root, nullptr});
 }
 
 }  // namespace

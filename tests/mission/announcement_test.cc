@@ -52,10 +52,10 @@ TEST(AnnouncementTest, AcceptsTheOperatorsSignedMission) {
   ASSERT_TRUE(v.ok()) << v.error();
   EXPECT_EQ(v->kind, AnnouncementVerdict::Kind::kNew);
   EXPECT_EQ(v->tree->root(), f.tree.root());
-  auto again = CheckAnnouncement(f.ann, f.pub, HeldMission{3, f.tree.root()});
+  auto again = CheckAnnouncement(f.ann, f.pub, HeldMission{3, f.tree.root(), nullptr});
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->kind, AnnouncementVerdict::Kind::kAlreadyHeld);
-  auto newer = CheckAnnouncement(*SignAnnouncement(4, Tree(5, "x"), f.key), f.pub, HeldMission{3, f.tree.root()});
+  auto newer = CheckAnnouncement(*SignAnnouncement(4, Tree(5, "x"), f.key), f.pub, HeldMission{3, f.tree.root(), nullptr});
   ASSERT_TRUE(newer.ok()) << newer.error();
   EXPECT_EQ(newer->kind, AnnouncementVerdict::Kind::kNew);
 }
@@ -70,13 +70,13 @@ TEST(AnnouncementTest, VersionsAreBoundedAndATooHighHeldVersionIsLeftBySigning) 
   EXPECT_TRUE(at_bound.ok()) << at_bound.error();
   // A robot that persisted 2^64 - 1 before the bound takes the operator's
   // version 3, and only the operator's.
-  const HeldMission stuck{UINT64_MAX, held_root};
+  const HeldMission stuck{UINT64_MAX, held_root, nullptr};
   auto out = CheckAnnouncement(f.ann, f.pub, stuck);
   ASSERT_TRUE(out.ok()) << out.error();
   EXPECT_EQ(out->kind, AnnouncementVerdict::Kind::kNew);
   EXPECT_FALSE(CheckAnnouncement(*SignAnnouncement(3, f.tree, Key(2)), f.pub, stuck).ok());
   // Within the bound, older is still older.
-  EXPECT_FALSE(CheckAnnouncement(f.ann, f.pub, HeldMission{kMaxAnnouncementVersion, held_root}).ok());
+  EXPECT_FALSE(CheckAnnouncement(f.ann, f.pub, HeldMission{kMaxAnnouncementVersion, held_root, nullptr}).ok());
 }
 
 TEST(AnnouncementTest, RefusesEveryForgery) {
@@ -106,8 +106,8 @@ TEST(AnnouncementTest, RefusesEveryForgery) {
   a = f.ann;
   a.tree_file = EncodeTreeFile(Tree(10, "evil"));
   refused(a, std::nullopt, "tree swapped");
-  refused(f.ann, HeldMission{5, f.tree.root()}, "older than held", ErrorCode::kInvalidArgument);
-  refused(*SignAnnouncement(3, Tree(4, "y"), f.key), HeldMission{3, f.tree.root()}, "same version, other root");
+  refused(f.ann, HeldMission{5, f.tree.root(), nullptr}, "older than held", ErrorCode::kInvalidArgument);
+  refused(*SignAnnouncement(3, Tree(4, "y"), f.key), HeldMission{3, f.tree.root(), nullptr}, "same version, other root");
   // Signed by the operator, but root and tree disagree.
   MissionAnnouncement inconsistent;
   inconsistent.version = 9;

@@ -117,5 +117,41 @@ TEST(MissionStateTest, StateOfAnotherMissionIsRefused) {
   EXPECT_EQ(r.code(), ErrorCode::kCorruption);
 }
 
+// Moving to the next version: the kept records are re-checked against the
+// new tree, and their proofs are derived from it, not carried over.
+TEST(MissionStateTest, CarryKeepsThePrefixAndProvesAgainstTheNewTree) {
+  Fixture f(8);
+  Mission four;
+  for (size_t i = 0; i < 4; ++i) four.operations.push_back({"s" + std::to_string(i), "a", std::nullopt});
+  auto old_tree = std::make_shared<const MissionTree>(MissionTree::Encode(four));
+  MissionState s(old_tree);
+  ASSERT_TRUE(s.Complete(f.th, f.ev[0], Origin::kPerformed, 1).ok());
+  ASSERT_TRUE(s.Complete(f.th, f.ev[1], Origin::kLearned, 3).ok());
+  ASSERT_TRUE(s.Complete(f.th, f.ev[2], Origin::kLearned, 3).ok());
+
+  auto all = MissionState::Carry(f.tree, s, 4);  // an append of 4: keeps the 3 held
+  ASSERT_TRUE(all.ok()) << all.error();
+  EXPECT_EQ(all->index(), 3u);
+  EXPECT_EQ(all->performed(), 1u);
+  EXPECT_EQ(all->records()[1].from, 3u);
+  for (uint64_t k = 0; k < 3; ++k) {
+    const OperationProof p = all->Prove(k);
+    EXPECT_EQ(p.inclusion.size, 8u);
+    EXPECT_TRUE(f.tree->Verify(f.th, p).ok());
+    EXPECT_FALSE(old_tree->Verify(f.th, p).ok());
+  }
+  auto two = MissionState::Carry(f.tree, s, 2);  // an edit carrying 2
+  ASSERT_TRUE(two.ok());
+  EXPECT_EQ(two->index(), 2u);
+
+  // A record that is not the new tree's operation is refused, not kept.
+  Mission other = four;
+  other.operations[1].sensor = "changed";
+  auto edited = std::make_shared<const MissionTree>(MissionTree::Encode(other));
+  auto refused = MissionState::Carry(edited, s, 3);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("operation 1"), std::string::npos) << refused.error();
+}
+
 }  // namespace
 }  // namespace swarmproof
