@@ -103,6 +103,7 @@ swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS rob
 swarmproof_test(lockstep_lockstep_tracker_test SRCS lockstep/lockstep_tracker_test.cc DEPS lockstep UNIT)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
 swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
+swarmproof_test(sim_swarm_sim_update_test SRCS sim/swarm_sim_update_test.cc DEPS sim UNIT)
 swarmproof_test(robot_controller_models_test SRCS robot/controller_models_test.cc DEPS robot UNIT)
 swarmproof_test(sim_profile_settings_test SRCS sim/profile_settings_test.cc DEPS sim UNIT)
 swarmproof_test(world_start_circle_test SRCS world/start_circle_test.cc DEPS world UNIT)

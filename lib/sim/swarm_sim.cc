@@ -64,8 +64,13 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     excluded[r] = true;
   }
   if (left_out.size() >= config.robots) return Error{"at least one robot must be honest and working"};
+  if (config.update && (config.update->mission.kind != mission.kind || !config.update->tree)) {
+    return Error{"an update must be a mission of the same kind, with its tree"};
+  }
+  // What the run ends on: the updated mission, if there is one.
+  const Mission& final_mission = config.update ? config.update->mission : mission;
   auto created = world::World::Create(config.world, config.robots,
-                                      mission.kind == MissionKind::kForaging ? mission.colours : std::vector<std::string>{},
+                                      mission.kind == MissionKind::kForaging ? final_mission.colours : std::vector<std::string>{},
                                       config.seed);
   if (!created.ok()) return Error{"world: " + created.error()};
   world::World w = std::move(created).value();
@@ -76,8 +81,10 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   for (size_t r = 0; r < config.robots; ++r) {
     RobotConfig rc;
     rc.id = static_cast<RobotId>(r + 1);
-    for (const Operation& op : mission.operations) {
-      if (std::find(rc.actions.begin(), rc.actions.end(), op.action) == rc.actions.end()) rc.actions.push_back(op.action);
+    for (const Mission* m : {&mission, &final_mission}) {
+      for (const Operation& op : m->operations) {
+        if (std::find(rc.actions.begin(), rc.actions.end(), op.action) == rc.actions.end()) rc.actions.push_back(op.action);
+      }
     }
     rc.sync = config.sync;
     rc.controller = mission.kind;
@@ -94,8 +101,11 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     adversaries[t.robot].emplace(ac);
   }
 
-  const uint64_t n = tree->size();
+  const uint64_t n = config.update ? config.update->tree->size() : tree->size();
   const uint64_t proof_bytes = PaperProofBytes(n, DigestSize(tree->algorithm()));
+  // Leaves performed before the update, to count those performed again.
+  std::vector<std::string> performed_before;
+  bool before_update = config.update.has_value();
   const double range = config.sync.comm_range_m;
   SwarmSimResult result;
   std::vector<InFlight> in_flight;
@@ -105,6 +115,16 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
 
   while (!w.reached_time_cap()) {
     const uint64_t now = w.time_ms();
+    if (before_update && now >= config.update->at_ms) {
+      before_update = false;
+      result.update_applied = true;
+      for (Robot& robot : robots) {
+        result.held_at_update = std::max(result.held_at_update, robot.state().index());
+        if (auto s = robot.UpdateMission(config.update->tree, config.update->carried); !s.ok()) {
+          return Error{"robot " + std::to_string(robot.id()) + " cannot take the update: " + s.error()};
+        }
+      }
+    }
     // Deliver what is due: to every robot in range of where the sender was.
     for (auto& box : inbox) box.clear();
     size_t keep = 0;
@@ -145,6 +165,14 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         robots[r].Step(in, &out);
       }
       for (uint64_t k : out.performed) {
+        const std::string leaf = robots[r].state().tree().tree().leaf(k).hex();
+        if (before_update) {
+          performed_before.push_back(leaf);
+          continue;
+        }
+        if (config.update && std::find(performed_before.begin(), performed_before.end(), leaf) != performed_before.end()) {
+          ++result.redone_after_update;
+        }
         if (k + 1 == n && !result.finished && !excluded[r]) {
           result.finished = true;
           result.finish_ms = now;
@@ -179,7 +207,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     result.robot_ticks += config.robots;
     if (observer) observer(w, robots);
 
-    bool all = true;
+    bool all = !before_update;
     for (size_t h = 0; h < robots.size(); ++h) all = all && (excluded[h] || robots[h].state().done());
     if (all) {
       result.synced = true;
@@ -189,7 +217,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     if (config.stop_at_finish && result.finished) break;
   }
   result.end_ms = w.time_ms();
-  const std::vector<OperationHashes> truth = TrueEvidence(mission);
+  const std::vector<OperationHashes> truth = TrueEvidence(final_mission);
   std::vector<uint64_t> honest_performed;
   for (size_t r = 0; r < robots.size(); ++r) {
     const Robot& robot = robots[r];

@@ -68,6 +68,19 @@ struct SwarmSimConfig {
   // out of the figures like tampered ones. The control for a tampered run:
   // the same swarm with the same robots not working, but not attacking.
   std::vector<size_t> idle;
+  // A mission update pushed mid-run (mission/mission_update.h): at at_ms,
+  // every robot moves to `tree`, keeping its first `carried` operations, as
+  // swarmd does when it accepts the announcement (the push reaches every
+  // robot at once: the simulator has no operator link). The world shows the
+  // tasks of the updated mission from the start, so a run with an update and
+  // one of the updated mission pushed whole at t = 0 share their world.
+  struct Update {
+    uint64_t at_ms = 0;
+    Mission mission;
+    std::shared_ptr<const MissionTree> tree;
+    uint64_t carried = 0;
+  };
+  std::optional<Update> update;
 };
 
 // The last k of `robots` robots, tampered in `mode`: robots are placed at
@@ -103,6 +116,12 @@ struct SwarmSimResult {
   std::vector<bool> tampered;        // per robot: tampered or idle, left out of the figures
   uint64_t false_accepted = 0;       // operations honest robots hold with evidence not the mission's
   std::array<uint64_t, kRejectionKinds> rejected{};  // messages honest robots rejected, by reason
+  // With an update: whether it was applied, operations (by leaf) performed
+  // before it that some robot performed again after it (the goal is 0),
+  // and the most operations any robot held when it came.
+  bool update_applied = false;
+  uint64_t redone_after_update = 0;
+  uint64_t held_at_update = 0;
   uint64_t adversary_messages = 0;   // sent by tampered robots on top of their Robot's own
   uint64_t adversary_wire_bytes = 0;
 };
@@ -110,7 +129,9 @@ struct SwarmSimResult {
 // Called after every tick with the world, for traces and pictures.
 using TickObserver = std::function<void(const world::World&, const std::vector<Robot>&)>;
 
-// REQUIRES: mission.kind is kForaging or kMaze; tree encodes mission.
+// REQUIRES: mission.kind is kForaging or kMaze; tree encodes mission; an
+// update's mission is of the same kind and its tree encodes it. With an
+// update, F_t, n and the oracle are the updated mission's.
 Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const MissionTree> tree,
                                 const SwarmSimConfig& config, const TickObserver& observer = nullptr);
 

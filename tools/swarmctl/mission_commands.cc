@@ -1,14 +1,19 @@
-// swarmctl mission encode | show | prove | verify
+// swarmctl mission encode | show | prove | verify | diff | update
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "platform/file_io.h"
 #include "platform/output_file.h"
 #include "metrics/communication.h"
+#include "mission/mission_update.h"
 #include "mission/proof_json.h"
+#include "mission/announcement.h"
 #include "mission/tree_file.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
@@ -43,6 +48,156 @@ struct VerifyOptions {
   bool force = false;
   bool json = false;
 };
+
+struct DiffOptions {
+  std::string old_path;
+  std::string new_path;
+  bool json = false;
+};
+
+struct UpdateOptions {
+  std::string old_path;
+  std::string new_path;
+  std::string tree_path;
+  uint64_t from_version = 1;
+  std::optional<uint64_t> carry;
+  bool force = false;
+  bool json = false;
+};
+
+// "sensor -> action" of operation k, when the file was a mission file.
+std::string Describe(const LoadedMission& m, uint64_t k) {
+  if (!m.mission) return "";
+  const Operation& op = m.mission->operations[k];
+  return op.sensor + " -> " + op.action + (op.location ? " at " + *op.location : "");
+}
+
+// What changes past the common prefix, index by index: an operation added,
+// removed, replaced, or (the same leaf elsewhere in the old tree) moved.
+json Changes(const LoadedMission& o, const LoadedMission& n, const TreeDiff& d) {
+  std::map<std::string, uint64_t> old_at;
+  if (d.same_encoding) {
+    for (uint64_t k = d.common_prefix; k < d.old_size; ++k) old_at.emplace(o.tree.tree().leaf(k).hex(), k);
+  }
+  json out = json::array();
+  for (uint64_t k = d.common_prefix; k < std::max(d.old_size, d.new_size); ++k) {
+    json c{{"index", k}};
+    if (k >= d.new_size) {
+      c["change"] = "removed";
+    } else {
+      auto moved = old_at.find(n.tree.tree().leaf(k).hex());
+      if (k >= d.old_size) {
+        c["change"] = moved == old_at.end() ? "added" : "moved";
+      } else {
+        c["change"] = moved == old_at.end() ? "replaced" : "moved";
+      }
+      if (moved != old_at.end()) c["from_index"] = moved->second;
+      if (n.mission) c["new"] = Describe(n, k);
+    }
+    if (k < d.old_size && o.mission) c["old"] = Describe(o, k);
+    out.push_back(c);
+  }
+  return out;
+}
+
+Result<std::pair<LoadedMission, LoadedMission>> LoadPair(const std::string& a, const std::string& b) {
+  auto o = LoadTreeOrMission(a);
+  if (!o.ok()) return o.failure();
+  auto n = LoadTreeOrMission(b);
+  if (!n.ok()) return n.failure();
+  return std::make_pair(std::move(o).value(), std::move(n).value());
+}
+
+int RunDiff(const DiffOptions& o) {
+  auto pair = LoadPair(o.old_path, o.new_path);
+  if (!pair.ok()) {
+    PrintError(pair.error());
+    return kExitUsage;
+  }
+  const auto& [before, after] = *pair;
+  const TreeDiff d = DiffTrees(before.tree, after.tree);
+  const json changes = Changes(before, after, d);
+  if (o.json) {
+    std::cout << json{{"kind", TreeDiffKindName(d.kind)},
+                      {"old", {{"size", d.old_size}, {"root", before.tree.root().hex()}}},
+                      {"new", {{"size", d.new_size}, {"root", after.tree.root().hex()}}},
+                      {"same_encoding", d.same_encoding},
+                      {"common_prefix", d.common_prefix},
+                      {"changes", changes}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::cout << TreeDiffKindName(d.kind) << ": " << d.old_size << " -> " << d.new_size << " operations; the first "
+            << d.common_prefix << " are the same";
+  if (!d.same_encoding) std::cout << " (the trees use different schemes or hashes: nothing carries over)";
+  std::cout << "\n";
+  if (d.kind == TreeDiff::Kind::kAppend) {
+    std::cout << "robots keep every operation they hold (pushed with a consistency proof)\n";
+  } else if (d.kind == TreeDiff::Kind::kEdit) {
+    std::cout << "an edit: robots keep at most the first " << d.common_prefix << " operations, and redo the rest\n";
+  }
+  for (const json& c : changes) {
+    std::cout << "  " << c["index"].get<uint64_t>() << ": " << c["change"].get<std::string>();
+    if (c.contains("from_index")) std::cout << " from " << c["from_index"].get<uint64_t>();
+    if (c.contains("old")) std::cout << "  old: " << c["old"].get<std::string>();
+    if (c.contains("new")) std::cout << "  new: " << c["new"].get<std::string>();
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
+int RunUpdate(const UpdateOptions& o) {
+  auto pair = LoadPair(o.old_path, o.new_path);
+  if (!pair.ok()) {
+    PrintError(pair.error());
+    return kExitUsage;
+  }
+  const auto& [before, after] = *pair;
+  std::string out = o.tree_path;
+  if (out.empty()) out = std::filesystem::path(o.new_path).replace_extension(".tree").string();
+  auto target = CheckOutputFile(out, o.force, {o.old_path, o.new_path});
+  if (!target.ok()) {
+    PrintError(target.error());
+    return kExitUsage;
+  }
+  if (target->to_stdout()) {
+    PrintError("-o - is not supported here: the report goes to standard output");
+    return kExitUsage;
+  }
+  auto update = MakeUpdate(before.tree, after.tree, o.from_version, o.carry);
+  if (!update.ok()) {
+    PrintError(update.error());
+    return kExitUsage;
+  }
+  WarnIfPaperScheme(after.tree.scheme());
+  if (auto s = WriteOutputFile(*target, EncodeTreeFile(after.tree)); !s.ok()) {
+    PrintError(s.error());
+    return kExitUsage;
+  }
+  const MissionUpdate& u = *update;
+  json proof = json::array();
+  for (const Digest& h : u.consistency) proof.push_back(h.hex());
+  if (o.json) {
+    std::cout << json{{"kind", UpdateKindName(u.kind)},
+                      {"old", {{"size", u.old_size}, {"root", u.old_root.hex()}, {"version", u.from_version}}},
+                      {"new", {{"size", after.tree.size()}, {"root", after.tree.root().hex()}}},
+                      {"carried", u.carried},
+                      {"consistency_proof", proof},
+                      {"tree_file", out}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::cout << UpdateKindName(u.kind) << ": " << u.old_size << " -> " << after.tree.size() << " operations, "
+            << u.carried << " carried over\n"
+            << "old root  " << u.old_root.hex() << " (version " << u.from_version << ")\n"
+            << "new root  " << after.tree.root().hex() << "\n";
+  for (size_t i = 0; i < u.consistency.size(); ++i) std::cout << "proof[" << i << "] " << u.consistency[i].hex() << "\n";
+  std::cerr << "wrote " << out << "; push it with: swarmctl push " << out << " --from " << o.old_path << " --version "
+            << u.from_version + 1 << " --key KEY\n";
+  return kExitOk;
+}
 
 int RunEncode(const EncodeOptions& o) {
   auto mission = LoadMission(o.mission_path);
@@ -237,6 +392,32 @@ void RegisterMissionCommands(CLI::App& app) {
   prove->add_option("--op", pr->op, "Operation index, from 0")->required()->check(UnsignedRange(0, UINT64_MAX));
   prove->add_flag("--json", pr->json, "Print the proof as JSON, the form `mission verify` reads");
   prove->callback([pr] { ExitCode() = RunProve(*pr); });
+
+  auto di = std::make_shared<DiffOptions>();
+  CLI::App* diff = mission->add_subcommand(
+      "diff", "Compare two versions of a mission: append, edit or identical, the longest common prefix of operations "
+              "(what robots may keep) and what changes after it");
+  diff->add_option("OLD", di->old_path, "The version robots hold (tree or mission file)")->required();
+  diff->add_option("NEW", di->new_path, "The next version (tree or mission file)")->required();
+  diff->add_flag("--json", di->json, "Print {kind, old, new, common_prefix, changes: [{index, change, ...}]} as JSON");
+  diff->callback([di] { ExitCode() = RunDiff(*di); });
+
+  auto up = std::make_shared<UpdateOptions>();
+  CLI::App* update = mission->add_subcommand(
+      "update", "Encode the next version of a mission and print how it updates the old one: an append with its RFC "
+                "9162 consistency proof, or an edit with the operations carried over");
+  update->add_option("OLD", up->old_path, "The version robots hold (tree or mission file)")->required();
+  update->add_option("NEW", up->new_path, "The next version (mission or tree file)")->required();
+  update->add_option("-o,--output", up->tree_path, "Tree file to write (default: NEW with extension .tree)");
+  update->add_option("--from-version", up->from_version, "The version OLD was pushed as")
+      ->capture_default_str()
+      ->check(UnsignedRange(1, kMaxAnnouncementVersion - 1));
+  update->add_option("--carry", up->carry, "For an edit: how many leading operations carry over (default: the whole "
+                                           "common prefix)")
+      ->check(UnsignedRange(0, UINT64_MAX));
+  update->add_flag("--force", up->force, "Replace an existing tree file");
+  update->add_flag("--json", up->json, "Print {kind, old, new, carried, consistency_proof, tree_file} as JSON");
+  update->callback([up] { ExitCode() = RunUpdate(*up); });
 
   auto ve = std::make_shared<VerifyOptions>();
   CLI::App* verify = mission->add_subcommand(

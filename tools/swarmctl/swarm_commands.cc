@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "mission/announcement.h"
+#include "mission/mission_update.h"
 #include "mission/tree_file.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
@@ -39,6 +41,9 @@ struct PushOptions {
   std::string tree_path;
   std::string key_path;
   uint64_t version = 1;
+  std::string from_path;                // the version robots hold, for an update
+  std::optional<uint64_t> from_version;  // default: version - 1
+  std::optional<uint64_t> carry;         // for an edit
   bool unsigned_push = false;
   bool restart = false;
   bool expect_none = false;
@@ -58,19 +63,36 @@ Answer AnswerOf(const dds::StatusReport& r, const MissionAnnouncement& a) {
   return Answer::kNone;
 }
 
+// The update from --from to the pushed tree, if --from is given.
+Result<std::optional<MissionUpdate>> MakePushUpdate(const PushOptions& o, const MissionTree& tree) {
+  if (o.from_path.empty()) return std::optional<MissionUpdate>();
+  auto old = LoadTreeOrMission(o.from_path);
+  if (!old.ok()) return old.failure();
+  const uint64_t from_version = o.from_version.value_or(o.version - 1);
+  if (from_version >= o.version) {
+    return Error{"--from-version " + std::to_string(from_version) + " is not older than --version " + std::to_string(o.version)};
+  }
+  auto u = MakeUpdate(old->tree, tree, from_version, o.carry);
+  if (!u.ok()) return u.failure().Wrapped(o.from_path + " -> " + o.tree_path + ": ");
+  return std::optional<MissionUpdate>(std::move(u).value());
+}
+
 Result<MissionAnnouncement> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
+  auto update = MakePushUpdate(o, tree);
+  if (!update.ok()) return update.failure();
   if (o.unsigned_push) {
     std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
     MissionAnnouncement a;
     a.version = o.version;
     a.root = tree.root();
     a.tree_file = EncodeTreeFile(tree);
+    a.update = *update;
     return a;
   }
   if (o.key_path.empty()) return Error{"--key is required (or --unsigned, to test that robots refuse unsigned pushes)"};
   auto key = ReadPrivateKeyPem(o.key_path);
   if (!key.ok()) return key.failure();
-  return SignAnnouncement(o.version, tree, *key);
+  return SignAnnouncement(o.version, tree, *key, *update);
 }
 
 int RunPush(const PushOptions& o) {
@@ -121,9 +143,12 @@ int RunPush(const PushOptions& o) {
     std::this_thread::sleep_for(milliseconds(20));
   }
   // A higher version of another mission replaces the one the robots are
-  // working on, and their progress with it: the operator must mean it.
+  // working on, and their progress with it: the operator must mean it. An
+  // update of the mission a robot holds keeps its progress (all of it for an
+  // append, the carried prefix for an edit, which `mission diff` showed).
   for (const auto& [id, r] : robots) {
-    if (!o.restart && !r.root.empty() && !(r.root == a.root) && r.mission_version < a.version) {
+    const bool updates_it = a.update && r.root == a.update->old_root;
+    if (!o.restart && !updates_it && !r.root.empty() && !(r.root == a.root) && r.mission_version < a.version) {
       PrintError("robot " + std::to_string(id) + " holds mission " + r.root.hex().substr(0, 12) + " version " +
                  std::to_string(r.mission_version) + " at " + std::to_string(r.index) + "/" + std::to_string(r.size) +
                  "; pushing another mission restarts the swarm's work: pass --restart to mean it (nothing sent)");
@@ -175,7 +200,14 @@ int RunPush(const PushOptions& o) {
   }
   if (m > robots.size()) problems.push_back(std::to_string(m - robots.size()) + " listening robot(s) sent no status");
   if (o.json) {
-    std::cout << nlohmann::json{{"root", a.root.hex()},     {"version", a.version},
+    nlohmann::json update = nullptr;
+    if (a.update) {
+      update = {{"kind", UpdateKindName(a.update->kind)},
+                {"from_version", a.update->from_version},
+                {"old_root", a.update->old_root.hex()},
+                {"carried", a.update->carried}};
+    }
+    std::cout << nlohmann::json{{"root", a.root.hex()},     {"version", a.version}, {"update", update},
                                 {"operations", loaded->tree.size()}, {"listening", m},
                                 {"accepted", accepted},      {"refused", refused},
                                 {"silent", silent},          {"unheard", m - robots.size()}}
@@ -183,7 +215,12 @@ int RunPush(const PushOptions& o) {
               << "\n";
   } else {
     std::cout << "pushed mission " << a.root.hex() << " version " << a.version << " (" << loaded->tree.size()
-              << " operations): accepted by " << accepted << " of " << m << " robot(s) listening\n";
+              << " operations";
+    if (a.update) {
+      std::cout << ", " << UpdateKindName(a.update->kind) << " of version " << a.update->from_version << ", "
+                << a.update->carried << " carried over";
+    }
+    std::cout << "): accepted by " << accepted << " of " << m << " robot(s) listening\n";
     for (const std::string& p : problems) std::cout << "  " << p << "\n";
   }
   if (m == 0) {
@@ -449,6 +486,15 @@ void RegisterSwarmCommands(CLI::App& app) {
   push->add_option("--version", po->version, "Announcement version; robots refuse versions older than they hold")
       ->capture_default_str()
       ->check(UnsignedRange(1, kMaxAnnouncementVersion));
+  push->add_option("--from", po->from_path,
+                   "The version the robots hold (tree or mission file): push TREE as an update of it, an append "
+                   "with its consistency proof or an edit carrying the common prefix over (see `mission diff`), so "
+                   "robots keep their progress");
+  push->add_option("--from-version", po->from_version, "The version --from was pushed as (default: --version - 1)")
+      ->check(UnsignedRange(1, kMaxAnnouncementVersion));
+  push->add_option("--carry", po->carry, "For an edit: how many leading operations carry over (default: all the "
+                                         "versions share)")
+      ->check(UnsignedRange(0, UINT64_MAX));
   push->add_flag("--restart", po->restart,
                  "Replace another mission the robots hold (a higher version of a different root), and their "
                  "progress with it");
