@@ -192,6 +192,13 @@ foreach(case IN ITEMS
   set_tests_properties(swarm_${case} PROPERTIES TIMEOUT 180)
 endforeach()
 
+# A mission updated mid-run (append, forgeries refused) over DDS.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME swarm_update_append_mid_run
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/update_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(swarm_update_append_mid_run PROPERTIES TIMEOUT 120)
+
 # Tampered swarmd processes among honest ones over DDS.
 foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)
   swarmproof_allocate_domains(domain 1)

@@ -427,11 +427,20 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // One time per proof accepted (each kLearned is one proofs_accepted), so
   // that swarmctl run can count AC at F_t on the bridge's clock; past the
   // wire's bound only the count goes on (codec.h, StatusReport).
+  bool foreign_peer = false;
   for (const SyncEvent& e : out.sync.events) {
     if (e.kind == SyncEvent::Kind::kLearned && accepted_at_ms_.size() < dds::kMaxAcceptedTimes) {
       accepted_at_ms_.push_back(in.now_ms);
     }
+    foreign_peer = foreign_peer || (e.kind == SyncEvent::Kind::kRejected && e.reason == Rejection::kForeignMission);
     NoteExchange(e, in.now_ms);
+  }
+  // A peer in range on another root holds an older version (or another
+  // mission, which refuses ours): offer it ours, at most every 5 s.
+  constexpr uint64_t kRepublishMs = 5000;
+  if (foreign_peer && held_ && (!republished_ms_ || wall_ms - *republished_ms_ >= kRepublishMs)) {
+    republished_ms_ = wall_ms;
+    if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
   }
   // And one time and size per proof the core sent, for AC_sent at F_t (a
   // tampered daemon's seam may add replies of its own: not the core's).

@@ -139,6 +139,10 @@ class Daemon {
   std::atomic<bool> stop_{false};
   std::chrono::steady_clock::time_point start_;
   uint64_t last_status_ms_ = 0;
+  // When the held announcement was last republished because a peer in range
+  // beacons another root (it may have missed an update; DDS's transient-local
+  // history alone did not always reach a robot restarted meanwhile).
+  std::optional<uint64_t> republished_ms_;
   uint64_t garbled_ = 0;
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;

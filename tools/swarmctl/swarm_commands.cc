@@ -45,6 +45,7 @@ struct PushOptions {
   std::optional<uint64_t> from_version;  // default: version - 1
   std::optional<uint64_t> carry;         // for an edit
   bool unsigned_push = false;
+  bool forge_proof = false;  // testing: a signed update whose proof is wrong
   bool restart = false;
   bool expect_none = false;
   bool json = false;
@@ -74,6 +75,11 @@ Result<std::optional<MissionUpdate>> MakePushUpdate(const PushOptions& o, const 
   }
   auto u = MakeUpdate(old->tree, tree, from_version, o.carry);
   if (!u.ok()) return u.failure().Wrapped(o.from_path + " -> " + o.tree_path + ": ");
+  if (o.forge_proof) {
+    if (u->consistency.empty()) return Error{"--forge-proof needs an append (an edit has no proof to forge)"};
+    std::cerr << "swarmctl: warning: signing a forged consistency proof; every robot must refuse it\n";
+    u->consistency.back().mutable_data()[0] ^= 0x01;
+  }
   return std::optional<MissionUpdate>(std::move(u).value());
 }
 
@@ -501,6 +507,8 @@ void RegisterSwarmCommands(CLI::App& app) {
   push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
   push->add_flag("--json", po->json, "Print {listening, accepted, refused: [{robot, reason}], silent, ...} as JSON");
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
+  push->add_flag("--forge-proof", po->forge_proof,
+                 "With --from: sign a consistency proof with one byte changed (to test that robots refuse it)");
   push->add_option("--wait-robots", po->wait_robots, "Wait until this many robots listen before sending")
       ->check(UnsignedRange(0, 100000));
   push->add_option("--listen-ms", po->listen_ms, "How long to listen for the robots' status before sending")
