@@ -270,4 +270,15 @@ Result<Mission> ParseMission(std::string_view json_text) {
   return m;
 }
 
+Mission MazePrefix(const Mission& maze, size_t walls) {
+  Mission m = maze;
+  const int rows = static_cast<int>(m.maze_rows.size());
+  // Row 0 of the matrix is the top, y = rows - 1 (mission.h).
+  for (size_t k = walls; k < m.wall_order.size(); ++k) m.maze_rows[rows - 1 - m.wall_order[k].y][m.wall_order[k].x] = '0';
+  m.wall_order.resize(walls);
+  m.operations.resize(walls);
+  if (!m.name.empty()) m.name += "-first-" + std::to_string(walls);
+  return m;
+}
+
 }  // namespace swarmproof

@@ -71,6 +71,12 @@ Result<Mission> ParseMission(std::string_view json_text);
 // what a robot reads is what the operator encoded.
 std::string FormatCellReading(const std::string& format, int x, int y);
 
+// The maze mission `maze` with only its first `walls` walls in build order:
+// the rest of its matrix left empty, its wall order and operations cut to
+// the first `walls`. What an operator extends, wall by wall, into `maze`.
+// REQUIRES: maze.kind == kMaze, 1 <= walls <= maze.wall_order.size()
+Mission MazePrefix(const Mission& maze, size_t walls);
+
 // The colours of the paper's foraging missions, in order (Supplementary S3).
 const std::vector<std::string>& PaperColours();
 

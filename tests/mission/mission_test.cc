@@ -219,5 +219,19 @@ TEST(MissionTest, BadTokensAreRefusedWithAReason) {
   }
 }
 
+// MazePrefix is exactly the maze an operator would write with fewer walls.
+TEST(MissionTest, MazePrefixIsTheMazeWithItsFirstWalls) {
+  auto whole = ParseMission(R"J({"maze": {"matrix": ["1 * 1", "1 0 1", "1 @ 1"],
+    "order": [[0,0],[2,0],[0,1],[2,1],[0,2],[2,2]]}})J");
+  ASSERT_TRUE(whole.ok()) << whole.error();
+  auto written = ParseMission(R"J({"maze": {"matrix": ["0 * 0", "1 0 1", "1 @ 1"],
+    "order": [[0,0],[2,0],[0,1],[2,1]]}})J");
+  ASSERT_TRUE(written.ok()) << written.error();
+  const Mission prefix = MazePrefix(*whole, 4);
+  EXPECT_EQ(prefix.maze_rows, written->maze_rows);
+  EXPECT_EQ(prefix.wall_order, written->wall_order);
+  EXPECT_EQ(MissionTree::Encode(prefix).root(), MissionTree::Encode(*written).root());
+}
+
 }  // namespace
 }  // namespace swarmproof

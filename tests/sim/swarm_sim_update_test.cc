@@ -13,27 +13,11 @@ namespace {
 
 std::shared_ptr<const MissionTree> Encode(const Mission& m) { return std::make_shared<const MissionTree>(MissionTree::Encode(m)); }
 
-// The shipped maze with only its first `walls` walls (in build order) left in
-// the matrix: the maze an operator extends by the rest.
 Mission Maze(size_t walls) {
-  const char* rows[] = {"1 1 * 1 1", "1 0 0 0 1", "1 0 1 1 1", "1 0 0 0 1", "1 1 @ 1 1"};
-  const int order[][2] = {{0, 0}, {1, 0}, {3, 0}, {4, 0}, {0, 1}, {4, 1}, {0, 2}, {2, 2},
-                          {3, 2}, {4, 2}, {0, 3}, {4, 3}, {0, 4}, {1, 4}, {3, 4}, {4, 4}};
-  std::vector<std::string> matrix;
-  for (const char* r : rows) {
-    std::string row(r);
-    row.erase(std::remove(row.begin(), row.end(), ' '), row.end());
-    matrix.push_back(row);
-  }
-  std::string json = R"({"maze": {"matrix": [)";
-  for (size_t k = walls; k < 16; ++k) matrix[4 - order[k][1]][order[k][0]] = '0';  // row 0 is the top, y = 4
-  for (size_t i = 0; i < matrix.size(); ++i) json += (i ? ",\"" : "\"") + matrix[i] + "\"";
-  json += R"(], "order": [)";
-  for (size_t k = 0; k < walls; ++k) json += (k ? ",[" : "[") + std::to_string(order[k][0]) + "," + std::to_string(order[k][1]) + "]";
-  json += "]}}";
-  auto m = ParseMission(json);
+  auto m = ParseMission(R"J({"maze": {"matrix": ["1 1 * 1 1", "1 0 0 0 1", "1 0 1 1 1", "1 0 0 0 1", "1 1 @ 1 1"],
+    "order": [[0,0],[1,0],[3,0],[4,0],[0,1],[4,1],[0,2],[2,2],[3,2],[4,2],[0,3],[4,3],[0,4],[1,4],[3,4],[4,4]]}})J");
   EXPECT_TRUE(m.ok()) << m.error();
-  return *m;
+  return MazePrefix(*m, walls);
 }
 
 Mission ForagingOf(const std::vector<std::string>& colours) {

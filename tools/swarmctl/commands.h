@@ -25,6 +25,8 @@ void RegisterRunCommand(CLI::App& app);
 void RegisterExperimentCommands(CLI::App& app);
 // `experiment attack`, under the `experiment` subcommand.
 void RegisterAttackExperiment(CLI::App& experiment);
+// `experiment update`: missions updated mid-run.
+void RegisterUpdateExperiment(CLI::App& experiment);
 // `mission tokens`, added to the "mission" subcommand.
 void RegisterMissionTokensCommand(CLI::App& mission);
 void RegisterAuditCommand(CLI::App& app);

@@ -290,6 +290,7 @@ void RegisterExperimentCommands(CLI::App& app) {
     cmd->callback([o] { ExitCode() = RunExperiment(*o); });
   }
   RegisterAttackExperiment(*exp);
+  RegisterUpdateExperiment(*exp);
 }
 
 }  // namespace swarmproof::swarmctl
