@@ -144,8 +144,10 @@ void Controller::Abandon(Control* c, const Sense& s) {
 Control Controller::Step(uint64_t now_ms, const Sense& sense, Robot& robot) {
   if (!robot.has_mission()) return Wander(now_ms, sense.perception);
   const uint64_t index = robot.state().index();
-  if (index != checked_index_) {
+  const Digest root = robot.state().tree().root();
+  if (index != checked_index_ || !(root == checked_root_)) {
     checked_index_ = index;
+    checked_root_ = root;
     checked_.clear();
   }
   if (kind_ == MissionKind::kMaze) return MazeStep(now_ms, sense, robot);

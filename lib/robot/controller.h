@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "crypto/digest.h"
 #include "mission/mission.h"
 #include "world/kinematics.h"
 #include "util/rng.h"
@@ -163,6 +164,9 @@ class Controller {
   // Readings already checked against the current working index, so Check
   // (two hashes per action) runs once per reading and operation.
   uint64_t checked_index_ = UINT64_MAX;
+  // The mission the readings were checked against: a mission update may
+  // leave the index where it was and change what operation it is.
+  Digest checked_root_;
   std::vector<std::string> checked_;
 };
 

@@ -73,6 +73,18 @@ TEST(SwarmSimUpdateTest, ForagingExtendedFromFourToEightColoursAtSixtySeconds) {
   ASSERT_TRUE(o.whole.finished);
 }
 
+// Pushed once the first version is done: the robots, idle at i = 4, saw the
+// new colours while their mission had nothing left, and must look at them
+// again once the same index names another operation.
+TEST(SwarmSimUpdateTest, ForagingExtendedAfterTheFirstVersionIsDone) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const Outcome o = RunWithUpdate(PaperForagingMission(4), PaperForagingMission(8), 4, seed, 400000);
+    EXPECT_EQ(o.with_update.held_at_update, 4u) << seed;
+    ExpectCompletedWithNothingRedone(o.with_update, 8);
+    EXPECT_GT(o.with_update.finish_ms, 400000u) << seed;
+  }
+}
+
 TEST(SwarmSimUpdateTest, MazeExtendedByWalls) {
   const Outcome o = RunWithUpdate(Maze(10), Maze(16), 16, 3, 60000);
   EXPECT_EQ(o.update.kind, UpdateKind::kAppend);
