@@ -109,6 +109,34 @@ TEST(SyncEngineTest, AnotherMissionIsIgnored) {
   EXPECT_GT(b.engine.counters().rejected[static_cast<size_t>(Rejection::kForeignMission)], 0u);
 }
 
+// A robot still on version 1 among robots on version 2 (an append: the same
+// first leaves, another root) takes nothing from them, though their evidence
+// for the shared operations would match its own leaves, and suspends no one;
+// once it moves to version 2, keeping what it held, it syncs from them.
+TEST(SyncEngineTest, AnOlderVersionIsNotConfusedByTheNewRoot) {
+  auto v1 = MakeTree(4), v2 = MakeTree(8);
+  const auto ev = Evidence(8);
+  Node behind(1, v1, {0, 0}), ahead(2, v2, {0.2, 0});
+  behind.CompleteUpTo(2, ev);
+  ahead.CompleteUpTo(6, ev);
+  uint64_t now = 0;
+  RunSwarm({&behind, &ahead}, &now, 40);
+  EXPECT_EQ(behind.state.index(), 2u);
+  EXPECT_EQ(behind.engine.counters().queries_sent, 0u);
+  EXPECT_EQ(behind.engine.counters().suspensions, 0u);
+  EXPECT_EQ(ahead.engine.counters().suspensions, 0u);
+  EXPECT_GT(behind.engine.counters().rejected[static_cast<size_t>(Rejection::kForeignMission)], 0u);
+  EXPECT_EQ(behind.engine.counters().rejected[static_cast<size_t>(Rejection::kInvalidProof)], 0u);
+
+  auto carried = MissionState::Carry(v2, behind.state, 4);
+  ASSERT_TRUE(carried.ok()) << carried.error();
+  behind.state = std::move(carried).value();
+  behind.engine.Reset();
+  RunSwarm({&behind, &ahead}, &now, 100);
+  EXPECT_EQ(behind.state.index(), 6u);
+  EXPECT_EQ(behind.state.performed(), 2u) << "its own two kept, four learned";
+}
+
 // A scripted adversary: claims an index in beacons and answers every query
 // addressed to it with whatever `forge` returns.
 struct Forger {
