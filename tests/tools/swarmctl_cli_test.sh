@@ -176,5 +176,23 @@ expect_grep "view bad calibration untouched" "not a calibration" "$work/notes.tx
 check "view empty replay" 0 "$swarmctl" view "$work/empty-run.json" --listen 127.0.0.1:0 --duration-s 0.5 --json
 expect_grep "view prints its url as json" '"url":"http://127.0.0.1:' "$work/out"
 
+# Mission updates: diff and update tell append from edit, refuse what is not
+# an update, and never overwrite an output they did not make.
+check "diff append" 0 "$swarmctl" mission diff "$missions/foraging-4.json" "$missions/foraging-8.json" --json
+expect_grep "diff says append" '"kind": "append"' "$work/out"
+expect_grep "diff common prefix" '"common_prefix": 4' "$work/out"
+check "diff edit" 0 "$swarmctl" mission diff "$missions/foraging-8.json" "$missions/foraging-4.json"
+expect_grep "diff names removed operations" "7: removed" "$work/out"
+check "diff unreadable" 2 "$swarmctl" mission diff "$work/absent.json" "$missions/foraging-4.json"
+expect_grep "diff names the file" "absent.json" "$work/err"
+check "update append" 0 "$swarmctl" mission update "$missions/foraging-4.json" "$missions/foraging-8.json" -o "$work/f8.tree"
+expect_grep "update prints the proof" "proof\[0\]" "$work/out"
+check "update keeps an existing output" 2 "$swarmctl" mission update "$missions/foraging-4.json" "$missions/foraging-8.json" -o "$work/f8.tree"
+check "update identical" 2 "$swarmctl" mission update "$missions/foraging-4.json" "$missions/foraging-4.json" -o "$work/same.tree"
+expect_grep "update identical reason" "identical" "$work/err"
+if [ -e "$work/same.tree" ]; then failed=$((failed + 1)); echo "FAIL: a refused update wrote its output"; fi
+check "update carry beyond the prefix" 2 "$swarmctl" mission update "$missions/foraging-8.json" "$missions/foraging-4.json" -o "$work/f4.tree" --carry 5
+expect_grep "update carry reason" "share only the first 4" "$work/err"
+
 echo "swarmctl_cli_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
