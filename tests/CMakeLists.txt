@@ -81,12 +81,14 @@ swarmproof_test(trust_credential_test SRCS trust/credential_test.cc DEPS trust U
 swarmproof_test(trust_seal_test SRCS trust/seal_test.cc DEPS trust UNIT)
 swarmproof_test(merkle_tree_test SRCS merkle/merkle_tree_test.cc DEPS merkle UNIT)
 swarmproof_test(merkle_inclusion_proof_test SRCS merkle/inclusion_proof_test.cc DEPS merkle UNIT)
+swarmproof_test(merkle_consistency_proof_test SRCS merkle/consistency_proof_test.cc DEPS merkle UNIT)
 swarmproof_test(mission_mission_test SRCS mission/mission_test.cc DEPS mission UNIT)
 swarmproof_test(mission_mission_tree_test SRCS mission/mission_tree_test.cc DEPS mission UNIT)
 swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS mission UNIT)
 swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission UNIT)
 swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission UNIT)
 swarmproof_test(receipt_receipt_test SRCS receipt/receipt_test.cc DEPS receipt UNIT)
+swarmproof_test(mission_mission_update_test SRCS mission/mission_update_test.cc DEPS mission UNIT)
 swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
 swarmproof_test(world_neighbour_grid_test SRCS world/neighbour_grid_test.cc DEPS world UNIT)
 swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world UNIT)
@@ -103,6 +105,7 @@ swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS rob
 swarmproof_test(lockstep_lockstep_tracker_test SRCS lockstep/lockstep_tracker_test.cc DEPS lockstep UNIT)
 swarmproof_test(adversary_adversary_test SRCS adversary/adversary_test.cc DEPS adversary sim UNIT)
 swarmproof_test(sim_swarm_sim_test SRCS sim/swarm_sim_test.cc DEPS sim UNIT)
+swarmproof_test(sim_swarm_sim_update_test SRCS sim/swarm_sim_update_test.cc DEPS sim UNIT)
 swarmproof_test(robot_controller_models_test SRCS robot/controller_models_test.cc DEPS robot UNIT)
 swarmproof_test(sim_profile_settings_test SRCS sim/profile_settings_test.cc DEPS sim UNIT)
 swarmproof_test(world_start_circle_test SRCS world/start_circle_test.cc DEPS world UNIT)
@@ -190,6 +193,13 @@ foreach(case IN ITEMS
                    $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain} SwarmTest.test_${case})
   set_tests_properties(swarm_${case} PROPERTIES TIMEOUT 180)
 endforeach()
+
+# A mission updated mid-run (append, forgeries refused) over DDS.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME swarm_update_append_mid_run
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/update_test.py
+                 $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
+set_tests_properties(swarm_update_append_mid_run PROPERTIES TIMEOUT 120)
 
 # Tampered swarmd processes among honest ones over DDS.
 foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)

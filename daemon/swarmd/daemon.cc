@@ -236,10 +236,19 @@ int Daemon::Run() {
   return 0;
 }
 
-void Daemon::AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree) {
+void Daemon::AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict) {
+  const std::shared_ptr<const MissionTree>& tree = verdict.tree;
   if (auto s = store_.SaveAnnouncement(a); !s.ok()) spdlog::error("cannot persist the announcement: {}", s.error());
   held_ = a;
-  robot_.SetMission(tree);
+  // CheckAnnouncement checked that the carried operations are the new
+  // tree's; Carry checks each record again, and on any doubt the robot
+  // starts afresh rather than hold what the tree does not prove.
+  if (auto s = robot_.UpdateMission(tree, verdict.carried); !s.ok()) {
+    spdlog::error("cannot carry the held operations over ({}); starting the new version afresh", s.error());
+    robot_.SetMission(tree);
+  } else if (verdict.carried > 0) {
+    spdlog::info("version {} is {}; i = {}/{}", a.version, verdict.how, robot_.state().index(), tree->size());
+  }
   if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
   spdlog::info("accepted mission {} version {} ({} operations, {})", Short(a.root), a.version, tree->size(),
                TreeSchemeName(tree->scheme()));
@@ -261,7 +270,7 @@ void Daemon::TakeAnnouncements() {
   for (const auto& w : batch->messages) {
     const MissionAnnouncement& a = w;
     std::optional<HeldMission> held;
-    if (held_) held = HeldMission{held_->version, held_->root};
+    if (held_) held = HeldMission{held_->version, held_->root, robot_.has_mission() ? robot_.state().shared_tree() : nullptr};
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);
     if (!verdict.ok()) {
       spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
@@ -272,7 +281,7 @@ void Daemon::TakeAnnouncements() {
       continue;
     }
     if (verdict->kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
-    AcceptMission(a, verdict->tree);
+    AcceptMission(a, *verdict);
   }
 }
 
@@ -523,11 +532,20 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // One time per proof accepted (each kLearned is one proofs_accepted), so
   // that swarmctl run can count AC at F_t on the bridge's clock; past the
   // wire's bound only the count goes on (codec.h, StatusReport).
+  bool foreign_peer = false;
   for (const SyncEvent& e : out.sync.events) {
     if (e.kind == SyncEvent::Kind::kLearned && accepted_at_ms_.size() < dds::kMaxAcceptedTimes) {
       accepted_at_ms_.push_back(in.now_ms);
     }
+    foreign_peer = foreign_peer || (e.kind == SyncEvent::Kind::kRejected && e.reason == Rejection::kForeignMission);
     NoteExchange(e, in.now_ms);
+  }
+  // A peer in range on another root holds an older version (or another
+  // mission, which refuses ours): offer it ours, at most every 5 s.
+  constexpr uint64_t kRepublishMs = 5000;
+  if (foreign_peer && held_ && (!republished_ms_ || wall_ms - *republished_ms_ >= kRepublishMs)) {
+    republished_ms_ = wall_ms;
+    if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
   }
   // And one time and size per proof the core sent, for AC_sent at F_t (a
   // tampered daemon's seam may add replies of its own: not the core's).

@@ -128,7 +128,7 @@ class Daemon {
   void LogEvents(const RobotOutput& out);
   void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
-  void AcceptMission(const MissionAnnouncement& a, std::shared_ptr<const MissionTree> tree);
+  void AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict);
   // Sends the robot's command for `p`; its acknowledgement of a delivery
   // only if `persisted` (the step's state is on disk).
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
@@ -153,6 +153,10 @@ class Daemon {
   std::atomic<bool> stop_{false};
   std::chrono::steady_clock::time_point start_;
   uint64_t last_status_ms_ = 0;
+  // When the held announcement was last republished because a peer in range
+  // beacons another root (it may have missed an update; DDS's transient-local
+  // history alone did not always reach a robot restarted meanwhile).
+  std::optional<uint64_t> republished_ms_;
   uint64_t garbled_ = 0;
   BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
   uint64_t finished_ms_ = 0;
