@@ -664,6 +664,11 @@ void Bridge::DrainTracker() {
         continue;
       }
       ++tracker_.lines_ok;
+      if (!pose->versioned && !unversioned_logged_) {
+        unversioned_logged_ = true;
+        spdlog::info("tracker: pose lines without \"version\", read as version {} (docs/tracker-protocol.md)",
+                     kTrackerProtocolVersion);
+      }
       Link& link = *links_[pose->robot - 1];
       if (link.pose && pose->t_ms < link.pose->t_ms) {
         ++tracker_.lines_stale;  // reordered on the way: keep the newer

@@ -236,6 +236,9 @@ class Bridge {
   RateLimiter checkpoint_log_;
   uint32_t answering_last_tick_ = 0;
   RateLimiter tracker_log_;
+  // Whether the first pose line without "version" has been logged (once:
+  // an old tracker sends nothing else).
+  bool unversioned_logged_ = false;
   RateLimiter forward_log_;
   Clock::time_point started_;
   Sealer sealer_;

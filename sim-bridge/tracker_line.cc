@@ -44,6 +44,16 @@ Result<TrackerPose> ParseTrackerLine(std::string_view line) {
   if (!j.is_object()) return Error{"not a JSON object"};
 
   TrackerPose pose;
+  if (const auto version = j.find("version"); version != j.end()) {
+    // An integer, like robot: "1" or 1.0 is a sender that did not read the
+    // specification, and its other members are not to be trusted either.
+    if (!version->is_number_integer()) return Error{"\"version\" is not an integer"};
+    if (!version->is_number_unsigned() || version->get<uint64_t>() != kTrackerProtocolVersion) {
+      return Error{"\"version\" " + version->dump() + " is not supported (this bridge speaks version " +
+                   std::to_string(kTrackerProtocolVersion) + ")"};
+    }
+    pose.versioned = true;
+  }
   const auto robot = j.find("robot");
   if (robot == j.end()) return Error{"missing \"robot\""};
   // Integers only: 1.0 or 1e0 is a float in JSON and a likely unit mix-up.
@@ -111,6 +121,7 @@ std::string_view ActionName(WorldAction action) {
 std::string FormatCommandLine(const dds::MotionCommand& c) {
   // ordered_json keeps the documented key order, for people reading logs.
   nlohmann::ordered_json j;
+  j["version"] = kTrackerProtocolVersion;
   j["robot"] = c.robot;
   j["tick"] = c.tick;
   j["v"] = c.v;

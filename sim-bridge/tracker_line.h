@@ -1,15 +1,21 @@
 // The motion tracker's wire format, both ways, as pure functions (no I/O, no
 // state) so that they can be unit-tested and fuzzed.
 //
+// docs/tracker-protocol.md is the specification; this is a summary.
+//
 // Poses in (one JSON object per line, paper S2's tracker at 10 Hz):
-//   {"robot": 1, "x": 0.3, "y": 0.4, "theta": 1.57, "t": 1234}
+//   {"version": 1, "robot": 1, "x": 0.3, "y": 0.4, "theta": 1.57, "t": 1234}
+// version: the protocol version, the integer kTrackerProtocolVersion; a line
+// without it is taken as version 1 (the format had no version field before
+// version 1 was named, and old traces are worth replaying), any other value
+// is refused, since a later version may change what the members mean.
 // robot: an integer id >= 1; x, y: metres in arena coordinates; theta:
 // radians from +x, counter-clockwise (any finite value; the world wraps it);
 // t: the tracker's timestamp in ms (finite, >= 0), used to drop reordered
 // datagrams. Other members are ignored (trackers add quality fields).
 //
 // Commands out (one JSON object per line, keys in this order):
-//   {"robot":1,"tick":7,"v":0.1,"omega":0.0,"action":"none","colour":"","x":0.0,"y":0.0}
+//   {"version":1,"robot":1,"tick":7,"v":0.1,"omega":0.0,"action":"none","colour":"","x":0.0,"y":0.0}
 // action is one of none, take, release, drop, stop.
 //
 // Invariants: ParseTrackerLine never throws, never reads past `line`, and
@@ -33,6 +39,8 @@
 namespace swarmproof::bridge {
 
 inline constexpr size_t kMaxTrackerLineBytes = 1024;
+// The version this code reads and writes.
+inline constexpr int kTrackerProtocolVersion = 1;
 
 struct TrackerPose {
   RobotId robot = 0;
@@ -40,6 +48,8 @@ struct TrackerPose {
   double y = 0;
   double theta = 0;
   double t_ms = 0;
+  // False for a line without "version" (read as version 1).
+  bool versioned = false;
 };
 
 // What a pose must also satisfy to be usable in a given world.
@@ -50,7 +60,7 @@ struct TrackerBounds {
 };
 
 // Syntax and values only: JSON object, the five members, integer robot >= 1,
-// finite numbers, t >= 0. Leading/trailing whitespace (including "\r") is
+// finite numbers, t >= 0, "version" absent or kTrackerProtocolVersion. Leading/trailing whitespace (including "\r") is
 // allowed. The error is one line saying why.
 Result<TrackerPose> ParseTrackerLine(std::string_view line);
 // The same, plus the robot id and the wall checks against `bounds`.

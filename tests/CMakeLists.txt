@@ -278,6 +278,9 @@ set_tests_properties(eavesdrop_test PROPERTIES TIMEOUT 600)
 
 # ---- sim-bridge/: its pure parts in memory, then the real binary over DDS.
 swarmproof_test(sim_bridge_tracker_line_test SRCS sim-bridge/tracker_line_test.cc DEPS bridge)
+# docs/tracker-protocol.md's example lines, read from the document.
+swarmproof_test(sim_bridge_tracker_protocol_doc_test SRCS sim-bridge/tracker_protocol_doc_test.cc DEPS bridge)
+target_compile_definitions(sim_bridge_tracker_protocol_doc_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc support/limit_malloc.cc DEPS bridge sim)
 swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge fault_fs)
 swarmproof_test(sim_bridge_bridge_resume_test SRCS sim-bridge/bridge_resume_test.cc DEPS bridge fault_fs platform trust DOMAINS 1)
@@ -295,6 +298,13 @@ add_test(NAME sim_bridge_replay_trace_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/replay_trace_test.py
                  $<TARGET_FILE_DIR:sim-bridge> ${SWARMPROOF_SOURCE_ROOT}/tools ${domain})
 set_tests_properties(sim_bridge_replay_trace_test PROPERTIES TIMEOUT 60)
+# tools/tracker-example.py (docs/tracker-protocol.md's example client) into
+# `sim-bridge --tracker`, with Debian's interpreter.
+swarmproof_allocate_domains(domain 1)
+add_test(NAME tracker_example_test
+         COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/tracker_example_test.py
+                 $<TARGET_FILE_DIR:sim-bridge> ${SWARMPROOF_SOURCE_ROOT}/tools ${domain})
+set_tests_properties(tracker_example_test PROPERTIES TIMEOUT 60)
 swarmproof_allocate_domains(domain 1)
 add_test(NAME sim_bridge_tracker_mission_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/tracker_mission_test.py

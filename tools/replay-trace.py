@@ -2,9 +2,12 @@
 """Replay a motion-tracker trace into `sim-bridge --tracker`.
 
 A trace is a file of JSON lines, one pose per line, as the tracker sends them
-(sim-bridge/tracker_line.h):
+(docs/tracker-protocol.md):
 
-    {"robot": 1, "x": 0.3, "y": 0.4, "theta": 1.57, "t": 1234}
+    {"version": 1, "robot": 1, "x": 0.3, "y": 0.4, "theta": 1.57, "t": 1234}
+
+Lines are sent as they are: an old trace without "version" is read by the
+bridge as version 1. tools/tracker-example.py makes a stream from a CSV.
 
 Each line goes out as one UDP datagram to the bridge's --tracker-listen
 address, at the pace its "t" (ms) says: a line with t is sent (t - t0) /
@@ -78,7 +81,7 @@ def lines_from_record(path):
                 dx, dy = points[i + 1][1] - x, points[i + 1][2] - y
                 if math.hypot(dx, dy) > 1e-9:
                     theta = math.atan2(dy, dx)
-            events.append((t, robot, json.dumps({"robot": robot, "x": x, "y": y, "theta": theta, "t": t})))
+            events.append((t, robot, json.dumps({"version": 1, "robot": robot, "x": x, "y": y, "theta": theta, "t": t})))
     events.sort(key=lambda e: (e[0], e[1]))
     for _, _, line in events:
         yield line

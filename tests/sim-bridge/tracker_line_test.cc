@@ -28,6 +28,19 @@ TEST(TrackerLineTest, ParsesTheDocumentedLine) {
   EXPECT_EQ(p->t_ms, 1234);
 }
 
+TEST(TrackerLineTest, VersionOneOrNoneIsRead) {
+  auto with = ParseTrackerLine(R"({"version": 1, "robot": 2, "x": 0.3, "y": 0.4, "theta": 0, "t": 5})", kBounds);
+  ASSERT_TRUE(with.ok()) << with.error();
+  EXPECT_TRUE(with->versioned);
+  EXPECT_EQ(with->robot, 2u);
+  auto without = ParseTrackerLine(R"({"robot": 2, "x": 0.3, "y": 0.4, "theta": 0, "t": 5})", kBounds);
+  ASSERT_TRUE(without.ok()) << without.error();
+  EXPECT_FALSE(without->versioned);
+  auto later = ParseTrackerLine(R"({"version": 2, "robot": 2, "x": 0.3, "y": 0.4, "theta": 0, "t": 5})", kBounds);
+  ASSERT_FALSE(later.ok());
+  EXPECT_NE(later.error().find("not supported"), std::string::npos) << later.error();
+}
+
 TEST(TrackerLineTest, AcceptsWhitespaceOtherOrderExtraMembersAndIntegers) {
   auto p = ParseTrackerLine("  \t{\"t\":0,\"theta\":-7,\"y\":1,\"x\":2,\"robot\":4,\"quality\":0.9}\r\n", kBounds);
   ASSERT_TRUE(p.ok()) << p.error();
@@ -65,6 +78,12 @@ TEST(TrackerLineTest, RefusesMalformedLinesWithAReason) {
       {"string", R"("robot")"},
       {"null", "null"},
       {"empty object", "{}"},
+      {"version 0", R"({"version":0,"robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
+      {"version negative", R"({"version":-1,"robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
+      {"version float", R"({"version":1.0,"robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
+      {"version string", R"({"version":"1","robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
+      {"version null", R"({"version":null,"robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
+      {"version huge", R"({"version":99999999999999999999999,"robot":1,"x":0.3,"y":0.4,"theta":0,"t":1})"},
       {"no robot", R"({"x":0.3,"y":0.4,"theta":0,"t":1})"},
       {"no x", R"({"robot":1,"y":0.4,"theta":0,"t":1})"},
       {"no y", R"({"robot":1,"x":0.3,"theta":0,"t":1})"},
@@ -156,7 +175,7 @@ TEST(TrackerLineTest, FormatsCommandsAsDocumented) {
   c.colour = "red";
   c.point = {0.25, 1.75};
   const std::string line = FormatCommandLine(c);
-  EXPECT_EQ(line, R"({"robot":3,"tick":17,"v":0.1,"omega":-0.5,"action":"take","colour":"red","x":0.25,"y":1.75})"
+  EXPECT_EQ(line, R"({"version":1,"robot":3,"tick":17,"v":0.1,"omega":-0.5,"action":"take","colour":"red","x":0.25,"y":1.75})"
                   "\n");
   for (auto [a, name] : {std::pair{WorldAction::kNone, "none"}, {WorldAction::kRelease, "release"},
                          {WorldAction::kDrop, "drop"}, {WorldAction::kStop, "stop"}}) {
