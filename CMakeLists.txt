@@ -61,6 +61,11 @@ add_subdirectory(tools)
 include(GNUInstallDirs)
 install(TARGETS swarmctl swarmd sim-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY missions/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swarmproof/missions FILES_MATCHING PATTERN "*.json")
+# Installing (and cpack) takes what is built: the package needs the three
+# programs, not the test suite.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+# The rest of the Debian package: units, man pages, completion (cpack).
+include(cmake/packaging.cmake)
 
 if(SWARMPROOF_BUILD_TESTS)
   enable_testing()

@@ -312,6 +312,15 @@ add_test(NAME sim_bridge_tracker_mission_test
                  ${CMAKE_CURRENT_SOURCE_DIR}/sim-bridge/data/foraging2_trace.jsonl ${domain})
 set_tests_properties(sim_bridge_tracker_mission_test PROPERTIES TIMEOUT 200)
 
+# ---- The Debian package (cmake/packaging.cmake): cpack, dpkg-deb -c, dpkg -x
+# into a throwaway root, the files, man pages, completion, and
+# systemd-analyze verify on the units. About 10 s (cpack). Needs swarmd,
+# sim-bridge, swarmctl and package-files built (all of `all`).
+add_test(NAME package_test
+         COMMAND ${SWARMPROOF_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/packaging/package_test.py
+                 ${PROJECT_BINARY_DIR} ${SWARMPROOF_SOURCE_ROOT})
+set_tests_properties(package_test PROPERTIES TIMEOUT 90)
+
 # ---- Crashes: random SIGKILLs of swarmd processes and of the bridge during
 # a mission.
 swarmproof_allocate_domains(domain 1)

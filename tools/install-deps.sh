@@ -21,6 +21,9 @@ packages=(
   tcpdump                           # the eavesdropping test: every packet of a run
   clang-14 libclang-rt-14-dev llvm-14   # tools/fuzz.sh: libFuzzer, ASan/UBSan, llvm-symbolizer
   libcpp-httplib-dev                # swarmctl view: the local web server
+  help2man                          # the package's man pages, made from --help at build time
+  dpkg-dev                          # cpack's .deb (dpkg-shlibdeps) and package_test
+  systemd                           # package_test: systemd-analyze verify on the units
   chromium chromium-driver python3-selenium   # the live view's browser test (headless)
 )
 
