@@ -93,6 +93,8 @@ install(DIRECTORY DESTINATION ${SWARMPROOF_CONFIG_DIR}
 install(DIRECTORY DESTINATION ${SWARMPROOF_STATE_DIR}
         DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
 install(FILES docs/deploy.md docs/tracker-protocol.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The example tracker client (docs/tracker-protocol.md), for the tracker PC.
+install(PROGRAMS tools/tracker-example.py DESTINATION ${CMAKE_INSTALL_DATADIR}/swarmproof)
 
 # The package.
 set(CPACK_GENERATOR DEB)

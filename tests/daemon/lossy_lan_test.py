@@ -42,6 +42,9 @@ import tempfile
 import threading
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from netns_lan import remove_stale, wire  # noqa: E402
+
 SKIP = 77
 PREFIX = "swp-lossy-"
 SUBNET = "10.231.0."  # only inside this test's namespaces
@@ -84,29 +87,10 @@ def sh(args, check=True, input=None):
     return r
 
 
-def pid_alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def preclean():
     """Removes the namespaces, and the processes in them, that a killed
     earlier run of this test left behind."""
-    for line in sh(["ip", "netns", "list"], check=False).stdout.splitlines():
-        name = (line.split() or [""])[0]
-        m = re.match(re.escape(PREFIX) + r"(\d+)-", name)
-        if m and int(m.group(1)) != os.getpid() and not pid_alive(int(m.group(1))):
-            for pid in sh(["ip", "netns", "pids", name], check=False).stdout.split():
-                try:
-                    os.kill(int(pid), signal.SIGKILL)
-                except (ProcessLookupError, ValueError):
-                    pass
-            sh(["ip", "netns", "del", name], check=False)
+    remove_stale(PREFIX)
 
 
 class Lan:
@@ -124,21 +108,7 @@ class Lan:
             if r.returncode != 0:
                 raise Skip("cannot make a network namespace here (ip netns add: %s)" % r.stderr.strip())
             self.made.append(ns)
-        b = self.bridge_ns
-        sh(["ip", "-n", b, "link", "set", "lo", "up"])
-        sh(["ip", "-n", b, "link", "add", "br0", "type", "bridge"])
-        # No IGMP querier on this LAN: snooping could stop forwarding
-        # multicast once it has seen the first membership reports.
-        sh(["ip", "-n", b, "link", "set", "br0", "type", "bridge", "mcast_snooping", "0"])
-        sh(["ip", "-n", b, "link", "set", "br0", "up"])
-        for k, ns in enumerate(self.hosts, start=1):
-            port = "port%d" % k
-            sh(["ip", "link", "add", "eth0", "netns", ns, "type", "veth", "peer", "name", port, "netns", b])
-            sh(["ip", "-n", b, "link", "set", port, "master", "br0"])
-            sh(["ip", "-n", b, "link", "set", port, "up"])
-            sh(["ip", "-n", ns, "link", "set", "lo", "up"])
-            sh(["ip", "-n", ns, "addr", "add", SUBNET + "%d/24" % k, "dev", "eth0"])
-            sh(["ip", "-n", ns, "link", "set", "eth0", "up"])
+        wire(self.bridge_ns, [(ns, SUBNET + "%d/24" % k) for k, ns in enumerate(self.hosts, start=1)])
 
     def set_loss(self, percent):
         """In every host: count the UDP arriving on eth0 (all, multicast) and drop `percent`% of it."""

@@ -16,7 +16,6 @@ import glob
 import gzip
 import os
 import re
-import shlex
 import shutil
 import subprocess
 import sys
@@ -24,40 +23,14 @@ import tempfile
 import time
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from unit_file import env_file, exec_start  # noqa: E402
+
 BUILD, SOURCE = sys.argv[1], sys.argv[2]
 
 
 def run(args, **kw):
     return subprocess.run(args, capture_output=True, text=True, timeout=kw.pop("timeout", 120), **kw)
-
-
-def env_file(path):
-    """KEY=VALUE lines as systemd reads them (quotes removed)."""
-    values = {}
-    with open(path) as f:
-        for line in f:
-            line = line.strip()
-            if not line or line.startswith("#"):
-                continue
-            key, _, value = line.partition("=")
-            values[key] = " ".join(shlex.split(value))
-    return values
-
-
-def exec_start(unit_path, env):
-    """The unit's ExecStart as argv: ${X} is one word, $X splits."""
-    with open(unit_path) as f:
-        line = next(line for line in f if line.startswith("ExecStart="))
-    argv = []
-    for word in line[len("ExecStart="):].split():
-        m = re.fullmatch(r"\$\{(\w+)\}|\$(\w+)", word)
-        if m and m.group(1):
-            argv.append(env[m.group(1)])
-        elif m:
-            argv += env.get(m.group(2), "").split()
-        else:
-            argv.append(word)
-    return argv
 
 
 class PackageTest(unittest.TestCase):
@@ -128,6 +101,7 @@ class PackageTest(unittest.TestCase):
             "/usr/share/doc/swarmproof/tracker-protocol.md": "-rw-r--r--",
             "/usr/share/doc/swarmproof/examples/robot.env.example": "-rw-r--r--",
             "/usr/share/swarmproof/missions/foraging-8.json": "-rw-r--r--",
+            "/usr/share/swarmproof/tracker-example.py": "-rwxr-xr-x",
         }
         for path, mode in expect.items():
             self.assertIn(path, listing, path)
@@ -192,7 +166,7 @@ class PackageTest(unittest.TestCase):
         env.update(env_file(self.at("/etc/swarmproof/bridge.env")))
         env.update(env_file(self.at("/usr/share/doc/swarmproof/examples/robot.env.example")))
         for unit, program in (("swarmd@.service", "swarmd"), ("swarmproof-bridge.service", "sim-bridge")):
-            argv = [a.replace("%i", "3") for a in exec_start(self.at("/lib/systemd/system/" + unit), env)]
+            argv = exec_start(self.at("/lib/systemd/system/" + unit), env, instance="3")
             self.assertEqual(argv[0], "/usr/bin/" + program)
             # The paths into a throwaway place, the state directories made as
             # StateDirectory= makes them: the credential is missing there.

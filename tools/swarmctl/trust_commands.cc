@@ -16,6 +16,7 @@
 #include "platform/keys.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/mission_io.h"
+#include "tools/swarmctl/network_options.h"
 
 namespace swarmproof::swarmctl {
 namespace {
@@ -125,7 +126,7 @@ struct RevokeOptions {
   std::string key_path;
   std::vector<uint64_t> serials;
   uint64_t version = 1;
-  uint32_t domain = 0;
+  NetworkOptions network;  // a captured robot is revoked on the swarm's LAN, not only on loopback
   int linger_ms = 3000;
 };
 
@@ -140,9 +141,9 @@ int RunRevoke(const RevokeOptions& o) {
     PrintError(r.error());
     return 2;
   }
-  auto domain = dds::Domain::Create(o.domain);
+  auto domain = o.network.Open();
   if (!domain.ok()) {
-    PrintError("DDS domain " + std::to_string(o.domain) + ": " + domain.error());
+    PrintError(domain.error());
     return 1;
   }
   auto topic = dds::Topic<swarmproof_wire_Revocation>::Create(domain->participant());
@@ -202,7 +203,7 @@ void RegisterTrustCommands(CLI::App& app) {
   revoke->add_option("--serial", ro->serials, "Serial to revoke (repeat; the list is cumulative: give all of them)")
       ->required();
   revoke->add_option("--version", ro->version, "List version; robots keep the highest")->capture_default_str();
-  revoke->add_option("--domain", ro->domain, "DDS domain id of the swarm, 0..232")->required()->check(CLI::Range(0, 232));
+  ro->network.Add(revoke);
   revoke->add_option("--linger-ms", ro->linger_ms, "How long to stay for robots to get it")->capture_default_str();
   revoke->callback([ro] { ExitCode() = RunRevoke(*ro); });
 }
