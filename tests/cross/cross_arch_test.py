@@ -16,6 +16,12 @@ seals, proves or stores, the other reads.
    peak RSS per simulated second are printed (under qemu the figures are
    qemu's: translation included).
 
+Parts 2 to 4 need threads under qemu-user. On the machine this was written
+on (qemu-user 7.2 of Debian 12, kernel 6.18), an arm64 program hangs at its
+first pthread_create, a ten-line C program too; so they first run a
+threaded probe (arm64 `swarmctl status`, which opens a DDS domain) killed
+after 30 s, and are skipped, saying why, when it hangs.
+
 Run by tools/cross-build.sh ARCH --test (not in the default suite: the cross
 build takes minutes). Loopback only; one DDS domain id.
 
@@ -72,9 +78,29 @@ def cpu_and_peak_rss(pid):
     return cpu, hwm
 
 
+_threads_work = None
+
+
+def threads_work(swarm):
+    """Whether the cross-built programs can start threads under this qemu."""
+    global _threads_work
+    if _threads_work is None:
+        try:
+            r = subprocess.run(swarm.command("swarmctl", "cross") + [
+                "status", "--once", "--domain", str(ARGS.domain), "--listen-ms", "500",
+                "--operator-key", swarm.path("operator.pub")], capture_output=True, timeout=30)
+            _threads_work = r.returncode in (0, 1)
+        except subprocess.TimeoutExpired:  # run() kills it (SIGKILL)
+            _threads_work = False
+    return _threads_work
+
+
 class CrossArchTest(unittest.TestCase):
     def setUp(self):
         self.swarm = CrossSwarm(ARGS.native, ARGS.missions, ARGS.domain)
+        if self._testMethodName != "test_0_tree_files_are_byte_identical" and not threads_work(self.swarm):
+            self.skipTest("the cross-built programs hang at their first thread under this qemu-user "
+                          "(a DDS domain never opens): nothing over DDS can be tested here")
 
     def tearDown(self):
         self.swarm.close()
@@ -84,19 +110,27 @@ class CrossArchTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         return r.stdout
 
-    def test_1_trees_proofs_and_state_files_cross_architectures(self):
+    def trees(self, mission):
+        trees = {}
+        for arch in ("native", "cross"):
+            trees[arch] = self.swarm.path("%s-%s.tree" % (os.path.basename(mission), arch))
+            self.ctl(arch, ["mission", "encode", mission, "-o", trees[arch]])
+        self.assertTrue(filecmp.cmp(trees["native"], trees["cross"], shallow=False), "tree files differ")
+        root = json.loads(self.ctl("cross", ["mission", "show", trees["native"], "--json"]))["root"]
+        self.assertEqual(root, json.loads(self.ctl("native", ["mission", "show", trees["cross"], "--json"]))["root"])
+        return trees, root
+
+    def test_0_tree_files_are_byte_identical(self):
+        for mission in ("maze.json", "foraging-8.json"):
+            self.trees(os.path.join(ARGS.missions, mission))
+
+    def test_1_proofs_and_state_files_cross_architectures(self):
         s = self.swarm
         mission = os.path.join(ARGS.missions, "maze.json")
         with open(mission) as f:
             readings = ["(%d,%d)" % (x, y) for x, y in json.load(f)["maze"]["order"]]
         n, half = len(readings), len(readings) // 2
-        trees = {}
-        for arch in ("native", "cross"):
-            trees[arch] = s.path("maze-%s.tree" % arch)
-            self.ctl(arch, ["mission", "encode", mission, "-o", trees[arch]])
-        self.assertTrue(filecmp.cmp(trees["native"], trees["cross"], shallow=False), "tree files differ")
-        root = json.loads(self.ctl("cross", ["mission", "show", trees["native"], "--json"]))["root"]
-        self.assertEqual(root, json.loads(self.ctl("native", ["mission", "show", trees["cross"], "--json"]))["root"])
+        trees, root = self.trees(mission)
 
         s.start_on("native", 1, 0.3, 0.3)
         s.start_on("cross", 2, 0.5, 0.3)
