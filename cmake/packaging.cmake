@@ -75,23 +75,29 @@ add_custom_target(package-files ALL DEPENDS ${_package_files})
 install(FILES ${_generated}/swarmctl.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
         RENAME swarmctl)
 
-# systemd: the units, the user, the settings. Absolute /lib and /etc: where
-# Debian's systemd looks, whatever the install prefix.
+# systemd: the units, the user, the settings. Absolute paths (where Debian's
+# systemd looks, whatever the prefix), so only in the package: component
+# "system", left out of a plain `cmake --install`, which must not write
+# into the machine's /etc or /lib.
 set(SWARMPROOF_UNIT_DIR /lib/systemd/system CACHE PATH "Where the systemd units go")
 set(SWARMPROOF_SYSUSERS_DIR /usr/lib/sysusers.d CACHE PATH "Where the sysusers.d file goes")
 set(SWARMPROOF_CONFIG_DIR /etc/swarmproof CACHE PATH "The settings and credentials directory")
 set(SWARMPROOF_STATE_DIR /var/lib/swarmproof CACHE PATH "The daemons' state directory")
 install(FILES packaging/systemd/swarmd@.service packaging/systemd/swarmproof-bridge.service
-        DESTINATION ${SWARMPROOF_UNIT_DIR})
-install(FILES packaging/debian/sysusers.conf DESTINATION ${SWARMPROOF_SYSUSERS_DIR} RENAME swarmproof.conf)
-install(FILES packaging/etc/swarmproof.env packaging/etc/bridge.env DESTINATION ${SWARMPROOF_CONFIG_DIR})
+        DESTINATION ${SWARMPROOF_UNIT_DIR} COMPONENT system EXCLUDE_FROM_ALL)
+install(FILES packaging/debian/sysusers.conf DESTINATION ${SWARMPROOF_SYSUSERS_DIR} RENAME swarmproof.conf
+        COMPONENT system EXCLUDE_FROM_ALL)
+install(FILES packaging/etc/swarmproof.env packaging/etc/bridge.env DESTINATION ${SWARMPROOF_CONFIG_DIR}
+        COMPONENT system EXCLUDE_FROM_ALL)
 install(FILES packaging/etc/robot.env.example DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 # Empty, not world-readable: postinst hands them to the swarmproof user
 # (credentials hold private keys; state holds the robot's progress).
 install(DIRECTORY DESTINATION ${SWARMPROOF_CONFIG_DIR}
-        DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
+        DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+        COMPONENT system EXCLUDE_FROM_ALL)
 install(DIRECTORY DESTINATION ${SWARMPROOF_STATE_DIR}
-        DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
+        DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+        COMPONENT system EXCLUDE_FROM_ALL)
 install(FILES docs/deploy.md docs/tracker-protocol.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The example tracker client (docs/tracker-protocol.md), for the tracker PC.
 install(PROGRAMS tools/tracker-example.py DESTINATION ${CMAKE_INSTALL_DATADIR}/swarmproof)
@@ -119,4 +125,8 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${CMAKE_CURRENT_SOURCE_DIR}/packaging/debian/postinst ${CMAKE_CURRENT_SOURCE_DIR}/packaging/debian/postrm
     ${CMAKE_CURRENT_SOURCE_DIR}/packaging/debian/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+# One package of both components, the programs' and the system's.
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL Unspecified system)
+set(CPACK_COMPONENTS_GROUPING ALL_COMPONENTS_IN_ONE)
 include(CPack)
