@@ -176,6 +176,8 @@ def main():
         print("SKIP: needs root, ip, unshare, nsenter and setpriv")
         return 77
     remove_stale(PREFIX)
+    # A timeout's SIGTERM still runs the clean-up below.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
     # Under the build tree, not /tmp: each host has a /tmp of its own.
     work = tempfile.mkdtemp(prefix="deploy-rehearsal-", dir=BUILD)
     lab = Lab(work)
