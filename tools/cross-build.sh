@@ -99,5 +99,5 @@ if [ "$test" -eq 1 ]; then
   fi
   /usr/bin/python3 "$here/tests/cross/cross_arch_test.py" --native "$native/bin" --cross "$build/bin" \
     --qemu "$(command -v "qemu-${triplet%%-*}-static")" \
-    --sysroot "/usr/$triplet" --missions "$here/missions" --domain "${SWARMPROOF_CROSS_DOMAIN:-228}"
+    --sysroot / --missions "$here/missions" --domain "${SWARMPROOF_CROSS_DOMAIN:-228}"
 fi

@@ -25,8 +25,11 @@ set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${SWARMPROOF_CROSS_TRIPLET}/pkgconfig:/usr/s
 set(ENV{PKG_CONFIG_PATH} "")
 
 # Running the target's programs at build time (man pages, completion) and in
-# tests: qemu-user with the target's loader and libraries.
+# tests: qemu-user with -L /, so that the loader and libc are the multiarch
+# ones (libc6:ARCH, the host's exact version), which the -dev packages'
+# libraries were built against. With -L /usr/TRIPLET (the cross
+# toolchain's own libc) programs hang at their first thread.
 find_program(SWARMPROOF_QEMU ${SWARMPROOF_QEMU_NAME})
 if(SWARMPROOF_QEMU)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${SWARMPROOF_QEMU} -L /usr/${SWARMPROOF_CROSS_TRIPLET})
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${SWARMPROOF_QEMU} -L /)
 endif()

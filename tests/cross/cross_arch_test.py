@@ -16,11 +16,12 @@ seals, proves or stores, the other reads.
    peak RSS per simulated second are printed (under qemu the figures are
    qemu's: translation included).
 
-Parts 2 to 4 need threads under qemu-user. On the machine this was written
-on (qemu-user 7.2 of Debian 12, kernel 6.18), an arm64 program hangs at its
-first pthread_create, a ten-line C program too; so they first run a
-threaded probe (arm64 `swarmctl status`, which opens a DDS domain) killed
-after 30 s, and are skipped, saying why, when it hangs.
+Parts 2 to 4 need threads under qemu-user, which hang at the first
+pthread_create when qemu is given the cross toolchain's libc (-L
+/usr/aarch64-linux-gnu) instead of the multiarch one (-L /, what
+tools/cross-build.sh passes); so they first run a threaded probe (ARM
+`swarmctl status`, which opens a DDS domain) killed after 30 s, and are
+skipped, saying why, when it hangs.
 
 Run by tools/cross-build.sh ARCH --test (not in the default suite: the cross
 build takes minutes). Loopback only; one DDS domain id.
@@ -100,7 +101,7 @@ class CrossArchTest(unittest.TestCase):
         self.swarm = CrossSwarm(ARGS.native, ARGS.missions, ARGS.domain)
         if self._testMethodName != "test_0_tree_files_are_byte_identical" and not threads_work(self.swarm):
             self.skipTest("the cross-built programs hang at their first thread under this qemu-user "
-                          "(a DDS domain never opens): nothing over DDS can be tested here")
+                          "(a DDS domain never opens; is --sysroot the multiarch root, /?)")
 
     def tearDown(self):
         self.swarm.close()
