@@ -197,6 +197,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       } else {
         robots[r].Step(in, &out);
       }
+      inbox[r] = std::move(in.received);  // its buffer back: cleared, not freed, next tick
       for (uint64_t k : out.performed) {
         const std::string leaf = robots[r].state().tree().tree().leaf(k).hex();
         if (before_update) {
