@@ -47,6 +47,9 @@ constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 // call: a write past either end is reported at once, with the input.
 class Guarded {
  public:
+  // Room for the known XCDR2 overrun at its worst (4 bytes past the end for
+  // each of 256 8-byte values), and then some.
+  static constexpr size_t kCanary = 2048;
   explicit Guarded(size_t size) : size_(size), block_(static_cast<uint8_t*>(std::calloc(size + 2 * kCanary, 1))) {
     std::memset(block_, kFill, kCanary);
     std::memset(block_ + kCanary + size, kFill, kCanary);
@@ -76,7 +79,6 @@ class Guarded {
   }
 
  private:
-  static constexpr size_t kCanary = 64;
   static constexpr uint8_t kFill = 0xa5;
   size_t size_;
   uint8_t* block_;
@@ -105,18 +107,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool normalized = dds_stream_normalize_data(payload.data(), &actual_size, cdr_size,
                                                     encapsulation.big_endian != kHostBigEndian,
                                                     encapsulation.xcdr_version, ops) != nullptr;
-  // Cyclone 0.10.2's normaliser (Debian 12's libddsc) bounds-checks an 8-byte
-  // member of XCDR2 data, which is aligned to 4 there, as if it were 4 bytes
-  // long: with 4 bytes left it accepts the sample as 4 bytes longer than it
-  // is, and when byte-swapping it writes those 4 bytes past the end. Fixed
-  // upstream (eclipse-cyclonedds/cyclonedds#1559); see docs/fuzzing.md.
-  // Inputs that hit exactly that are counted and go no further, so that the
-  // target keeps looking for anything else; SWARMPROOF_FUZZ_STRICT=1 makes
-  // them findings again.
+  // Cyclone 0.10.2's normaliser (Debian 12's libddsc) bounds-checks 8-byte
+  // values in XCDR2 data, which are aligned to 4 there, as if they were 4
+  // bytes long: a lone member with 4 bytes left, or a sequence of N such
+  // values with only 4 N bytes left, passes the check, the sample counts as
+  // longer than it is, and byte-swapping writes past the end, by up to 4 per
+  // value (a whole sequence<unsigned long long, 256> of RobotStatus: 1 KiB).
+  // Fixed upstream (eclipse-cyclonedds/cyclonedds#1559); see docs/fuzzing.md.
+  // Inputs that hit that (XCDR2, past the end only, within the canary) are
+  // counted and go no further, so that the target keeps looking for anything
+  // else; SWARMPROOF_FUZZ_STRICT=1 makes them findings again.
+  const size_t overrun = payload.TrailingOverrun();
   const bool known_overrun = encapsulation.xcdr_version == 2 && payload.LeadingIntact() &&
-                             payload.TrailingOverrun() <= 4 &&
-                             (payload.TrailingOverrun() > 0 || (normalized && actual_size > cdr_size)) &&
-                             (!normalized || actual_size <= cdr_size + 4);
+                             overrun < Guarded::kCanary &&
+                             (overrun > 0 || (normalized && actual_size > cdr_size)) &&
+                             (!normalized || actual_size < cdr_size + Guarded::kCanary);
   static const bool strict = std::getenv("SWARMPROOF_FUZZ_STRICT") != nullptr;
   if (known_overrun && !strict) {
     static bool said = false;

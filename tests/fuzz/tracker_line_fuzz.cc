@@ -50,7 +50,8 @@ void CheckCommandLine(std::string_view input) {
   if (input.size() > sizeof words) c.colour = std::string(input.substr(sizeof words, 40));
   const std::string line = bridge::FormatCommandLine(c);
   FUZZ_CHECK(!line.empty() && line.back() == '\n' && line.find('\n') == line.size() - 1, "not one line: " + line);
-  const std::string start = "{\"robot\":" + std::to_string(c.robot) + ",\"tick\":" + std::to_string(c.tick) + ",";
+  const std::string start = "{\"version\":" + std::to_string(bridge::kTrackerProtocolVersion) + ",\"robot\":" +
+                            std::to_string(c.robot) + ",\"tick\":" + std::to_string(c.tick) + ",";
   FUZZ_CHECK(line.compare(0, start.size(), start) == 0 && line.compare(line.size() - 2, 2, "}\n") == 0,
              "the command line is not its command: " + line);
 }
