@@ -159,17 +159,38 @@ def main():
             reader.pump(1)
         if len(reader.times) < 5:
             fail(f"the well-behaved client got {len(reader.times)} updates in 90 s")
-        # Streams beyond the bound are refused while two are open.
-        extra = Reader(host, port)
-        sock = socket.create_connection((host, port), timeout=5)
-        sock.sendall(f"GET /events HTTP/1.1\r\nHost: {host}:{port}\r\n\r\n".encode())
-        head = sock.recv(200)
-        refused = head.split(b"\r\n", 1)[0]
-        sock.close()
+        # Streams beyond the bound are refused. The stalled client may be cut
+        # off at any moment (on a loaded machine it can happen before this
+        # check), freeing its place: so the streams are topped up until the
+        # server counts max_clients open, and an admission is only a failure
+        # when no stream was cut off meanwhile.
+        extras = []
+        refused = None
+        for _ in range(10):
+            stats = json.loads(get(url + "stats")[1])
+            deadline = time.monotonic() + 30
+            while stats["clients"] < max_clients and time.monotonic() < deadline:
+                served = stats["clients_served"]
+                extras.append(Reader(host, port))
+                wait_until = time.monotonic() + 10  # until the server has admitted it
+                while stats["clients_served"] == served and time.monotonic() < wait_until:
+                    time.sleep(0.05)
+                    stats = json.loads(get(url + "stats")[1])
+            dropped_before = stats["clients_dropped"]
+            sock = socket.create_connection((host, port), timeout=5)
+            sock.sendall(f"GET /events HTTP/1.1\r\nHost: {host}:{port}\r\n\r\n".encode())
+            head = sock.recv(200)
+            sock.close()
+            refused = head.split(b"\r\n", 1)[0]
+            if b"503" in refused:
+                break
+            if json.loads(get(url + "stats")[1])["clients_dropped"] == dropped_before:
+                fail(f"a stream beyond --max-clients {max_clients} was not refused: {refused!r}")
         if b"503" not in refused:
-            fail(f"a stream beyond --max-clients {max_clients} was not refused: {refused!r}")
+            fail(f"no stream beyond --max-clients {max_clients} was refused in 10 tries: {refused!r}")
         print(f"stream {max_clients + 1} refused: {refused.decode()}")
-        extra.sock.close()
+        for extra in extras:
+            extra.sock.close()
 
         # The stalled client fills its queue and is cut off; the reader goes on.
         before = len(reader.times)
