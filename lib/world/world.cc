@@ -145,8 +145,7 @@ Status World::PlaceRobots(Rng& rng) {
   const double min_d2 = 4 * radius_ * radius_;
   // Only robots already placed are in the grid.
   std::vector<uint32_t> near;
-  auto clear_of_earlier = [&](size_t i, double x, double y) {
-    (void)i;
+  auto clear_of_earlier = [&](double x, double y) {
     grid_.Near(x, y, 2 * radius_, &near);
     for (const uint32_t j : near) {
       const double dx = poses_[j].x - x;
@@ -163,7 +162,7 @@ Status World::PlaceRobots(Rng& rng) {
       const double x = std::clamp(config_.start_circle_x_m + circle_r * std::cos(a), lo, hi);
       const double y = std::clamp(config_.start_circle_y_m + circle_r * std::sin(a), lo, hi);
       const double theta = rng.UniformReal(-std::numbers::pi, std::numbers::pi);
-      if (clear_of_earlier(i, x, y)) {
+      if (clear_of_earlier(x, y)) {
         poses_[i] = Pose{x, y, WrapAngle(theta)};
         Reindex(i);
         placed = true;
@@ -175,7 +174,7 @@ Status World::PlaceRobots(Rng& rng) {
       const double y = rng.UniformReal(lo, hi);
       const double theta = rng.UniformReal(-std::numbers::pi, std::numbers::pi);
       if (config_.place_outside_target && arena_.IsTarget(arena_.CellOf(x, y))) continue;
-      if (!clear_of_earlier(i, x, y)) continue;
+      if (!clear_of_earlier(x, y)) continue;
       poses_[i] = Pose{x, y, WrapAngle(theta)};
       Reindex(i);
       placed = true;
