@@ -72,9 +72,10 @@ class SwarmRunTest(unittest.TestCase):
         self.assertEqual(rec["suspensions"], 0, "an honest run suspends no one")
         self.check_ac_at_finish(rec, n)
 
-    def check_ac_at_finish(self, rec, n):
+    def check_ac_at_finish(self, rec, n, synced=True):
         """AC at F_t from the robots' own acceptance times, on the bridge's
-        clock: recounted here by the documented rule, to the proof."""
+        clock: recounted here by the documented rule, to the proof. With
+        synced, every robot holds all n operations by the end."""
         ft_ms = round(rec["F_t_s"] * 1000)
         self.assertEqual(ft_ms % TICK_MS, 0, "F_t is a tick of the bridge's clock")
         finishers = [r for r in rec["per_robot"] if r["finished_ms"] > 0]
@@ -87,7 +88,8 @@ class SwarmRunTest(unittest.TestCase):
             # Every acceptance has its time, each on the bridge's clock: one
             # per operation the robot did not perform itself.
             self.assertEqual(len(times), r["proofs_received"], r)
-            self.assertEqual(len(times), n - r["operations_performed"], r)
+            if synced:
+                self.assertEqual(len(times), n - r["operations_performed"], r)
             for t in times:
                 self.assertEqual(t % TICK_MS, 0, r)
                 self.assertLessEqual(t, simulated_ms, r)
@@ -138,8 +140,29 @@ class SwarmRunTest(unittest.TestCase):
         and TC is its 21,000 s; swarmctl experiment --profile takes the same
         file, and --profile paper-text.json is exactly no profile."""
         profile = os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")
-        rc, rec = run("foraging-2.json", 4, 3, os.path.join(out, "dds"), "--profile", profile)
-        self.check_common(rc, rec, 2, 4)
+        # Under this profile's world (robots that hug the walls, 85% of
+        # beacons lost) a robot can go thousands of simulated seconds without
+        # meeting another: in process, seed 3 synced every robot by 101.6 s,
+        # but only 31 of seeds 1..200 synced within the 21,000 s cap, and a
+        # DDS run's timing (a chaotic system: docs/agreement.md) can turn
+        # seed 3 into one of the others. So the run ends at F_t (--until
+        # finished), which the profile's plumbing does not make chaotic, and
+        # what is checked holds whoever met whom afterwards.
+        rc, rec = run("foraging-2.json", 4, 3, os.path.join(out, "dds"), "--profile", profile, "--until", "finished")
+        self.assertEqual(rc, 0, json.dumps({k: v for k, v in rec.items() if k != "view"}, indent=1))
+        self.assertEqual(rec["until"], "finished")
+        self.assertTrue(rec["finished"])
+        self.assertLess(rec["simulated_s"], rec["time_cap_s"], "stopped at F_t, not at the time cap")
+        self.assertEqual(len(rec["per_robot"]), 4)
+        self.assertEqual(sum(r["operations_performed"] for r in rec["per_robot"]), 2)
+        for r in rec["per_robot"]:
+            self.assertEqual(r["proofs_rejected"], 0)
+            self.assertEqual(r["suspensions"], 0)
+            self.assertEqual(len(r["accepted_at_ms"]), r["proofs_received"], r)
+            self.assertLessEqual(r["proofs_received"] + r["operations_performed"], 2, r)
+            self.assertEqual(r["index"], r["proofs_received"] + r["operations_performed"], r)
+        self.assertLessEqual(rec["AC_bytes"], rec["AC_ul_bytes"])
+        self.check_ac_at_finish(rec, 2, synced=False)
         self.assertEqual(rec["profile"], "authors-code")
         self.assertEqual(rec["time_cap_s"], 21000)
         with open(os.path.join(out, "dds", "world.json")) as f:

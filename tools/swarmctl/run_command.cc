@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,6 +66,10 @@ struct RunOptions {
   bool view = false;  // serve the live view (docs/view.md) during the run
   std::string view_listen = "127.0.0.1:0";
   double view_linger_s = 0;  // keep the view up this long after the run
+  // "synced": run until every robot holds every operation (or the time cap);
+  // "finished": stop at F_t, once a robot has the last operation, as the
+  // paper's runs end; the robots still catching up are then not waited for.
+  std::string until = "synced";
 };
 
 // A status from every robot every this much simulated time (swarmd
@@ -364,6 +369,9 @@ int RunSwarm(const RunOptions& given) {
       proofs += r.proofs_received;
     }
     all_done = synced == o.robots;
+    const bool finished_seen = best == n && std::any_of(seen.robots.begin(), seen.robots.end(), [](const auto& kv) {
+      return kv.second.finished_ms > 0;
+    });
     const bool capped = seen.world_heard && seen.world.time_cap_reached;
     const bool bridge_gone = !ProcessRunning(children.bridge);
     // A line redrawn with \r only on a terminal; in a pipe, nothing.
@@ -374,7 +382,7 @@ int RunSwarm(const RunOptions& given) {
       std::fflush(stderr);
       last_print = Clock::now();
     }
-    if (all_done || capped || bridge_gone || g_interrupted ||
+    if (all_done || (o.until == "finished" && finished_seen) || capped || bridge_gone || g_interrupted ||
         Clock::now() - wall_start > std::chrono::seconds(o.wall_timeout_s)) {
       break;
     }
@@ -471,6 +479,7 @@ int RunSwarm(const RunOptions& given) {
               {"simulated_s", seen.world.time_ms / 1000.0},
               {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
               {"every_robot_holds_all", every_robot_all},
+              {"until", o.until},
               {"AC_bytes", ac},
               {"AC_counted_at", ac_counted_at},
               {"AC_end_bytes", ac_end},
@@ -553,7 +562,7 @@ int RunSwarm(const RunOptions& given) {
     }
     live->server().Stop();
   }
-  if (finished && every_robot_all) return kExitOk;
+  if (finished && (every_robot_all || o.until == "finished")) return kExitOk;
   // Say why not, in one line: the exit code alone cannot.
   if (g_interrupted) {
     PrintError("interrupted before the mission was finished; the record so far is in " + dir + "/run.json");
@@ -601,6 +610,12 @@ void RegisterRunCommand(CLI::App& app) {
                   "and the controllers, given to sim-bridge and every swarmd (default: the built-in paper-text "
                   "settings)")
       ->check(CLI::ExistingFile);
+  run->add_option("--until", o->until,
+                  "synced: run until every robot holds every operation (or the time cap); finished: stop at F_t, "
+                  "once the mission is finished, without waiting for the robots still catching up (the paper's runs "
+                  "end at F_t; exit 0 then needs only the mission finished)")
+      ->check(CLI::IsMember({"synced", "finished"}))
+      ->capture_default_str();
   run->add_option("--timeout-s", o->wall_timeout_s, "Give up after this much wall time")
       ->capture_default_str()
       ->check(CLI::Range(1, 7 * 24 * 3600));
