@@ -7,9 +7,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <thread>
 
 extern char** environ;
@@ -52,6 +56,28 @@ int StopProcess(pid_t pid, int grace_ms) {
   kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
   return status;
+}
+
+Result<double> ProcessCpuSeconds(pid_t pid) {
+  const std::string path = "/proc/" + std::to_string(pid) + "/stat";
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return Error::IoError(path + ": cannot read");
+  // "PID (COMM) STATE ...": COMM may hold spaces and parentheses, so the
+  // fields are counted from the last ')'. utime and stime are fields 14 and
+  // 15, the 12th and 13th after it.
+  const size_t close = line.rfind(')');
+  if (close == std::string::npos) return Error::Corruption(path + ": no command name");
+  std::istringstream fields(line.substr(close + 1));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int k = 1; k <= 13 && fields >> field; ++k) {
+    if (k == 12) utime = std::strtoull(field.c_str(), nullptr, 10);
+    if (k == 13) stime = std::strtoull(field.c_str(), nullptr, 10);
+  }
+  if (!fields) return Error::Corruption(path + ": too few fields");
+  const long ticks = sysconf(_SC_CLK_TCK);
+  return static_cast<double>(utime + stime) / static_cast<double>(ticks > 0 ? ticks : 100);
 }
 
 std::string ExecutableDir() {

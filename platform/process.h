@@ -22,6 +22,10 @@ int StopProcess(pid_t pid, int grace_ms);
 // True while the child runs (reaps it, and stores its status, once it ends).
 bool ProcessRunning(pid_t pid, int* status = nullptr);
 
+// CPU time (user + system, s) a running process has used so far, from
+// /proc/PID/stat; an error when it is gone or /proc is unreadable.
+Result<double> ProcessCpuSeconds(pid_t pid);
+
 // The directory of the running executable, to find its sibling programs.
 std::string ExecutableDir();
 

@@ -278,7 +278,10 @@ bool Bridge::ShouldEnd() const {
 
 size_t Bridge::WaitForRobots() {
   const auto start = Clock::now();
-  const auto deadline = start + milliseconds(options_.wait_robots_ms);
+  // Discovery takes longer the more robots there are: the wait gives up
+  // only after --wait-robots-ms with no robot newly matched.
+  auto deadline = start + milliseconds(options_.wait_robots_ms);
+  size_t fewest_missing = links_.size() + 1;
   auto next_log = start + std::chrono::seconds(2);
   std::vector<RobotId> missing;
   while (true) {
@@ -306,6 +309,10 @@ size_t Bridge::WaitForRobots() {
       return links_.size();
     }
     if (stop_.load(std::memory_order_relaxed)) return links_.size() - missing.size();
+    if (missing.size() < fewest_missing) {
+      fewest_missing = missing.size();
+      deadline = now + milliseconds(options_.wait_robots_ms);
+    }
     if (now >= deadline) {
       if (!credential_out) spdlog::warn("after {} ms, not every robot has acknowledged the bridge's credential", waited_ms);
       spdlog::warn("after {} ms, {} of {} robots are not matched ({}): they start as not answering", waited_ms,

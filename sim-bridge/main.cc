@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
                  "A robot silent this long is marked not answering (and stands still)")
       ->capture_default_str()
       ->check(CLI::Range(1, 3600000));
-  app.add_option("--wait-robots-ms", o.wait_robots_ms, "At start, wait at most this long for every robot to be matched")
+  app.add_option("--wait-robots-ms", o.wait_robots_ms, "At start, wait for every robot to be matched, giving up after this long with no robot newly matched")
       ->capture_default_str()
       ->check(swarmproof::UnsignedRange(0, 3600000));
   app.add_option("--tracker-listen", tracker_listen, "Tracker mode: receive pose lines on this UDP HOST:PORT only")

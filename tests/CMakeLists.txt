@@ -246,7 +246,7 @@ set_tests_properties(swarm_revoked_robot_is_ignored_while_the_others_sync
 
 # ---- The main job end to end: swarmctl run with real swarmd and sim-bridge
 # processes over DDS.
-foreach(job IN ITEMS foraging4 maze16 runjson profile)
+foreach(job IN ITEMS foraging4 maze16 runjson profile arena)
   swarmproof_allocate_domains(domain 1)
   add_test(NAME swarm_run_${job}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/swarm_run_test.py

@@ -4,7 +4,8 @@ on the bridge's clock.
 
 Usage: swarm_run_test.py BIN_DIR MISSIONS_DIR DOMAIN CASE
 CASE is foraging4 (foraging, n = 4, 4 robots), maze16 (the 16-wall maze,
-16 robots), runjson (a run whose record cannot be written) or profile (a
+16 robots), runjson (a run whose record cannot be written), arena (a larger
+arena, --arena-side, and the CPU figures of the record) or profile (a
 world profile, missions/profiles/authors-code.json, taken by `swarmctl run
 --profile` and `swarmctl experiment --profile` alike).
 """
@@ -194,6 +195,34 @@ class SwarmRunTest(unittest.TestCase):
         self.assertEqual(summaries["paper"], summaries["none"], "paper-text.json is the default, to the byte")
         self.assertNotEqual(summaries["authors"], summaries["none"])
 
+    def run_arena(self, out):
+        """--arena-side reaches the bridge's world, and the record says what
+        each daemon's CPU was while the world ran (tools/bench/dds-scale.py
+        reads it); with --profile it is refused, as the bridge would."""
+        rc, rec = run("foraging-2.json", 4, 5, os.path.join(out, "wide"), "--arena-side", "5", "--time-cap-s", "30")
+        self.assertIn(rc, (0, 1), json.dumps({k: v for k, v in rec.items() if k != "view"}, indent=1))
+        self.assertEqual(rec["arena_side_m"], 5.0)
+        self.assertEqual(rec["view"]["arena"]["side_m"], 5.0)
+        with open(os.path.join(out, "wide", "world.json")) as f:
+            world = json.load(f)
+        self.assertAlmostEqual(world["config"]["arena_side_m"], 5.0)
+        xs = [p[1] for t in world["trajectories"] for p in t["points"]]
+        self.assertGreater(max(xs), 2.5, "some robot is where the paper's arena has no room")
+        self.assertEqual(len(rec["daemon_cpu_s"]), 4)
+        self.assertTrue(all(c > 0 for c in rec["daemon_cpu_s"]), rec["daemon_cpu_s"])
+        per_sim = rec["daemon_cpu_per_sim_s"]
+        self.assertAlmostEqual(per_sim["max"] * rec["simulated_s"], max(rec["daemon_cpu_s"]),
+                               delta=0.2 * max(rec["daemon_cpu_s"]) + 0.05)
+        self.assertLessEqual(per_sim["mean"], per_sim["max"])
+        self.assertGreater(rec["bridge_cpu_s"], 0)
+        self.assertGreater(rec["mission_held_s"], 0)
+        r = subprocess.run(command("foraging-2.json", 2, 1, os.path.join(out, "refused"), "--arena-side", "5",
+                                   "--profile", os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")),
+                           capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--arena-side", r.stderr + r.stdout)
+        self.assertFalse(os.path.exists(os.path.join(out, "refused")), "a refused run makes nothing")
+
     def test_case(self):
         with tempfile.TemporaryDirectory(prefix="swarm-run-") as out:
             if CASE == "runjson":
@@ -201,6 +230,9 @@ class SwarmRunTest(unittest.TestCase):
                 return
             if CASE == "profile":
                 self.run_profile(out)
+                return
+            if CASE == "arena":
+                self.run_arena(out)
                 return
             if CASE == "foraging4":
                 rc, rec = run("foraging-4.json", 4, 3, out)

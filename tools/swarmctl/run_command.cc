@@ -58,6 +58,8 @@ struct RunOptions {
   uint32_t domain = 42;
   std::string out_dir;
   double time_cap_s = 0;  // 0: the profile's (5,100 s without one)
+  double arena_side_m = 0;  // 0: the profile's (2.5 m without one)
+  double cell_size_m = 0;   // 0: swarmd's default
   std::string profile_path;  // empty: the built-in paper-text settings
   int wall_timeout_s = 1800;
   bool json = false;
@@ -78,6 +80,10 @@ constexpr uint64_t kStatusSimMs = 500;
 
 // swarmctl run starts one swarmd per robot; the arena has room for this many.
 constexpr size_t kMaxRobots = 100;
+
+// Waiting for the robots to hold the pushed mission gives up after this long
+// without one more robot holding it.
+constexpr int kPushStallS = 30;
 
 volatile sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
@@ -238,8 +244,9 @@ int RunSwarm(const RunOptions& given) {
   // What the view shows, recorded (compactly) for its replay; with --view,
   // shown live too. The run is the operator: it holds the plaintext, so its
   // live view labels; the record never keeps a label.
-  const view::ArenaInfo arena = view::MakeArena(&*mission, mission->kind == MissionKind::kMaze,
-                                                SimulatorTasks(*mission, o.robots, o.seed));
+  view::ArenaInfo arena = view::MakeArena(&*mission, mission->kind == MissionKind::kMaze,
+                                          SimulatorTasks(*mission, o.robots, o.seed));
+  if (o.arena_side_m > 0) arena.side_m = o.arena_side_m;
   view::Recorder recorder(arena);
   std::unique_ptr<LiveView> live;
   if (o.view) {
@@ -282,6 +289,7 @@ int RunSwarm(const RunOptions& given) {
                                      "--actions", actions, "--protocol", o.protocol,
                                      "--status-sim-ms", std::to_string(kStatusSimMs)};
     if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
+    if (o.cell_size_m > 0) args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
     auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -324,16 +332,37 @@ int RunSwarm(const RunOptions& given) {
     PrintError("cannot push the mission: " + s.error());
     return kExitUsage;
   }
-  const auto push_deadline = Clock::now() + std::chrono::seconds(60);
-  while (holding() < o.robots && Clock::now() < push_deadline && !g_interrupted) {
+  // Discovery and the push take longer the more robots there are, so the
+  // wait is on progress: it gives up only when no further robot has been
+  // seen holding the mission for kPushStallS.
+  const auto push_start = Clock::now();
+  auto last_progress = push_start;
+  size_t held = 0;
+  while (held < o.robots && Clock::now() - last_progress < std::chrono::seconds(kPushStallS) && !g_interrupted) {
     poll();
+    if (const size_t now_held = holding(); now_held > held) {
+      held = now_held;
+      last_progress = Clock::now();
+    }
     std::this_thread::sleep_for(milliseconds(50));
   }
-  if (holding() < o.robots) {
-    PrintError("only " + std::to_string(holding()) + " of " + std::to_string(o.robots) +
-               " robots accepted the mission within 60 s; see " + dir + "/swarmd-*.log");
+  if (held < o.robots) {
+    PrintError("only " + std::to_string(held) + " of " + std::to_string(o.robots) +
+               " robots were seen holding the mission, none more in the last " + std::to_string(kPushStallS) +
+               " s; see " + dir + "/swarmd-*.log");
     return kExitNegative;
   }
+  const double mission_held_s = std::chrono::duration<double>(Clock::now() - push_start).count();
+  // CPU used by each process until the world starts: what follows is the run's.
+  auto cpu_now = [&] {
+    std::vector<double> cpu;
+    for (pid_t p : children.robots) {
+      const auto used = ProcessCpuSeconds(p);
+      cpu.push_back(used.ok() ? *used : 0.0);
+    }
+    return cpu;
+  };
+  const std::vector<double> cpu_at_start = cpu_now();
   if (!o.quiet) std::cerr << "run: every robot holds mission " << tree.root().hex().substr(0, 12) << " (" << n << " operations); starting the world\n";
 
   std::vector<std::string> bridge_args = {bin + "/sim-bridge", "--domain", std::to_string(o.domain), "--robots",
@@ -349,6 +378,7 @@ int RunSwarm(const RunOptions& given) {
   else bridge_args.push_back("--lockstep");
   if (o.sequential) bridge_args.push_back("--sequential");
   if (!o.profile_path.empty()) bridge_args.insert(bridge_args.end(), {"--profile", o.profile_path});
+  if (o.arena_side_m > 0) bridge_args.insert(bridge_args.end(), {"--arena-side-m", std::to_string(o.arena_side_m)});
   auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
   if (!bridge.ok()) {
     PrintError(bridge.error());
@@ -389,6 +419,13 @@ int RunSwarm(const RunOptions& given) {
     std::this_thread::sleep_for(milliseconds(50));
   }
   if (!o.quiet && on_terminal) std::fprintf(stderr, "\n");
+  // The world's share of each daemon's CPU, taken before the settle below
+  // (in lockstep the world runs on during it) and measured against the
+  // simulated time seen so far.
+  const std::vector<double> cpu_at_end = cpu_now();
+  const double cpu_sim_s = seen.world.time_ms / 1000.0;
+  const auto bridge_cpu = ProcessCpuSeconds(children.bridge);
+  const double bridge_cpu_s = bridge_cpu.ok() ? *bridge_cpu : 0.0;
   // Last statuses, then stop everything.
   const auto settle = Clock::now() + milliseconds(800);
   while (Clock::now() < settle) {
@@ -409,6 +446,14 @@ int RunSwarm(const RunOptions& given) {
   uint64_t proof_bytes_end = 0, overheard = 0, notices = 0, suspensions = 0;
   json per_robot = json::array();
   bool every_robot_all = seen.robots.size() == o.robots;
+  json cpu = json::array();
+  double cpu_sum = 0, cpu_max = 0;
+  for (size_t k = 0; k < cpu_at_end.size() && k < cpu_at_start.size(); ++k) {
+    const double used = std::max(0.0, cpu_at_end[k] - cpu_at_start[k]);
+    cpu.push_back(used);
+    cpu_sum += used;
+    cpu_max = std::max(cpu_max, used);
+  }
   for (const auto& [id, r] : seen.robots) {
     if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) {
       finish_ms = r.finished_ms;
@@ -480,6 +525,14 @@ int RunSwarm(const RunOptions& given) {
               {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
               {"every_robot_holds_all", every_robot_all},
               {"until", o.until},
+              {"arena_side_m", o.arena_side_m > 0 ? o.arena_side_m : static_cast<double>(profile->world.arena.side_m)},
+              {"mission_held_s", mission_held_s},
+              {"daemon_cpu_s", cpu},
+              {"bridge_cpu_s", bridge_cpu_s},
+              {"daemon_cpu_per_sim_s",
+               cpu_sim_s > 0 && !cpu.empty()
+                   ? json{{"mean", cpu_sum / cpu.size() / cpu_sim_s}, {"max", cpu_max / cpu_sim_s}}
+                   : json(nullptr)},
               {"AC_bytes", ac},
               {"AC_counted_at", ac_counted_at},
               {"AC_end_bytes", ac_end},
@@ -605,11 +658,21 @@ void RegisterRunCommand(CLI::App& app) {
   run->add_option("--time-cap-s", o->time_cap_s,
                   "Time cap TC, simulated seconds (default: the profile's; 5100 without --profile)")
       ->check(RealRange(0.001, 1e9));
-  run->add_option("--profile", o->profile_path,
-                  "World profile (missions/profiles/*.json): every setting of the world, the robots' range and loss "
-                  "and the controllers, given to sim-bridge and every swarmd (default: the built-in paper-text "
-                  "settings)")
-      ->check(CLI::ExistingFile);
+  auto* side = run->add_option("--arena-side", o->arena_side_m,
+                               "Side of the square arena, m (default the profile's, 2.5 without one): the 5 x 5 "
+                               "cells grow with it, as `swarmctl experiment --arena-side`; for runs at a fixed "
+                               "density, e.g. 2.5 x sqrt(R / 16) for R robots");
+  side->check(RealRange(0.1, 1000.0));
+  run->add_option("--cell-size", o->cell_size_m,
+                  "Side of a DDS partition cell, m, for every swarmd (swarmd --cell-size; default swarmd's): a robot "
+                  "hears the 3 x 3 cells around its own, so it must be at least C_range")
+      ->check(RealRange(0.001, 1e6));
+  auto* profile = run->add_option("--profile", o->profile_path,
+                                  "World profile (missions/profiles/*.json): every setting of the world, the robots' "
+                                  "range and loss and the controllers, given to sim-bridge and every swarmd (default: "
+                                  "the built-in paper-text settings)");
+  profile->check(CLI::ExistingFile);
+  side->excludes(profile);  // the bridge takes the arena from the profile whole
   run->add_option("--until", o->until,
                   "synced: run until every robot holds every operation (or the time cap); finished: stop at F_t, "
                   "once the mission is finished, without waiting for the robots still catching up (the paper's runs "
