@@ -41,11 +41,11 @@ MerkleTree::MerkleTree(TreeScheme scheme, HashAlgorithm algorithm, uint64_t n)
   nodes_.resize(next_offset * digest_size_);
 }
 
-MerkleTree MerkleTree::Build(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+MerkleTree MerkleTree::Build(TreeScheme scheme, HashAlgorithm algorithm, std::span<const uint8_t> leaf_hashes,
                              unsigned threads) {
   const size_t h = DigestSize(algorithm);
   // Copying chunk by chunk lets each thread first-touch the pages it hashes.
-  const LeafFiller copy = [&leaf_hashes, h](TreeHasher&, uint64_t begin, uint64_t end, uint8_t* out) {
+  const LeafFiller copy = [leaf_hashes, h](TreeHasher&, uint64_t begin, uint64_t end, uint8_t* out) {
     std::memcpy(out, leaf_hashes.data() + begin * h, (end - begin) * h);
   };
   return Build(scheme, algorithm, leaf_hashes.size() / h, copy, threads);
@@ -76,13 +76,10 @@ MerkleTree MerkleTree::Build(TreeScheme scheme, HashAlgorithm algorithm, uint64_
     while ((n >> (split + 1)) >= kChunks) ++split;
   }
   const uint64_t chunks = ((n - 1) >> split) + 1;
-  auto hash_chunk = [&t, &fill, n, h, split, chunks](TreeHasher& hasher, uint64_t c) {
+  auto hash_chunk = [&t, &fill, n, h, split](TreeHasher& hasher, uint64_t c) {
     const uint64_t begin = c << split, end = std::min(n, (c + 1) << split);
     fill(hasher, begin, end, t.nodes_.data() + begin * h);
-    for (size_t level = 0; level < split; ++level) {
-      const uint64_t last = c + 1 == chunks ? t.Pairs(level) : end >> (level + 1);
-      t.HashPairs(hasher, level, begin >> (level + 1), last);
-    }
+    t.HashSubtree(hasher, split, begin, end);
   };
   std::atomic<uint64_t> next_chunk{0};
   auto work = [&hash_chunk, &next_chunk, chunks](TreeHasher& hasher) {
@@ -125,6 +122,14 @@ void MerkleTree::HashPairs(TreeHasher& hasher, size_t level, uint64_t begin, uin
     // level's last pair may be a promoted node, which Node() resolves.
     const uint64_t right = 2 * k + 1;
     hasher.NodeHash(in + 2 * k * h, right < stored ? in + right * h : Node(level, right), out + k * h);
+  }
+}
+
+void MerkleTree::HashSubtree(TreeHasher& hasher, size_t levels, uint64_t begin, uint64_t end) {
+  const bool last = end == size();
+  for (size_t level = 0; level < levels; ++level) {
+    const uint64_t stop = last ? Pairs(level) : end >> (level + 1);
+    HashPairs(hasher, level, begin >> (level + 1), stop);
   }
 }
 

@@ -19,6 +19,11 @@
 // chunks of leaves in turn and hash each chunk's subtree, so they need no
 // synchronisation but the claims and the final join.
 //
+// A tree can also be put together from aligned chunks of its leaves, each
+// checked against a signed root before it is kept (merkle/tree_assembler.h):
+// the assembler writes each chunk and its subtree straight into the storage a
+// built tree would have, so the assembled tree is the same 2n - 1 digests.
+//
 // Thread-safety: const methods may be called concurrently.
 #ifndef SWARMPROOF_MERKLE_MERKLE_TREE_H_
 #define SWARMPROOF_MERKLE_MERKLE_TREE_H_
@@ -26,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "crypto/digest.h"
@@ -37,10 +43,12 @@ namespace swarmproof {
 class MerkleTree {
  public:
   // Builds the tree over leaf_hashes, a concatenation of n digests of the
-  // algorithm's size. Uses up to `threads` threads for large trees (0 = one
-  // per hardware core).
+  // algorithm's size, copied into the tree's storage (a caller's buffer is
+  // never copied whole first: decoding a tree file holds the file and the
+  // tree, not a third copy of the leaves). Uses up to `threads` threads for
+  // large trees (0 = one per hardware core).
   // REQUIRES: leaf_hashes non-empty, its size a multiple of the digest size.
-  static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+  static MerkleTree Build(TreeScheme scheme, HashAlgorithm algorithm, std::span<const uint8_t> leaf_hashes,
                           unsigned threads = 1);
 
   // Writes the hashes of leaves [begin, end) to out, digest_size() bytes
@@ -86,11 +94,22 @@ class MerkleTree {
   // initialising) the node storage.
   MerkleTree(TreeScheme scheme, HashAlgorithm algorithm, uint64_t n);
 
+  friend class TreeAssembler;
+
   // Pairs at `level`: the number of nodes stored at level + 1.
   uint64_t Pairs(size_t level) const { return level_stored_[level + 1]; }
   // Hashes pairs [begin, end) of `level` into level + 1.
   // REQUIRES: the children of those pairs are hashed.
   void HashPairs(TreeHasher& hasher, size_t level, uint64_t begin, uint64_t end);
+  // Hashes levels [0, levels) above the stored leaves [begin, end), so that
+  // their subtree's root is Node(levels, begin >> levels). Touches only the
+  // nodes over those leaves: the promoted last node of a level, and
+  // everything below it, belong to the last range, so disjoint ranges can be
+  // hashed in any order, or concurrently.
+  // REQUIRES: levels <= depth(); begin a multiple of 2^levels; end ==
+  // min(size(), begin + 2^levels); leaves [begin, end) written.
+  void HashSubtree(TreeHasher& hasher, size_t levels, uint64_t begin, uint64_t end);
+  uint8_t* MutableLeaf(uint64_t index) { return nodes_.data() + index * digest_size_; }
 
   TreeScheme scheme_;
   HashAlgorithm algorithm_;

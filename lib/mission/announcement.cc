@@ -10,6 +10,7 @@ namespace {
 
 constexpr char kDomainTagV1[] = "swarmproof-mission-announcement-v1";  // sizeof includes the 0x00
 constexpr char kDomainTagV2[] = "swarmproof-mission-announcement-v2";
+constexpr char kDomainTagV3[] = "swarmproof-mission-announcement-v3";  // the tree's head, not its file
 constexpr char kFileMagic[8] = {'S', 'W', 'P', 'A', 'N', 'N', 'C', '\n'};   // without an update
 constexpr char kFileMagicV2[8] = {'S', 'W', 'P', 'A', 'N', 'N', '2', '\n'};  // with one
 
@@ -24,6 +25,23 @@ std::vector<uint8_t> SignedBytes(const char* tag, size_t tag_size, uint64_t vers
   sha.Hash({tree_file}, digest);
   out.insert(out.end(), digest, digest + sizeof digest);
   return out;
+}
+
+// 0x00, or 0x01 | length (u16 BE) | EncodeUpdate(update): the signed forms' tail.
+void AppendUpdate(const std::optional<MissionUpdate>& update, std::vector<uint8_t>* out) {
+  out->push_back(update ? 1 : 0);
+  if (!update) return;
+  const std::vector<uint8_t> u = EncodeUpdate(*update);
+  out->push_back(static_cast<uint8_t>(u.size() >> 8));
+  out->push_back(static_cast<uint8_t>(u.size()));
+  out->insert(out->end(), u.begin(), u.end());
+}
+
+Status SignInto(const Ed25519PrivateKey& key, const std::vector<uint8_t>& signed_bytes, std::vector<uint8_t>* signature) {
+  auto sig = Ed25519Sign(key, signed_bytes);
+  if (!sig.ok()) return sig.failure();
+  *signature = std::move(sig).value();
+  return OkStatus();
 }
 
 bool SignatureHolds(const MissionAnnouncement& a, const Ed25519PublicKey& key) {
@@ -43,58 +61,56 @@ std::vector<uint8_t> AnnouncementSignedBytesV1(uint64_t version, const Digest& r
 std::vector<uint8_t> AnnouncementSignedBytes(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file,
                                              const std::optional<MissionUpdate>& update) {
   std::vector<uint8_t> out = SignedBytes(kDomainTagV2, sizeof kDomainTagV2, version, root, tree_file);
-  out.push_back(update ? 1 : 0);
-  if (update) {
-    const std::vector<uint8_t> u = EncodeUpdate(*update);
-    out.push_back(static_cast<uint8_t>(u.size() >> 8));
-    out.push_back(static_cast<uint8_t>(u.size()));
-    out.insert(out.end(), u.begin(), u.end());
-  }
+  AppendUpdate(update, &out);
   return out;
 }
 
 Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key,
                                              std::optional<MissionUpdate> update) {
-  MissionAnnouncement a;
-  a.version = version;
-  a.root = tree.root();
-  a.tree_file = EncodeTreeFile(tree);
-  a.update = std::move(update);
-  auto sig = Ed25519Sign(key, AnnouncementSignedBytes(version, a.root, a.tree_file, a.update));
-  if (!sig.ok()) return sig.failure();
-  a.signature = std::move(sig).value();
+  MissionAnnouncement a{version, tree.root(), EncodeTreeFile(tree), std::move(update), {}};
+  if (auto s = SignInto(key, AnnouncementSignedBytes(version, a.root, a.tree_file, a.update), &a.signature); !s.ok()) {
+    return s.failure();
+  }
   return a;
 }
 
-Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, const Ed25519PublicKey& operator_key,
-                                              const std::optional<HeldMission>& held) {
-  if (!SignatureHolds(a, operator_key)) {
-    return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
-  }
-  if (a.version > kMaxAnnouncementVersion) {
-    return Error::InvalidArgument("version " + std::to_string(a.version) + " is above the bound " +
+namespace {
+
+// The version rules both forms share: nullopt to go on checking, the
+// verdict when the mission is already held, or why the version is refused.
+Result<std::optional<AnnouncementVerdict>> CheckVersion(uint64_t version, const Digest& root,
+                                                        const std::optional<HeldMission>& held) {
+  if (version > kMaxAnnouncementVersion) {
+    return Error::InvalidArgument("version " + std::to_string(version) + " is above the bound " +
                                   std::to_string(kMaxAnnouncementVersion));
   }
   if (held && held->version <= kMaxAnnouncementVersion) {
-    if (a.version < held->version) {
-      return Error::InvalidArgument("version " + std::to_string(a.version) + " is older than the held version " +
+    if (version < held->version) {
+      return Error::InvalidArgument("version " + std::to_string(version) + " is older than the held version " +
                                     std::to_string(held->version));
     }
-    if (a.version == held->version) {
-      if (a.root == held->root) return AnnouncementVerdict{AnnouncementVerdict::Kind::kAlreadyHeld, nullptr, 0, "already held"};
-      return Error::Mismatch("version " + std::to_string(a.version) + " is held with another root; a new mission needs a new version");
+    if (version == held->version) {
+      if (root == held->root) {
+        return std::optional<AnnouncementVerdict>(
+            AnnouncementVerdict{AnnouncementVerdict::Kind::kAlreadyHeld, nullptr, 0, "already held"});
+      }
+      return Error::Mismatch("version " + std::to_string(version) +
+                             " is held with another root; a new mission needs a new version");
     }
   }
-  auto tree = DecodeTreeFile(a.tree_file);
-  if (!tree.ok()) return tree.failure().Wrapped("tree: ");
-  if (!(tree->root() == a.root)) return Error::Mismatch("tree does not hash to the announced root");
-  AnnouncementVerdict v{AnnouncementVerdict::Kind::kNew, std::make_shared<const MissionTree>(std::move(tree).value()), 0,
-                        "a new mission"};
-  if (!a.update || !held || !held->tree) {
-    if (a.update) v.how = "an update, but no mission is held: starting afresh";
+  return std::optional<AnnouncementVerdict>();
+}
+
+// What a robot keeps of `held` when it takes `tree` (checked to be the
+// announced one) with `update`: the rules at the top of the header.
+Result<AnnouncementVerdict> Carry(const std::optional<MissionUpdate>& update, std::shared_ptr<const MissionTree> tree,
+                                  const std::optional<HeldMission>& held) {
+  AnnouncementVerdict v{AnnouncementVerdict::Kind::kNew, std::move(tree), 0, "a new mission"};
+  if (!update || !held || !held->tree) {
+    if (update) v.how = "an update, but no mission is held: starting afresh";
     return v;
   }
-  const MissionUpdate& u = *a.update;
+  const MissionUpdate& u = *update;
   if (u.from_version != held->version) {
     v.how = std::string(UpdateKindName(u.kind)) + " from version " + std::to_string(u.from_version) + ", this robot holds " +
             std::to_string(held->version) + ": starting afresh, peers prove back what it held";
@@ -107,6 +123,75 @@ Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, cons
   v.how = std::string(UpdateKindName(u.kind)) + " of version " + std::to_string(u.from_version) + " (" + Short(u.old_root) +
           ", " + std::to_string(u.old_size) + " operations): " + std::to_string(u.carried) + " carried over";
   return v;
+}
+
+}  // namespace
+
+Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, const Ed25519PublicKey& operator_key,
+                                              const std::optional<HeldMission>& held) {
+  if (!SignatureHolds(a, operator_key)) {
+    return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
+  }
+  auto version = CheckVersion(a.version, a.root, held);
+  if (!version.ok()) return version.failure();
+  if (*version) return std::move(**version);
+  auto tree = DecodeTreeFile(a.tree_file);
+  if (!tree.ok()) return tree.failure().Wrapped("tree: ");
+  if (!(tree->root() == a.root)) return Error::Mismatch("tree does not hash to the announced root");
+  return Carry(a.update, std::make_shared<const MissionTree>(std::move(tree).value()), held);
+}
+
+TreeHead HeadOf(const MissionTree& tree) { return {tree.scheme(), tree.algorithm(), tree.size(), tree.root()}; }
+
+std::vector<uint8_t> AnnouncementSignedBytesV3(uint64_t version, const TreeHead& head,
+                                               const std::optional<MissionUpdate>& update) {
+  std::vector<uint8_t> out(kDomainTagV3, kDomainTagV3 + sizeof kDomainTagV3);
+  auto put64 = [&out](uint64_t v) {
+    for (int i = 7; i >= 0; --i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  put64(version);
+  out.push_back(static_cast<uint8_t>(head.scheme));
+  out.push_back(static_cast<uint8_t>(head.algorithm));
+  put64(head.size);
+  out.push_back(static_cast<uint8_t>(head.root.size()));
+  out.insert(out.end(), head.root.data(), head.root.data() + head.root.size());
+  AppendUpdate(update, &out);
+  return out;
+}
+
+Result<HeadAnnouncement> SignHeadAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key,
+                                              std::optional<MissionUpdate> update) {
+  HeadAnnouncement a{version, HeadOf(tree), std::move(update), {}};
+  if (auto s = SignInto(key, AnnouncementSignedBytesV3(version, a.head, a.update), &a.signature); !s.ok()) {
+    return s.failure();
+  }
+  return a;
+}
+
+Result<AnnouncementVerdict::Kind> CheckHeadAnnouncement(const HeadAnnouncement& a, const Ed25519PublicKey& operator_key,
+                                                        const std::optional<HeldMission>& held) {
+  if (!Ed25519Verify(operator_key, AnnouncementSignedBytesV3(a.version, a.head, a.update), a.signature)) {
+    return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
+  }
+  // The operator's word, but bounded as a tree file is: what a robot will
+  // allocate for the tree follows from n.
+  if (a.head.size == 0 || a.head.size > kMaxTreeFileOperations) {
+    return Error::InvalidArgument("the head names a tree of " + std::to_string(a.head.size) + " operations, outside 1.." +
+                                  std::to_string(kMaxTreeFileOperations));
+  }
+  if (a.head.root.size() != DigestSize(a.head.algorithm)) {
+    return Error::InvalidArgument("the head's root is " + std::to_string(a.head.root.size()) + " bytes, not a " +
+                                  std::string(HashAlgorithmName(a.head.algorithm)) + " digest");
+  }
+  auto version = CheckVersion(a.version, a.head.root, held);
+  if (!version.ok()) return version.failure();
+  return *version ? AnnouncementVerdict::Kind::kAlreadyHeld : AnnouncementVerdict::Kind::kNew;
+}
+
+Result<AnnouncementVerdict> AcceptFetchedTree(const HeadAnnouncement& a, std::shared_ptr<const MissionTree> tree,
+                                              const std::optional<HeldMission>& held) {
+  if (!(HeadOf(*tree) == a.head)) return Error::Mismatch("the fetched tree is not the one the head names");
+  return Carry(a.update, std::move(tree), held);
 }
 
 std::vector<uint8_t> EncodeAnnouncement(const MissionAnnouncement& a) {

@@ -26,6 +26,21 @@
 //     as for a new mission; peers prove back what it lost. Only an update
 //     that chains to its own tree lets it keep anything.
 //
+// A tree handed over in chunks (merkle/chunk_proof.h) is announced by its
+// head instead (HeadAnnouncement): the operator signs
+//   "swarmproof-mission-announcement-v3" 0x00 | version (u64 BE) |
+//   scheme (1 byte) | hash algorithm (1 byte) | n (u64 BE) |
+//   root length (1 byte) | root | 0x00 or 0x01 | length (u16 BE) | update
+// so a robot checks the signature, the version and the head's bounds before
+// it fetches or allocates anything (CheckHeadAnnouncement), fetches chunks
+// each checked against that root and size, and applies the same update
+// rules once the tree is whole (AcceptFetchedTree). The tree file's SHA-256,
+// which v1 and v2 sign, binds the same things (the file states scheme, hash,
+// n and the root, and the root binds the leaves), but can be checked only
+// once the whole file is held, so a forged announcement could make a robot
+// fetch, and hold, a tree of a forger's choosing first. The context strings
+// differ, so no signature of one form passes for another.
+//
 // Versions are bounded by kMaxAnnouncementVersion: one mistyped number (an
 // unsigned -1 is 2^64 - 1) would otherwise leave no higher version, and the
 // swarm would refuse every later push for good. An announcement above the
@@ -67,6 +82,29 @@ Result<MissionAnnouncement> SignAnnouncement(uint64_t version, const MissionTree
 
 inline constexpr uint64_t kMaxAnnouncementVersion = uint64_t{1} << 32;
 
+// What the v3 form signs of the tree: all a robot needs to fetch and check
+// it chunk by chunk.
+struct TreeHead {
+  TreeScheme scheme = TreeScheme::kRfc9162;
+  HashAlgorithm algorithm = HashAlgorithm::kSha256;
+  uint64_t size = 0;  // n, the number of operations
+  Digest root;
+  friend bool operator==(const TreeHead&, const TreeHead&) = default;
+};
+TreeHead HeadOf(const MissionTree& tree);
+
+struct HeadAnnouncement {
+  uint64_t version = 0;
+  TreeHead head;
+  std::optional<MissionUpdate> update;
+  std::vector<uint8_t> signature;
+};
+
+std::vector<uint8_t> AnnouncementSignedBytesV3(uint64_t version, const TreeHead& head,
+                                               const std::optional<MissionUpdate>& update = std::nullopt);
+Result<HeadAnnouncement> SignHeadAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key,
+                                              std::optional<MissionUpdate> update = std::nullopt);
+
 struct HeldMission {
   uint64_t version = 0;
   Digest root;
@@ -86,6 +124,20 @@ struct AnnouncementVerdict {
 // Applies the acceptance rules above. Errors say why the announcement is
 // refused, in one line.
 Result<AnnouncementVerdict> CheckAnnouncement(const MissionAnnouncement& a, const Ed25519PublicKey& operator_key,
+                                              const std::optional<HeldMission>& held);
+
+// The checks before a tree is fetched: the operator's signature over the
+// head, the version rules above, n within 1..kMaxTreeFileOperations and a
+// root of the hash's size. kNew: fetch the tree the head names;
+// kAlreadyHeld: nothing to do. Errors as CheckAnnouncement's.
+Result<AnnouncementVerdict::Kind> CheckHeadAnnouncement(const HeadAnnouncement& a, const Ed25519PublicKey& operator_key,
+                                                        const std::optional<HeldMission>& held);
+
+// Once the tree the head names is held whole (assembled from checked
+// chunks): that it is the head's tree, then what carries over, by the rules
+// above. `held` is what the robot held when it checked the head.
+// REQUIRES: CheckHeadAnnouncement(a, ...) gave kNew; tree not null
+Result<AnnouncementVerdict> AcceptFetchedTree(const HeadAnnouncement& a, std::shared_ptr<const MissionTree> tree,
                                               const std::optional<HeldMission>& held);
 
 // Announcements as bytes, for swarmd's state directory (it keeps the one it

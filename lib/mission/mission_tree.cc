@@ -4,9 +4,9 @@
 
 namespace swarmproof {
 
-MissionTree MissionTree::FromLeafHashes(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+MissionTree MissionTree::FromLeafHashes(TreeScheme scheme, HashAlgorithm algorithm, std::span<const uint8_t> leaf_hashes,
                                         unsigned threads) {
-  return MissionTree(MerkleTree::Build(scheme, algorithm, std::move(leaf_hashes), threads));
+  return MissionTree(MerkleTree::Build(scheme, algorithm, leaf_hashes, threads));
 }
 
 MissionTree MissionTree::FromOperations(TreeScheme scheme, HashAlgorithm algorithm,

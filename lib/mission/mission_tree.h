@@ -39,8 +39,11 @@ class MissionTree {
   static MissionTree FromOperations(TreeScheme scheme, HashAlgorithm algorithm, std::span<const OperationHashes> ops,
                                     unsigned threads = 1);
   // REQUIRES: leaf_hashes non-empty, a multiple of the digest size
-  static MissionTree FromLeafHashes(TreeScheme scheme, HashAlgorithm algorithm, std::vector<uint8_t> leaf_hashes,
+  static MissionTree FromLeafHashes(TreeScheme scheme, HashAlgorithm algorithm, std::span<const uint8_t> leaf_hashes,
                                     unsigned threads = 1);
+  // The mission whose tree `tree` is (one assembled from checked chunks,
+  // merkle/tree_assembler.h).
+  static MissionTree FromTree(MerkleTree tree) { return MissionTree(std::move(tree)); }
 
   TreeScheme scheme() const { return tree_.scheme(); }
   HashAlgorithm algorithm() const { return tree_.algorithm(); }

@@ -62,7 +62,7 @@ Result<MissionTree> DecodeTreeFile(std::span<const uint8_t> bytes, unsigned thre
   }
   const Digest stated_root(bytes.subspan(kHeaderSize, h));
   const auto leaves = bytes.subspan(kHeaderSize + h, n * h);
-  MissionTree tree = MissionTree::FromLeafHashes(*scheme, *algorithm, std::vector<uint8_t>(leaves.begin(), leaves.end()), threads);
+  MissionTree tree = MissionTree::FromLeafHashes(*scheme, *algorithm, leaves, threads);
   if (!(tree.root() == stated_root)) return Error::Corruption("tree file's leaves do not hash to its stated root");
   return tree;
 }

@@ -134,5 +134,122 @@ TEST(AnnouncementTest, FileRoundTripsAndTruncationsAreRefused) {
   }
 }
 
+// The head form (v3): what a robot checks before fetching a tree in chunks.
+TEST(HeadAnnouncementTest, AcceptsTheOperatorsSignedHeadAndTheTreeItNames) {
+  Fixture f;
+  const HeadAnnouncement h = *SignHeadAnnouncement(3, f.tree, f.key);
+  EXPECT_EQ(h.head, HeadOf(f.tree));
+  EXPECT_EQ(h.head.size, 10u);
+  auto kind = CheckHeadAnnouncement(h, f.pub, std::nullopt);
+  ASSERT_TRUE(kind.ok()) << kind.error();
+  EXPECT_EQ(*kind, AnnouncementVerdict::Kind::kNew);
+  auto v = AcceptFetchedTree(h, std::make_shared<const MissionTree>(f.tree), std::nullopt);
+  ASSERT_TRUE(v.ok()) << v.error();
+  EXPECT_EQ(v->tree->root(), f.tree.root());
+  EXPECT_EQ(v->carried, 0u);
+  auto again = CheckHeadAnnouncement(h, f.pub, HeldMission{3, f.tree.root(), nullptr});
+  ASSERT_TRUE(again.ok()) << again.error();
+  EXPECT_EQ(*again, AnnouncementVerdict::Kind::kAlreadyHeld);
+  // Another tree than the head names is not taken, even whole.
+  EXPECT_TRUE(AcceptFetchedTree(h, std::make_shared<const MissionTree>(Tree(10, "other")), std::nullopt)
+                  .Is(ErrorCode::kMismatch));
+}
+
+TEST(HeadAnnouncementTest, RefusesEveryFieldAlteredAfterSigningAndEverySignatureOfAnotherForm) {
+  Fixture f;
+  const HeadAnnouncement h = *SignHeadAnnouncement(3, f.tree, f.key);
+  auto refused = [&](const HeadAnnouncement& a, const char* why) {
+    auto v = CheckHeadAnnouncement(a, f.pub, std::nullopt);
+    ASSERT_FALSE(v.ok()) << why;
+    EXPECT_EQ(v.code(), ErrorCode::kMismatch) << why << ": " << v.error();
+  };
+  HeadAnnouncement a = h;
+  a.signature.clear();
+  refused(a, "unsigned");
+  refused(*SignHeadAnnouncement(3, f.tree, Key(2)), "signed by another key");
+  for (size_t bit = 0; bit < 512; bit += 5) {
+    a = h;
+    a.signature[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
+    refused(a, "signature bit flipped");
+  }
+  a = h, a.version = 4;
+  refused(a, "version raised");
+  a = h, a.head.size = 11;
+  refused(a, "size raised");
+  a = h, a.head.size = 9;
+  refused(a, "size lowered");
+  a = h, a.head.scheme = TreeScheme::kPaper;
+  refused(a, "scheme changed");
+  a = h, a.head.algorithm = HashAlgorithm::kSha3_256;
+  refused(a, "hash changed (same digest size)");
+  for (size_t bit = 0; bit < 256; bit += 3) {
+    a = h;
+    a.head.root.mutable_data()[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
+    refused(a, "root bit flipped");
+  }
+  a = h, a.update = MissionUpdate{UpdateKind::kEdit, 2, 4, Tree(4, "old").root(), 0, {}};
+  refused(a, "an update added");
+  // The v2 signature of the same mission, version and root, and the v1 one,
+  // do not pass for a head's: other context strings, other bytes.
+  a = h, a.signature = f.ann.signature;
+  refused(a, "the v2 signature of the same announcement");
+  a = h, a.signature = *Ed25519Sign(f.key, AnnouncementSignedBytesV1(3, f.tree.root(), f.ann.tree_file));
+  refused(a, "a v1 signature");
+  // And the head's signature does not pass for a v2 announcement's.
+  MissionAnnouncement whole = f.ann;
+  whole.signature = h.signature;
+  EXPECT_TRUE(CheckAnnouncement(whole, f.pub, std::nullopt).Is(ErrorCode::kMismatch));
+}
+
+TEST(HeadAnnouncementTest, TheOperatorsHeadIsStillBoundedAndVersioned) {
+  Fixture f;
+  auto signed_head = [&](uint64_t version, TreeHead head) {
+    HeadAnnouncement a{version, head, std::nullopt, {}};
+    a.signature = *Ed25519Sign(f.key, AnnouncementSignedBytesV3(version, a.head, a.update));
+    return a;
+  };
+  TreeHead head = HeadOf(f.tree);
+  head.size = 0;
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(3, head), f.pub, std::nullopt).Is(ErrorCode::kInvalidArgument));
+  head.size = kMaxTreeFileOperations + 1;
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(3, head), f.pub, std::nullopt).Is(ErrorCode::kInvalidArgument));
+  head = HeadOf(f.tree);
+  head.algorithm = HashAlgorithm::kSha512;  // a 32-byte root is no SHA-512 digest
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(3, head), f.pub, std::nullopt).Is(ErrorCode::kInvalidArgument));
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(kMaxAnnouncementVersion + 1, HeadOf(f.tree)), f.pub, std::nullopt)
+                  .Is(ErrorCode::kInvalidArgument));
+  const HeldMission held{5, Tree(4, "held").root(), nullptr};
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(4, HeadOf(f.tree)), f.pub, held).Is(ErrorCode::kInvalidArgument));
+  EXPECT_TRUE(CheckHeadAnnouncement(signed_head(5, HeadOf(f.tree)), f.pub, held).Is(ErrorCode::kMismatch));
+}
+
+// An append announced by its head: the robot holding the old version keeps
+// what it holds once the fetched tree checks against the signed proof; a
+// proof that does not lead there is refused after the fetch, as the whole
+// announcement's is.
+TEST(HeadAnnouncementTest, AnUpdateChainsOnceTheTreeIsFetched) {
+  Fixture f;
+  Mission old_m, new_m;
+  for (int i = 0; i < 6; ++i) old_m.operations.push_back({std::to_string(i), "stop", std::nullopt});
+  new_m = old_m;
+  for (int i = 6; i < 9; ++i) new_m.operations.push_back({std::to_string(i), "stop", std::nullopt});
+  const auto old_tree = std::make_shared<const MissionTree>(MissionTree::Encode(old_m));
+  const auto new_tree = std::make_shared<const MissionTree>(MissionTree::Encode(new_m));
+  const MissionUpdate u = *MakeUpdate(*old_tree, *new_tree, 1);
+  const HeldMission held{1, old_tree->root(), old_tree};
+  const HeadAnnouncement h = *SignHeadAnnouncement(2, *new_tree, f.key, u);
+  ASSERT_EQ(*CheckHeadAnnouncement(h, f.pub, held), AnnouncementVerdict::Kind::kNew);
+  auto v = AcceptFetchedTree(h, new_tree, held);
+  ASSERT_TRUE(v.ok()) << v.error();
+  EXPECT_EQ(v->carried, 6u);
+  MissionUpdate bad = u;
+  bad.consistency[0].mutable_data()[3] ^= 1;
+  const HeadAnnouncement hb = *SignHeadAnnouncement(2, *new_tree, f.key, bad);
+  ASSERT_TRUE(CheckHeadAnnouncement(hb, f.pub, held).ok());
+  auto refused = AcceptFetchedTree(hb, new_tree, held);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("append refused"), std::string::npos) << refused.error();
+}
+
 }  // namespace
 }  // namespace swarmproof

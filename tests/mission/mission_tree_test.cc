@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "merkle/test_util.h"
+#include "merkle/tree_assembler.h"
 
 namespace swarmproof {
 namespace {
@@ -83,6 +84,26 @@ TEST(MissionTreeTest, EveryProofVerifiesAndEveryBitFlipOfEvidenceFails) {
           ASSERT_FALSE(f.tree.Verify(f.th, q).ok());
         }
       }
+    }
+  }
+}
+
+// A robot that fetched its tree in chunks (merkle/tree_assembler.h) holds
+// the mission the operator encoded: the same checks, the same proofs.
+TEST(MissionTreeTest, AMissionAssembledFromChunksIsTheEncodedOne) {
+  for (auto scheme : {TreeScheme::kRfc9162, TreeScheme::kPaper}) {
+    MissionFixture f(23, scheme);
+    TreeAssembler a(scheme, HashAlgorithm::kSha256, {f.tree.root(), 23, 2});
+    for (uint64_t k = a.chunks(); k-- > 0;) ASSERT_EQ(a.Offer(ProveChunk(f.tree.tree(), 2, k)).kind, TreeAssembler::Verdict::Kind::kKept);
+    auto assembled = a.Finish();
+    ASSERT_TRUE(assembled.ok()) << assembled.error();
+    const MissionTree fetched = MissionTree::FromTree(std::move(assembled).value());
+    ASSERT_EQ(fetched.root(), f.tree.root());
+    for (uint64_t i = 0; i < 23; ++i) {
+      ASSERT_TRUE(fetched.Matches(f.th, i, f.evidence[i]));
+      const OperationProof p = fetched.Prove(i, f.evidence[i]);
+      ASSERT_EQ(p.inclusion.path, f.tree.Prove(i, f.evidence[i]).inclusion.path);
+      ASSERT_TRUE(f.tree.Verify(f.th, p).ok());
     }
   }
 }

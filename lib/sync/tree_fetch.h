@@ -1,0 +1,128 @@
+// TreeFetch: a robot's side of getting the tree a signed head names
+// (mission/announcement.h, HeadAnnouncement) from sources it does not trust,
+// chunk by chunk: which chunk to ask which source for, when to give up on a
+// request, and who is a forger. Each answer is checked by a TreeAssembler
+// (merkle/tree_assembler.h) before anything of it is kept. The shell sends
+// the requests and hands back the answers; time is an input.
+//
+// Sources are named by the shell (the serial of the credential that sealed
+// an answer, so that a forger cannot speak as an honest source) and offered
+// when they claim to hold the tree (a beacon with the signed root, the
+// operator's push process). The policy:
+//   - at most max_in_flight requests at once and max_per_source to one
+//     source, each for a chunk no other request is out for, lowest chunks
+//     first; the source with the fewest requests out, then the one asked
+//     longest ago, is asked next;
+//   - only the answer to an outstanding request (that chunk, from that
+//     source) is checked; anything else is dropped as unsolicited, blaming
+//     nobody, so a flood of chunks costs a lookup each and never a hash: a
+//     fetch checks at most as many chunks as it sent requests;
+//   - a source whose answer is refused is a forger: it is never asked again
+//     for this tree, and its other requests are given up, their chunks asked
+//     of others;
+//   - a request unanswered for request_timeout_ms is given up and its chunk
+//     asked again, of another source when there is one; a source that lets
+//     max_silences requests in a row time out rests for rest_ms (it may have
+//     left range or be busy: silence is no forgery).
+//
+// Invariants: every outstanding request is for a chunk not held, to a
+// source that is not a forger; no chunk has two requests out.
+//
+// Thread-safety: none; one owner.
+#ifndef SWARMPROOF_SYNC_TREE_FETCH_H_
+#define SWARMPROOF_SYNC_TREE_FETCH_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "merkle/chunk_proof.h"
+#include "merkle/tree_assembler.h"
+#include "util/result.h"
+
+namespace swarmproof {
+
+struct TreeFetchConfig {
+  size_t max_in_flight = 8;
+  size_t max_per_source = 2;
+  uint64_t request_timeout_ms = 3000;
+  uint32_t max_silences = 2;
+  uint64_t rest_ms = 10000;
+};
+
+class TreeFetch {
+ public:
+  // REQUIRES: as TreeAssembler's; config's counts >= 1
+  TreeFetch(TreeScheme scheme, HashAlgorithm algorithm, const ChunkTarget& target, TreeFetchConfig config = {});
+
+  const ChunkTarget& target() const { return assembler_.target(); }
+  uint64_t chunks() const { return assembler_.chunks(); }
+  uint64_t held() const { return assembler_.held(); }
+  bool complete() const { return assembler_.complete(); }
+
+  // A source that says it holds the tree. Offering one again changes
+  // nothing; a forger stays one.
+  void Offer(uint64_t source);
+  bool IsForger(uint64_t source) const;
+
+  struct Request {
+    uint64_t source = 0;
+    uint64_t chunk = 0;
+    friend bool operator==(const Request&, const Request&) = default;
+  };
+  // Gives up the requests that timed out and returns those to send now.
+  std::vector<Request> Poll(uint64_t now_ms);
+
+  struct Answer {
+    enum class Kind {
+      kKept,         // checked and kept
+      kUnsolicited,  // not the answer to an outstanding request: dropped unchecked
+      kForged,       // refused (`error` says why): `source` is a forger from now on
+    };
+    Kind kind;
+    std::optional<ChunkError> error;
+  };
+  Answer Take(uint64_t source, const TreeChunk& chunk);
+
+  struct Counters {
+    uint64_t requests = 0;
+    uint64_t kept = 0;
+    uint64_t forged = 0;
+    uint64_t unsolicited = 0;
+    uint64_t timed_out = 0;
+    uint64_t forgers = 0;
+  };
+  const Counters& counters() const { return counters_; }
+
+  // REQUIRES: complete(); the fetch is spent after.
+  Result<MerkleTree> Finish() { return assembler_.Finish(); }
+
+ private:
+  struct Source {
+    size_t in_flight = 0;
+    bool asked = false;
+    uint64_t last_asked_ms = 0;
+    uint32_t silences = 0;
+    uint64_t resting_until_ms = 0;
+    bool forger = false;
+  };
+  struct Outstanding {
+    uint64_t source = 0;
+    uint64_t sent_ms = 0;
+  };
+  // The source to ask next, other than `avoid` if any other may be asked.
+  std::optional<uint64_t> Pick(uint64_t now_ms, std::optional<uint64_t> avoid) const;
+  void GiveUp(std::map<uint64_t, Outstanding>::iterator request);
+
+  TreeAssembler assembler_;
+  TreeFetchConfig config_;
+  std::map<uint64_t, Source> sources_;
+  std::map<uint64_t, Outstanding> outstanding_;  // by chunk
+  std::map<uint64_t, uint64_t> timed_out_from_;  // chunk -> the source whose request for it timed out last
+  Counters counters_;
+};
+
+}  // namespace swarmproof
+
+#endif  // SWARMPROOF_SYNC_TREE_FETCH_H_

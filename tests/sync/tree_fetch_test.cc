@@ -1,0 +1,185 @@
+#include "sync/tree_fetch.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+
+namespace swarmproof {
+namespace {
+
+MerkleTree Built(size_t n, const std::string& salt = "leaf ") {
+  TreeHasher th(TreeScheme::kRfc9162, HashAlgorithm::kSha256);
+  std::vector<uint8_t> leaves;
+  for (size_t i = 0; i < n; ++i) {
+    const std::string data = salt + std::to_string(i);
+    const Digest d = th.LeafHash({reinterpret_cast<const uint8_t*>(data.data()), data.size()});
+    leaves.insert(leaves.end(), d.data(), d.data() + d.size());
+  }
+  return MerkleTree::Build(TreeScheme::kRfc9162, HashAlgorithm::kSha256, leaves);
+}
+
+constexpr unsigned kWidth = 3;  // 8 leaves a chunk
+
+struct Fixture {
+  explicit Fixture(size_t n, TreeFetchConfig config = {})
+      : tree(Built(n)), other(Built(n, "other ")),
+        fetch(TreeScheme::kRfc9162, HashAlgorithm::kSha256, {tree.root(), n, kWidth}, config) {}
+  // Answers every request as `honest` sources would and `forgers` do (with
+  // the chunk of another tree); silent sources answer nothing.
+  void Serve(const std::vector<TreeFetch::Request>& requests, const std::set<uint64_t>& forgers,
+             const std::set<uint64_t>& silent = {}) {
+    for (const TreeFetch::Request& r : requests) {
+      if (silent.contains(r.source)) continue;
+      const MerkleTree& from = forgers.contains(r.source) ? other : tree;
+      const auto a = fetch.Take(r.source, ProveChunk(from, kWidth, r.chunk));
+      if (!forgers.contains(r.source)) {
+        ASSERT_EQ(a.kind, TreeFetch::Answer::Kind::kKept) << "chunk " << r.chunk;
+      } else {
+        // Its first answer makes it a forger and gives up its other requests,
+        // whose answers then come unasked.
+        ASSERT_NE(a.kind, TreeFetch::Answer::Kind::kKept) << "chunk " << r.chunk;
+      }
+    }
+  }
+  MerkleTree tree, other;
+  TreeFetch fetch;
+};
+
+TEST(TreeFetchTest, FetchesTheWholeTreeFromHonestSourcesWithinItsBounds) {
+  Fixture f(1000, {.max_in_flight = 6, .max_per_source = 2});
+  ASSERT_EQ(f.fetch.chunks(), 125u);
+  for (uint64_t s : {11, 12, 13, 14}) f.fetch.Offer(s);
+  uint64_t now = 0;
+  while (!f.fetch.complete()) {
+    const auto requests = f.fetch.Poll(now);
+    ASSERT_FALSE(requests.empty());
+    ASSERT_LE(requests.size(), 6u);
+    std::map<uint64_t, int> per_source;
+    std::set<uint64_t> chunks;
+    for (const auto& r : requests) {
+      ASSERT_LE(++per_source[r.source], 2);
+      ASSERT_TRUE(chunks.insert(r.chunk).second) << "chunk " << r.chunk << " asked twice";
+    }
+    f.Serve(requests, {});
+    now += 10;
+  }
+  EXPECT_EQ(f.fetch.counters().requests, 125u);
+  EXPECT_EQ(f.fetch.counters().kept, 125u);
+  auto tree = f.fetch.Finish();
+  ASSERT_TRUE(tree.ok()) << tree.error();
+  EXPECT_EQ(tree->root(), f.tree.root());
+}
+
+TEST(TreeFetchTest, AForgerIsRefusedNeverAskedAgainAndHonestSourcesFinish) {
+  Fixture f(300);
+  for (uint64_t s : {1, 2, 3}) f.fetch.Offer(s);
+  uint64_t now = 0, asked_of_forger = 0;
+  for (int round = 0; !f.fetch.complete(); ++round) {
+    ASSERT_LT(round, 100);
+    const auto requests = f.fetch.Poll(now);
+    for (const auto& r : requests) asked_of_forger += r.source == 2;
+    f.Serve(requests, {2});
+    now += 10;
+  }
+  // Asked once per request it had out when its first answer was refused.
+  EXPECT_TRUE(f.fetch.IsForger(2));
+  EXPECT_FALSE(f.fetch.IsForger(1));
+  EXPECT_EQ(f.fetch.counters().forgers, 1u);
+  EXPECT_EQ(f.fetch.counters().forged, 1u);
+  EXPECT_LE(asked_of_forger, 2u);
+  // Offered again (it beacons the root), it is still not asked.
+  f.fetch.Offer(2);
+  auto tree = f.fetch.Finish();
+  ASSERT_TRUE(tree.ok()) << tree.error();
+  EXPECT_EQ(tree->root(), f.tree.root());
+}
+
+TEST(TreeFetchTest, EachKindOfBadChunkMakesAForger) {
+  const MerkleTree tree = Built(100), other = Built(100, "other ");
+  struct Case {
+    const char* name;
+    std::function<TreeChunk(uint64_t)> answer;
+    ChunkFailure failure;
+  };
+  const std::vector<Case> cases = {
+      {"a wrong leaf", [&](uint64_t k) { TreeChunk c = ProveChunk(tree, kWidth, k); c.leaves[5] ^= 1; return c; },
+       ChunkFailure::kRootMismatch},
+      {"a valid chunk of another tree", [&](uint64_t k) { return ProveChunk(other, kWidth, k); }, ChunkFailure::kRootMismatch},
+      {"a wrong path", [&](uint64_t k) { TreeChunk c = ProveChunk(tree, kWidth, k); c.path[0].mutable_data()[9] ^= 4; return c; },
+       ChunkFailure::kRootMismatch},
+      {"a truncated path", [&](uint64_t k) { TreeChunk c = ProveChunk(tree, kWidth, k); c.path.pop_back(); return c; },
+       ChunkFailure::kPathTooShort},
+      {"another width", [&](uint64_t k) { return ProveChunk(tree, kWidth + 1, k); }, ChunkFailure::kWrongWidth},
+  };
+  for (const Case& c : cases) {
+    TreeFetch fetch(TreeScheme::kRfc9162, HashAlgorithm::kSha256, {tree.root(), 100, kWidth});
+    fetch.Offer(7);
+    const auto requests = fetch.Poll(0);
+    ASSERT_FALSE(requests.empty());
+    const auto a = fetch.Take(7, c.answer(requests[0].chunk));
+    ASSERT_EQ(a.kind, TreeFetch::Answer::Kind::kForged) << c.name;
+    EXPECT_EQ(a.error->failure, c.failure) << c.name << ": " << a.error->message;
+    EXPECT_TRUE(fetch.IsForger(7)) << c.name;
+    EXPECT_TRUE(fetch.Poll(1).empty()) << c.name << ": the only source is a forger";
+    EXPECT_EQ(fetch.held(), 0u);
+  }
+}
+
+TEST(TreeFetchTest, OnlyAnswersToOutstandingRequestsAreChecked) {
+  Fixture f(64);
+  f.fetch.Offer(1);
+  f.fetch.Offer(2);
+  const auto requests = f.fetch.Poll(0);
+  ASSERT_FALSE(requests.empty());
+  const TreeFetch::Request r = requests[0];
+  const uint64_t other_source = r.source == 1 ? 2 : 1;
+  // The right chunk from a source not asked for it, a chunk nobody asked
+  // for, a forgery from a source nobody asked: dropped, nobody blamed.
+  EXPECT_EQ(f.fetch.Take(other_source, ProveChunk(f.tree, kWidth, r.chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_EQ(f.fetch.Take(r.source, ProveChunk(f.tree, kWidth, 7)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_EQ(f.fetch.Take(99, ProveChunk(f.other, kWidth, r.chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_FALSE(f.fetch.IsForger(99));
+  EXPECT_EQ(f.fetch.counters().unsolicited, 3u);
+  EXPECT_EQ(f.fetch.held(), 0u);
+  EXPECT_EQ(f.fetch.Take(r.source, ProveChunk(f.tree, kWidth, r.chunk)).kind, TreeFetch::Answer::Kind::kKept);
+  // A second answer to the same request is unsolicited too.
+  EXPECT_EQ(f.fetch.Take(r.source, ProveChunk(f.tree, kWidth, r.chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+}
+
+TEST(TreeFetchTest, ASilentSourceTimesOutRestsAndItsChunksGoToAnother) {
+  Fixture f(64, {.max_in_flight = 2, .max_per_source = 2, .request_timeout_ms = 1000, .max_silences = 2,
+                 .rest_ms = 5000});
+  f.fetch.Offer(5);  // silent
+  auto first = f.fetch.Poll(0);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_TRUE(f.fetch.Poll(999).empty());  // still waiting
+  f.fetch.Offer(6);  // honest, comes into range
+  const auto again = f.fetch.Poll(1000);
+  ASSERT_EQ(again.size(), 2u);
+  for (const auto& r : again) EXPECT_EQ(r.source, 6u) << "chunk " << r.chunk << " asked again of the silent source";
+  EXPECT_EQ(f.fetch.counters().timed_out, 2u);
+  EXPECT_FALSE(f.fetch.IsForger(5));
+  f.Serve(again, {});
+  // Source 5 rests: everything goes to 6 until 6000.
+  uint64_t now = 1010;
+  while (!f.fetch.complete()) {
+    const auto requests = f.fetch.Poll(now);
+    for (const auto& r : requests) EXPECT_EQ(r.source, 6u);
+    f.Serve(requests, {});
+    now += 10;
+  }
+  ASSERT_LT(now, 6000u);
+  EXPECT_TRUE(f.fetch.Finish().ok());
+}
+
+TEST(TreeFetchTest, WithNoSourceNothingIsAsked) {
+  Fixture f(10);
+  EXPECT_TRUE(f.fetch.Poll(0).empty());
+  EXPECT_EQ(f.fetch.counters().requests, 0u);
+}
+
+}  // namespace
+}  // namespace swarmproof
