@@ -20,8 +20,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-targets=(inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr
-         sealed_sample)
+targets=(inclusion_proof chunk_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample
+         codec_cdr sealed_sample)
 build=build-fuzz
 mode=""
 coverage=0
@@ -62,6 +62,7 @@ done
 # The sources whose coverage --coverage reports for each target.
 declare -A covered=(
   [inclusion_proof]="lib/merkle/inclusion_proof.cc lib/mission/mission_tree.cc"
+  [chunk_proof]="lib/merkle/chunk_proof.cc lib/merkle/tree_assembler.cc lib/merkle/merkle_tree.cc"
   [proof_json]="lib/mission/proof_json.cc lib/receipt/receipt.cc"
   [tree_file]="lib/mission/tree_file.cc"
   [state_file]="lib/sync/mission_state.cc lib/receipt/performance_record.cc"

@@ -56,8 +56,8 @@ target_include_directories(fuzz_code PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fuzz_code PUBLIC swarmproof_mission swarmproof_sync swarmproof_receipt swarmproof_dds swarmproof_bridge)
 
 set(SWARMPROOF_FUZZ_TARGETS
-  inclusion_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample codec_cdr
-  sealed_sample)
+  inclusion_proof chunk_proof proof_json tree_file state_file announcement_file mission tracker_line codec_sample
+  codec_cdr sealed_sample)
 foreach(target IN LISTS SWARMPROOF_FUZZ_TARGETS)
   add_executable(${target}_fuzz ${target}_fuzz.cc)
   target_compile_options(${target}_fuzz PRIVATE -Wall -Wextra -Wshadow)
