@@ -37,8 +37,10 @@
 #include <vector>
 
 #include "crypto/hasher.h"
+#include "merkle/chunk_proof.h"
 #include "merkle/inclusion_proof.h"
 #include "merkle/merkle_tree.h"
+#include "merkle/tree_assembler.h"
 #include "merkle/tree_hasher.h"
 #include "mission/mission_tree.h"
 #include "mission/operation.h"
@@ -46,12 +48,18 @@
 
 namespace {
 
+using swarmproof::ChunkCount;
+using swarmproof::ChunkTarget;
 using swarmproof::Digest;
 using swarmproof::HashAlgorithm;
 using swarmproof::Hasher;
+using swarmproof::MerkleTree;
 using swarmproof::MissionTree;
 using swarmproof::OperationHashes;
 using swarmproof::OperationProof;
+using swarmproof::ProveChunk;
+using swarmproof::TreeAssembler;
+using swarmproof::TreeChunk;
 using swarmproof::TreeHasher;
 using swarmproof::TreeScheme;
 
@@ -263,6 +271,40 @@ void BM_InclusionPath(benchmark::State& state, uint64_t n) {
   state.counters["ns_per_call"] = TimeRatioTo(1e-9);
 }
 
+// A tree fetched in checked chunks (merkle/tree_assembler.h): every chunk of
+// 2^10 leaves verified against the root and kept, then the levels above
+// hashed. Informational: beside G, it shows what a robot that fetches its
+// tree spends hashing it and holds. The leaves come hashed, so its limit is
+// the n - 1 interior nodes (a chunk's path costs a dozen hashes more).
+constexpr unsigned kAssembleChunkLog2 = 10;
+
+void BM_Assemble(benchmark::State& state, uint64_t n) {
+  const MissionFixture& f = FixtureOfSize(n);
+  const MerkleTree& tree = f.tree->tree();
+  std::vector<TreeChunk> chunks;
+  for (uint64_t k = 0; k < ChunkCount(n, kAssembleChunkLog2); ++k) chunks.push_back(ProveChunk(tree, kAssembleChunkLog2, k));
+  const ChunkTarget target{tree.root(), n, kAssembleChunkLog2};
+  size_t memory_bytes = 0;
+  for (auto _ : state) {
+    TreeAssembler a(kScheme, kAlgorithm, target);
+    for (const TreeChunk& c : chunks) {
+      if (a.Offer(c).kind != TreeAssembler::Verdict::Kind::kKept) {
+        state.SkipWithError("an honest chunk was refused");
+        return;
+      }
+    }
+    memory_bytes = a.memory_bytes();
+    auto assembled = a.Finish();
+    if (!assembled.ok()) {
+      state.SkipWithError("the assembled tree has another root");
+      return;
+    }
+    Digest root = assembled->root();
+    benchmark::DoNotOptimize(root);
+  }
+  state.counters["bytes_per_leaf"] = static_cast<double>(memory_bytes) / static_cast<double>(n);
+}
+
 void BM_Verify(benchmark::State& state, uint64_t n) {
   const MissionFixture& f = FixtureOfSize(n);
   TreeHasher th(kScheme, kAlgorithm);
@@ -286,6 +328,9 @@ std::string BuildName(uint64_t n, unsigned threads) {
 std::string ProveName(uint64_t n) { return "P_prove/n:" + std::to_string(n); }
 std::string PathName(uint64_t n) { return "P_inclusion_path/n:" + std::to_string(n); }
 std::string VerifyName(uint64_t n) { return "V_verify/n:" + std::to_string(n); }
+std::string AssembleName(uint64_t n) {
+  return "A_assemble/n:" + std::to_string(n) + "/chunk:" + std::to_string(1u << kAssembleChunkLog2);
+}
 
 void RegisterBenchmarks() {
   benchmark::RegisterBenchmark(kNodeHashName, BM_NodeHash)->UseRealTime()->MinTime(0.2);
@@ -304,6 +349,12 @@ void RegisterBenchmarks() {
     benchmark::RegisterBenchmark(ProveName(n).c_str(), BM_Prove, n)->UseRealTime()->MinTime(0.2);
     benchmark::RegisterBenchmark(PathName(n).c_str(), BM_InclusionPath, n)->UseRealTime()->MinTime(0.2);
     benchmark::RegisterBenchmark(VerifyName(n).c_str(), BM_Verify, n)->UseRealTime()->MinTime(0.2);
+    if (n >= kLargeMission) {
+      auto* a = benchmark::RegisterBenchmark(AssembleName(n).c_str(), BM_Assemble, n);
+      a->UseRealTime()->Unit(benchmark::kMillisecond);
+      if (n >= 1048576) a->Iterations(4);
+      else a->MinTime(0.3);
+    }
   }
 }
 
@@ -407,6 +458,14 @@ void PrintSummary(const CollectingReporter& reporter) {
     if (const Measured* p = reporter.Find(ProveName(n))) {
       std::printf("  P Prove()    %10.1f ns                              (by value, informational)\n",
                   CounterOf(*p, "ns_per_call"));
+    }
+    if (const Measured* a = reporter.Find(AssembleName(n))) {
+      const double nodes_limit_ms = (static_cast<double>(n) - 1.0) * kBlocksPerHash * g_block_ns * 1e-6;
+      std::printf("  A chunks     %10.3f ms  limit %8.3f ms  ratio %s  (fetched in checked chunks of %u, the n - 1 "
+                  "interior nodes hashed; %.2f bytes/leaf; informational)\n",
+                  a->real_ns_per_iter * 1e-6, nodes_limit_ms,
+                  Ratio(a->real_ns_per_iter * 1e-6 / nodes_limit_ms, 0.0).c_str(), 1u << kAssembleChunkLog2,
+                  CounterOf(*a, "bytes_per_leaf"));
     }
     if (const Measured* v = reporter.Find(VerifyName(n))) {
       const double path_length = CounterOf(*v, "path_length");
