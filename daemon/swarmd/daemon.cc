@@ -451,16 +451,23 @@ void Daemon::MoveTo(const Position& p) {
   const Cell c = CellOf(p, options_.cell_size_m);
   if (c == cell_) return;
   cell_ = c;
-  // Cyclone 0.10 cannot change partitions in place: the wrappers recreate.
+  // Cyclone 0.10 cannot change partitions in place: the wrappers recreate,
+  // and every participant of the swarm hears of it (discovery), so only the
+  // endpoints the contract puts in cells move.
   const dds::Place here{c.x, c.y, options_.id};
-  for (Status s : {beacon_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_Beacon>(here)),
-                   query_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_ProofQuery>(here)),
-                   reply_writer_->Repartition(dds::WriterPartitions<swarmproof_wire_ProofReply>(here)),
-                   beacon_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_Beacon>(here)),
-                   query_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_ProofQuery>(here)),
-                   reply_reader_->Repartition(dds::ReaderPartitions<swarmproof_wire_ProofReply>(here))}) {
-    if (!s.ok()) spdlog::warn("moving to cell ({}, {}): {}", c.x, c.y, s.error());
-  }
+  auto move = [&](auto& endpoint, auto partitions_of) {
+    using T = typename std::remove_reference_t<decltype(*endpoint)>::Type;
+    if (dds::WireTraits<T>::kContract.partitions != dds::PartitionRule::kCell) return;
+    if (Status s = endpoint->Repartition(partitions_of(here)); !s.ok()) {
+      spdlog::warn("moving to cell ({}, {}): {}", c.x, c.y, s.error());
+    }
+  };
+  move(beacon_writer_, dds::WriterPartitions<swarmproof_wire_Beacon>);
+  move(query_writer_, dds::WriterPartitions<swarmproof_wire_ProofQuery>);
+  move(reply_writer_, dds::WriterPartitions<swarmproof_wire_ProofReply>);
+  move(beacon_reader_, dds::ReaderPartitions<swarmproof_wire_Beacon>);
+  move(query_reader_, dds::ReaderPartitions<swarmproof_wire_ProofQuery>);
+  move(reply_reader_, dds::ReaderPartitions<swarmproof_wire_ProofReply>);
   spdlog::debug("moved to cell ({}, {})", c.x, c.y);
 }
 

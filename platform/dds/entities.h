@@ -242,6 +242,7 @@ class Endpoint {
 template <typename T>
 class Writer : public Endpoint {
  public:
+  using Type = T;
   static Result<Writer> Create(const Topic<T>& topic, std::vector<std::string> partitions, Qos qos) {
     Result<Endpoint> made = Endpoint::Create(Kind::kWriter, topic.participant(), topic.handle(), topic.name(),
                                              std::move(partitions), std::move(qos));
@@ -299,6 +300,7 @@ class Sample {
 template <typename T>
 class Reader : public Endpoint {
  public:
+  using Type = T;
   static Result<Reader> Create(const Topic<T>& topic, std::vector<std::string> partitions, Qos qos) {
     Result<Endpoint> made = Endpoint::Create(Kind::kReader, topic.participant(), topic.handle(), topic.name(),
                                              std::move(partitions), std::move(qos));

@@ -21,6 +21,7 @@ std::string RobotPartition(RobotId robot) { return "robot." + std::to_string(rob
 std::vector<std::string> WriterPartitions(PartitionRule rule, const Place& place) {
   switch (rule) {
     case PartitionRule::kCell: return {CellPartition(place.cell_x, place.cell_y)};
+    case PartitionRule::kPeers: return {kPeersPartition};
     case PartitionRule::kRobot: return {RobotPartition(place.robot)};
     case PartitionRule::kMission: return {kMissionPartition};
     case PartitionRule::kStatus: return {kStatusPartition};
@@ -37,6 +38,7 @@ std::vector<std::string> ReaderPartitions(PartitionRule rule, const Place& place
 std::string_view PartitionRuleName(PartitionRule rule) {
   switch (rule) {
     case PartitionRule::kCell: return "cell";
+    case PartitionRule::kPeers: return "peers";
     case PartitionRule::kRobot: return "robot";
     case PartitionRule::kMission: return "mission";
     case PartitionRule::kStatus: return "status";

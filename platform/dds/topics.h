@@ -6,8 +6,8 @@
 //
 //   type                 who writes -> who reads       partitions            QoS
 //   Beacon               robot -> robots in range      kCell                 BestEffortLatest
-//   ProofQuery           verifier -> prover            kCell                 Reliable(64)
-//   ProofReply           prover -> verifier            kCell                 Reliable(256)
+//   ProofQuery           verifier -> prover            kPeers                Reliable(64)
+//   ProofReply           prover -> verifier            kPeers                Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
 //   Credential           every participant -> all      kMission              ReliableTransientLocal
 //   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
@@ -25,6 +25,10 @@
 //             subscribe to the 3 x 3 cells around their own
 //             (NeighbourhoodPartitions), so a robot hears senders up to one
 //             cell away, and drops farther ones by distance afterwards;
+//   kPeers    both sides in kPeersPartition, wherever they are: every robot
+//             hears every query and reply and drops the out-of-range ones
+//             by the sender's position in the message (lib/sync), as it
+//             does for a beacon from a neighbouring cell;
 //   kRobot    both sides in RobotPartition(N) of the robot concerned: what is
 //             written for robot N reaches robot N's readers only;
 //   kMission  both sides in kMissionPartition;
@@ -81,7 +85,7 @@ struct QosSpec {
 
 // Which partitions a type's writers and readers use (see the top of this
 // file).
-enum class PartitionRule : uint8_t { kCell, kRobot, kMission, kStatus };
+enum class PartitionRule : uint8_t { kCell, kPeers, kRobot, kMission, kStatus };
 
 // One row of the contract.
 struct WireContract {
@@ -107,10 +111,18 @@ struct WireTraits;
 // Beacons: a late beacon is worthless, a newer one is due (keep last per
 // sender, as the type is keyed by sender).
 SWARMPROOF_WIRE_TRAITS(Beacon, "swarmproof_Beacon", QosSpec::BestEffortLatest(), PartitionRule::kCell);
+// Queries and replies are not in cells. A robot that changes cells must
+// make its cell endpoints anew (Cyclone 0.10 cannot repartition), and every
+// participant of the swarm then discovers the new ones: each such move cost
+// every daemon as many discovery messages as there are robots, which made a
+// daemon's CPU grow with the swarm (docs/scale.md, "The DDS swarm").
+// Beacons go out every period from every robot and need the cells; queries
+// and replies happen only on news, so hearing all of them and dropping the
+// out-of-range ones costs less than moving their four reliable endpoints.
 // Queries: one outstanding per verifier, but a prover may hear many verifiers.
-SWARMPROOF_WIRE_TRAITS(ProofQuery, "swarmproof_ProofQuery", QosSpec::Reliable(64), PartitionRule::kCell);
+SWARMPROOF_WIRE_TRAITS(ProofQuery, "swarmproof_ProofQuery", QosSpec::Reliable(64), PartitionRule::kPeers);
 // Replies: up to max_proofs_per_query per query, from every prover in range.
-SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(256), PartitionRule::kCell);
+SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(256), PartitionRule::kPeers);
 // The mission: a robot that joins late still gets the last announcement
 // while its writer (the operator, or any robot holding it) lives.
 SWARMPROOF_WIRE_TRAITS(MissionAnnouncement, "swarmproof_MissionAnnouncement", QosSpec::ReliableTransientLocal(),
@@ -156,6 +168,7 @@ inline constexpr WireContract kWireContracts[] = {
 };
 
 inline constexpr const char* kMissionPartition = "mission";
+inline constexpr const char* kPeersPartition = "peers";
 inline constexpr const char* kStatusPartition = "status";
 
 // "cell.X.Y" for the cell with integer coordinates (x, y); negative

@@ -21,6 +21,8 @@ std::vector<std::string> EveryPartition(dds::PartitionRule rule, const Target& t
       for (uint32_t r = 1; r <= target.robots; ++r) robots.push_back(dds::RobotPartition(r));
       return robots;
     }
+    case dds::PartitionRule::kPeers:
+      return {dds::kPeersPartition};
     case dds::PartitionRule::kMission:
       return {dds::kMissionPartition};
     case dds::PartitionRule::kStatus:

@@ -131,9 +131,11 @@ TEST(ContractTest, PartitionRules) {
   EXPECT_EQ(std::count(around.begin(), around.end(), "cell.0.-3"), 1);
   EXPECT_EQ(std::count(around.begin(), around.end(), "cell.3.-2"), 0);
   EXPECT_EQ(WriterPartitions(PartitionRule::kRobot, p), std::vector<std::string>{"robot.7"});
+  EXPECT_EQ(WriterPartitions(PartitionRule::kPeers, p), std::vector<std::string>{kPeersPartition});
   EXPECT_EQ(WriterPartitions(PartitionRule::kMission, p), std::vector<std::string>{kMissionPartition});
   EXPECT_EQ(WriterPartitions(PartitionRule::kStatus, p), std::vector<std::string>{kStatusPartition});
-  for (PartitionRule rule : {PartitionRule::kRobot, PartitionRule::kMission, PartitionRule::kStatus}) {
+  for (PartitionRule rule : {PartitionRule::kPeers, PartitionRule::kRobot, PartitionRule::kMission,
+                             PartitionRule::kStatus}) {
     EXPECT_EQ(ReaderPartitions(rule, p), WriterPartitions(rule, p)) << PartitionRuleName(rule);
   }
 }
@@ -143,7 +145,8 @@ TEST(ContractTest, PartitionRules) {
 // Writer/Reader::Create.
 TEST(ContractTest, NoProgramStatesQosOrPartitionsByHand) {
   const std::regex by_hand(
-      R"(Qos::|CellPartition\(|NeighbourhoodPartitions\(|RobotPartition\(|kMissionPartition|kStatusPartition|)"
+      R"(Qos::|CellPartition\(|NeighbourhoodPartitions\(|RobotPartition\(|kMissionPartition|kPeersPartition|)"
+      R"(kStatusPartition|)"
       R"((Writer|Reader)<[^>]*>::Create\()");
   size_t files = 0;
   for (const char* folder : {"daemon", "sim-bridge", "tools", "tests/tampered-robot"}) {
@@ -163,7 +166,7 @@ TEST(ContractTest, NoProgramStatesQosOrPartitionsByHand) {
 // Over DDS: for each type, a writer made by contract at `here` matches a
 // reader made by contract at `here` and at a place one cell away (another
 // robot for kRobot), and a reader two cells away (and another robot) only
-// where the rule is global (kMission, kStatus).
+// where the rule is global (kPeers, kMission, kStatus).
 template <typename T>
 void CheckMatching(const Domain& domain) {
   const WireContract& c = WireTraits<T>::kContract;
@@ -178,7 +181,8 @@ void CheckMatching(const Domain& domain) {
   auto writer = Must(ContractWriter(topic, here));
   EXPECT_TRUE(WaitForMatched(reader, 1, milliseconds(5000)));
   EXPECT_TRUE(WaitForMatched(near_reader, 1, milliseconds(5000)));
-  const bool global = c.partitions == PartitionRule::kMission || c.partitions == PartitionRule::kStatus;
+  const bool global = c.partitions == PartitionRule::kPeers || c.partitions == PartitionRule::kMission ||
+                      c.partitions == PartitionRule::kStatus;
   if (global) {
     EXPECT_TRUE(WaitForMatched(far_reader, 1, milliseconds(5000)));
     EXPECT_TRUE(WaitForMatched(writer, 3, milliseconds(5000)));
