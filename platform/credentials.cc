@@ -3,6 +3,7 @@
 #include <openssl/rand.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -64,6 +65,30 @@ Result<Credential> Enroll(const std::string& dir, const EnrollRequest& request, 
     if (!s.ok()) return s.failure().Wrapped(dir + ": ");
   }
   return issued;
+}
+
+Result<std::vector<Credential>> LoadRoster(const std::string& dir, const Ed25519PublicKey& operator_key,
+                                           uint64_t now_unix_ms) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const auto file = entry.path() / "credential";
+    if (entry.is_directory(ec) && std::filesystem::is_regular_file(file, ec)) files.push_back(file);
+  }
+  if (ec) return Error::InvalidArgument("roster " + dir + ": " + ec.message());
+  if (files.empty()) return Error::InvalidArgument("roster " + dir + ": no DIR/NAME/credential file in it");
+  std::sort(files.begin(), files.end());
+  std::vector<Credential> roster;
+  for (const auto& file : files) {
+    auto fail = [&](const std::string& why) { return Error::InvalidArgument("roster " + file.string() + ": " + why); };
+    auto bytes = ReadFileBytes(file.string(), 4096);
+    if (!bytes.ok()) return fail(bytes.error());
+    auto credential = DecodeCredential(*bytes);
+    if (!credential.ok()) return fail(credential.error());
+    if (auto s = CheckCredential(*credential, operator_key, now_unix_ms); !s.ok()) return fail(s.error());
+    roster.push_back(std::move(credential).value());
+  }
+  return roster;
 }
 
 Result<LoadedIdentity> LoadIdentity(const std::string& dir, uint64_t now_unix_ms, Role expected_role,

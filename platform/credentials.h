@@ -13,6 +13,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "crypto/ed25519.h"
 #include "trust/credential.h"
@@ -43,6 +44,21 @@ struct LoadedIdentity {
 // naming the directory.
 Result<LoadedIdentity> LoadIdentity(const std::string& dir, uint64_t now_unix_ms, Role expected_role,
                                     std::optional<uint32_t> expected_id = std::nullopt);
+
+// A roster: the credentials of a swarm's participants, given to each at
+// start so that it believes its peers before their credentials arrive over
+// DDS (with a hundred participants starting at once that took minutes:
+// docs/scale.md). `dir` holds one credential directory per participant, as
+// `swarmctl run` writes them (DIR/NAME/credential; only that public file is
+// read). Every credential must be signed by `operator_key` and valid at
+// `now_unix_ms`: the first that is not is an error naming its file, as is a
+// roster without any. A roster adds belief only: a credential still arrives
+// and is checked over DDS as before, and revocations still apply.
+inline constexpr const char* kRosterOptionHelp =
+    "The credentials of the swarm's participants, one directory each (DIR/NAME/credential, as `swarmctl run` writes "
+    "them), believed from the start rather than only once they arrive over DDS; each must be the operator's";
+Result<std::vector<Credential>> LoadRoster(const std::string& dir, const Ed25519PublicKey& operator_key,
+                                           uint64_t now_unix_ms);
 
 // Unix time now, ms: what validity periods are checked against.
 uint64_t UnixNowMs();

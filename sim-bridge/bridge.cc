@@ -226,6 +226,11 @@ Status Bridge::Open() {
     if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
     // Ours, for the robots (kept by the transient-local writer for late joiners).
     if (Status s = dds::WriteCredential(*credential_writer_, options_.identity.credential); !s.ok()) return s;
+    for (const Credential& c : options_.roster) {
+      if (auto admitted = keyring_.Admit(c, UnixNowMs()); !admitted.ok()) {
+        return Error{"roster: " + c.Describe() + ": " + admitted.error()};
+      }
+    }
   }
 
   // One writer and one reader per robot: a writer in robot N's partition
@@ -292,8 +297,9 @@ size_t Bridge::WaitForRobots() {
     // every robot has a credential reader, so at least as many readers
     // matched as robots, and each has acknowledged our credential.
     const auto credential_readers = credential_writer_->MatchedCount();
-    const bool credential_out = credential_readers.ok() && *credential_readers >= links_.size() &&
-                                dds_wait_for_acks(credential_writer_->handle(), DDS_MSECS(200)) == DDS_RETCODE_OK;
+    const bool credential_out = !options_.roster.empty() ||
+                                (credential_readers.ok() && *credential_readers >= links_.size() &&
+                                 dds_wait_for_acks(credential_writer_->handle(), DDS_MSECS(200)) == DDS_RETCODE_OK);
     for (const auto& link : links_) {
       const auto readers = link->perception->MatchedCount();
       const auto writers = link->commands->MatchedCount();

@@ -108,6 +108,10 @@ struct BridgeOptions {
   // robot's credential, and only commands sealed by that robot count.
   Identity identity;
   Ed25519PublicKey operator_key{};
+  // The participants' credentials believed from the start (sim-bridge
+  // --roster); the robots, given the same roster, believe the bridge's, so
+  // the start does not wait for them to acknowledge it over DDS.
+  std::vector<Credential> roster;
   dds::NetworkConfig network;
   WorldSetup world;
   std::string mission_kind = "foraging";  // for the record: what the world was set up for

@@ -58,10 +58,13 @@ int main(int argc, char** argv) {
       "--resume let a bridge that died carry on where it was."};
   app.add_option("--domain", o.domain, "DDS domain id, 0..232 (the swarm's)")->required()->check(CLI::Range(0, 232));
   std::string credential_dir;
+  std::string roster_dir;
   app.add_option("--credential", credential_dir,
                  "The bridge's credential directory (from `swarmctl enroll --role bridge`): only the enrolled bridge's "
                  "perceptions are believed by the robots, and only enrolled robots' commands by the bridge")
       ->required();
+  app.add_option("--roster", roster_dir, swarmproof::kRosterOptionHelp)
+      ->check(CLI::ExistingDirectory);
   app.add_option("--interface", o.network.interface, "Network interface for DDS; default lo")->capture_default_str();
   app.add_flag("--multicast", multicast, "Use multicast discovery on --interface (real LANs only)");
   app.add_option("--peer", peers, "Unicast discovery address (repeat for every host) instead of multicast");
@@ -252,6 +255,11 @@ int main(int argc, char** argv) {
   if (!loaded.ok()) return fail(loaded.error());
   o.identity = loaded->identity;
   o.operator_key = loaded->operator_key;
+  if (!roster_dir.empty()) {
+    auto roster = swarmproof::LoadRoster(roster_dir, o.operator_key, swarmproof::UnixNowMs());
+    if (!roster.ok()) return fail(roster.error());
+    o.roster = std::move(roster).value();
+  }
   if (resume) o.resume = swarmproof::bridge::Resume::kRequired;
   if (resume_or_fresh) o.resume = swarmproof::bridge::Resume::kOrFresh;
 

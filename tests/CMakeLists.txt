@@ -146,6 +146,7 @@ add_test(NAME architecture_doc_test
 swarmproof_test(platform_file_system_test SRCS platform/file_system_test.cc DEPS platform)
 swarmproof_test(platform_file_io_test SRCS platform/file_io_test.cc DEPS platform fault_fs)
 swarmproof_test(platform_output_file_test SRCS platform/output_file_test.cc DEPS platform)
+swarmproof_test(platform_credentials_test SRCS platform/credentials_test.cc DEPS platform)
 swarmproof_test(dds_codec_test SRCS platform/dds/codec_test.cc DEPS dds)
 swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DOMAINS 1)
 target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")

@@ -56,6 +56,8 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
                  "This robot's credential directory (from `swarmctl enroll --role robot --id N`): its keys, and the "
                  "operator's public key, the only one whose missions and credentials it believes")
       ->required();
+  app.add_option("--roster", cl->roster_dir, kRosterOptionHelp)
+      ->check(CLI::ExistingDirectory);
   app.add_option("--operator-key", cl->key_path,
                  "The operator's public key (PEM); if given, it must be the one in the credential directory")
       ->check(CLI::ExistingFile);
@@ -145,6 +147,11 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
     if (*key != o.operator_key) {
       return Error{"--operator-key " + cl.key_path + " is not the operator who enrolled " + cl.credential_dir};
     }
+  }
+  if (!cl.roster_dir.empty()) {
+    auto roster = LoadRoster(cl.roster_dir, o.operator_key, UnixNowMs());
+    if (!roster.ok()) return roster.failure();
+    o.roster = std::move(roster).value();
   }
   const auto xy = SplitCommas(cl.position);
   try {

@@ -19,6 +19,7 @@ struct DaemonCommandLine {
   DaemonOptions options;
   std::string key_path;
   std::string credential_dir;
+  std::string roster_dir;  // --roster: peers' credentials believed from the start
   std::string position = "0,0";
   std::string actions = "stop,carry to target";
   std::string log_level = "info";

@@ -63,6 +63,9 @@ struct DaemonOptions {
   // This robot's credential and keys (platform/credentials.h): what it seals
   // everything it sends with, and opens what is sent to it with.
   Identity identity;
+  // Peers' credentials believed from the start (swarmd --roster), each
+  // already checked against operator_key.
+  std::vector<Credential> roster;
   std::string state_dir;
   // Where state_dir is: the operating system's file system, unless a test
   // passes another. REQUIRES: not null, outlives the daemon.

@@ -216,6 +216,21 @@ class SwarmRunTest(unittest.TestCase):
         self.assertLessEqual(per_sim["mean"], per_sim["max"])
         self.assertGreater(rec["bridge_cpu_s"], 0)
         self.assertGreater(rec["mission_held_s"], 0)
+        # The run gave every participant the roster (credentials/); a swarmd
+        # given one with a credential the operator did not sign refuses to
+        # start, naming the file.
+        bad = os.path.join(out, "bad-roster", "robot-9")
+        os.makedirs(bad)
+        with open(os.path.join(out, "wide", "credentials", "robot-2", "credential"), "rb") as f:
+            forged = bytearray(f.read())
+        forged[-1] ^= 1  # the operator's signature, one bit off
+        with open(os.path.join(bad, "credential"), "wb") as f:
+            f.write(forged)
+        r = subprocess.run([os.path.join(BIN_DIR, "swarmd"), "--id", "1", "--domain", str(DOMAIN), "--credential",
+                            os.path.join(out, "wide", "credentials", "robot-1"), "--roster",
+                            os.path.join(out, "bad-roster")], capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(r.returncode, 0, r.stderr)
+        self.assertIn("robot-9/credential", r.stderr)
         r = subprocess.run(command("foraging-2.json", 2, 1, os.path.join(out, "refused"), "--arena-side", "5",
                                    "--profile", os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")),
                            capture_output=True, text=True, timeout=60)

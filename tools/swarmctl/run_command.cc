@@ -85,6 +85,9 @@ constexpr size_t kMaxRobots = 100;
 // without one more robot holding it.
 constexpr int kPushStallS = 30;
 
+// Robots started at once, before waiting until all started so far are heard.
+constexpr size_t kSpawnBatch = 10;
+
 volatile sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
 
@@ -205,15 +208,18 @@ int RunSwarm(const RunOptions& given) {
     return 1;
   }
   const uint64_t enrolled_at = UnixNowMs();
+  std::vector<Credential> enrolled;
   for (size_t r = 1; r <= o.robots + 1; ++r) {
     const bool is_bridge = r == o.robots + 1;
     const EnrollRequest req{is_bridge ? Role::kBridge : Role::kRobot, is_bridge ? 0 : static_cast<uint32_t>(r), r,
                             enrolled_at - 60'000, enrolled_at + 7 * 86'400'000ULL};
     const std::string where = dir + (is_bridge ? "/credentials/bridge" : "/credentials/robot-" + std::to_string(r));
-    if (auto c = Enroll(where, req, *key); !c.ok()) {
+    auto c = Enroll(where, req, *key);
+    if (!c.ok()) {
       PrintError(c.error());
       return 1;
     }
+    enrolled.push_back(std::move(c).value());
   }
 
   auto domain = dds::Domain::Create(o.domain);
@@ -234,6 +240,10 @@ int RunSwarm(const RunOptions& given) {
     PrintError(trust.error());
     return 1;
   }
+  // Every participant is given the roster (credentials/): with a hundred
+  // starting at once, their credentials took minutes to cross DDS.
+  for (const Credential& c : enrolled) (void)trust->keyring().Admit(c, UnixNowMs());
+  const std::string roster = dir + "/credentials";
   auto status_reader = dds::ContractReader(*status_topic);
   auto world_reader = dds::ContractReader(*world_topic);
   auto mission_writer = dds::ContractWriter(*mission_topic);
@@ -278,26 +288,6 @@ int RunSwarm(const RunOptions& given) {
   for (const Operation& op : mission->operations) {
     if (actions.find(op.action) == std::string::npos) actions += (actions.empty() ? "" : ",") + op.action;
   }
-  // Robot r walks with the in-process runner's stream for robot r
-  // (lib/sim/swarm_sim.cc), so one seed means the same world and walks in both.
-  if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
-  for (size_t r = 1; r <= o.robots; ++r) {
-    std::vector<std::string> args = {bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
-                                     "--credential", dir + "/credentials/robot-" + std::to_string(r),
-                                     "--state-dir", dir + "/robot-" + std::to_string(r),
-                                     "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)),
-                                     "--actions", actions, "--protocol", o.protocol,
-                                     "--status-sim-ms", std::to_string(kStatusSimMs)};
-    if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
-    if (o.cell_size_m > 0) args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
-    auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
-    if (!pid.ok()) {
-      PrintError(pid.error());
-      return kExitUsage;
-    }
-    children.robots.push_back(*pid);
-  }
-
   Observed seen;
   auto poll = [&] {
     // Only what enrolled robots and the enrolled bridge sealed counts: a
@@ -322,6 +312,43 @@ int RunSwarm(const RunOptions& given) {
     }
     if (live) live->Tick();
   };
+  // Robot r walks with the in-process runner's stream for robot r
+  // (lib/sim/swarm_sim.cc), so one seed means the same world and walks in both.
+  if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
+  for (size_t r = 1; r <= o.robots; ++r) {
+    std::vector<std::string> args = {bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
+                                     "--credential", dir + "/credentials/robot-" + std::to_string(r),
+                                     "--roster", roster,
+                                     "--state-dir", dir + "/robot-" + std::to_string(r),
+                                     "--controller", kind, "--seed", std::to_string(o.seed * 1000003 + (r - 1)),
+                                     "--actions", actions, "--protocol", o.protocol,
+                                     "--status-sim-ms", std::to_string(kStatusSimMs)};
+    if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
+    if (o.cell_size_m > 0) args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
+    auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
+    if (!pid.ok()) {
+      PrintError(pid.error());
+      return kExitUsage;
+    }
+    children.robots.push_back(*pid);
+    // A few at a time: a hundred participants discovering each other at
+    // once lose discovery traffic and take minutes to see each other (each
+    // batch waits, on progress, until swarmctl hears every robot so far).
+    if (r % kSpawnBatch == 0 || r == o.robots) {
+      auto last_progress = Clock::now();
+      size_t heard = seen.robots.size();
+      while (seen.robots.size() < r && Clock::now() - last_progress < std::chrono::seconds(kPushStallS) &&
+             !g_interrupted) {
+        poll();
+        if (seen.robots.size() > heard) {
+          heard = seen.robots.size();
+          last_progress = Clock::now();
+        }
+        std::this_thread::sleep_for(milliseconds(50));
+      }
+    }
+  }
+
   auto holding = [&] {
     size_t k = 0;
     for (const auto& [id, r] : seen.robots) k += r.root == tree.root() ? 1 : 0;
@@ -368,7 +395,8 @@ int RunSwarm(const RunOptions& given) {
   std::vector<std::string> bridge_args = {bin + "/sim-bridge", "--domain", std::to_string(o.domain), "--robots",
                                           std::to_string(o.robots), "--seed", std::to_string(o.seed), "--mission-kind",
                                           kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
-                                          dir + "/world.json", "--credential", dir + "/credentials/bridge"};
+                                          dir + "/world.json", "--credential", dir + "/credentials/bridge",
+                                          "--roster", roster};
   if (mission->kind == MissionKind::kForaging) {
     std::string colours;
     for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
@@ -434,6 +462,16 @@ int RunSwarm(const RunOptions& given) {
   }
   children.StopAll();
   if (live) live->Tick(/*now=*/true);  // the final state, to every page
+  // How far the world ran: the bridge's own record, written as it stopped,
+  // has its last tick (WorldStatus is sampled, so the last one heard can be
+  // behind a robot's last acceptance).
+  uint64_t simulated_ms = seen.world.time_ms;
+  if (auto text = ReadFileBytes(dir + "/world.json", 1ULL << 30); text.ok()) {
+    const json world = json::parse(text->begin(), text->end(), nullptr, /*allow_exceptions=*/false);
+    if (world.is_object() && world.contains("time_ms") && world["time_ms"].is_number_unsigned()) {
+      simulated_ms = std::max(simulated_ms, world["time_ms"].get<uint64_t>());
+    }
+  }
 
   // The report.
   const size_t h = DigestSize(tree.algorithm());
@@ -521,7 +559,7 @@ int RunSwarm(const RunOptions& given) {
               {"F_t_s", finished ? json(finish_ms / 1000.0) : json(nullptr)},
               {"time_cap_s", o.time_cap_s},
               {"profile", profile->name},
-              {"simulated_s", seen.world.time_ms / 1000.0},
+              {"simulated_s", simulated_ms / 1000.0},
               {"wall_s", std::chrono::duration<double>(Clock::now() - wall_start).count()},
               {"every_robot_holds_all", every_robot_all},
               {"until", o.until},
