@@ -86,11 +86,16 @@ def measure(bin_dir, robots, sim_s, seed, domain, work):
                "--robots", str(robots), "--seed", str(seed), "--arena-side", "%.6f" % side, "--time-cap-s",
                str(sim_s), "--domain", str(domain), "--out", out, "--json", "--quiet", "--timeout-s", "1800"]
         r = ns.run(*cmd, check=False)
+        c = ns.counters()
         try:
             rec = json.loads(r.stdout)
         except ValueError:
-            raise SystemExit("dds-scale: swarmctl run printed no record (exit %d): %s" % (r.returncode, r.stderr))
-        c = ns.counters()
+            # A run that did not get as far as the world (e.g. not every
+            # robot was seen holding the mission) is a row of its own.
+            why = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "exit %d" % r.returncode
+            return {"robots": robots, "arena_side_m": round(side, 3), "failed": why,
+                    "discovery_bytes_per_robot": c["discovery"]["bytes"] / robots,
+                    "discovery_packets_per_robot": c["discovery"]["packets"] / robots}
     ticks = rec["simulated_s"] * 10  # 100 ms ticks
     cpu = rec.get("daemon_cpu_per_sim_s") or {"mean": float("nan"), "max": float("nan")}
     return {
@@ -122,10 +127,14 @@ def table(title, rows):
     print("\n" + title)
     print("| " + " | ".join(c for c, _ in COLUMNS) + " | cpu x smallest |")
     print("|" + "---:|" * (len(COLUMNS) + 1))
-    base = rows[0]["daemon_cpu_per_sim_s_mean"] if rows else 1
+    base = next((r["daemon_cpu_per_sim_s_mean"] for r in rows if "failed" not in r), None)
     for row in rows:
-        cells = [(f % row[c]) if row[c] is not None else "-" for c, f in COLUMNS]
-        print("| " + " | ".join(cells) + " | %.2f |" % (row["daemon_cpu_per_sim_s_mean"] / base))
+        cells = [(f % row[c]) if row.get(c) is not None else "-" for c, f in COLUMNS]
+        ratio = "%.2f" % (row["daemon_cpu_per_sim_s_mean"] / base) if base and "failed" not in row else "-"
+        print("| " + " | ".join(cells) + " | " + ratio + " |")
+    for row in rows:
+        if "failed" in row:
+            print("%d robots: %s" % (row["robots"], row["failed"]))
 
 
 def main():

@@ -380,7 +380,7 @@ int RunSwarm(const RunOptions& given) {
     return kExitNegative;
   }
   const double mission_held_s = std::chrono::duration<double>(Clock::now() - push_start).count();
-  // CPU used by each process until the world starts: what follows is the run's.
+  // Each daemon's CPU from the world's start to its end is the run's.
   auto cpu_now = [&] {
     std::vector<double> cpu;
     for (pid_t p : children.robots) {
@@ -389,7 +389,10 @@ int RunSwarm(const RunOptions& given) {
     }
     return cpu;
   };
-  const std::vector<double> cpu_at_start = cpu_now();
+  // Taken at the first WorldStatus: the bridge's own discovery of the
+  // robots, before its first tick, is not the world's.
+  std::vector<double> cpu_at_start;
+  uint64_t cpu_start_sim_ms = 0;
   if (!o.quiet) std::cerr << "run: every robot holds mission " << tree.root().hex().substr(0, 12) << " (" << n << " operations); starting the world\n";
 
   std::vector<std::string> bridge_args = {bin + "/sim-bridge", "--domain", std::to_string(o.domain), "--robots",
@@ -420,6 +423,10 @@ int RunSwarm(const RunOptions& given) {
   bool all_done = false;
   for (;;) {
     poll();
+    if (cpu_at_start.empty() && seen.world_heard) {
+      cpu_at_start = cpu_now();
+      cpu_start_sim_ms = seen.world.time_ms;
+    }
     uint64_t best = 0, synced = 0, proofs = 0;
     for (const auto& [id, r] : seen.robots) {
       best = std::max(best, r.index);
@@ -451,7 +458,7 @@ int RunSwarm(const RunOptions& given) {
   // (in lockstep the world runs on during it) and measured against the
   // simulated time seen so far.
   const std::vector<double> cpu_at_end = cpu_now();
-  const double cpu_sim_s = seen.world.time_ms / 1000.0;
+  const double cpu_sim_s = (seen.world.time_ms - std::min(seen.world.time_ms, cpu_start_sim_ms)) / 1000.0;
   const auto bridge_cpu = ProcessCpuSeconds(children.bridge);
   const double bridge_cpu_s = bridge_cpu.ok() ? *bridge_cpu : 0.0;
   // Last statuses, then stop everything.
