@@ -40,6 +40,21 @@ Result<Credential> Enroll(const std::string& dir, const EnrollRequest& request, 
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error::IoError(dir + ": cannot create the directory: " + ec.message());
   ::chmod(dir.c_str(), 0700);
+  auto minted = MintIdentity(request, operator_key);
+  if (!minted.ok()) return minted.failure();
+  auto operator_public = Ed25519PublicKeyOf(operator_key);
+  if (!operator_public.ok()) return operator_public.failure();
+  // Keys first, the credential last: a directory with a credential is whole.
+  for (Status s : {WritePrivateKeyPem(In(dir, "signing.key"), minted->signing_key),
+                   WriteX25519PrivateKeyPem(In(dir, "agreement.key"), minted->agreement_key),
+                   WritePublicKeyPem(In(dir, "operator.pub"), *operator_public),
+                   WriteFileAtomic(In(dir, "credential"), EncodeCredential(minted->credential))}) {
+    if (!s.ok()) return s.failure().Wrapped(dir + ": ");
+  }
+  return minted->credential;
+}
+
+Result<Identity> MintIdentity(const EnrollRequest& request, const Ed25519PrivateKey& operator_key) {
   auto signing = GenerateEd25519Key();
   auto agreement = GenerateX25519Key();
   if (!signing.ok()) return signing.failure();
@@ -54,16 +69,7 @@ Result<Credential> Enroll(const std::string& dir, const EnrollRequest& request, 
   c.not_after_ms = request.not_after_ms;
   auto issued = IssueCredential(c, operator_key);
   if (!issued.ok()) return issued.failure();
-  auto operator_public = Ed25519PublicKeyOf(operator_key);
-  if (!operator_public.ok()) return operator_public.failure();
-  // Keys first, the credential last: a directory with a credential is whole.
-  for (Status s : {WritePrivateKeyPem(In(dir, "signing.key"), *signing),
-                   WriteX25519PrivateKeyPem(In(dir, "agreement.key"), *agreement),
-                   WritePublicKeyPem(In(dir, "operator.pub"), *operator_public),
-                   WriteFileAtomic(In(dir, "credential"), EncodeCredential(*issued))}) {
-    if (!s.ok()) return s.failure().Wrapped(dir + ": ");
-  }
-  return issued;
+  return Identity{std::move(issued).value(), *signing, *agreement};
 }
 
 Result<LoadedIdentity> LoadIdentity(const std::string& dir, uint64_t now_unix_ms, Role expected_role,

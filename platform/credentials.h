@@ -32,6 +32,11 @@ struct EnrollRequest {
 // writes the four files into `dir` (created if missing).
 Result<Credential> Enroll(const std::string& dir, const EnrollRequest& request, const Ed25519PrivateKey& operator_key);
 
+// The same credential and keys, in memory only: for a process that is its
+// own certificate authority's client for as long as it runs (swarmctl push
+// mints a short-lived operator credential; nothing is written).
+Result<Identity> MintIdentity(const EnrollRequest& request, const Ed25519PrivateKey& operator_key);
+
 struct LoadedIdentity {
   Identity identity;
   Ed25519PublicKey operator_key{};

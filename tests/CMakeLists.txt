@@ -205,6 +205,18 @@ add_test(NAME swarm_update_append_mid_run
                  $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(swarm_update_append_mid_run PROPERTIES TIMEOUT 120)
 
+# Tree distribution over DDS: a tree fetched in chunks from the push process
+# and from peers, forgers among them (swarmd-tampered --bad-chunks).
+foreach(case IN ITEMS a_tree_reaches_every_robot_in_chunks_and_forgers_are_refused
+                      an_update_fetched_in_chunks_keeps_every_operation_and_a_forged_proof_is_refused)
+  swarmproof_allocate_domains(domain 1)
+  add_test(NAME swarm_chunks_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/tree_fetch_test.py
+                   $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain}
+                   TreeFetchTest.test_${case})
+  set_tests_properties(swarm_chunks_${case} PROPERTIES TIMEOUT 120)
+endforeach()
+
 # Tampered swarmd processes among honest ones over DDS.
 foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)
   swarmproof_allocate_domains(domain 1)

@@ -107,6 +107,7 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
   SWARMD_TRY(waitset_->Attach(*credential_reader_));
   SWARMD_TRY(waitset_->Attach(*revocation_reader_));
+  SWARMD_TRY(InitTreeDistribution(here));
   // Our own credential, for every participant that will hear from us (kept
   // by the transient-local writer for late joiners), and believed by us.
   if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
@@ -161,6 +162,10 @@ Status Daemon::Restore() {
     }
     if (!records_.empty()) spdlog::info("{} performance record(s) held and republished", records_.size());
   }
+  // A fetched mission (mission.head) first; RestoreHead leaves no mission
+  // held when there is none or it is refused, and the announcement is tried.
+  if (auto s = RestoreHead(); !s.ok()) return unreadable(s.failure());
+  if (robot_.has_mission()) return OkStatus();
   auto ann = store_.LoadAnnouncement();
   if (!ann.ok() && !ann.Is(ErrorCode::kCorruption)) return unreadable(ann.failure());
   if (!ann.ok()) {
@@ -237,9 +242,34 @@ int Daemon::Run() {
 }
 
 void Daemon::AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict) {
-  const std::shared_ptr<const MissionTree>& tree = verdict.tree;
   if (auto s = store_.SaveAnnouncement(a); !s.ok()) spdlog::error("cannot persist the announcement: {}", s.error());
   held_ = a;
+  held_head_.reset();
+  AdoptTree(a.version, verdict);
+  // Every robot holding the mission republishes it, so late joiners get it
+  // while any robot lives, not only while the operator's tool does.
+  Republish();
+}
+
+std::optional<HeldMission> Daemon::Held() const {
+  if (!held_ && !held_head_) return std::nullopt;
+  return HeldMission{HeldVersion(), held_ ? held_->root : held_head_->head.root,
+                     robot_.has_mission() ? robot_.state().shared_tree() : nullptr};
+}
+
+uint64_t Daemon::HeldVersion() const { return held_ ? held_->version : held_head_ ? held_head_->version : 0; }
+
+void Daemon::Republish() {
+  if (held_) {
+    if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+  }
+  if (held_head_) {
+    if (auto s = dds::EncodeAndWrite(*head_writer_, *held_head_); !s.ok()) spdlog::warn("republishing head: {}", s.error());
+  }
+}
+
+void Daemon::AdoptTree(uint64_t version, const AnnouncementVerdict& verdict) {
+  const std::shared_ptr<const MissionTree>& tree = verdict.tree;
   // CheckAnnouncement checked that the carried operations are the new
   // tree's; Carry checks each record again, and on any doubt the robot
   // starts afresh rather than hold what the tree does not prove.
@@ -247,14 +277,18 @@ void Daemon::AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdi
     spdlog::error("cannot carry the held operations over ({}); starting the new version afresh", s.error());
     robot_.SetMission(tree);
   } else if (verdict.carried > 0) {
-    spdlog::info("version {} is {}; i = {}/{}", a.version, verdict.how, robot_.state().index(), tree->size());
+    spdlog::info("version {} is {}; i = {}/{}", version, verdict.how, robot_.state().index(), tree->size());
   }
   if (auto s = store_.SaveState(robot_.state()); !s.ok()) spdlog::error("cannot persist the state: {}", s.error());
-  spdlog::info("accepted mission {} version {} ({} operations, {})", Short(a.root), a.version, tree->size(),
+  spdlog::info("accepted mission {} version {} ({} operations, {})", Short(tree->root()), version, tree->size(),
                TreeSchemeName(tree->scheme()));
-  // Every robot holding the mission republishes it, so late joiners get it
-  // while any robot lives, not only while the operator's tool does.
-  if (auto s = dds::EncodeAndWrite(*mission_writer_, a); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+}
+
+void Daemon::Refused(uint64_t version, const Digest& root, const std::string& why) {
+  refused_version_ = version;
+  refused_root_ = root;
+  refused_reason_ = why;
+  PublishStatus();  // the operator's push is waiting for this answer
 }
 
 void Daemon::TakeAnnouncements() {
@@ -269,15 +303,11 @@ void Daemon::TakeAnnouncements() {
   }
   for (const auto& w : batch->messages) {
     const MissionAnnouncement& a = w;
-    std::optional<HeldMission> held;
-    if (held_) held = HeldMission{held_->version, held_->root, robot_.has_mission() ? robot_.state().shared_tree() : nullptr};
+    const std::optional<HeldMission> held = Held();
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);
     if (!verdict.ok()) {
       spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
-      refused_version_ = a.version;
-      refused_root_ = a.root;
-      refused_reason_ = verdict.error();
-      PublishStatus();  // the operator's push is waiting for this answer
+      Refused(a.version, a.root, verdict.error());
       continue;
     }
     if (verdict->kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
@@ -418,6 +448,7 @@ void Daemon::TakeInputs(RobotInput* in) {
   if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) {
     CountDropped(*b, "beacon");
     for (auto& m : b->messages) {
+      OfferSource(m.sender.serial, m.message.root);
       if (!Lost(true)) in->received.emplace_back(std::move(m.message));
     }
   }
@@ -467,6 +498,10 @@ void Daemon::MoveTo(const Position& p) {
 void Daemon::Iterate(uint64_t wall_ms) {
   TakeTrust();
   TakeAnnouncements();
+  TakeHeads();
+  TakeChunkReplies(wall_ms);
+  PollFetch(wall_ms);
+  ServeChunks(wall_ms);
   TakeRecords();
   // Time comes only from the enrolled bridge: a Perception that does not
   // open is not stepped on.
@@ -543,9 +578,9 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // A peer in range on another root holds an older version (or another
   // mission, which refuses ours): offer it ours, at most every 5 s.
   constexpr uint64_t kRepublishMs = 5000;
-  if (foreign_peer && held_ && (!republished_ms_ || wall_ms - *republished_ms_ >= kRepublishMs)) {
+  if (foreign_peer && (held_ || held_head_) && (!republished_ms_ || wall_ms - *republished_ms_ >= kRepublishMs)) {
     republished_ms_ = wall_ms;
-    if (auto s = dds::EncodeAndWrite(*mission_writer_, *held_); !s.ok()) spdlog::warn("republishing mission: {}", s.error());
+    Republish();
   }
   // And one time and size per proof the core sent, for AC_sent at F_t (a
   // tampered daemon's seam may add replies of its own: not the core's).
@@ -766,7 +801,7 @@ void Daemon::PublishStatus() {
   if (robot_.has_mission()) {
     const auto& st = robot_.state();
     const auto& c = robot_.counters();
-    r.mission_version = held_ ? held_->version : 0;
+    r.mission_version = HeldVersion();
     r.root = st.tree().root();
     r.index = st.index();
     r.size = st.size();
@@ -794,5 +829,9 @@ void Daemon::PublishStatus() {
   r.exchanges.assign(exchanges_.begin(), exchanges_.end());
   if (auto s = dds::WriteSealed(*status_writer_, r, sealer_); !s.ok()) spdlog::warn("cannot publish status: {}", s.error());
 }
+
+// For tree_distribution.cc.
+template void Daemon::CountDropped(const dds::OpenedBatch<dds::ChunkRequest>&, const char*);
+template void Daemon::CountDropped(const dds::OpenedBatch<dds::ChunkReply>&, const char*);
 
 }  // namespace swarmproof

@@ -8,6 +8,18 @@
 // crash); log what happened; publish the Robot's messages in the partition
 // of the robot's current cell; now and then publish a RobotStatus.
 //
+// Tree distribution (docs/security.md, "Tree distribution"): a MissionHead
+// (the operator's signed head, without the tree) that passes
+// CheckHeadAnnouncement and names a tree the robot lacks starts a TreeFetch:
+// chunks are asked of the operator's push process (an admitted operator
+// credential) and of peers that beacon that root, each reply checked against
+// the signed root before it is kept; a peer whose chunk is refused is a
+// forger for this tree (never asked again, logged). Once whole, the tree is
+// accepted by AcceptFetchedTree's rules (updates carry progress as
+// announcements do), saved with its head (mission.head) and the head, not
+// the tree, republished. Every robot serves chunks of the tree it holds,
+// within ChunkServer's budgets, to robots that ask.
+//
 // Performance records (receipt/performance_record.h): for each operation it
 // performs, the robot signs a record with its credential key at the step's
 // time, persists it (records.bin) and publishes it; it keeps and republishes
@@ -50,6 +62,8 @@
 #include "daemon/swarmd/state_store.h"
 #include "daemon/swarmd/tampering.h"
 #include "sync/cells.h"
+#include "sync/chunk_server.h"
+#include "sync/tree_fetch.h"
 #include "sync/link_faults.h"
 #include "trust/seal.h"
 
@@ -129,6 +143,29 @@ class Daemon {
   void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict);
+  // Notes an announcement or head refused, for RobotStatus, and publishes it.
+  void Refused(uint64_t version, const Digest& root, const std::string& why);
+  // What AcceptMission and AcceptHead share: the tree and the progress
+  // carried over, persisted, logged.
+  void AdoptTree(uint64_t version, const AnnouncementVerdict& verdict);
+  // The held mission's version and root (held_ or held_head_); 0 and empty
+  // when none.
+  std::optional<HeldMission> Held() const;
+  uint64_t HeldVersion() const;
+  // Writes the held announcement or head again (for robots that missed it).
+  void Republish();
+  // Tree distribution (daemon/swarmd/tree_distribution.cc).
+  Status InitTreeDistribution(const dds::Place& here);
+  Status RestoreHead();
+  void TakeHeads();
+  void StartFetch(const HeadAnnouncement& a, std::optional<HeldMission> held, uint64_t wall_ms);
+  // Offers `serial` as a source when it beacons the root being fetched.
+  void OfferSource(uint64_t serial, const Digest& root);
+  void PollFetch(uint64_t wall_ms);
+  void TakeChunkReplies(uint64_t wall_ms);
+  void ServeChunks(uint64_t wall_ms);
+  void AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict,
+                  const std::vector<uint8_t>& tree_file);
   // Sends the robot's command for `p`; its acknowledgement of a delivery
   // only if `persisted` (the step's state is on disk).
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
@@ -144,6 +181,19 @@ class Daemon {
   StateStore store_;
   Robot robot_;
   std::optional<MissionAnnouncement> held_;
+  // The held mission's signed head, when it came as one (held_ is then unset).
+  std::optional<HeadAnnouncement> held_head_;
+  // A head checked and accepted for fetching, the fetch of its tree, and what
+  // was held when it was checked (for AcceptFetchedTree's update rules).
+  struct Fetching {
+    HeadAnnouncement head;
+    std::optional<HeldMission> held;
+    TreeFetch fetch;
+    uint64_t started_ms = 0;
+  };
+  std::optional<Fetching> fetching_;
+  ChunkServer chunk_server_;
+  uint64_t forged_chunks_ = 0;
   // The last announcement refused, for RobotStatus (what `swarmctl push` reads).
   uint64_t refused_version_ = 0;
   Digest refused_root_;
@@ -237,6 +287,15 @@ class Daemon {
   std::optional<dds::Topic<swarmproof_wire_PerformanceRecord>> record_topic_;
   std::optional<dds::Writer<swarmproof_wire_PerformanceRecord>> record_writer_;
   std::optional<dds::Reader<swarmproof_wire_PerformanceRecord>> record_reader_;
+  std::optional<dds::Topic<swarmproof_wire_MissionHead>> head_topic_;
+  std::optional<dds::Writer<swarmproof_wire_MissionHead>> head_writer_;
+  std::optional<dds::Reader<swarmproof_wire_MissionHead>> head_reader_;
+  std::optional<dds::Topic<swarmproof_wire_ChunkRequest>> chunk_request_topic_;
+  std::optional<dds::Writer<swarmproof_wire_ChunkRequest>> chunk_request_writer_;
+  std::optional<dds::Reader<swarmproof_wire_ChunkRequest>> chunk_request_reader_;
+  std::optional<dds::Topic<swarmproof_wire_ChunkReply>> chunk_reply_topic_;
+  std::optional<dds::Writer<swarmproof_wire_ChunkReply>> chunk_reply_writer_;
+  std::optional<dds::Reader<swarmproof_wire_ChunkReply>> chunk_reply_reader_;
   std::optional<dds::WaitSet> waitset_;
 };
 

@@ -6,6 +6,7 @@ namespace swarmproof {
 namespace {
 
 constexpr char kAnnouncement[] = "mission.ann";
+constexpr char kHead[] = "mission.head";
 constexpr char kRevocation[] = "revoked.bin";
 constexpr char kState[] = "state.bin";
 constexpr char kRecords[] = "records.bin";
@@ -48,6 +49,22 @@ Result<std::optional<MissionAnnouncement>> StateStore::LoadAnnouncement() {
     return a.failure().Wrapped(Path(kAnnouncement) + ": ", " (moved aside)");
   }
   return std::optional<MissionAnnouncement>(std::move(a).value());
+}
+
+Result<std::optional<StateStore::HeldHeadFile>> StateStore::LoadHead() {
+  auto bytes = Read(kHead);
+  if (!bytes.ok()) return bytes.failure();
+  if (!bytes->has_value()) return std::optional<HeldHeadFile>();
+  HeldHeadFile f;
+  f.bytes = std::move(**bytes);
+  auto a = DecodeHeldHead(f.bytes, &f.tree_file);
+  if (!a.ok()) {
+    Quarantine(kHead);
+    return a.failure().Wrapped(Path(kHead) + ": ", " (moved aside)");
+  }
+  f.head = std::move(a).value();
+  // The span points into the vector's heap buffer, which moves with it.
+  return std::optional<HeldHeadFile>(std::move(f));
 }
 
 Result<std::optional<Revocation>> StateStore::LoadRevocation() {
@@ -98,7 +115,24 @@ Status StateStore::SaveRecords(std::span<const SignedRecord> records) {
 
 Status StateStore::SaveAnnouncement(const MissionAnnouncement& a) {
   if (!enabled()) return OkStatus();
-  return WriteFileAtomic(*fs_, Path(kAnnouncement), EncodeAnnouncement(a));
+  if (Status s = WriteFileAtomic(*fs_, Path(kAnnouncement), EncodeAnnouncement(a)); !s.ok()) return s;
+  return RemoveOwn(kHead);
+}
+
+Status StateStore::SaveHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file) {
+  if (!enabled()) return OkStatus();
+  if (Status s = WriteFileAtomic(*fs_, Path(kHead), EncodeHeldHead(a, tree_file)); !s.ok()) return s;
+  return RemoveOwn(kAnnouncement);
+}
+
+Status StateStore::RemoveOwn(const std::string& name) {
+  // Written after the new mission's file, so a crash between the two leaves
+  // both, and Restore takes the head (the newer form) first.
+  auto exists = fs_->Exists(Path(name));
+  if (!exists.ok()) return exists.failure();
+  if (!*exists) return OkStatus();
+  if (Status s = fs_->Remove(Path(name)); !s.ok()) return s;
+  return fs_->SyncDir(dir_);
 }
 
 Status StateStore::SaveState(const MissionState& s) {

@@ -1,5 +1,9 @@
 // StateStore: swarmd's durable state, one directory per robot:
 //   mission.ann  the operator's signed announcement the robot accepted
+//   mission.head or, for a mission fetched in chunks, the operator's signed
+//                head with the tree file (mission/announcement.h,
+//                EncodeHeldHead); saving either removes the other, which
+//                this store wrote, so one mission is held
 //   state.bin    the robot's MissionState (sync/mission_state.h)
 //   revoked.bin  the operator's newest revocation list the robot applied
 //                (trust/revocation.h), so that a restart keeps refusing
@@ -22,6 +26,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,6 +56,14 @@ class StateStore {
 
   Result<std::optional<Revocation>> LoadRevocation();
   Status SaveAnnouncement(const MissionAnnouncement& a);
+  // The held head and its tree file, as LoadAnnouncement's.
+  struct HeldHeadFile {
+    HeadAnnouncement head;
+    std::vector<uint8_t> bytes;  // the whole file
+    std::span<const uint8_t> tree_file;  // within bytes
+  };
+  Result<std::optional<HeldHeadFile>> LoadHead();
+  Status SaveHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file);
   Status SaveRevocation(const Revocation& r);
   Status SaveState(const MissionState& s);
   // Empty when there is no records.bin; errors as LoadAnnouncement's.
@@ -62,6 +75,8 @@ class StateStore {
  private:
   StateStore(std::string dir, FileSystem* fs) : dir_(std::move(dir)), fs_(fs) {}
   Result<std::optional<std::vector<uint8_t>>> Read(const std::string& name);
+  // Removes `name` (one of this store's files) if it is there.
+  Status RemoveOwn(const std::string& name);
   std::string Path(const std::string& name) const { return dir_ + "/" + name; }
   std::string dir_;
   FileSystem* fs_;

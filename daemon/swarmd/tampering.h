@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <string>
 
+#include "merkle/chunk_proof.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/topics.h"
 #include "robot/robot.h"
@@ -42,6 +43,8 @@ class Tampering {
   // After the robot's MotionCommand carrying `action` was written to the
   // bridge, before the next Perception is taken.
   virtual void AfterCommand(WorldAction action) { (void)action; }
+  // Before a chunk of `tree` is sent to a robot that asked for it.
+  virtual void TamperChunk(const MerkleTree& tree, TreeChunk* chunk) { (void)tree, (void)chunk; }
   // What it does, logged at start, and what it did, logged at stop.
   virtual std::string Describe() const = 0;
   virtual std::string Summary() const = 0;

@@ -1,5 +1,10 @@
 #include "mission/announcement.h"
 
+#include <algorithm>
+#include <string_view>
+
+#include "util/byte_codec.h"
+
 #include <cstring>
 #include <string>
 
@@ -254,6 +259,60 @@ Result<MissionAnnouncement> DecodeAnnouncement(std::span<const uint8_t> b) {
   const uint64_t tree_len = get64();
   if (tree_len != b.size() - pos) return Error::Corruption("announcement file is truncated or padded");
   a.tree_file.assign(b.begin() + pos, b.end());
+  return a;
+}
+
+namespace {
+constexpr std::string_view kHeadFileMagic = "SWPHEAD1";
+}  // namespace
+
+std::vector<uint8_t> EncodeHeldHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file) {
+  ByteWriter w;
+  w.Raw(kHeadFileMagic);
+  w.U64(a.version);
+  w.U8(static_cast<uint8_t>(a.head.scheme));
+  w.U8(static_cast<uint8_t>(a.head.algorithm));
+  w.U64(a.head.size);
+  w.U8(static_cast<uint8_t>(a.head.root.size()));
+  w.Bytes(std::span<const uint8_t>(a.head.root.data(), a.head.root.size()));
+  w.U8(static_cast<uint8_t>(a.signature.size()));
+  w.Bytes(a.signature);
+  w.Blob(a.update ? EncodeUpdate(*a.update) : std::vector<uint8_t>());
+  w.Blob(tree_file);
+  return std::move(w).Finish();
+}
+
+Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> b, std::span<const uint8_t>* tree_file) {
+  ByteReader r(b);
+  const auto magic = r.Bytes(kHeadFileMagic.size());
+  if (!r.ok() || !std::equal(magic.begin(), magic.end(), kHeadFileMagic.begin())) {
+    return Error::Corruption("not a swarmproof held head file");
+  }
+  HeadAnnouncement a;
+  a.version = r.U64();
+  const auto scheme = TreeSchemeFromByte(r.U8());
+  const auto algorithm = HashAlgorithmFromByte(r.U8());
+  if (r.ok() && (!scheme || !algorithm)) return Error::Corruption("held head file names an unknown scheme or hash");
+  a.head.size = r.U64();
+  const size_t root_len = r.U8();
+  const auto root = r.Bytes(root_len);
+  const size_t sig_len = r.U8();
+  const auto signature = r.Bytes(sig_len);
+  const auto update = r.Blob();
+  *tree_file = r.Blob();
+  if (!r.ok() || root_len > kMaxDigestSize || update.size() > kMaxEncodedUpdateBytes) {
+    return Error::Corruption("held head file is truncated or malformed");
+  }
+  if (r.remaining() != 0) return Error::Corruption("held head file is padded");
+  a.head.scheme = *scheme;
+  a.head.algorithm = *algorithm;
+  a.head.root = Digest(root);
+  a.signature.assign(signature.begin(), signature.end());
+  if (!update.empty()) {
+    auto u = DecodeUpdate(update);
+    if (!u.ok()) return u.failure().Wrapped("held head file: ");
+    a.update = std::move(u).value();
+  }
   return a;
 }
 

@@ -33,6 +33,7 @@ std::string_view RoleName(Role role) {
     case Role::kRobot: return "robot";
     case Role::kBridge: return "bridge";
     case Role::kObserver: return "observer";
+    case Role::kOperator: return "operator";
   }
   return "unknown";
 }
@@ -83,7 +84,7 @@ Result<Credential> DecodeCredential(std::span<const uint8_t> bytes) {
   ByteReader r(bytes.subspan(4));
   Credential c;
   const uint8_t role = r.U8();
-  if (role < 1 || role > 3) return Error::Corruption("credential role " + std::to_string(role) + " is unknown");
+  if (role < 1 || role > 4) return Error::Corruption("credential role " + std::to_string(role) + " is unknown");
   c.role = static_cast<Role>(role);
   c.id = r.U32();
   c.serial = r.U64();

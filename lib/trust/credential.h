@@ -4,8 +4,10 @@
 // signs mission announcements; the signed bytes start with their own
 // context string, so neither signature can pass for the other).
 //
-//   role       robot, bridge (the world: simulator or tracker) or observer
-//              (swarmctl status, run, a viewer)
+//   role       robot, bridge (the world: simulator or tracker), observer
+//              (swarmctl status, run, a viewer) or operator (the process
+//              that pushes a mission and serves its tree: swarmctl push
+//              mints its own, short-lived, with the operator key)
 //   id         the robot's id; 0 for the bridge and observers
 //   serial     unique per credential the operator issues; what a Seal names
 //              and what a revocation lists
@@ -34,9 +36,11 @@
 
 namespace swarmproof {
 
-enum class Role : uint8_t { kRobot = 1, kBridge = 2, kObserver = 3 };
+enum class Role : uint8_t { kRobot = 1, kBridge = 2, kObserver = 3, kOperator = 4 };
 
 std::string_view RoleName(Role role);
+// The roles `swarmctl enroll` issues: not kOperator, which only the process
+// holding the operator key mints for itself, in memory.
 std::optional<Role> RoleFromName(std::string_view name);
 
 inline constexpr size_t kCredentialSize = 4 + 1 + 4 + 8 + 32 + 32 + 8 + 8 + 64;

@@ -70,6 +70,8 @@ std::string_view ChannelName(Channel c) {
     case Channel::kMotionCommand: return "MotionCommand";
     case Channel::kRobotStatus: return "RobotStatus";
     case Channel::kWorldStatus: return "WorldStatus";
+    case Channel::kChunkRequest: return "ChunkRequest";
+    case Channel::kChunkReply: return "ChunkReply";
   }
   return "unknown";
 }
@@ -84,6 +86,10 @@ Role SenderRoleOf(Channel c) {
     default:
       return Role::kRobot;
   }
+}
+
+bool MaySend(Role role, Channel c) {
+  return role == SenderRoleOf(c) || (c == Channel::kChunkReply && role == Role::kOperator);
 }
 
 bool IsSigned(Channel c) {
@@ -207,7 +213,7 @@ Result<const Credential*> Keyring::Signer(Channel c, const Seal& seal, uint64_t 
   if (now_unix_ms < cred.not_before_ms || now_unix_ms > cred.not_after_ms) {
     return Refuse(SealRefusal::kExpired, cred.Describe());
   }
-  if (cred.role != SenderRoleOf(c)) {
+  if (!MaySend(cred.role, c)) {
     return Refuse(SealRefusal::kWrongRole, cred.Describe() + " may not send " + std::string(ChannelName(c)));
   }
   return &cred;

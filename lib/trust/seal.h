@@ -28,9 +28,10 @@
 // 3.4.3), so a captured sample cannot be played again. A new session from a
 // sender starts a new window (the sender restarted).
 //
-// Roles: only robots send Beacon, ProofQuery, ProofReply, MotionCommand and
-// RobotStatus; only the bridge sends Pose, SensorEvent, Perception and
-// WorldStatus. That the sender's id is the one the message claims (a
+// Roles: only robots send Beacon, ProofQuery, ProofReply, MotionCommand,
+// RobotStatus and ChunkRequest; only the bridge sends Pose, SensorEvent,
+// Perception and WorldStatus; robots and the operator's push process send
+// ChunkReply. That the sender's id is the one the message claims (a
 // beacon's `from`) is the caller's check, on the Sender returned.
 //
 // Thread-safety: none; a Sealer and a Keyring belong to one thread.
@@ -64,12 +65,19 @@ enum class Channel : uint8_t {
   kMotionCommand = 7,
   kRobotStatus = 8,
   kWorldStatus = 9,
+  kChunkRequest = 10,
+  kChunkReply = 11,
 };
-inline constexpr size_t kChannelCount = 9;
+inline constexpr size_t kChannelCount = 11;
 
 std::string_view ChannelName(Channel c);
-// The one role that may send on `c`.
+// The role that may send on `c` (for kChunkReply, also kOperator: see
+// MaySend).
 Role SenderRoleOf(Channel c);
+// Whether `role` may send on `c`: SenderRoleOf(c), and the operator's push
+// process on kChunkReply (it serves the tree it announced; a chunk is
+// checked against the signed root whoever sends it, the seal says who did).
+bool MaySend(Role role, Channel c);
 // Whether `c` is signed (else boxed).
 bool IsSigned(Channel c);
 

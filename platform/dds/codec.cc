@@ -175,6 +175,64 @@ Status Check(const swarmproof_wire_MissionAnnouncement& s) {
   return CheckSequence(kType, "update", s.update._length, s.update._buffer, kMaxEncodedUpdateBytes);
 }
 
+Status Check(const swarmproof_wire_MissionHead& s) {
+  constexpr std::string_view kType = "MissionHead";
+  if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
+  if (!TreeSchemeFromByte(s.scheme)) return Error{"MissionHead: scheme " + std::to_string(s.scheme) + " is unknown"};
+  const auto algorithm = HashAlgorithmFromByte(s.algorithm);
+  if (!algorithm) return Error{"MissionHead: hash algorithm " + std::to_string(s.algorithm) + " is unknown"};
+  if (s.root._length != DigestSize(*algorithm)) {
+    return Error{"MissionHead: root is " + Bytes(s.root._length) + ", not a " +
+                 std::string(HashAlgorithmName(*algorithm)) + " digest"};
+  }
+  if (s.size == 0) return Error{"MissionHead: size is 0"};
+  if (Status st = CheckSequence(kType, "signature", s.signature._length, s.signature._buffer, kSignatureLength);
+      !st.ok()) {
+    return st;
+  }
+  if (s.signature._length != 0 && s.signature._length != kSignatureLength) {
+    return Error{"MissionHead: signature is " + Bytes(s.signature._length) + ", neither empty nor " +
+                 Bytes(kSignatureLength)};
+  }
+  return CheckSequence(kType, "update", s.update._length, s.update._buffer, kMaxEncodedUpdateBytes);
+}
+
+Status CheckChunkLog2(std::string_view type, uint8_t chunk_log2) {
+  if (chunk_log2 > kMaxChunkLog2) {
+    return Error{std::string(type) + ": chunk width 2^" + std::to_string(chunk_log2) + " is above 2^" +
+                 std::to_string(kMaxChunkLog2)};
+  }
+  return OkStatus();
+}
+
+Status Check(const swarmproof_wire_ChunkRequest& s) {
+  if (Status st = CheckDigest("ChunkRequest", "root", s.root); !st.ok()) return st;
+  return CheckChunkLog2("ChunkRequest", s.chunk_log2);
+}
+
+Status Check(const swarmproof_wire_ChunkReply& s) {
+  constexpr std::string_view kType = "ChunkReply";
+  if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
+  if (Status st = CheckChunkLog2(kType, s.chunk_log2); !st.ok()) return st;
+  if (s.tree_size == 0) return Error{"ChunkReply: tree_size is 0"};
+  if (Status st = CheckSequence(kType, "leaves", s.leaves._length, s.leaves._buffer, kMaxChunkLeafBytes); !st.ok()) {
+    return st;
+  }
+  const uint32_t n = s.root._length;
+  if (s.leaves._length == 0 || s.leaves._length % n != 0) {
+    return Error{"ChunkReply: leaves are " + Bytes(s.leaves._length) + ", not a whole number of " + Bytes(n) +
+                 " digests"};
+  }
+  if (Status st = CheckSequence(kType, "path", s.path._length, s.path._buffer, kMaxChunkPathLength); !st.ok()) {
+    return st;
+  }
+  for (uint32_t i = 0; i < s.path._length; ++i) {
+    const std::string field = "path[" + std::to_string(i) + "]";
+    if (Status st = CheckSameLength(kType, field, s.path._buffer[i], n); !st.ok()) return st;
+  }
+  return OkStatus();
+}
+
 Status Check(const swarmproof_wire_RobotStatus& s) {
   constexpr std::string_view kType = "RobotStatus";
   if (Status st = CheckDigest(kType, "root", s.root, /*allow_empty=*/true); !st.ok()) return st;
@@ -391,6 +449,43 @@ Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& s)
   return m;
 }
 
+Result<HeadAnnouncement> Decode(const swarmproof_wire_MissionHead& s) {
+  if (Status st = Check(s); !st.ok()) return Error{st.error()};
+  HeadAnnouncement m;
+  m.version = s.version;
+  m.head.scheme = *TreeSchemeFromByte(s.scheme);
+  m.head.algorithm = *HashAlgorithmFromByte(s.algorithm);
+  m.head.size = s.size;
+  m.head.root = ToDigest(s.root);
+  if (s.signature._length != 0) m.signature.assign(s.signature._buffer, s.signature._buffer + s.signature._length);
+  if (s.update._length != 0) {
+    auto u = DecodeUpdate(std::span<const uint8_t>(s.update._buffer, s.update._length));
+    if (!u.ok()) return Error{"MissionHead: " + u.error()};
+    m.update = std::move(u).value();
+  }
+  return m;
+}
+
+Result<ChunkRequest> Decode(const swarmproof_wire_ChunkRequest& s) {
+  if (Status st = Check(s); !st.ok()) return Error{st.error()};
+  return ChunkRequest{s.from, s.to, ToDigest(s.root), s.chunk_log2, s.index};
+}
+
+Result<ChunkReply> Decode(const swarmproof_wire_ChunkReply& s) {
+  if (Status st = Check(s); !st.ok()) return Error{st.error()};
+  ChunkReply m;
+  m.from = s.from;
+  m.to = s.to;
+  m.root = ToDigest(s.root);
+  m.chunk.chunk_log2 = s.chunk_log2;
+  m.chunk.index = s.index;
+  m.chunk.tree_size = s.tree_size;
+  m.chunk.leaves.assign(s.leaves._buffer, s.leaves._buffer + s.leaves._length);
+  m.chunk.path.reserve(s.path._length);
+  for (uint32_t i = 0; i < s.path._length; ++i) m.chunk.path.push_back(ToDigest(s.path._buffer[i]));
+  return m;
+}
+
 Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
   StatusReport m;
@@ -568,6 +663,61 @@ Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnounc
     EncodeAccess::bytes(encoded) = EncodeUpdate(*m.update);
     s.update = BorrowBytes(EncodeAccess::bytes(encoded));
   }
+  return Checked(std::move(encoded));
+}
+
+Result<Encoded<swarmproof_wire_MissionHead>> Encode(const HeadAnnouncement& m) {
+  if (m.signature.size() > kSignatureLength) {
+    return Error{"MissionHead: signature is " + Bytes(m.signature.size()) + ", above " + Bytes(kSignatureLength)};
+  }
+  auto encoded = EncodeAccess::Make<swarmproof_wire_MissionHead>();
+  auto& s = EncodeAccess::sample(encoded);
+  s.version = m.version;
+  s.scheme = static_cast<uint8_t>(m.head.scheme);
+  s.algorithm = static_cast<uint8_t>(m.head.algorithm);
+  s.size = m.head.size;
+  s.root = BorrowHash(m.head.root);
+  s.signature = BorrowBytes(m.signature);
+  if (m.update) {
+    EncodeAccess::bytes(encoded) = EncodeUpdate(*m.update);
+    s.update = BorrowBytes(EncodeAccess::bytes(encoded));
+  }
+  return Checked(std::move(encoded));
+}
+
+Result<Encoded<swarmproof_wire_ChunkRequest>> Encode(const ChunkRequest& m) {
+  if (m.chunk_log2 > kMaxChunkLog2) return Error{"ChunkRequest: chunk width above 2^" + std::to_string(kMaxChunkLog2)};
+  auto encoded = EncodeAccess::Make<swarmproof_wire_ChunkRequest>();
+  auto& s = EncodeAccess::sample(encoded);
+  s.from = m.from;
+  s.to = m.to;
+  s.root = BorrowHash(m.root);
+  s.chunk_log2 = static_cast<uint8_t>(m.chunk_log2);
+  s.index = m.index;
+  return Checked(std::move(encoded));
+}
+
+Result<Encoded<swarmproof_wire_ChunkReply>> Encode(const ChunkReply& m) {
+  // Checked here too: the wire lengths are 32 bits and the width 8.
+  if (m.chunk.leaves.size() > kMaxChunkLeafBytes || m.chunk.path.size() > kMaxChunkPathLength ||
+      m.chunk.chunk_log2 > kMaxChunkLog2) {
+    return Error{"ChunkReply: " + Bytes(m.chunk.leaves.size()) + " of leaves and " +
+                 std::to_string(m.chunk.path.size()) + " path hashes do not fit the wire's bounds"};
+  }
+  auto encoded = EncodeAccess::Make<swarmproof_wire_ChunkReply>();
+  auto& s = EncodeAccess::sample(encoded);
+  std::vector<swarmproof_wire_Hash>& hashes = EncodeAccess::path_hashes(encoded);
+  hashes.reserve(m.chunk.path.size());
+  for (const Digest& d : m.chunk.path) hashes.push_back(BorrowHash(d));
+  const auto length = static_cast<uint32_t>(hashes.size());
+  s.from = m.from;
+  s.to = m.to;
+  s.root = BorrowHash(m.root);
+  s.chunk_log2 = static_cast<uint8_t>(m.chunk.chunk_log2);
+  s.index = m.chunk.index;
+  s.tree_size = m.chunk.tree_size;
+  s.leaves = BorrowBytes(m.chunk.leaves);
+  s.path = dds_sequence_swarmproof_wire_Hash{length, length, hashes.data(), false};
   return Checked(std::move(encoded));
 }
 

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "crypto/digest.h"
+#include "merkle/chunk_proof.h"
 #include "mission/announcement.h"
 #include "robot/controller.h"
 #include "platform/dds/entities.h"
@@ -47,7 +48,9 @@ inline constexpr size_t kMaxColourLength = 32;         // string<32> colour
 inline constexpr size_t kMaxAcceptedTimes = 256;       // sequence<unsigned long long, 256> accepted_at_ms
 inline constexpr size_t kMaxRefusalLength = 128;       // string<128> refused_reason
 inline constexpr size_t kMaxStatusExchanges = 16;      // sequence<ProofExchange, 16> exchanges
-inline constexpr uint32_t kMaxControllerState = 6;     // RobotStatus.controller_state: 0 none, State + 1
+inline constexpr uint32_t kMaxControllerState = 6;
+inline constexpr size_t kMaxChunkLeafBytes = 262144;  // sequence<octet, 262144> leaves
+inline constexpr size_t kMaxChunkPathLength = 24;     // sequence<Hash, 24> path     // RobotStatus.controller_state: 0 none, State + 1
 static_assert(kMaxHashLength == kMaxDigestSize);
 static_assert(sizeof(swarmproof_wire_SensorEventContent::sensor) == kMaxSensorLength + 1);
 static_assert(sizeof(swarmproof_wire_RobotStatus::refused_reason) == kMaxRefusalLength + 1);
@@ -156,6 +159,35 @@ struct WorldStatusReport {
 // announcement (robots refuse it) or kSignatureLength bytes.
 using swarmproof::MissionAnnouncement;
 
+// The operator's signed tree head (wire type MissionHead) travels as the
+// core's HeadAnnouncement. The codec checks the bytes (a digest of the
+// algorithm's size, a known scheme and algorithm, n >= 1, a signature empty
+// or whole); the signature and the bounds on n are the core's
+// (CheckHeadAnnouncement).
+using swarmproof::HeadAnnouncement;
+
+// A request for chunk `index` of width 2^chunk_log2 (at most kMaxChunkLog2)
+// of the tree with `root`, from the asker's credential serial to the
+// holder's.
+struct ChunkRequest {
+  uint64_t from = 0;
+  uint64_t to = 0;
+  Digest root;
+  unsigned chunk_log2 = 0;
+  uint64_t index = 0;
+};
+
+// A chunk answering one. The codec checks only sizes (leaves in whole
+// digests of the root's size, within kMaxChunkLeafBytes; at most
+// kMaxChunkPathLength path digests of that size); whether it is the signed
+// tree's is CheckChunk's (merkle/chunk_proof.h).
+struct ChunkReply {
+  uint64_t from = 0;
+  uint64_t to = 0;
+  Digest root;
+  TreeChunk chunk;
+};
+
 // A wire sample ready for Writer<Wire>::Write, borrowing the bytes of the
 // message it was encoded from. Move-only: a ProofReply's path hashes live in
 // `path_hashes_`, whose heap buffer the sample points to and which a move
@@ -183,7 +215,7 @@ class Encoded {
   std::vector<swarmproof_wire_Hash> path_hashes_;
   PerceptionStorage perception_;
   std::vector<swarmproof_wire_ProofExchange> exchanges_;  // a RobotStatus's
-  std::vector<uint8_t> bytes_;  // a MissionAnnouncement's encoded update
+  std::vector<uint8_t> bytes_;  // a MissionAnnouncement's or MissionHead's encoded update
 };
 
 // Decoding: a copy of the sample's contents that owns its memory, or why the
@@ -192,6 +224,9 @@ Result<Beacon> Decode(const swarmproof_wire_Beacon& sample);
 Result<ProofQuery> Decode(const swarmproof_wire_ProofQuery& sample);
 Result<ProofReply> Decode(const swarmproof_wire_ProofReply& sample);
 Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& sample);
+Result<HeadAnnouncement> Decode(const swarmproof_wire_MissionHead& sample);
+Result<ChunkRequest> Decode(const swarmproof_wire_ChunkRequest& sample);
+Result<ChunkReply> Decode(const swarmproof_wire_ChunkReply& sample);
 Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& sample);
 Result<Pose> Decode(const swarmproof_wire_Pose& sample);
 Result<SensorEvent> Decode(const swarmproof_wire_SensorEventContent& sample);
@@ -205,6 +240,9 @@ Result<Encoded<swarmproof_wire_Beacon>> Encode(const Beacon& message);
 Result<Encoded<swarmproof_wire_ProofQuery>> Encode(const ProofQuery& message);
 Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& message);
 Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnouncement& message);
+Result<Encoded<swarmproof_wire_MissionHead>> Encode(const HeadAnnouncement& message);
+Result<Encoded<swarmproof_wire_ChunkRequest>> Encode(const ChunkRequest& message);
+Result<Encoded<swarmproof_wire_ChunkReply>> Encode(const ChunkReply& message);
 Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& message);
 Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& message);
 Result<Encoded<swarmproof_wire_SensorEventContent>> Encode(const SensorEvent& message);
@@ -216,6 +254,9 @@ void Encode(const ProofQuery&&) = delete;
 void Encode(const ProofReply&&) = delete;
 void Encode(const MissionAnnouncement&&) = delete;
 void Encode(const StatusReport&&) = delete;
+void Encode(const HeadAnnouncement&&) = delete;
+void Encode(const ChunkRequest&&) = delete;
+void Encode(const ChunkReply&&) = delete;
 
 // True iff `text` is well-formed UTF-8 (no overlong forms, surrogates or
 // code points above U+10FFFF).

@@ -12,6 +12,9 @@
 #ifndef SWARMPROOF_PLATFORM_DDS_CONTRACT_H_
 #define SWARMPROOF_PLATFORM_DDS_CONTRACT_H_
 
+#include <optional>
+#include <string>
+
 #include "platform/dds/entities.h"
 #include "platform/dds/topics.h"
 #include "util/result.h"
@@ -34,6 +37,15 @@ Result<Writer<T>> ContractWriter(const Topic<T>& topic, const Place& place = {})
 template <typename T>
 Result<Reader<T>> ContractReader(const Topic<T>& topic, const Place& place = {}) {
   return Reader<T>::Create(topic, ReaderPartitions<T>(place), ContractQos<T>());
+}
+
+// Keeps a made entity in `slot`, or says which one could not be made:
+//   if (Status s = Emplace(writer_, ContractWriter(*topic_), "beacon writer"); !s.ok()) return s;
+template <typename T>
+Status Emplace(std::optional<T>& slot, Result<T> made, const char* what) {
+  if (!made.ok()) return Error{std::string(what) + ": " + made.error()};
+  slot.emplace(std::move(made).value());
+  return OkStatus();
 }
 
 }  // namespace swarmproof::dds

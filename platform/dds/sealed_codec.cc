@@ -41,6 +41,31 @@ std::vector<uint8_t> Canonical(const swarmproof_wire_ProofQuery& s) {
   return std::move(w).Finish();
 }
 
+// Who to whom, and which chunk of which tree: what a request and a reply
+// both start with.
+template <typename Wire>
+ByteWriter ChunkPlace(const Wire& s) {
+  ByteWriter w;
+  w.U64(s.from);
+  w.U64(s.to);
+  PutHash(w, s.root);
+  w.U8(s.chunk_log2);
+  w.U64(s.index);
+  return w;
+}
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkRequest& s) { return ChunkPlace(s).Finish(); }
+
+std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkReply& s) {
+  ByteWriter w = ChunkPlace(s);
+  w.U64(s.tree_size);
+  w.U32(s.leaves._length);
+  if (s.leaves._length > 0) w.Bytes(std::span<const uint8_t>(s.leaves._buffer, s.leaves._length));
+  w.U8(static_cast<uint8_t>(s.path._length));
+  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
+  return std::move(w).Finish();
+}
+
 std::vector<uint8_t> Canonical(const swarmproof_wire_ProofReply& s) {
   ByteWriter w;
   w.U32(s.from);
@@ -242,6 +267,33 @@ Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r
   return opened;
 }
 
+// Chunk traffic is addressed by credential serial (the operator's push
+// process has no robot id), and must be sealed by the serial it names.
+template <typename Message, typename Wire>
+Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiver& r, Channel c,
+                                         std::string_view type) {
+  if (s.to != r.serial) return Error::NotFound(std::string(type) + ": for serial " + std::to_string(s.to));
+  auto o = OpenMac<Message>(s, k, r, c, type);
+  if (!o.ok()) return o;
+  if (o->sender.serial != o->message.from) {
+    return Error::Mismatch(std::string(type) + ": claims serial " + std::to_string(o->message.from) +
+                           " but was sealed by serial " + std::to_string(o->sender.serial));
+  }
+  return o;
+}
+
+}  // namespace
+
+Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r) {
+  return OpenChunkTraffic<ChunkRequest>(s, k, r, Channel::kChunkRequest, "ChunkRequest");
+}
+
+Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r) {
+  return OpenChunkTraffic<ChunkReply>(s, k, r, Channel::kChunkReply, "ChunkReply");
+}
+
+namespace {
+
 // ---- Box plaintexts.
 
 // A string field of a *Content type: refused when it would not fit the IDL
@@ -284,6 +336,13 @@ Status WriteSealed(Writer<swarmproof_wire_ProofQuery>& w, const ProofQuery& m, S
 }
 Status WriteSealed(Writer<swarmproof_wire_ProofReply>& w, const ProofReply& m, Sealer& sealer, const Credential& to) {
   return MacAndWrite(w, m, sealer, to, Channel::kProofReply);
+}
+Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
+                   const Credential& to) {
+  return MacAndWrite(w, m, sealer, to, Channel::kChunkRequest);
+}
+Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to) {
+  return MacAndWrite(w, m, sealer, to, Channel::kChunkReply);
 }
 Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& sealer, const Credential& to) {
   return MacAndWrite(w, m, sealer, to, Channel::kPose);

@@ -13,7 +13,9 @@
 //   SensorEvent    box       robot                       SensorEventContent
 //   Perception     box       robot                       PerceptionContent
 //   MotionCommand  box       robot                       MotionCommandContent
-//   Credential, Revocation, MissionAnnouncement: operator-signed already.
+//   ChunkRequest   MAC       all fields                  -
+//   ChunkReply     MAC       all fields                  -   (by a robot or the operator's push)
+//   Credential, Revocation, MissionAnnouncement, MissionHead: operator-signed already.
 //   PerformanceRecord: robot-signed already (lib/receipt/performance_record.h).
 //     The record's own signature, by the performer's credential key, is what
 //     the customer checks offline, long after any seal's freshness matters;
@@ -37,7 +39,9 @@
 //
 // Binding: a Beacon, ProofQuery, ProofReply, MotionCommand or RobotStatus
 // must be sealed by the robot it names as its sender (`from`, `robot`); a
-// Pose, SensorEvent or Perception is opened only by the robot it is for.
+// Pose, SensorEvent or Perception is opened only by the robot it is for. A
+// ChunkRequest or ChunkReply names sender and receiver by credential serial
+// (`from`, `to`): it must be sealed by `from` and is opened only by `to`.
 //
 // Thread-safety: as the Sealer and Keyring passed in.
 #ifndef SWARMPROOF_PLATFORM_DDS_SEALED_CODEC_H_
@@ -75,6 +79,9 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
                    const Credential& to);
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
+                   const Credential& to);
+Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to);
 Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c);
 Status WriteRevocation(Writer<swarmproof_wire_Revocation>& w, const Revocation& r);
 // A record travels with its signer's credential (see the table above).
@@ -137,6 +144,8 @@ Result<Opened<Pose>> Open(const swarmproof_wire_Pose& s, Keyring& k, const Recei
 Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& k, const Receiver& r);
 Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyring& k, const Receiver& r);
 Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r);
+Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r);
+Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r);
 
 // The plaintexts of the boxes, exposed for the tests and fuzzers.
 std::vector<uint8_t> ContentBytes(const SensorEvent& m);

@@ -9,6 +9,9 @@
 //   ProofQuery           verifier -> prover            kCell                 Reliable(64)
 //   ProofReply           prover -> verifier            kCell                 Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
+//   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal
+//   ChunkRequest         robot -> a holder             kMission              Reliable(64)
+//   ChunkReply           holder -> the asker           kMission              Reliable(16)
 //   Credential           every participant -> all      kMission              ReliableTransientLocal
 //   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
 //   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest
@@ -32,7 +35,7 @@
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement,
-// Credential, Revocation and PerformanceRecord are the only transient-local
+// MissionHead, Credential, Revocation and PerformanceRecord are the only transient-local
 // types (a late joiner must get the mission, the credentials of those it
 // will hear from, what the operator revoked, and, for a receipt, the work
 // done before it joined; for every other type an old sample is worthless
@@ -115,6 +118,15 @@ SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(25
 // while its writer (the operator, or any robot holding it) lives.
 SWARMPROOF_WIRE_TRAITS(MissionAnnouncement, "swarmproof_MissionAnnouncement", QosSpec::ReliableTransientLocal(),
                        PartitionRule::kMission);
+// The signed head (the mission without its tree), as the announcement.
+SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+// Chunk requests and replies: not range-limited (a robot that joins late
+// fetches from whoever holds the tree, wherever it is) and volatile (an
+// old request is worthless; an asker asks again, lib/sync/tree_fetch.h). A
+// reply is up to 256 KiB: a writer keeps at most 16 of them, its readers
+// ask again for one the history dropped, so no writer holds megabytes.
+SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(64), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kMission);
 // Credentials: each participant's own, for every participant that joins
 // later (keyed by serial: one per credential).
 SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
@@ -148,6 +160,8 @@ SWARMPROOF_WIRE_TRAITS(PerformanceRecord, "swarmproof_PerformanceRecord", QosSpe
 inline constexpr WireContract kWireContracts[] = {
     WireTraits<swarmproof_wire_Beacon>::kContract,        WireTraits<swarmproof_wire_ProofQuery>::kContract,
     WireTraits<swarmproof_wire_ProofReply>::kContract,    WireTraits<swarmproof_wire_MissionAnnouncement>::kContract,
+    WireTraits<swarmproof_wire_MissionHead>::kContract,   WireTraits<swarmproof_wire_ChunkRequest>::kContract,
+    WireTraits<swarmproof_wire_ChunkReply>::kContract,
     WireTraits<swarmproof_wire_Credential>::kContract,    WireTraits<swarmproof_wire_Revocation>::kContract,
     WireTraits<swarmproof_wire_Pose>::kContract,          WireTraits<swarmproof_wire_SensorEvent>::kContract,
     WireTraits<swarmproof_wire_Perception>::kContract,    WireTraits<swarmproof_wire_MotionCommand>::kContract,

@@ -58,6 +58,20 @@ def wait_on_progress(done, mark, stall_s, limit_s, poll_s=0.2):
     return None
 
 
+def maze_with(walls, whole):
+    """The maze of `whole` (a parsed mission file) with only its first `walls`
+    walls in build order."""
+    m = json.loads(json.dumps(whole))
+    maze = m["maze"]
+    rows = [list(r.replace(" ", "")) for r in maze["matrix"]]
+    for x, y in maze["order"][walls:]:
+        rows[len(rows) - 1 - y][x] = "0"
+    maze["matrix"] = ["".join(r) for r in rows]
+    maze["order"] = maze["order"][:walls]
+    m["name"] = "maze-%d" % walls
+    return m
+
+
 def enroll_lockstep_swarm(ctl, path, robots, mission_file):
     """For a swarm run by hand (swarmd processes and a sim-bridge started by
     the test): the operator's key at path("operator"), credentials for robots

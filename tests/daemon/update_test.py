@@ -12,24 +12,10 @@ import sys
 import time
 import unittest
 
-from swarm_harness import Swarm
+from swarm_harness import Swarm, maze_with
 
 BIN_DIR, MISSIONS_DIR, DOMAIN = sys.argv[1], sys.argv[2], int(sys.argv[3])
 del sys.argv[1:4]
-
-
-def maze_with(walls, whole):
-    """The maze of `whole` (a parsed mission file) with only its first `walls`
-    walls in build order."""
-    m = json.loads(json.dumps(whole))
-    maze = m["maze"]
-    rows = [list(r.replace(" ", "")) for r in maze["matrix"]]
-    for x, y in maze["order"][walls:]:
-        rows[len(rows) - 1 - y][x] = "0"
-    maze["matrix"] = ["".join(r) for r in rows]
-    maze["order"] = maze["order"][:walls]
-    m["name"] = "maze-%d" % walls
-    return m
 
 
 class UpdateTest(unittest.TestCase):

@@ -251,5 +251,40 @@ TEST(HeadAnnouncementTest, AnUpdateChainsOnceTheTreeIsFetched) {
   EXPECT_NE(refused.error().find("append refused"), std::string::npos) << refused.error();
 }
 
+// swarmd's mission.head: the head (with its update) and the tree file come
+// back as written; every truncation and any padding is refused as corrupt,
+// never read past.
+TEST(HeadAnnouncementTest, HeldHeadFileRoundTripsAndTruncationsAreRefused) {
+  Fixture f;
+  Mission old_m, new_m;
+  for (int i = 0; i < 4; ++i) old_m.operations.push_back({std::to_string(i), "stop", std::nullopt});
+  new_m = old_m;
+  new_m.operations.push_back({"4", "stop", std::nullopt});
+  const MissionTree old_tree = MissionTree::Encode(old_m), new_tree = MissionTree::Encode(new_m);
+  const HeadAnnouncement h = *SignHeadAnnouncement(2, new_tree, f.key, *MakeUpdate(old_tree, new_tree, 1));
+  const std::vector<uint8_t> tree_file = EncodeTreeFile(new_tree);
+  const std::vector<uint8_t> bytes = EncodeHeldHead(h, tree_file);
+  std::span<const uint8_t> got;
+  auto back = DecodeHeldHead(bytes, &got);
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(back->version, 2u);
+  EXPECT_EQ(back->head, h.head);
+  EXPECT_EQ(back->signature, h.signature);
+  ASSERT_TRUE(back->update.has_value());
+  EXPECT_EQ(back->update->old_root, old_tree.root());
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), tree_file.begin(), tree_file.end()));
+  EXPECT_EQ(*CheckHeadAnnouncement(*back, f.pub, std::nullopt), AnnouncementVerdict::Kind::kNew);
+  for (size_t len = 0; len < bytes.size(); ++len) {
+    auto r = DecodeHeldHead(std::span<const uint8_t>(bytes.data(), len), &got);
+    EXPECT_TRUE(r.Is(ErrorCode::kCorruption)) << len;
+  }
+  std::vector<uint8_t> padded = bytes;
+  padded.push_back(0);
+  EXPECT_TRUE(DecodeHeldHead(padded, &got).Is(ErrorCode::kCorruption));
+  std::vector<uint8_t> other = bytes;
+  other[3] ^= 1;
+  EXPECT_TRUE(DecodeHeldHead(other, &got).Is(ErrorCode::kCorruption));
+}
+
 }  // namespace
 }  // namespace swarmproof

@@ -7,4 +7,4 @@ swarmproof_component(NAME malformed_samples KIND STATIC TESTONLY
 # The tampered daemon shares this folder's headers with the samples.
 swarmproof_component(NAME swarmd-tampered KIND EXECUTABLE TESTONLY
   SRCS main.cc
-  DEPS swarmd malformed_samples adversary dds robot sync util)
+  DEPS swarmd malformed_samples adversary dds robot sync mission merkle util)

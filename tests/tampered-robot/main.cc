@@ -7,6 +7,10 @@
 // itself (SIGKILL) right after it wrote its first MotionCommand carrying a
 // release, before it takes the next Perception: the crash window between a
 // delivery and the perception that shows it (tests/daemon/delivery_crash_test.py).
+// Or, with --bad-chunks MODE, the robot is honest but every chunk of the
+// tree it serves is bad: one leaf changed (wrong-leaf), one path digest
+// changed (wrong-path), or a genuine chunk of another tree of the same size
+// (other-tree) (tests/daemon/tree_fetch_test.py).
 //
 // Built from tests/ and marked TESTONLY: no production program can link it.
 #include <spdlog/spdlog.h>
@@ -19,6 +23,7 @@
 #include "adversary/adversary.h"
 #include "daemon/swarmd/command_line.h"
 #include "daemon/swarmd/tampering.h"
+#include "mission/mission_tree.h"
 #include "tests/tampered-robot/malformed_samples.h"
 
 namespace swarmproof {
@@ -94,6 +99,45 @@ class CrashAfterReleaseTampering : public Tampering {
   std::string Summary() const override { return "(crash after release): no release was sent"; }
 };
 
+// An honest robot that serves bad chunks of its tree.
+class BadChunksTampering : public Tampering {
+ public:
+  explicit BadChunksTampering(std::string mode) : mode_(std::move(mode)) {}
+
+  void Step(Robot& robot, const RobotInput& in, RobotOutput* out) override { robot.Step(in, out); }
+
+  void TamperChunk(const MerkleTree& tree, TreeChunk* chunk) override {
+    ++served_;
+    if (mode_ == "wrong-leaf" || (mode_ == "wrong-path" && chunk->path.empty())) {
+      chunk->leaves[chunk->leaves.size() / 2] ^= 0x01;
+    } else if (mode_ == "wrong-path") {
+      chunk->path.back().mutable_data()[0] ^= 0x01;
+    } else {
+      if (!other_ || other_->size() != tree.size()) other_ = OtherTree(tree);
+      *chunk = ProveChunk(other_->tree(), chunk->chunk_log2, chunk->index);
+    }
+  }
+
+  std::string Describe() const override { return "bad chunks (" + mode_ + "): every chunk it serves is forged"; }
+  std::string Summary() const override { return "(bad chunks, " + mode_ + "): " + std::to_string(served_) + " served"; }
+
+ private:
+  // A tree of the same size and shape whose every leaf differs.
+  static std::optional<MissionTree> OtherTree(const MerkleTree& tree) {
+    std::vector<uint8_t> leaves;
+    for (uint64_t k = 0; k < ChunkCount(tree.size(), kMaxChunkLog2); ++k) {
+      auto part = ChunkLeaves(tree, kMaxChunkLog2, k);
+      leaves.insert(leaves.end(), part.begin(), part.end());
+    }
+    for (uint8_t& b : leaves) b ^= 0x5a;
+    return MissionTree::FromLeafHashes(tree.scheme(), tree.algorithm(), leaves);
+  }
+
+  std::string mode_;
+  std::optional<MissionTree> other_;
+  uint64_t served_ = 0;
+};
+
 }  // namespace
 }  // namespace swarmproof
 
@@ -116,9 +160,15 @@ int main(int argc, char** argv) {
                              "An honest robot; the daemon kills itself (SIGKILL) right after it sends its first "
                              "release, before it takes the next Perception");
   adversary->excludes(crash);
+  std::string bad_chunks;
+  auto* chunks = app.add_option("--bad-chunks", bad_chunks,
+                                "An honest robot that serves only bad chunks of its tree: wrong-leaf, wrong-path or "
+                                "other-tree (a genuine chunk of another tree)")
+                     ->check(CLI::IsMember({"wrong-leaf", "wrong-path", "other-tree"}));
+  chunks->excludes(adversary)->excludes(crash);
   CLI11_PARSE(app, argc, argv);
-  if (mode.empty() && !crash_after_release) {
-    spdlog::critical("one of --adversary and --crash-after-release is required");
+  if (mode.empty() && !crash_after_release && bad_chunks.empty()) {
+    spdlog::critical("one of --adversary, --crash-after-release and --bad-chunks is required");
     return 2;
   }
   auto options = FinishDaemonOptions(cl);
@@ -126,7 +176,9 @@ int main(int argc, char** argv) {
     spdlog::critical("{}", options.error());
     return 2;
   }
-  if (crash_after_release) {
+  if (!bad_chunks.empty()) {
+    options->tampering = std::make_shared<BadChunksTampering>(bad_chunks);
+  } else if (crash_after_release) {
     options->tampering = std::make_shared<CrashAfterReleaseTampering>();
   } else {
     options->tampering = std::make_shared<AdversaryTampering>(mode, options->robot.seed * 1000003 + options->id);

@@ -117,6 +117,31 @@ TEST(SealTest, OnlyTheBridgeSendsPerceptionsAndOnlyRobotsBeacon) {
   EXPECT_EQ(s.ring2.refused(SealRefusal::kWrongRole), 3u);
 }
 
+// The push process's minted credential serves chunks and nothing else; a
+// robot both asks and serves; the bridge does neither.
+TEST(SealTest, TheOperatorRoleSendsChunkRepliesOnly) {
+  Swarm s;
+  Identity pusher = s.op.Enroll(Role::kOperator, 0, 40);
+  ASSERT_TRUE(s.ring2.Admit(pusher.credential, kNow).ok());
+  Sealer push(pusher, kDomain, 1);
+  const auto header = Bytes("chunk 3");
+  auto open = [&](Sealer& from, Channel c) {
+    auto boxed = from.Box(c, s.robot2.credential, header, {});
+    return boxed.ok() && s.ring2.OpenBox(c, boxed->seal, 12, header, boxed->ciphertext, kNow).ok();
+  };
+  EXPECT_TRUE(open(push, Channel::kChunkReply));
+  EXPECT_FALSE(open(push, Channel::kChunkRequest));
+  EXPECT_FALSE(open(push, Channel::kProofReply));
+  EXPECT_EQ(s.ring2.refused(SealRefusal::kWrongRole), 2u);
+  EXPECT_TRUE(open(s.seal1, Channel::kChunkRequest));
+  EXPECT_TRUE(open(s.seal1, Channel::kChunkReply));
+  EXPECT_FALSE(open(s.bridge_sealer, Channel::kChunkReply));
+  EXPECT_FALSE(open(s.bridge_sealer, Channel::kChunkRequest));
+  EXPECT_EQ(s.ring2.refused(SealRefusal::kWrongRole), 4u);
+  EXPECT_FALSE(push.Sign(Channel::kBeacon, header).ok() &&
+               s.ring2.CheckSigned(Channel::kBeacon, *push.Sign(Channel::kBeacon, header), header, kNow).ok());
+}
+
 TEST(SealTest, ReplaysAreRefusedAndReorderingWithinTheWindowIsNot) {
   Swarm s;
   const auto body = Bytes("status");

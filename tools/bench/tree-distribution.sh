@@ -12,7 +12,11 @@
 #     (VmRSS), against the bound 2n x 32 B + 16 MiB (issue 15).
 #
 #   tools/bench/tree-distribution.sh [--ops N] [--robots R] [--domain D]
-#                                    [--bin DIR] [--timeout-s S] [--json]
+#                                    [--bin DIR] [--timeout-s S] [--chunks] [--json]
+#
+# --chunks measures the head-and-chunks path (`swarmctl push --chunks`: the
+# signed head only, every robot fetching the tree in chunks from push and
+# from its peers); without it, the whole tree in the announcement.
 #
 # Not a test (minutes, and R x a few hundred MB at 10^6 operations). Domain
 # 220 by default (200..232 are the benchmarks'). Writes only under a temporary
@@ -25,6 +29,7 @@ robots=16
 domain=220
 timeout_s=600
 json=0
+chunks=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --ops) ops=$2; shift 2 ;;
@@ -33,7 +38,8 @@ while [ $# -gt 0 ]; do
     --bin) bin=$2; shift 2 ;;
     --timeout-s) timeout_s=$2; shift 2 ;;
     --json) json=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --chunks) chunks=(--chunks); shift ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "tree-distribution.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -72,7 +78,8 @@ before=$(lo_tx)
 t0=$(date +%s%N)
 set +e
 "$bin/swarmctl" push "$work/mission.tree" --key "$work/operator.key" --version 1 --domain "$domain" \
-  --wait-robots "$robots" --listen-ms "$listen_ms" --timeout-ms "$((timeout_s * 1000))" --json >"$work/push.json"
+  --wait-robots "$robots" --listen-ms "$listen_ms" --timeout-ms "$((timeout_s * 1000))" ${chunks[@]+"${chunks[@]}"} \
+  --json >"$work/push.json"
 push_rc=$?
 set -e
 t1=$(date +%s%N)
@@ -103,14 +110,15 @@ try:
     push = json.load(open(work + "/push.json"))
 except (OSError, ValueError):
     push = None
-out = {"operations": n, "robots": robots, "push_exit": rc, "accepted": push and push.get("accepted"),
+out = {"operations": n, "robots": robots, "path": "chunks" if push and push.get("by_chunks") else "whole tree",
+       "push_exit": rc, "accepted": push and push.get("accepted"),
        "ms_until_all_hold": ms, "loopback_bytes": lo_bytes, "bound_bytes": bound, "daemons": daemons}
 if as_json:
     print(json.dumps(out, indent=2))
     sys.exit(0 if rc == 0 else 1)
 mib = lambda b: "-" if b is None else "%.1f" % (b / 2**20)
-print("%d operations to %d robots: push exit %d, accepted by %s; %.1f s until all held it; %.1f MiB on loopback"
-      % (n, robots, rc, out["accepted"], ms / 1000, lo_bytes / 2**20))
+print("%d operations to %d robots (%s): push exit %d, accepted by %s; %.1f s until all held it; %.1f MiB on loopback"
+      % (n, robots, out["path"], rc, out["accepted"], ms / 1000, lo_bytes / 2**20))
 print("bound 2n x 32 B + 16 MiB = %s MiB" % mib(bound))
 print("robot  peak (VmHWM) MiB  after (VmRSS) MiB  within bound")
 for d in daemons:

@@ -26,6 +26,7 @@
 #include "tools/swarmctl/mission_io.h"
 #include "tools/swarmctl/network_options.h"
 #include "tools/swarmctl/trust_io.h"
+#include "tools/swarmctl/tree_server.h"
 #include "platform/credentials.h"
 
 namespace swarmproof::swarmctl {
@@ -49,6 +50,7 @@ struct PushOptions {
   bool restart = false;
   bool expect_none = false;
   bool json = false;
+  bool chunks = false;  // announce the signed head only, serve the tree in chunks
   uint32_t wait_robots = 0;
   int timeout_ms = 10000;
   int linger_ms = 0;
@@ -58,9 +60,9 @@ struct PushOptions {
 // What one robot made of the push, from its RobotStatus.
 enum class Answer { kNone, kAccepted, kRefused };
 
-Answer AnswerOf(const dds::StatusReport& r, const MissionAnnouncement& a) {
-  if (r.root == a.root && r.mission_version == a.version) return Answer::kAccepted;
-  if (r.refused_root == a.root && r.refused_version == a.version) return Answer::kRefused;
+Answer AnswerOf(const dds::StatusReport& r, const Digest& root, uint64_t version) {
+  if (r.root == root && r.mission_version == version) return Answer::kAccepted;
+  if (r.refused_root == root && r.refused_version == version) return Answer::kRefused;
   return Answer::kNone;
 }
 
@@ -83,22 +85,66 @@ Result<std::optional<MissionUpdate>> MakePushUpdate(const PushOptions& o, const 
   return std::optional<MissionUpdate>(std::move(u).value());
 }
 
-Result<MissionAnnouncement> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
+Result<MissionAnnouncement> MakeSignedAnnouncement(const PushOptions& o, const MissionTree& tree,
+                                                   const std::optional<MissionUpdate>& update);
+
+// What push sends: the announcement with the tree, or (--chunks) the head.
+struct Pushed {
+  std::optional<MissionAnnouncement> announcement;
+  std::optional<HeadAnnouncement> head;
+  std::optional<Ed25519PrivateKey> key;  // to mint the tree server's credential
+  Digest root;
+  uint64_t version = 0;
+  std::optional<MissionUpdate> update;
+};
+
+Result<Pushed> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
   auto update = MakePushUpdate(o, tree);
   if (!update.ok()) return update.failure();
+  if (o.chunks) {
+    if (o.key_path.empty()) return Error{"--chunks needs --key: the tree is served under a credential it signs"};
+    auto key = ReadPrivateKeyPem(o.key_path);
+    if (!key.ok()) return key.failure();
+    Pushed p;
+    if (o.unsigned_push) {
+      std::cerr << "swarmctl: warning: pushing an unsigned head; every robot must refuse it\n";
+      p.head = HeadAnnouncement{o.version, HeadOf(tree), *update, {}};
+    } else {
+      auto h = SignHeadAnnouncement(o.version, tree, *key, *update);
+      if (!h.ok()) return h.failure();
+      p.head = std::move(h).value();
+    }
+    p.key = *key;
+    p.root = tree.root();
+    p.version = o.version;
+    p.update = *update;
+    return p;
+  }
+  auto a = MakeSignedAnnouncement(o, tree, *update);
+  if (!a.ok()) return a.failure();
+  Pushed p;
+  p.root = a->root;
+  p.version = a->version;
+  p.update = a->update;
+  p.announcement = std::move(a).value();
+  return p;
+}
+
+Result<MissionAnnouncement> MakeSignedAnnouncement(const PushOptions& o, const MissionTree& tree,
+                                                   const std::optional<MissionUpdate>& update) {
   if (o.unsigned_push) {
     std::cerr << "swarmctl: warning: pushing an unsigned announcement; every robot must refuse it\n";
     MissionAnnouncement a;
     a.version = o.version;
     a.root = tree.root();
     a.tree_file = EncodeTreeFile(tree);
-    a.update = *update;
+    a.update = update;
     return a;
   }
   if (o.key_path.empty()) return Error{"--key is required (or --unsigned, to test that robots refuse unsigned pushes)"};
   auto key = ReadPrivateKeyPem(o.key_path);
   if (!key.ok()) return key.failure();
-  return SignAnnouncement(o.version, tree, *key, *update);
+  return SignAnnouncement(o.version, tree, *key, update);
 }
 
 int RunPush(const PushOptions& o) {
@@ -113,25 +159,44 @@ int RunPush(const PushOptions& o) {
     PrintError(made.error());
     return kExitUsage;
   }
-  const MissionAnnouncement& a = *made;
+  const Pushed& a = *made;
   auto domain = o.net.Open();
   if (!domain.ok()) {
     PrintError(domain.error());
     return kExitUsage;
   }
   auto topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
+  auto head_topic = dds::Topic<swarmproof_wire_MissionHead>::Create(domain->participant());
   auto status_topic = dds::Topic<swarmproof_wire_RobotStatus>::Create(domain->participant());
-  if (!topic.ok() || !status_topic.ok()) {
-    PrintError(topic.ok() ? status_topic.error() : topic.error());
+  if (!topic.ok() || !head_topic.ok() || !status_topic.ok()) {
+    PrintError(!topic.ok() ? topic.error() : !head_topic.ok() ? head_topic.error() : status_topic.error());
     return kExitUsage;
   }
+  // One of the two writers is used; the other only counts who listens.
   auto writer = dds::ContractWriter(*topic);
+  auto head_writer = dds::ContractWriter(*head_topic);
   auto status_reader = dds::ContractReader(*status_topic);
-  if (!writer.ok() || !status_reader.ok()) {
-    PrintError(writer.ok() ? status_reader.error() : writer.error());
+  if (!writer.ok() || !head_writer.ok() || !status_reader.ok()) {
+    PrintError(!writer.ok() ? writer.error() : !head_writer.ok() ? head_writer.error() : status_reader.error());
     return kExitUsage;
   }
-  if (o.wait_robots > 0 && !dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms))) {
+  // With --chunks, the tree is served while push listens, under a credential
+  // it mints (tools/swarmctl/tree_server.h), valid for as long as it may run.
+  std::unique_ptr<TreeServer> server;
+  if (a.head) {
+    auto tree = std::make_shared<const MissionTree>(loaded->tree);
+    const uint64_t valid_for = static_cast<uint64_t>(o.listen_ms) + 2 * static_cast<uint64_t>(o.timeout_ms) +
+                               static_cast<uint64_t>(o.linger_ms) + 600000;
+    auto made_server = TreeServer::Create(domain->participant(), *a.key, std::move(tree), valid_for);
+    if (!made_server.ok()) {
+      PrintError("cannot serve the tree: " + made_server.error());
+      return kExitUsage;
+    }
+    server = std::move(made_server).value();
+  }
+  auto matched = [&]() -> Result<uint32_t> { return a.head ? head_writer->MatchedCount() : writer->MatchedCount(); };
+  if (o.wait_robots > 0 && !(a.head ? dds::WaitForMatched(*head_writer, o.wait_robots, milliseconds(o.timeout_ms))
+                                    : dds::WaitForMatched(*writer, o.wait_robots, milliseconds(o.timeout_ms)))) {
     PrintError("fewer than " + std::to_string(o.wait_robots) + " robots listened within " +
                std::to_string(o.timeout_ms) + " ms");
     return kExitNegative;
@@ -140,6 +205,14 @@ int RunPush(const PushOptions& o) {
   auto poll = [&] {
     if (auto batch = dds::TakeDecoded(*status_reader, 256); batch.ok()) {
       for (auto& r : batch->messages) robots[r.robot] = std::move(r);
+    }
+    if (server) server->Serve();
+  };
+  // Sleeps `ms`, serving chunks meanwhile.
+  auto linger = [&](int ms) {
+    for (const auto end = Clock::now() + milliseconds(ms); Clock::now() < end;) {
+      poll();
+      std::this_thread::sleep_for(milliseconds(5));
     }
   };
   // Who listens, and what they hold, before anything is sent: robots
@@ -161,30 +234,31 @@ int RunPush(const PushOptions& o) {
       return kExitUsage;
     }
   }
-  if (auto s = dds::EncodeAndWrite(*writer, a); !s.ok()) {
+  if (auto s = a.head ? dds::EncodeAndWrite(*head_writer, *a.head) : dds::EncodeAndWrite(*writer, *a.announcement);
+      !s.ok()) {
     PrintError("cannot publish: " + s.error());
     return kExitUsage;
   }
   // Every robot listening answers on its status: it holds the pushed root
   // and version, or names it as the last one it refused.
   auto listening = [&] {
-    auto matched = writer->MatchedCount();
-    return std::max<size_t>(matched.ok() ? *matched : 0, robots.size());
+    auto m = matched();
+    return std::max<size_t>(m.ok() ? *m : 0, robots.size());
   };
   auto answered = [&] {
     size_t k = 0;
-    for (const auto& [id, r] : robots) k += AnswerOf(r, a) != Answer::kNone ? 1 : 0;
+    for (const auto& [id, r] : robots) k += AnswerOf(r, a.root, a.version) != Answer::kNone ? 1 : 0;
     return k;
   };
   const auto deadline = Clock::now() + milliseconds(o.timeout_ms);
   while (Clock::now() < deadline && (listening() == 0 || answered() < listening())) {
     poll();
-    std::this_thread::sleep_for(milliseconds(20));
+    std::this_thread::sleep_for(milliseconds(server ? 5 : 20));
   }
   // Transient-local: robots that join while we linger get it too; robots
-  // that accepted it republish it themselves.
-  if (o.linger_ms > 0) std::this_thread::sleep_for(milliseconds(o.linger_ms));
-  (void)dds_wait_for_acks(writer->handle(), DDS_MSECS(1000));
+  // that accepted it republish it themselves (and serve its chunks).
+  if (o.linger_ms > 0) linger(o.linger_ms);
+  (void)dds_wait_for_acks(a.head ? head_writer->handle() : writer->handle(), DDS_MSECS(1000));
   poll();
 
   const size_t m = listening();
@@ -192,7 +266,7 @@ int RunPush(const PushOptions& o) {
   std::vector<std::string> problems;
   nlohmann::json refused = nlohmann::json::array(), silent = nlohmann::json::array();
   for (const auto& [id, r] : robots) {
-    switch (AnswerOf(r, a)) {
+    switch (AnswerOf(r, a.root, a.version)) {
       case Answer::kAccepted: ++accepted; break;
       case Answer::kRefused:
         problems.push_back("robot " + std::to_string(id) + " refused it: " + r.refused_reason);
@@ -214,6 +288,8 @@ int RunPush(const PushOptions& o) {
                 {"carried", a.update->carried}};
     }
     std::cout << nlohmann::json{{"root", a.root.hex()},     {"version", a.version}, {"update", update},
+                                {"by_chunks", a.head.has_value()},
+                                {"chunks_served", server ? server->counters().answered : 0},
                                 {"operations", loaded->tree.size()}, {"listening", m},
                                 {"accepted", accepted},      {"refused", refused},
                                 {"silent", silent},          {"unheard", m - robots.size()}}
@@ -506,6 +582,10 @@ void RegisterSwarmCommands(CLI::App& app) {
                  "progress with it");
   push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
   push->add_flag("--json", po->json, "Print {listening, accepted, refused: [{robot, reason}], silent, ...} as JSON");
+  push->add_flag("--chunks", po->chunks,
+                 "Announce only the signed head (root, size, scheme, hash, version) and serve the tree in chunks "
+                 "while listening: robots fetch it from this process and from each other, checking every chunk "
+                 "against the signed root (docs/security.md, \"Tree distribution\")");
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
   push->add_flag("--forge-proof", po->forge_proof,
                  "With --from: sign a consistency proof with one byte changed (to test that robots refuse it)");

@@ -9,10 +9,12 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "crypto/hasher.h"
 #include "platform/dds/codec.h"
+#include "merkle/chunk_proof.h"
 #include "merkle/tree_hasher.h"
 #include "mission/mission.h"
 #include "mission/mission_tree.h"
@@ -550,6 +552,114 @@ TEST(DdsCodecTest, GarbledAnnouncementsRefused) {
   s = encoded->sample();
   s.root._length = 0;
   ExpectRefused(s, "root");
+}
+
+// ---- Tree distribution: the head and chunk traffic.
+
+MerkleTree ChunkTestTree(uint64_t n) {
+  std::vector<uint8_t> leaves(n * 32);
+  for (size_t i = 0; i < leaves.size(); ++i) leaves[i] = static_cast<uint8_t>(i * 31 + 5);
+  return MissionTree::FromLeafHashes(TreeScheme::kRfc9162, HashAlgorithm::kSha256, leaves).tree();
+}
+
+TEST(DdsCodecTest, HeadAndChunksRoundTripAndAGenuineChunkStillChecks) {
+  HeadAnnouncement h;
+  h.version = 9;
+  h.head = {TreeScheme::kPaper, HashAlgorithm::kSha512, 77, MakeDigest(64, 3)};
+  h.signature.assign(64, 0xab);
+  auto eh = Encode(h);
+  ASSERT_TRUE(eh.ok()) << eh.error();
+  auto dh = Decode(eh->sample());
+  ASSERT_TRUE(dh.ok()) << dh.error();
+  EXPECT_EQ(dh->version, 9u);
+  EXPECT_EQ(dh->head, h.head);
+  EXPECT_EQ(dh->signature, h.signature);
+  EXPECT_FALSE(dh->update.has_value());
+
+  const ChunkRequest q{11, 1ull << 63, MakeDigest(32, 4), 10, 5};
+  auto eq = Encode(q);
+  ASSERT_TRUE(eq.ok()) << eq.error();
+  auto dq = Decode(eq->sample());
+  ASSERT_TRUE(dq.ok()) << dq.error();
+  EXPECT_EQ(std::tie(dq->from, dq->to, dq->chunk_log2, dq->index), std::tie(q.from, q.to, q.chunk_log2, q.index));
+  EXPECT_EQ(dq->root, q.root);
+
+  const MerkleTree tree = ChunkTestTree(1000);
+  const ChunkTarget target{tree.root(), tree.size(), 7};
+  for (uint64_t k : {uint64_t{0}, uint64_t{3}, ChunkCount(1000, 7) - 1}) {
+    const ChunkReply r{12, 11, tree.root(), ProveChunk(tree, 7, k)};
+    auto er = Encode(r);
+    ASSERT_TRUE(er.ok()) << er.error();
+    auto dr = Decode(er->sample());
+    ASSERT_TRUE(dr.ok()) << dr.error();
+    EXPECT_EQ(dr->chunk.leaves, r.chunk.leaves);
+    EXPECT_EQ(dr->chunk.path, r.chunk.path);
+    TreeHasher hasher(TreeScheme::kRfc9162, HashAlgorithm::kSha256);
+    EXPECT_FALSE(CheckChunk(hasher, dr->chunk, target).has_value()) << "chunk " << k;
+  }
+}
+
+TEST(DdsCodecTest, GarbledHeadsAndChunksRefused) {
+  HeadAnnouncement h;
+  h.version = 1;
+  h.head = {TreeScheme::kRfc9162, HashAlgorithm::kSha256, 10, MakeDigest(32, 1)};
+  auto eh = Encode(h);
+  ASSERT_TRUE(eh.ok());
+  swarmproof_wire_MissionHead hs = eh->sample();
+  hs.scheme = 9;
+  ExpectRefused(hs, "scheme");
+  hs = eh->sample();
+  hs.algorithm = 0;
+  ExpectRefused(hs, "algorithm");
+  hs = eh->sample();
+  hs.algorithm = static_cast<uint8_t>(HashAlgorithm::kSha512);  // a 32-byte root is no SHA-512 digest
+  ExpectRefused(hs, "not a sha512 digest");
+  hs = eh->sample();
+  hs.size = 0;
+  ExpectRefused(hs, "size is 0");
+  hs = eh->sample();
+  hs.signature._length = 12;
+  ExpectRefused(hs, "signature");
+
+  const ChunkRequest q{1, 2, MakeDigest(32, 4), 3, 0};
+  auto eq = Encode(q);
+  ASSERT_TRUE(eq.ok());
+  swarmproof_wire_ChunkRequest qs = eq->sample();
+  qs.chunk_log2 = kMaxChunkLog2 + 1;
+  ExpectRefused(qs, "chunk width");
+  qs = eq->sample();
+  qs.root._length = 5;
+  ExpectRefused(qs, "root");
+
+  const MerkleTree tree = ChunkTestTree(100);
+  const ChunkReply r{2, 1, tree.root(), ProveChunk(tree, 3, 2)};
+  auto er = Encode(r);
+  ASSERT_TRUE(er.ok());
+  swarmproof_wire_ChunkReply rs = er->sample();
+  rs.leaves._length = 31;
+  ExpectRefused(rs, "whole number");
+  rs = er->sample();
+  rs.leaves._length = 0;
+  ExpectRefused(rs, "leaves");
+  rs = er->sample();
+  rs.leaves._length = static_cast<uint32_t>(kMaxChunkLeafBytes + 32);
+  ExpectRefused(rs, "bound");
+  rs = er->sample();
+  rs.path._length = static_cast<uint32_t>(kMaxChunkPathLength + 1);
+  ExpectRefused(rs, "path");
+  rs = er->sample();
+  rs.path._buffer[0]._length = 64;
+  ExpectRefused(rs, "path[0]");
+  rs = er->sample();
+  rs.tree_size = 0;
+  ExpectRefused(rs, "tree_size");
+  rs = er->sample();
+  rs.chunk_log2 = 13;
+  ExpectRefused(rs, "chunk width");
+  // Encoding refuses what would not fit the wire.
+  ChunkReply big = r;
+  big.chunk.leaves.assign(kMaxChunkLeafBytes + 32, 0);
+  EXPECT_FALSE(Encode(big).ok());
 }
 
 // What swarmctl view draws (docs/view.md): heading, controller state, time,

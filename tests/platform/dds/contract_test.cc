@@ -30,7 +30,8 @@ using std::chrono::milliseconds;
 
 using AllWireTypes =
     std::tuple<swarmproof_wire_Beacon, swarmproof_wire_ProofQuery, swarmproof_wire_ProofReply,
-               swarmproof_wire_MissionAnnouncement, swarmproof_wire_Credential, swarmproof_wire_Revocation,
+               swarmproof_wire_MissionAnnouncement, swarmproof_wire_MissionHead, swarmproof_wire_ChunkRequest,
+               swarmproof_wire_ChunkReply, swarmproof_wire_Credential, swarmproof_wire_Revocation,
                swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
                swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
                swarmproof_wire_WorldStatus, swarmproof_wire_PerformanceRecord>;
@@ -115,10 +116,19 @@ TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForThe
     // revocations and the performance records are what a late joiner must
     // still get; any other old sample is worthless or harmful.
     const std::string name = c.topic_name;
-    const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_Credential" ||
-                         name == "swarmproof_Revocation" || name == "swarmproof_PerformanceRecord";
+    const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_MissionHead" ||
+                         name == "swarmproof_Credential" || name == "swarmproof_Revocation" ||
+                         name == "swarmproof_PerformanceRecord";
     EXPECT_EQ(durability == DDS_DURABILITY_TRANSIENT_LOCAL, mission);
-    EXPECT_EQ(c.partitions == PartitionRule::kMission, mission);
+    // Chunk traffic is swarm-wide (a late joiner fetches from whoever holds
+    // the tree) but volatile: an old request or chunk is worth nothing.
+    const bool chunks = name == "swarmproof_ChunkRequest" || name == "swarmproof_ChunkReply";
+    if (mission || chunks) {
+      EXPECT_EQ(c.partitions, PartitionRule::kMission);
+    }
+    if (chunks) {
+      EXPECT_EQ(c.qos.preset, QosSpec::Preset::kReliable);
+    }
   }
 }
 

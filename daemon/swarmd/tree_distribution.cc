@@ -1,0 +1,228 @@
+// The daemon's side of tree distribution (daemon.h says what it does; the
+// policies are the core's: sync/tree_fetch.h whom to ask, sync/chunk_server.h
+// whom to answer, merkle/chunk_proof.h what a chunk proves).
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <bit>
+
+#include "daemon/swarmd/daemon.h"
+#include "mission/tree_file.h"
+#include "platform/credentials.h"
+#include "platform/dds/contract.h"
+
+namespace swarmproof {
+namespace {
+
+std::string Short(const Digest& d) { return d.empty() ? "-" : d.hex().substr(0, 12); }
+
+// Wide enough that a chunk is worth its request, narrow enough that a small
+// tree still comes in about 16 chunks, so that several holders share it.
+unsigned FetchChunkLog2(uint64_t size) {
+  const int w = static_cast<int>(std::bit_width(size > 0 ? size - 1 : 0)) - 4;
+  return static_cast<unsigned>(std::clamp(w, 0, 10));
+}
+
+}  // namespace
+
+Status Daemon::InitTreeDistribution(const dds::Place& here) {
+  const auto& p = domain_.participant();
+  using dds::Emplace;
+  using dds::ContractReader;
+  using dds::ContractWriter;
+  for (Status s : {Emplace(head_topic_, dds::Topic<swarmproof_wire_MissionHead>::Create(p), "head topic"),
+                   Emplace(chunk_request_topic_, dds::Topic<swarmproof_wire_ChunkRequest>::Create(p), "chunk request topic"),
+                   Emplace(chunk_reply_topic_, dds::Topic<swarmproof_wire_ChunkReply>::Create(p), "chunk reply topic")}) {
+    if (!s.ok()) return s;
+  }
+  for (Status s : {Emplace(head_writer_, ContractWriter(*head_topic_, here), "head writer"),
+                   Emplace(head_reader_, ContractReader(*head_topic_, here), "head reader"),
+                   Emplace(chunk_request_writer_, ContractWriter(*chunk_request_topic_, here), "chunk request writer"),
+                   Emplace(chunk_request_reader_, ContractReader(*chunk_request_topic_, here), "chunk request reader"),
+                   Emplace(chunk_reply_writer_, ContractWriter(*chunk_reply_topic_, here), "chunk reply writer"),
+                   Emplace(chunk_reply_reader_, ContractReader(*chunk_reply_topic_, here), "chunk reply reader")}) {
+    if (!s.ok()) return s;
+  }
+  for (Status s : {waitset_->Attach(*head_reader_), waitset_->Attach(*chunk_request_reader_),
+                   waitset_->Attach(*chunk_reply_reader_)}) {
+    if (!s.ok()) return s;
+  }
+  return OkStatus();
+}
+
+Status Daemon::RestoreHead() {
+  auto file = store_.LoadHead();
+  if (!file.ok() && !file.Is(ErrorCode::kCorruption)) return file.failure();
+  if (!file.ok()) {
+    spdlog::error("{}", file.error());
+    return OkStatus();
+  }
+  if (!file->has_value()) return OkStatus();
+  const HeadAnnouncement& a = (*file)->head;
+  // Checked again, as a held announcement is: the file's bytes are no
+  // signature, and the tree must be the one the head names.
+  auto refuse = [&](const std::string& why) {
+    spdlog::error("held head refused on restart: {}", why);
+    store_.Quarantine("mission.head");
+    return OkStatus();
+  };
+  auto kind = CheckHeadAnnouncement(a, options_.operator_key, std::nullopt);
+  if (!kind.ok()) return refuse(kind.error());
+  auto tree = DecodeTreeFile((*file)->tree_file);
+  if (!tree.ok()) return refuse(tree.error());
+  auto verdict = AcceptFetchedTree(a, std::make_shared<const MissionTree>(std::move(tree).value()), std::nullopt);
+  if (!verdict.ok()) return refuse(verdict.error());
+  std::optional<MissionState> state;
+  auto loaded = store_.LoadState(verdict->tree);
+  if (!loaded.ok() && !loaded.Is(ErrorCode::kCorruption)) return loaded.failure();
+  if (!loaded.ok()) {
+    spdlog::error("{}; starting the mission clean, peers will prove what was lost", loaded.error());
+  } else if (loaded->has_value()) {
+    state = std::move(**loaded);
+  }
+  held_head_ = a;
+  robot_.SetMission(verdict->tree, std::move(state));
+  spdlog::info("resumed mission {} version {} (fetched in chunks, held whole): i = {}/{}", Short(a.head.root),
+               a.version, robot_.state().index(), robot_.state().size());
+  Republish();
+  return OkStatus();
+}
+
+void Daemon::TakeHeads() {
+  auto batch = dds::TakeDecoded(*head_reader_, 4);
+  if (!batch.ok()) {
+    spdlog::warn("{}", batch.error());
+    return;
+  }
+  if (batch->refused > 0) {
+    garbled_ += batch->refused;
+    spdlog::warn("refused {} garbled mission head(s): {}", batch->refused, batch->last_refusal);
+  }
+  const uint64_t now = NowMs();
+  for (const HeadAnnouncement& a : batch->messages) {
+    const std::optional<HeldMission> held = Held();
+    auto kind = CheckHeadAnnouncement(a, options_.operator_key, held);
+    if (!kind.ok()) {
+      spdlog::warn("mission head {} version {} rejected: {}", Short(a.head.root), a.version, kind.error());
+      Refused(a.version, a.head.root, kind.error());
+      continue;
+    }
+    if (*kind == AnnouncementVerdict::Kind::kAlreadyHeld) continue;
+    if (fetching_) {
+      const HeadAnnouncement& f = fetching_->head;
+      if (f.head == a.head && f.version == a.version) continue;  // being fetched
+      if (f.version > a.version) continue;                        // a newer one is being fetched
+    }
+    StartFetch(a, held, now);
+  }
+}
+
+void Daemon::StartFetch(const HeadAnnouncement& a, std::optional<HeldMission> held, uint64_t wall_ms) {
+  const ChunkTarget target{a.head.root, a.head.size, FetchChunkLog2(a.head.size)};
+  // The tree's storage (2n - 1 digests) is reserved here, once the
+  // operator's signature over n has checked.
+  fetching_.emplace(Fetching{a, std::move(held), TreeFetch(a.head.scheme, a.head.algorithm, target), wall_ms});
+  // Sources are offered as they show up: the push process's credential
+  // (PollFetch) and each peer's next beacon of this root (OfferSource).
+  spdlog::info("fetching mission {} version {} ({} operations) in {} chunk(s) of {} leaves", Short(a.head.root),
+               a.version, a.head.size, fetching_->fetch.chunks(), uint64_t{1} << target.chunk_log2);
+}
+
+void Daemon::OfferSource(uint64_t serial, const Digest& root) {
+  if (!fetching_ || !(root == fetching_->head.head.root)) return;
+  fetching_->fetch.Offer(serial);
+}
+
+void Daemon::PollFetch(uint64_t wall_ms) {
+  if (!fetching_) return;
+  // The operator's push process serves the tree it announced.
+  if (const Credential* op = keyring_.Find(Role::kOperator, 0); op != nullptr) fetching_->fetch.Offer(op->serial);
+  const Digest& root = fetching_->head.head.root;
+  const unsigned w = fetching_->fetch.target().chunk_log2;
+  for (const TreeFetch::Request& r : fetching_->fetch.Poll(wall_ms)) {
+    const Credential* to = keyring_.BySerial(r.source);
+    if (to == nullptr) continue;  // revoked meanwhile: the request times out, others are asked
+    const dds::ChunkRequest q{options_.identity.credential.serial, r.source, root, w, r.chunk};
+    if (auto s = dds::WriteSealed(*chunk_request_writer_, q, sealer_, *to); !s.ok()) {
+      spdlog::warn("cannot ask for chunk {}: {}", r.chunk, s.error());
+    }
+  }
+}
+
+void Daemon::TakeChunkReplies(uint64_t wall_ms) {
+  auto batch = dds::TakeOpened(*chunk_reply_reader_, 64, keyring_, Me());
+  if (!batch.ok()) {
+    spdlog::warn("{}", batch.error());
+    return;
+  }
+  CountDropped(*batch, "chunk reply");
+  if (!fetching_) return;  // late answers to a fetch done
+  for (const auto& m : batch->messages) {
+    const TreeFetch::Answer answer = fetching_->fetch.Take(m.sender.serial, m.message.chunk);
+    if (answer.kind != TreeFetch::Answer::Kind::kForged) continue;
+    ++forged_chunks_;
+    ++suspensions_;
+    const Credential* c = keyring_.BySerial(m.sender.serial);
+    spdlog::warn("forged chunk {} of mission {} from {}: {} ({}); not asking it again for this tree",
+                 m.message.chunk.index, Short(fetching_->head.head.root),
+                 c ? c->Describe() : "serial " + std::to_string(m.sender.serial),
+                 ChunkFailureName(answer.error->failure), answer.error->message);
+  }
+  if (!fetching_->fetch.complete()) return;
+  Fetching done = std::move(*fetching_);
+  fetching_.reset();
+  const TreeFetch::Counters& c = done.fetch.counters();
+  auto merkle = done.fetch.Finish();
+  if (!merkle.ok()) {
+    spdlog::error("the fetched tree of {} does not close: {}", Short(done.head.head.root), merkle.error());
+    return;
+  }
+  auto tree = std::make_shared<const MissionTree>(MissionTree::FromTree(std::move(merkle).value()));
+  auto verdict = AcceptFetchedTree(done.head, tree, done.held);
+  if (!verdict.ok()) {
+    spdlog::warn("fetched mission {} version {} rejected: {}", Short(done.head.head.root), done.head.version,
+                 verdict.error());
+    Refused(done.head.version, done.head.head.root, verdict.error());
+    return;
+  }
+  spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept of {} request(s), {} forged, {} timed out",
+               Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.requests, c.forged, c.timed_out);
+  AcceptHead(done.head, *verdict, EncodeTreeFile(*tree));
+}
+
+void Daemon::AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict,
+                        const std::vector<uint8_t>& tree_file) {
+  if (auto s = store_.SaveHead(a, tree_file); !s.ok()) spdlog::error("cannot persist the mission: {}", s.error());
+  held_head_ = a;
+  held_.reset();
+  AdoptTree(a.version, verdict);
+  Republish();
+  PublishStatus();
+}
+
+void Daemon::ServeChunks(uint64_t wall_ms) {
+  auto batch = dds::TakeOpened(*chunk_request_reader_, 64, keyring_, Me());
+  if (!batch.ok()) {
+    spdlog::warn("{}", batch.error());
+    return;
+  }
+  CountDropped(*batch, "chunk request");
+  if (!robot_.has_mission()) return;
+  const MissionTree& tree = robot_.state().tree();
+  const Digest root = tree.root();
+  for (const auto& m : batch->messages) {
+    if (!(m.message.root == root)) continue;  // another tree: its holders answer
+    const Credential* to = keyring_.BySerial(m.sender.serial);
+    if (to == nullptr) continue;
+    auto answer = chunk_server_.Answer(tree.tree(), m.sender.serial, m.message.chunk_log2, m.message.index, wall_ms);
+    auto* chunk = std::get_if<TreeChunk>(&answer);
+    if (chunk == nullptr) continue;  // no such chunk, or over budget: the asker asks again, maybe of another
+    if (options_.tampering) options_.tampering->TamperChunk(tree.tree(), chunk);
+    const dds::ChunkReply reply{options_.identity.credential.serial, m.sender.serial, root, std::move(*chunk)};
+    if (auto s = dds::WriteSealed(*chunk_reply_writer_, reply, sealer_, *to); !s.ok()) {
+      spdlog::warn("cannot send chunk {}: {}", m.message.index, s.error());
+    }
+  }
+}
+
+}  // namespace swarmproof

@@ -1,0 +1,92 @@
+#include "tools/swarmctl/tree_server.h"
+
+#include <chrono>
+#include <variant>
+
+#include "platform/credentials.h"
+#include "platform/dds/contract.h"
+
+namespace swarmproof {
+namespace {
+
+// The operator's workstation sends the first copy to every robot at once:
+// a larger budget than a robot's (sync/chunk_server.h's defaults).
+ChunkServeConfig OperatorBudget() {
+  ChunkServeConfig c;
+  c.chunks_per_second_per_asker = 200;
+  c.bytes_per_second_total = 64.0 * 1024 * 1024;
+  return c;
+}
+
+uint64_t SteadyMs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::steady_clock::now().time_since_epoch())
+                                   .count());
+}
+
+}  // namespace
+
+TreeServer::TreeServer(Identity identity, const Ed25519PublicKey& operator_public, uint32_t domain,
+                       std::shared_ptr<const MissionTree> tree)
+    : identity_(identity),
+      sealer_(identity, domain, NewSession()),
+      keyring_(operator_public, domain, identity),
+      tree_(std::move(tree)),
+      server_(OperatorBudget()) {}
+
+Result<std::unique_ptr<TreeServer>> TreeServer::Create(const dds::Participant& participant,
+                                                       const Ed25519PrivateKey& operator_key,
+                                                       std::shared_ptr<const MissionTree> tree,
+                                                       uint64_t valid_for_ms) {
+  auto operator_public = Ed25519PublicKeyOf(operator_key);
+  if (!operator_public.ok()) return operator_public.failure();
+  const uint64_t now = UnixNowMs();
+  // A serial of its own: the high bit keeps it clear of the serials
+  // `swarmctl enroll` is given, the session's bits make two pushes differ.
+  EnrollRequest request{Role::kOperator, 0, (uint64_t{1} << 63) | (NewSession() >> 1), now - 60000,
+                        now + valid_for_ms};
+  auto identity = MintIdentity(request, operator_key);
+  if (!identity.ok()) return identity.failure();
+  std::unique_ptr<TreeServer> s(new TreeServer(*identity, *operator_public, participant.domain_id(), std::move(tree)));
+  using dds::Emplace;
+  using dds::ContractReader;
+  using dds::ContractWriter;
+  for (Status st : {Emplace(s->credential_topic_, dds::Topic<swarmproof_wire_Credential>::Create(participant), "credential topic"),
+                    Emplace(s->revocation_topic_, dds::Topic<swarmproof_wire_Revocation>::Create(participant), "revocation topic"),
+                    Emplace(s->request_topic_, dds::Topic<swarmproof_wire_ChunkRequest>::Create(participant), "chunk request topic"),
+                    Emplace(s->reply_topic_, dds::Topic<swarmproof_wire_ChunkReply>::Create(participant), "chunk reply topic")}) {
+    if (!st.ok()) return st.failure();
+  }
+  for (Status st : {Emplace(s->credential_writer_, ContractWriter(*s->credential_topic_), "credential writer"),
+                    Emplace(s->credential_reader_, ContractReader(*s->credential_topic_), "credential reader"),
+                    Emplace(s->revocation_reader_, ContractReader(*s->revocation_topic_), "revocation reader"),
+                    Emplace(s->request_reader_, ContractReader(*s->request_topic_), "chunk request reader"),
+                    Emplace(s->reply_writer_, ContractWriter(*s->reply_topic_), "chunk reply writer")}) {
+    if (!st.ok()) return st.failure();
+  }
+  if (auto own = s->keyring_.Admit(s->identity_.credential, now); !own.ok()) return own.failure();
+  if (auto st = dds::WriteCredential(*s->credential_writer_, s->identity_.credential); !st.ok()) return st.failure();
+  return s;
+}
+
+void TreeServer::Serve() {
+  const uint64_t now_unix = UnixNowMs();
+  (void)dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, now_unix);
+  const dds::Receiver me{0, identity_.credential.serial, now_unix};
+  auto batch = dds::TakeOpened(*request_reader_, 256, keyring_, me);
+  if (!batch.ok()) return;
+  const Digest root = tree_->root();
+  const uint64_t now = SteadyMs();
+  for (const auto& m : batch->messages) {
+    if (!(m.message.root == root)) continue;
+    const Credential* to = keyring_.BySerial(m.sender.serial);
+    if (to == nullptr) continue;
+    auto answer = server_.Answer(tree_->tree(), m.sender.serial, m.message.chunk_log2, m.message.index, now);
+    auto* chunk = std::get_if<TreeChunk>(&answer);
+    if (chunk == nullptr) continue;
+    const dds::ChunkReply reply{identity_.credential.serial, m.sender.serial, root, std::move(*chunk)};
+    (void)dds::WriteSealed(*reply_writer_, reply, sealer_, *to);
+  }
+}
+
+}  // namespace swarmproof
