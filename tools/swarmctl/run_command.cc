@@ -31,6 +31,7 @@
 #include "metrics/communication.h"
 #include "metrics/equitability.h"
 #include "mission/announcement.h"
+#include "tools/swarmctl/tree_server.h"
 #include "mission/tree_file.h"
 #include "robot/controller.h"
 #include "view/view_record.h"
@@ -53,6 +54,7 @@ struct RunOptions {
   uint64_t seed = 1;
   bool lockstep = false;
   bool sequential = false;  // lockstep robot by robot, as the in-process runner
+  bool chunks = false;      // push the signed head and serve the tree in chunks (as `push --chunks`)
   std::string protocol = "current";
   double speed = 0;  // > 0: real time x speed
   uint32_t domain = 42;
@@ -192,8 +194,9 @@ int RunSwarm(const RunOptions& given) {
     return kExitUsage;
   }
   auto announcement = SignAnnouncement(1, tree, *key);
-  if (!announcement.ok()) {
-    PrintError(announcement.error());
+  auto head = SignHeadAnnouncement(1, tree, *key);
+  if (!announcement.ok() || !head.ok()) {
+    PrintError(announcement.ok() ? head.error() : announcement.error());
     return kExitUsage;
   }
   // ... and the certificate authority: it enrolls each robot and the bridge
@@ -240,6 +243,22 @@ int RunSwarm(const RunOptions& given) {
   if (!status_reader.ok() || !world_reader.ok() || !mission_writer.ok()) {
     PrintError("cannot create DDS readers and writers");
     return kExitUsage;
+  }
+  // --chunks: the head instead of the tree, and the tree served in chunks
+  // for as long as the run lasts (tools/swarmctl/tree_server.h).
+  std::optional<dds::Topic<swarmproof_wire_MissionHead>> head_topic;
+  std::optional<dds::Writer<swarmproof_wire_MissionHead>> head_writer;
+  std::unique_ptr<TreeServer> tree_server;
+  if (o.chunks) {
+    Status made = dds::Emplace(head_topic, dds::Topic<swarmproof_wire_MissionHead>::Create(participant), "head topic");
+    if (made.ok()) made = dds::Emplace(head_writer, dds::ContractWriter(*head_topic), "head writer");
+    auto server = TreeServer::Create(participant, *key, std::make_shared<const MissionTree>(tree),
+                                     uint64_t{7} * 24 * 3600 * 1000);
+    if (!made.ok() || !server.ok()) {
+      PrintError("cannot serve the tree in chunks: " + (made.ok() ? server.error() : made.error()));
+      return kExitUsage;
+    }
+    tree_server = std::move(server).value();
   }
   // What the view shows, recorded (compactly) for its replay; with --view,
   // shown live too. The run is the operator: it holds the plaintext, so its
@@ -300,6 +319,7 @@ int RunSwarm(const RunOptions& given) {
 
   Observed seen;
   auto poll = [&] {
+    if (tree_server) tree_server->Serve();
     // Only what enrolled robots and the enrolled bridge sealed counts: a
     // forged status cannot end the run or change its figures.
     trust->Poll();
@@ -328,7 +348,8 @@ int RunSwarm(const RunOptions& given) {
     return k;
   };
   // Push, and wait until every robot holds the mission before the world starts.
-  if (auto s = dds::EncodeAndWrite(*mission_writer, *announcement); !s.ok()) {
+  if (auto s = head_writer ? dds::EncodeAndWrite(*head_writer, *head) : dds::EncodeAndWrite(*mission_writer, *announcement);
+      !s.ok()) {
     PrintError("cannot push the mission: " + s.error());
     return kExitUsage;
   }
@@ -644,6 +665,9 @@ void RegisterRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(UnsignedRange(0, UINT64_MAX));
   auto* lock = run->add_flag("--lockstep", o->lockstep, "Advance a tick when every robot has answered (the default)");
+  run->add_flag("--chunks", o->chunks,
+                "Push the signed head only and serve the tree in chunks while the run lasts, as `swarmctl push "
+                "--chunks` (robots fetch it from this process and from each other)");
   auto* seq = run->add_flag("--sequential", o->sequential,
                             "Lockstep robot by robot: robot N+1 senses after robot N's action, as the in-process runner");
   run->add_option("--speed", o->speed, "Real time times this instead of lockstep")

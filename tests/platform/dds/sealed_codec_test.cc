@@ -11,6 +11,8 @@
 #include <string>
 #include <thread>
 
+#include "merkle/chunk_proof.h"
+#include "merkle/merkle_tree.h"
 #include "platform/dds/contract.h"
 #include "tests/support/must.h"
 #include "tests/support/test_authority.h"
@@ -90,6 +92,40 @@ TEST_F(SealedCodecTest, ASealedBeaconOpensAndOneClaimingAnotherRobotDoesNot) {
   EXPECT_EQ(got.messages[0].sender.serial, robot1.credential.serial);
   EXPECT_EQ(got.refused, 1u);
   EXPECT_NE(got.last_refusal.find("claims robot 3"), std::string::npos) << got.last_refusal;
+}
+
+// Chunk traffic is addressed by credential serial: a reply sealed by the
+// push process's operator credential opens for its asker, one addressed to
+// another serial is not for us, one that claims another sender than its
+// sealer or is not sealed at all (an outsider's) is refused, and the
+// bridge may not serve chunks.
+TEST_F(SealedCodecTest, ChunkRepliesOpenOnlyFromTheirSealerAndForTheirAsker) {
+  Channel<swarmproof_wire_ChunkReply> c(domain.participant());
+  Identity pusher = authority.Enroll(Role::kOperator, 0, 1002);
+  ASSERT_TRUE(ring2.Admit(pusher.credential, UnixNowMs()).ok());
+  Sealer push(pusher, kDomain, 7);
+  std::vector<uint8_t> leaves(32 * 4);
+  for (size_t i = 0; i < leaves.size(); ++i) leaves[i] = static_cast<uint8_t>(i);
+  const MerkleTree tree = MerkleTree::Build(TreeScheme::kRfc9162, HashAlgorithm::kSha256, leaves);
+  const uint64_t to = robot2.credential.serial;
+  const ChunkReply good{pusher.credential.serial, to, tree.root(), ProveChunk(tree, 1, 1)};
+  ASSERT_TRUE(WriteSealed(c.writer, good, push, robot2.credential).ok());
+  ChunkReply elsewhere = good;
+  elsewhere.to = 77;
+  ASSERT_TRUE(WriteSealed(c.writer, elsewhere, push, robot2.credential).ok());
+  ChunkReply posing = good;
+  posing.from = robot1.credential.serial;  // the push process posing as robot 1
+  ASSERT_TRUE(WriteSealed(c.writer, posing, push, robot2.credential).ok());
+  ASSERT_TRUE(EncodeAndWrite(c.writer, good).ok());  // unsealed
+  const ChunkReply from_bridge{bridge.credential.serial, to, tree.root(), ProveChunk(tree, 1, 0)};
+  ASSERT_TRUE(WriteSealed(c.writer, from_bridge, bridge_sealer, robot2.credential).ok());
+  auto got = c.TakeAll(5, [&] { return Must(TakeOpened(c.reader, 16, ring2, me2())); });
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0].sender.role, Role::kOperator);
+  EXPECT_EQ(got.messages[0].message.chunk.leaves, good.chunk.leaves);
+  EXPECT_EQ(got.not_for_us, 1u);
+  EXPECT_EQ(got.refused, 3u);
+  EXPECT_EQ(ring2.refused(SealRefusal::kWrongRole), 1u);
 }
 
 TEST_F(SealedCodecTest, AnUnsealedSampleIsRefused) {
