@@ -29,6 +29,10 @@ Result<std::string> ReadFileText(const std::string& path, size_t max_bytes) {
 }
 
 Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::span<const uint8_t> bytes) {
+  return WriteFileAtomic(fs, path, {bytes});
+}
+
+Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::initializer_list<std::span<const uint8_t>> parts) {
   const std::filesystem::path target(path);
   const std::string dir = DirOf(target).string();
   // One writer per process: the pid keeps two processes' temporaries apart.
@@ -36,7 +40,10 @@ Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::span<const 
       (DirOf(target) / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
   auto file = fs.NewWritableFile(tmp);
   if (!file.ok()) return file.failure();
-  Status s = (*file)->Append(bytes);
+  Status s = OkStatus();
+  for (std::span<const uint8_t> part : parts) {
+    if (s.ok()) s = (*file)->Append(part);
+  }
   if (s.ok()) s = (*file)->Sync();
   if (s.ok()) s = (*file)->Close();
   if (s.ok()) s = fs.Rename(tmp, path);

@@ -9,6 +9,7 @@
 #define SWARMPROOF_PLATFORM_FILE_IO_H_
 
 #include <cstdint>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ Result<std::string> ReadFileText(const std::string& path, size_t max_bytes = siz
 // file is removed (as far as the file system still lets it) and `path` holds
 // the old or, if the error came from the directory's fsync, the new content.
 Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::span<const uint8_t> bytes);
+// The same, with the content given in parts (written in order), so that a
+// large part need not be copied next to the others first.
+Status WriteFileAtomic(FileSystem& fs, const std::string& path, std::initializer_list<std::span<const uint8_t>> parts);
 Status WriteFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
 Status WriteFileAtomic(const std::string& path, const std::string& text);
 

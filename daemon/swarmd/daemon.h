@@ -164,8 +164,7 @@ class Daemon {
   void PollFetch(uint64_t wall_ms);
   void TakeChunkReplies(uint64_t wall_ms);
   void ServeChunks(uint64_t wall_ms);
-  void AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict,
-                  const std::vector<uint8_t>& tree_file);
+  void AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict);
   // Sends the robot's command for `p`; its acknowledgement of a delivery
   // only if `persisted` (the step's state is on disk).
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,

@@ -57,7 +57,7 @@ Result<std::optional<StateStore::HeldHeadFile>> StateStore::LoadHead() {
   if (!bytes->has_value()) return std::optional<HeldHeadFile>();
   HeldHeadFile f;
   f.bytes = std::move(**bytes);
-  auto a = DecodeHeldHead(f.bytes, &f.tree_file);
+  auto a = DecodeHeldHead(f.bytes, &f.leaves);
   if (!a.ok()) {
     Quarantine(kHead);
     return a.failure().Wrapped(Path(kHead) + ": ", " (moved aside)");
@@ -119,9 +119,12 @@ Status StateStore::SaveAnnouncement(const MissionAnnouncement& a) {
   return RemoveOwn(kHead);
 }
 
-Status StateStore::SaveHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file) {
+Status StateStore::SaveHead(const HeadAnnouncement& a, const MissionTree& tree) {
   if (!enabled()) return OkStatus();
-  if (Status s = WriteFileAtomic(*fs_, Path(kHead), EncodeHeldHead(a, tree_file)); !s.ok()) return s;
+  // The leaves are the tree's first n stored nodes: written from there.
+  const std::span<const uint8_t> leaves(tree.tree().Node(0, 0), tree.size() * tree.tree().digest_size());
+  const std::vector<uint8_t> prefix = EncodeHeldHeadPrefix(a, leaves.size());
+  if (Status s = WriteFileAtomic(*fs_, Path(kHead), {prefix, leaves}); !s.ok()) return s;
   return RemoveOwn(kAnnouncement);
 }
 

@@ -1,9 +1,9 @@
 // StateStore: swarmd's durable state, one directory per robot:
 //   mission.ann  the operator's signed announcement the robot accepted
 //   mission.head or, for a mission fetched in chunks, the operator's signed
-//                head with the tree file (mission/announcement.h,
-//                EncodeHeldHead); saving either removes the other, which
-//                this store wrote, so one mission is held
+//                head with the tree's leaves (mission/announcement.h,
+//                EncodeHeldHeadPrefix); saving either removes the other,
+//                which this store wrote, so one mission is held
 //   state.bin    the robot's MissionState (sync/mission_state.h)
 //   revoked.bin  the operator's newest revocation list the robot applied
 //                (trust/revocation.h), so that a restart keeps refusing
@@ -56,14 +56,15 @@ class StateStore {
 
   Result<std::optional<Revocation>> LoadRevocation();
   Status SaveAnnouncement(const MissionAnnouncement& a);
-  // The held head and its tree file, as LoadAnnouncement's.
+  // The held head and its tree's leaves, as LoadAnnouncement's.
   struct HeldHeadFile {
     HeadAnnouncement head;
-    std::vector<uint8_t> bytes;  // the whole file
-    std::span<const uint8_t> tree_file;  // within bytes
+    std::vector<uint8_t> bytes;       // the whole file
+    std::span<const uint8_t> leaves;  // within bytes
   };
   Result<std::optional<HeldHeadFile>> LoadHead();
-  Status SaveHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file);
+  // REQUIRES: tree is a.head's
+  Status SaveHead(const HeadAnnouncement& a, const MissionTree& tree);
   Status SaveRevocation(const Revocation& r);
   Status SaveState(const MissionState& s);
   // Empty when there is no records.bin; errors as LoadAnnouncement's.

@@ -7,7 +7,6 @@
 #include <bit>
 
 #include "daemon/swarmd/daemon.h"
-#include "mission/tree_file.h"
 #include "platform/credentials.h"
 #include "platform/dds/contract.h"
 
@@ -58,7 +57,7 @@ Status Daemon::RestoreHead() {
     return OkStatus();
   }
   if (!file->has_value()) return OkStatus();
-  const HeadAnnouncement& a = (*file)->head;
+  const HeadAnnouncement a = (*file)->head;  // a copy: the file is dropped once the tree is built
   // Checked again, as a held announcement is: the file's bytes are no
   // signature, and the tree must be the one the head names.
   auto refuse = [&](const std::string& why) {
@@ -68,9 +67,10 @@ Status Daemon::RestoreHead() {
   };
   auto kind = CheckHeadAnnouncement(a, options_.operator_key, std::nullopt);
   if (!kind.ok()) return refuse(kind.error());
-  auto tree = DecodeTreeFile((*file)->tree_file);
-  if (!tree.ok()) return refuse(tree.error());
-  auto verdict = AcceptFetchedTree(a, std::make_shared<const MissionTree>(std::move(tree).value()), std::nullopt);
+  auto tree = std::make_shared<const MissionTree>(
+      MissionTree::FromLeafHashes(a.head.scheme, a.head.algorithm, (*file)->leaves));
+  file->reset();  // the file's copy of the leaves: the tree holds them now
+  auto verdict = AcceptFetchedTree(a, std::move(tree), std::nullopt);
   if (!verdict.ok()) return refuse(verdict.error());
   std::optional<MissionState> state;
   auto loaded = store_.LoadState(verdict->tree);
@@ -187,12 +187,11 @@ void Daemon::TakeChunkReplies(uint64_t wall_ms) {
   }
   spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept of {} request(s), {} forged, {} timed out",
                Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.requests, c.forged, c.timed_out);
-  AcceptHead(done.head, *verdict, EncodeTreeFile(*tree));
+  AcceptHead(done.head, *verdict);
 }
 
-void Daemon::AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict,
-                        const std::vector<uint8_t>& tree_file) {
-  if (auto s = store_.SaveHead(a, tree_file); !s.ok()) spdlog::error("cannot persist the mission: {}", s.error());
+void Daemon::AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict) {
+  if (auto s = store_.SaveHead(a, *verdict.tree); !s.ok()) spdlog::error("cannot persist the mission: {}", s.error());
   held_head_ = a;
   held_.reset();
   AdoptTree(a.version, verdict);

@@ -266,7 +266,7 @@ namespace {
 constexpr std::string_view kHeadFileMagic = "SWPHEAD1";
 }  // namespace
 
-std::vector<uint8_t> EncodeHeldHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file) {
+std::vector<uint8_t> EncodeHeldHeadPrefix(const HeadAnnouncement& a, uint64_t leaf_bytes) {
   ByteWriter w;
   w.Raw(kHeadFileMagic);
   w.U64(a.version);
@@ -278,11 +278,11 @@ std::vector<uint8_t> EncodeHeldHead(const HeadAnnouncement& a, std::span<const u
   w.U8(static_cast<uint8_t>(a.signature.size()));
   w.Bytes(a.signature);
   w.Blob(a.update ? EncodeUpdate(*a.update) : std::vector<uint8_t>());
-  w.Blob(tree_file);
+  w.U64(leaf_bytes);
   return std::move(w).Finish();
 }
 
-Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> b, std::span<const uint8_t>* tree_file) {
+Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> b, std::span<const uint8_t>* leaves) {
   ByteReader r(b);
   const auto magic = r.Bytes(kHeadFileMagic.size());
   if (!r.ok() || !std::equal(magic.begin(), magic.end(), kHeadFileMagic.begin())) {
@@ -299,11 +299,15 @@ Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> b, std::span<co
   const size_t sig_len = r.U8();
   const auto signature = r.Bytes(sig_len);
   const auto update = r.Blob();
-  *tree_file = r.Blob();
+  *leaves = r.Blob();
   if (!r.ok() || root_len > kMaxDigestSize || update.size() > kMaxEncodedUpdateBytes) {
     return Error::Corruption("held head file is truncated or malformed");
   }
   if (r.remaining() != 0) return Error::Corruption("held head file is padded");
+  if (a.head.size == 0 || a.head.size > kMaxTreeFileOperations ||
+      leaves->size() != a.head.size * DigestSize(*algorithm)) {
+    return Error::Corruption("held head file's leaves are not its n digests");
+  }
   a.head.scheme = *scheme;
   a.head.algorithm = *algorithm;
   a.head.root = Digest(root);

@@ -145,18 +145,22 @@ Result<AnnouncementVerdict> AcceptFetchedTree(const HeadAnnouncement& a, std::sh
 std::vector<uint8_t> EncodeAnnouncement(const MissionAnnouncement& a);
 Result<MissionAnnouncement> DecodeAnnouncement(std::span<const uint8_t> bytes);
 
-// A head with the tree it names, as swarmd keeps a fetched mission:
+// A head with the leaves of the tree it names, as swarmd keeps a fetched
+// mission:
 //   "SWPHEAD1" | version u64 | scheme u8 | algorithm u8 | n u64 |
 //   root length u8 | root | signature length u8 | signature |
 //   update length u64 | EncodeUpdate(update) or nothing |
-//   tree file length u64 | tree file                  (integers little-endian)
-// Integrity is the signature's and the tree file's job: the reader checks
-// the head again (CheckHeadAnnouncement) and that the tree is the head's
-// (AcceptFetchedTree).
-std::vector<uint8_t> EncodeHeldHead(const HeadAnnouncement& a, std::span<const uint8_t> tree_file);
-// The head, and in *tree_file the tree file's bytes (a part of `bytes`).
-// kCorruption for a file that is not one, truncated or padded.
-Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> bytes, std::span<const uint8_t>* tree_file);
+//   leaves length u64 | the n leaf hashes              (integers little-endian)
+// Integrity is the signature's and the root's job: the reader checks the
+// head again (CheckHeadAnnouncement) and that the tree the leaves build is
+// the head's (AcceptFetchedTree). The leaves are written after the prefix
+// from the tree's own storage, so keeping a 10^6-operation tree copies none
+// of its 32 MB.
+std::vector<uint8_t> EncodeHeldHeadPrefix(const HeadAnnouncement& a, uint64_t leaf_bytes);
+// The head, and in *leaves the leaf hashes (a part of `bytes`). kCorruption
+// for a file that is not one, truncated or padded, or whose leaves are not
+// n digests of the head's hash.
+Result<HeadAnnouncement> DecodeHeldHead(std::span<const uint8_t> bytes, std::span<const uint8_t>* leaves);
 
 }  // namespace swarmproof
 

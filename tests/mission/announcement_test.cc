@@ -251,7 +251,7 @@ TEST(HeadAnnouncementTest, AnUpdateChainsOnceTheTreeIsFetched) {
   EXPECT_NE(refused.error().find("append refused"), std::string::npos) << refused.error();
 }
 
-// swarmd's mission.head: the head (with its update) and the tree file come
+// swarmd's mission.head: the head (with its update) and the leaves come
 // back as written; every truncation and any padding is refused as corrupt,
 // never read past.
 TEST(HeadAnnouncementTest, HeldHeadFileRoundTripsAndTruncationsAreRefused) {
@@ -262,8 +262,10 @@ TEST(HeadAnnouncementTest, HeldHeadFileRoundTripsAndTruncationsAreRefused) {
   new_m.operations.push_back({"4", "stop", std::nullopt});
   const MissionTree old_tree = MissionTree::Encode(old_m), new_tree = MissionTree::Encode(new_m);
   const HeadAnnouncement h = *SignHeadAnnouncement(2, new_tree, f.key, *MakeUpdate(old_tree, new_tree, 1));
-  const std::vector<uint8_t> tree_file = EncodeTreeFile(new_tree);
-  const std::vector<uint8_t> bytes = EncodeHeldHead(h, tree_file);
+  std::vector<uint8_t> leaves(new_tree.size() * 32);
+  std::memcpy(leaves.data(), new_tree.tree().Node(0, 0), leaves.size());
+  std::vector<uint8_t> bytes = EncodeHeldHeadPrefix(h, leaves.size());
+  bytes.insert(bytes.end(), leaves.begin(), leaves.end());
   std::span<const uint8_t> got;
   auto back = DecodeHeldHead(bytes, &got);
   ASSERT_TRUE(back.ok()) << back.error();
@@ -272,7 +274,8 @@ TEST(HeadAnnouncementTest, HeldHeadFileRoundTripsAndTruncationsAreRefused) {
   EXPECT_EQ(back->signature, h.signature);
   ASSERT_TRUE(back->update.has_value());
   EXPECT_EQ(back->update->old_root, old_tree.root());
-  EXPECT_TRUE(std::equal(got.begin(), got.end(), tree_file.begin(), tree_file.end()));
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), leaves.begin(), leaves.end()));
+  EXPECT_EQ(MissionTree::FromLeafHashes(h.head.scheme, h.head.algorithm, got).root(), new_tree.root());
   EXPECT_EQ(*CheckHeadAnnouncement(*back, f.pub, std::nullopt), AnnouncementVerdict::Kind::kNew);
   for (size_t len = 0; len < bytes.size(); ++len) {
     auto r = DecodeHeldHead(std::span<const uint8_t>(bytes.data(), len), &got);
