@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "crypto/ed25519.h"
+#include "platform/dds/chunk_reply_writers.h"
 #include "platform/dds/codec.h"
 #include "platform/dds/sealed_codec.h"
 #include "platform/dds/entities.h"
@@ -293,7 +294,7 @@ class Daemon {
   std::optional<dds::Writer<swarmproof_wire_ChunkRequest>> chunk_request_writer_;
   std::optional<dds::Reader<swarmproof_wire_ChunkRequest>> chunk_request_reader_;
   std::optional<dds::Topic<swarmproof_wire_ChunkReply>> chunk_reply_topic_;
-  std::optional<dds::Writer<swarmproof_wire_ChunkReply>> chunk_reply_writer_;
+  std::optional<dds::ChunkReplyWriters> chunk_reply_writers_;
   std::optional<dds::Reader<swarmproof_wire_ChunkReply>> chunk_reply_reader_;
   std::optional<dds::WaitSet> waitset_;
 };

@@ -29,6 +29,10 @@ Status Daemon::InitTreeDistribution(const dds::Place& here) {
   using dds::Emplace;
   using dds::ContractReader;
   using dds::ContractWriter;
+  // Chunks come to this robot's own partition (kAsker); it writes to each
+  // asker's (chunk_reply_writers_).
+  dds::Place mine = here;
+  mine.serial = options_.identity.credential.serial;
   for (Status s : {Emplace(head_topic_, dds::Topic<swarmproof_wire_MissionHead>::Create(p), "head topic"),
                    Emplace(chunk_request_topic_, dds::Topic<swarmproof_wire_ChunkRequest>::Create(p), "chunk request topic"),
                    Emplace(chunk_reply_topic_, dds::Topic<swarmproof_wire_ChunkReply>::Create(p), "chunk reply topic")}) {
@@ -38,14 +42,14 @@ Status Daemon::InitTreeDistribution(const dds::Place& here) {
                    Emplace(head_reader_, ContractReader(*head_topic_, here), "head reader"),
                    Emplace(chunk_request_writer_, ContractWriter(*chunk_request_topic_, here), "chunk request writer"),
                    Emplace(chunk_request_reader_, ContractReader(*chunk_request_topic_, here), "chunk request reader"),
-                   Emplace(chunk_reply_writer_, ContractWriter(*chunk_reply_topic_, here), "chunk reply writer"),
-                   Emplace(chunk_reply_reader_, ContractReader(*chunk_reply_topic_, here), "chunk reply reader")}) {
+                   Emplace(chunk_reply_reader_, ContractReader(*chunk_reply_topic_, mine), "chunk reply reader")}) {
     if (!s.ok()) return s;
   }
   for (Status s : {waitset_->Attach(*head_reader_), waitset_->Attach(*chunk_request_reader_),
                    waitset_->Attach(*chunk_reply_reader_)}) {
     if (!s.ok()) return s;
   }
+  chunk_reply_writers_.emplace(*chunk_reply_topic_);
   return OkStatus();
 }
 
@@ -207,21 +211,11 @@ void Daemon::ServeChunks(uint64_t wall_ms) {
   }
   CountDropped(*batch, "chunk request");
   if (!robot_.has_mission()) return;
-  const MissionTree& tree = robot_.state().tree();
-  const Digest root = tree.root();
-  for (const auto& m : batch->messages) {
-    if (!(m.message.root == root)) continue;  // another tree: its holders answer
-    const Credential* to = keyring_.BySerial(m.sender.serial);
-    if (to == nullptr) continue;
-    auto answer = chunk_server_.Answer(tree.tree(), m.sender.serial, m.message.chunk_log2, m.message.index, wall_ms);
-    auto* chunk = std::get_if<TreeChunk>(&answer);
-    if (chunk == nullptr) continue;  // no such chunk, or over budget: the asker asks again, maybe of another
-    if (options_.tampering) options_.tampering->TamperChunk(tree.tree(), chunk);
-    const dds::ChunkReply reply{options_.identity.credential.serial, m.sender.serial, root, std::move(*chunk)};
-    if (auto s = dds::WriteSealed(*chunk_reply_writer_, reply, sealer_, *to); !s.ok()) {
-      spdlog::warn("cannot send chunk {}: {}", m.message.index, s.error());
-    }
-  }
+  const MerkleTree& tree = robot_.state().tree().tree();
+  std::function<void(TreeChunk*)> tamper;
+  if (options_.tampering) tamper = [&](TreeChunk* c) { options_.tampering->TamperChunk(tree, c); };
+  dds::AnswerChunkRequests(std::move(batch->messages), tree, chunk_server_, *chunk_reply_writers_, sealer_, keyring_,
+                           wall_ms, tamper);
 }
 
 }  // namespace swarmproof

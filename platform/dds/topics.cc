@@ -18,12 +18,15 @@ std::vector<std::string> NeighbourhoodPartitions(int64_t x, int64_t y) {
 
 std::string RobotPartition(RobotId robot) { return "robot." + std::to_string(robot); }
 
+std::string AskerPartition(uint64_t serial) { return "chunks." + std::to_string(serial); }
+
 std::vector<std::string> WriterPartitions(PartitionRule rule, const Place& place) {
   switch (rule) {
     case PartitionRule::kCell: return {CellPartition(place.cell_x, place.cell_y)};
     case PartitionRule::kRobot: return {RobotPartition(place.robot)};
     case PartitionRule::kMission: return {kMissionPartition};
     case PartitionRule::kStatus: return {kStatusPartition};
+    case PartitionRule::kAsker: return {AskerPartition(place.serial)};
   }
   return {};
 }
@@ -40,6 +43,7 @@ std::string_view PartitionRuleName(PartitionRule rule) {
     case PartitionRule::kRobot: return "robot";
     case PartitionRule::kMission: return "mission";
     case PartitionRule::kStatus: return "status";
+    case PartitionRule::kAsker: return "asker";
   }
   return "?";
 }

@@ -11,7 +11,7 @@
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
 //   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal
 //   ChunkRequest         robot -> a holder             kMission              Reliable(64)
-//   ChunkReply           holder -> the asker           kMission              Reliable(16)
+//   ChunkReply           holder -> the asker           kAsker                Reliable(16)
 //   Credential           every participant -> all      kMission              ReliableTransientLocal
 //   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
 //   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest
@@ -31,7 +31,10 @@
 //   kRobot    both sides in RobotPartition(N) of the robot concerned: what is
 //             written for robot N reaches robot N's readers only;
 //   kMission  both sides in kMissionPartition;
-//   kStatus   both sides in kStatusPartition.
+//   kStatus   both sides in kStatusPartition;
+//   kAsker    both sides in AskerPartition(serial) of the asker's credential:
+//             a chunk reaches the robot that asked for it, and no other
+//             (a holder keeps a writer per asker, dds/chunk_reply_writers.h).
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement,
@@ -84,7 +87,7 @@ struct QosSpec {
 
 // Which partitions a type's writers and readers use (see the top of this
 // file).
-enum class PartitionRule : uint8_t { kCell, kRobot, kMission, kStatus };
+enum class PartitionRule : uint8_t { kCell, kRobot, kMission, kStatus, kAsker };
 
 // One row of the contract.
 struct WireContract {
@@ -126,7 +129,7 @@ SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableT
 // reply is up to 256 KiB: a writer keeps at most 16 of them, its readers
 // ask again for one the history dropped, so no writer holds megabytes.
 SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(64), PartitionRule::kMission);
-SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kAsker);
 // Credentials: each participant's own, for every participant that joins
 // later (keyed by serial: one per credential).
 SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
@@ -183,6 +186,10 @@ std::vector<std::string> NeighbourhoodPartitions(int64_t x, int64_t y);
 // "robot.N", the partition of the bridge's messages to and from robot N.
 std::string RobotPartition(RobotId robot);
 
+// "chunks.S", the partition of the chunk replies to the asker with
+// credential serial S.
+std::string AskerPartition(uint64_t serial);
+
 // Where an endpoint's owner is, as far as partitions go: its cell (for
 // kCell) and the robot concerned (for kRobot: the robot itself, or the
 // robot the bridge or swarmctl talks to). Other rules ignore it.
@@ -190,6 +197,7 @@ struct Place {
   int64_t cell_x = 0;
   int64_t cell_y = 0;
   RobotId robot = 0;
+  uint64_t serial = 0;  // kAsker: the asker's credential serial
 };
 
 // The partitions of a writer / a reader under `rule` at `place`.

@@ -25,6 +25,12 @@ std::vector<std::string> EveryPartition(dds::PartitionRule rule, const Target& t
       return {dds::kMissionPartition};
     case dds::PartitionRule::kStatus:
       return {dds::kStatusPartition};
+    case dds::PartitionRule::kAsker: {
+      // Robots' serials are their ids (`swarmctl run` enrolls them so).
+      std::vector<std::string> askers;
+      for (uint64_t r = 1; r <= target.robots; ++r) askers.push_back(dds::AskerPartition(r));
+      return askers;
+    }
   }
   return {};
 }

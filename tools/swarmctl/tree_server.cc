@@ -60,10 +60,10 @@ Result<std::unique_ptr<TreeServer>> TreeServer::Create(const dds::Participant& p
   for (Status st : {Emplace(s->credential_writer_, ContractWriter(*s->credential_topic_), "credential writer"),
                     Emplace(s->credential_reader_, ContractReader(*s->credential_topic_), "credential reader"),
                     Emplace(s->revocation_reader_, ContractReader(*s->revocation_topic_), "revocation reader"),
-                    Emplace(s->request_reader_, ContractReader(*s->request_topic_), "chunk request reader"),
-                    Emplace(s->reply_writer_, ContractWriter(*s->reply_topic_), "chunk reply writer")}) {
+                    Emplace(s->request_reader_, ContractReader(*s->request_topic_), "chunk request reader")}) {
     if (!st.ok()) return st.failure();
   }
+  s->reply_writers_.emplace(*s->reply_topic_, 256);
   if (auto own = s->keyring_.Admit(s->identity_.credential, now); !own.ok()) return own.failure();
   if (auto st = dds::WriteCredential(*s->credential_writer_, s->identity_.credential); !st.ok()) return st.failure();
   return s;
@@ -75,18 +75,8 @@ void TreeServer::Serve() {
   const dds::Receiver me{0, identity_.credential.serial, now_unix};
   auto batch = dds::TakeOpened(*request_reader_, 256, keyring_, me);
   if (!batch.ok()) return;
-  const Digest root = tree_->root();
-  const uint64_t now = SteadyMs();
-  for (const auto& m : batch->messages) {
-    if (!(m.message.root == root)) continue;
-    const Credential* to = keyring_.BySerial(m.sender.serial);
-    if (to == nullptr) continue;
-    auto answer = server_.Answer(tree_->tree(), m.sender.serial, m.message.chunk_log2, m.message.index, now);
-    auto* chunk = std::get_if<TreeChunk>(&answer);
-    if (chunk == nullptr) continue;
-    const dds::ChunkReply reply{identity_.credential.serial, m.sender.serial, root, std::move(*chunk)};
-    (void)dds::WriteSealed(*reply_writer_, reply, sealer_, *to);
-  }
+  dds::AnswerChunkRequests(std::move(batch->messages), tree_->tree(), server_, *reply_writers_, sealer_, keyring_,
+                           SteadyMs());
 }
 
 }  // namespace swarmproof

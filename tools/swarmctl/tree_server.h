@@ -22,6 +22,7 @@
 
 #include "crypto/ed25519.h"
 #include "mission/mission_tree.h"
+#include "platform/dds/chunk_reply_writers.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/sealed_codec.h"
 #include "sync/chunk_server.h"
@@ -60,7 +61,7 @@ class TreeServer {
   std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
   std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
   std::optional<dds::Reader<swarmproof_wire_ChunkRequest>> request_reader_;
-  std::optional<dds::Writer<swarmproof_wire_ChunkReply>> reply_writer_;
+  std::optional<dds::ChunkReplyWriters> reply_writers_;
 };
 
 }  // namespace swarmproof

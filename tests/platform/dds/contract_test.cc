@@ -123,8 +123,11 @@ TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForThe
     // Chunk traffic is swarm-wide (a late joiner fetches from whoever holds
     // the tree) but volatile: an old request or chunk is worth nothing.
     const bool chunks = name == "swarmproof_ChunkRequest" || name == "swarmproof_ChunkReply";
-    if (mission || chunks) {
+    if (mission || name == "swarmproof_ChunkRequest") {
       EXPECT_EQ(c.partitions, PartitionRule::kMission);
+    }
+    if (name == "swarmproof_ChunkReply") {
+      EXPECT_EQ(c.partitions, PartitionRule::kAsker);  // to the asker alone
     }
     if (chunks) {
       EXPECT_EQ(c.qos.preset, QosSpec::Preset::kReliable);
@@ -143,7 +146,9 @@ TEST(ContractTest, PartitionRules) {
   EXPECT_EQ(WriterPartitions(PartitionRule::kRobot, p), std::vector<std::string>{"robot.7"});
   EXPECT_EQ(WriterPartitions(PartitionRule::kMission, p), std::vector<std::string>{kMissionPartition});
   EXPECT_EQ(WriterPartitions(PartitionRule::kStatus, p), std::vector<std::string>{kStatusPartition});
-  for (PartitionRule rule : {PartitionRule::kRobot, PartitionRule::kMission, PartitionRule::kStatus}) {
+  EXPECT_EQ(WriterPartitions(PartitionRule::kAsker, Place{.serial = 12}), std::vector<std::string>{"chunks.12"});
+  for (PartitionRule rule :
+       {PartitionRule::kRobot, PartitionRule::kMission, PartitionRule::kStatus, PartitionRule::kAsker}) {
     EXPECT_EQ(ReaderPartitions(rule, p), WriterPartitions(rule, p)) << PartitionRuleName(rule);
   }
 }
@@ -179,9 +184,9 @@ void CheckMatching(const Domain& domain) {
   const WireContract& c = WireTraits<T>::kContract;
   SCOPED_TRACE(c.topic_name);
   auto topic = Must(Topic<T>::Create(domain.participant()));
-  const Place here{1, 1, 3};
-  const Place diagonal{2, 2, 3};
-  const Place far{3, 1, 4};
+  const Place here{1, 1, 3, 5};
+  const Place diagonal{2, 2, 3, 5};  // the same robot and asker serial one cell away
+  const Place far{3, 1, 4, 6};
   auto far_reader = Must(ContractReader(topic, far));
   auto near_reader = Must(ContractReader(topic, diagonal));
   auto reader = Must(ContractReader(topic, here));
