@@ -88,6 +88,36 @@ TEST(StateStoreTest, ACorruptFileIsCorruptionAndMovedAside) {
   EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann.corrupt", "state.bin.corrupt"}));
 }
 
+// A mission fetched in chunks is kept as its head and the tree's leaves;
+// saving it removes the whole-tree announcement this store wrote, and saving
+// an announcement removes the head, so one mission is held. A garbled head
+// file is moved aside.
+TEST(StateStoreTest, AFetchedMissionIsKeptAsItsHeadAndLeavesAndReplacesTheAnnouncement) {
+  FaultInjectingFileSystem fs;
+  StateStore store = Open(fs);
+  Fixture f;
+  ASSERT_TRUE(store.SaveAnnouncement(f.ann).ok());
+  const HeadAnnouncement head = *SignHeadAnnouncement(3, *f.tree, Key());
+  ASSERT_TRUE(store.SaveHead(head, *f.tree).ok());
+  EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.head"}));
+  auto got = store.LoadHead();
+  ASSERT_TRUE(got.ok()) << got.error();
+  ASSERT_TRUE(got->has_value());
+  EXPECT_EQ((*got)->head.head, head.head);
+  EXPECT_EQ((*got)->head.signature, head.signature);
+  const MissionTree back =
+      MissionTree::FromLeafHashes(head.head.scheme, head.head.algorithm, (*got)->leaves);
+  EXPECT_EQ(back.root(), f.tree->root());
+  ASSERT_TRUE(store.SaveAnnouncement(f.ann).ok());
+  EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann"}));
+  auto none = store.LoadHead();
+  ASSERT_TRUE(none.ok()) << none.error();
+  EXPECT_FALSE(none->has_value());
+  Put(fs, "mission.head", "SWPHEAD1garbage");
+  EXPECT_EQ(store.LoadHead().code(), ErrorCode::kCorruption);
+  EXPECT_EQ(fs.List(kDir), (std::vector<std::string>{"mission.ann", "mission.head.corrupt"}));
+}
+
 TEST(StateStoreTest, TheRevocationListIsKeptAndAGarbledOneMovedAside) {
   FaultInjectingFileSystem fs;
   StateStore store = Open(fs);
