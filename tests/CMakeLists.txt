@@ -151,6 +151,7 @@ swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DO
 target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
 swarmproof_test(dds_wire_size_test SRCS platform/dds/wire_size_test.cc DEPS dds DOMAINS 1)
 swarmproof_test(dds_sealed_codec_test SRCS platform/dds/sealed_codec_test.cc DEPS dds platform trust DOMAINS 1)
+swarmproof_test(dds_chunk_reply_writers_test SRCS platform/dds/chunk_reply_writers_test.cc DEPS dds platform trust DOMAINS 1)
 add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
 target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)
 swarmproof_test(dds_loopback_test SRCS platform/dds/loopback_test.cc DEPS dds DOMAINS 9)
