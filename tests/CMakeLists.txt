@@ -152,6 +152,7 @@ swarmproof_test(dds_contract_test SRCS platform/dds/contract_test.cc DEPS dds DO
 target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
 swarmproof_test(dds_wire_size_test SRCS platform/dds/wire_size_test.cc DEPS dds DOMAINS 1)
 swarmproof_test(dds_sealed_codec_test SRCS platform/dds/sealed_codec_test.cc DEPS dds platform trust DOMAINS 1)
+swarmproof_test(dds_chunk_reply_writers_test SRCS platform/dds/chunk_reply_writers_test.cc DEPS dds platform trust DOMAINS 1)
 add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
 target_link_libraries(dds_loopback_peer PRIVATE swarmproof_dds)
 swarmproof_test(dds_loopback_test SRCS platform/dds/loopback_test.cc DEPS dds DOMAINS 9)
@@ -205,6 +206,18 @@ add_test(NAME swarm_update_append_mid_run
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/update_test.py
                  $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(swarm_update_append_mid_run PROPERTIES TIMEOUT 120)
+
+# Tree distribution over DDS: a tree fetched in chunks from the push process
+# and from peers, forgers among them (swarmd-tampered --bad-chunks).
+foreach(case IN ITEMS a_tree_reaches_every_robot_in_chunks_and_forgers_are_refused
+                      an_update_fetched_in_chunks_keeps_every_operation_and_a_forged_proof_is_refused)
+  swarmproof_allocate_domains(domain 1)
+  add_test(NAME swarm_chunks_${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/tree_fetch_test.py
+                   $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain}
+                   TreeFetchTest.test_${case})
+  set_tests_properties(swarm_chunks_${case} PROPERTIES TIMEOUT 120)
+endforeach()
 
 # Tampered swarmd processes among honest ones over DDS.
 foreach(case IN ITEMS complete_among_mixed_and_malformed_ones complete_among_flooding_and_forging_ones)

@@ -18,6 +18,8 @@ std::vector<std::string> NeighbourhoodPartitions(int64_t x, int64_t y) {
 
 std::string RobotPartition(RobotId robot) { return "robot." + std::to_string(robot); }
 
+std::string AskerPartition(uint64_t serial) { return "chunks." + std::to_string(serial); }
+
 std::vector<std::string> WriterPartitions(PartitionRule rule, const Place& place) {
   switch (rule) {
     case PartitionRule::kCell: return {CellPartition(place.cell_x, place.cell_y)};
@@ -25,6 +27,7 @@ std::vector<std::string> WriterPartitions(PartitionRule rule, const Place& place
     case PartitionRule::kRobot: return {RobotPartition(place.robot)};
     case PartitionRule::kMission: return {kMissionPartition};
     case PartitionRule::kStatus: return {kStatusPartition};
+    case PartitionRule::kAsker: return {AskerPartition(place.serial)};
   }
   return {};
 }
@@ -42,6 +45,7 @@ std::string_view PartitionRuleName(PartitionRule rule) {
     case PartitionRule::kRobot: return "robot";
     case PartitionRule::kMission: return "mission";
     case PartitionRule::kStatus: return "status";
+    case PartitionRule::kAsker: return "asker";
   }
   return "?";
 }

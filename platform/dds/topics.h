@@ -9,6 +9,9 @@
 //   ProofQuery           verifier -> prover            kPeers                Reliable(64)
 //   ProofReply           prover -> verifier            kPeers                Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
+//   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal
+//   ChunkRequest         robot -> a holder             kMission              Reliable(64)
+//   ChunkReply           holder -> the asker           kAsker                Reliable(16)
 //   Credential           every participant -> all      kMission              ReliableTransientLocal
 //   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
 //   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest
@@ -32,11 +35,14 @@
 //   kRobot    both sides in RobotPartition(N) of the robot concerned: what is
 //             written for robot N reaches robot N's readers only;
 //   kMission  both sides in kMissionPartition;
-//   kStatus   both sides in kStatusPartition.
+//   kStatus   both sides in kStatusPartition;
+//   kAsker    both sides in AskerPartition(serial) of the asker's credential:
+//             a chunk reaches the robot that asked for it, and no other
+//             (a holder keeps a writer per asker, dds/chunk_reply_writers.h).
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement,
-// Credential, Revocation and PerformanceRecord are the only transient-local
+// MissionHead, Credential, Revocation and PerformanceRecord are the only transient-local
 // types (a late joiner must get the mission, the credentials of those it
 // will hear from, what the operator revoked, and, for a receipt, the work
 // done before it joined; for every other type an old sample is worthless
@@ -85,7 +91,7 @@ struct QosSpec {
 
 // Which partitions a type's writers and readers use (see the top of this
 // file).
-enum class PartitionRule : uint8_t { kCell, kPeers, kRobot, kMission, kStatus };
+enum class PartitionRule : uint8_t { kCell, kPeers, kRobot, kMission, kStatus, kAsker };
 
 // One row of the contract.
 struct WireContract {
@@ -127,6 +133,15 @@ SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(25
 // while its writer (the operator, or any robot holding it) lives.
 SWARMPROOF_WIRE_TRAITS(MissionAnnouncement, "swarmproof_MissionAnnouncement", QosSpec::ReliableTransientLocal(),
                        PartitionRule::kMission);
+// The signed head (the mission without its tree), as the announcement.
+SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+// Chunk requests and replies: not range-limited (a robot that joins late
+// fetches from whoever holds the tree, wherever it is) and volatile (an
+// old request is worthless; an asker asks again, lib/sync/tree_fetch.h). A
+// reply is up to 256 KiB: a writer keeps at most 16 of them, its readers
+// ask again for one the history dropped, so no writer holds megabytes.
+SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(64), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kAsker);
 // Credentials: each participant's own, for every participant that joins
 // later (keyed by serial: one per credential).
 SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
@@ -160,6 +175,8 @@ SWARMPROOF_WIRE_TRAITS(PerformanceRecord, "swarmproof_PerformanceRecord", QosSpe
 inline constexpr WireContract kWireContracts[] = {
     WireTraits<swarmproof_wire_Beacon>::kContract,        WireTraits<swarmproof_wire_ProofQuery>::kContract,
     WireTraits<swarmproof_wire_ProofReply>::kContract,    WireTraits<swarmproof_wire_MissionAnnouncement>::kContract,
+    WireTraits<swarmproof_wire_MissionHead>::kContract,   WireTraits<swarmproof_wire_ChunkRequest>::kContract,
+    WireTraits<swarmproof_wire_ChunkReply>::kContract,
     WireTraits<swarmproof_wire_Credential>::kContract,    WireTraits<swarmproof_wire_Revocation>::kContract,
     WireTraits<swarmproof_wire_Pose>::kContract,          WireTraits<swarmproof_wire_SensorEvent>::kContract,
     WireTraits<swarmproof_wire_Perception>::kContract,    WireTraits<swarmproof_wire_MotionCommand>::kContract,
@@ -182,6 +199,10 @@ std::vector<std::string> NeighbourhoodPartitions(int64_t x, int64_t y);
 // "robot.N", the partition of the bridge's messages to and from robot N.
 std::string RobotPartition(RobotId robot);
 
+// "chunks.S", the partition of the chunk replies to the asker with
+// credential serial S.
+std::string AskerPartition(uint64_t serial);
+
 // Where an endpoint's owner is, as far as partitions go: its cell (for
 // kCell) and the robot concerned (for kRobot: the robot itself, or the
 // robot the bridge or swarmctl talks to). Other rules ignore it.
@@ -189,6 +210,7 @@ struct Place {
   int64_t cell_x = 0;
   int64_t cell_y = 0;
   RobotId robot = 0;
+  uint64_t serial = 0;  // kAsker: the asker's credential serial
 };
 
 // The partitions of a writer / a reader under `rule` at `place`.

@@ -146,8 +146,8 @@ Status Replay(const dds::Participant& p, const Options& o, Tally* tally) {
      }()), ...);
   }, tapes);
   if (!s.ok()) return s;
-  const double capture_s = o.capture_s > 0 ? o.capture_s : o.duration_s / 3;
-  Every(milliseconds(20), Ms(capture_s), [&] {
+  double capture_s = o.capture_s > 0 ? o.capture_s : o.duration_s / 3;
+  auto capture = [&] {
     std::apply([&](auto&... t) {
       (([&] {
          auto taken = t.pipe.reader->Take(64);
@@ -158,7 +158,19 @@ Status Replay(const dds::Participant& p, const Options& o, Tally* tally) {
          }
        }()), ...);
     }, tapes);
-  });
+  };
+  Every(milliseconds(20), Ms(capture_s), capture);
+  // On a loaded machine the outsider may not have discovered the robots'
+  // writers yet: it listens on until it holds what the robots read (a beacon
+  // and a perception), for at most half of the attack's remaining time.
+  const auto listening = std::chrono::steady_clock::now();
+  const double extra_s = (o.duration_s - capture_s) / 2;
+  while ((std::get<0>(tapes).samples.empty() || std::get<5>(tapes).samples.empty()) && !g_stop &&
+         std::chrono::steady_clock::now() - listening < Ms(extra_s)) {
+    capture();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  capture_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - listening).count();
   // Stop listening: the outsider's own replays would come back.
   std::apply([](auto&... t) { (t.pipe.reader.reset(), ...); }, tapes);
   std::apply([&](auto&... t) {

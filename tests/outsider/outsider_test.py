@@ -272,6 +272,10 @@ class OutsiderTest(unittest.TestCase):
     def test_replay(self):
         rec, summary, _ = self.attacked(["replay", "--capture-s", "1.2"])
         self.assertGreater(sum(v for k, v in summary.items() if k.startswith("captured_")), 0, summary)
+        # The outsider listens until it holds what robots read; the robots
+        # refuse every replay of it (with a roster, none is refused at
+        # start-up any more, so these are the replays' refusals alone).
+        self.assertGreater(summary.get("captured_Beacon", 0), 0, summary)
         self.assertGreaterEqual(rec["samples_refused_by_robots"], START_UP_REFUSALS)
 
     def test_flood(self):

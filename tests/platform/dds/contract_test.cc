@@ -30,7 +30,8 @@ using std::chrono::milliseconds;
 
 using AllWireTypes =
     std::tuple<swarmproof_wire_Beacon, swarmproof_wire_ProofQuery, swarmproof_wire_ProofReply,
-               swarmproof_wire_MissionAnnouncement, swarmproof_wire_Credential, swarmproof_wire_Revocation,
+               swarmproof_wire_MissionAnnouncement, swarmproof_wire_MissionHead, swarmproof_wire_ChunkRequest,
+               swarmproof_wire_ChunkReply, swarmproof_wire_Credential, swarmproof_wire_Revocation,
                swarmproof_wire_Pose, swarmproof_wire_SensorEvent,
                swarmproof_wire_Perception, swarmproof_wire_MotionCommand, swarmproof_wire_RobotStatus,
                swarmproof_wire_WorldStatus, swarmproof_wire_PerformanceRecord>;
@@ -115,10 +116,26 @@ TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForThe
     // revocations and the performance records are what a late joiner must
     // still get; any other old sample is worthless or harmful.
     const std::string name = c.topic_name;
-    const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_Credential" ||
-                         name == "swarmproof_Revocation" || name == "swarmproof_PerformanceRecord";
+    const bool mission = name == "swarmproof_MissionAnnouncement" || name == "swarmproof_MissionHead" ||
+                         name == "swarmproof_Credential" || name == "swarmproof_Revocation" ||
+                         name == "swarmproof_PerformanceRecord";
     EXPECT_EQ(durability == DDS_DURABILITY_TRANSIENT_LOCAL, mission);
-    EXPECT_EQ(c.partitions == PartitionRule::kMission, mission);
+    // Chunk traffic is swarm-wide (a late joiner fetches from whoever holds
+    // the tree) but volatile: an old request or chunk is worth nothing.
+    const bool chunks = name == "swarmproof_ChunkRequest" || name == "swarmproof_ChunkReply";
+    if (mission || name == "swarmproof_ChunkRequest") {
+      EXPECT_EQ(c.partitions, PartitionRule::kMission);
+    }
+    if (name == "swarmproof_ChunkReply") {
+      EXPECT_EQ(c.partitions, PartitionRule::kAsker);  // to the asker alone
+    }
+    if (chunks) {
+      EXPECT_EQ(c.qos.preset, QosSpec::Preset::kReliable);
+    }
+    // Queries and replies never move with the robot (docs/scale.md).
+    if (name == "swarmproof_ProofQuery" || name == "swarmproof_ProofReply") {
+      EXPECT_EQ(c.partitions, PartitionRule::kPeers);
+    }
   }
 }
 
@@ -134,8 +151,9 @@ TEST(ContractTest, PartitionRules) {
   EXPECT_EQ(WriterPartitions(PartitionRule::kPeers, p), std::vector<std::string>{kPeersPartition});
   EXPECT_EQ(WriterPartitions(PartitionRule::kMission, p), std::vector<std::string>{kMissionPartition});
   EXPECT_EQ(WriterPartitions(PartitionRule::kStatus, p), std::vector<std::string>{kStatusPartition});
+  EXPECT_EQ(WriterPartitions(PartitionRule::kAsker, Place{.serial = 12}), std::vector<std::string>{"chunks.12"});
   for (PartitionRule rule : {PartitionRule::kPeers, PartitionRule::kRobot, PartitionRule::kMission,
-                             PartitionRule::kStatus}) {
+                             PartitionRule::kStatus, PartitionRule::kAsker}) {
     EXPECT_EQ(ReaderPartitions(rule, p), WriterPartitions(rule, p)) << PartitionRuleName(rule);
   }
 }
@@ -172,9 +190,9 @@ void CheckMatching(const Domain& domain) {
   const WireContract& c = WireTraits<T>::kContract;
   SCOPED_TRACE(c.topic_name);
   auto topic = Must(Topic<T>::Create(domain.participant()));
-  const Place here{1, 1, 3};
-  const Place diagonal{2, 2, 3};
-  const Place far{3, 1, 4};
+  const Place here{1, 1, 3, 5};
+  const Place diagonal{2, 2, 3, 5};  // the same robot and asker serial one cell away
+  const Place far{3, 1, 4, 6};
   auto far_reader = Must(ContractReader(topic, far));
   auto near_reader = Must(ContractReader(topic, diagonal));
   auto reader = Must(ContractReader(topic, here));
