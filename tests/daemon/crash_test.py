@@ -163,7 +163,11 @@ class CrashTest(unittest.TestCase):
         stalled = False
         while time.time() - t0 < LIMIT_S:
             now = sample()
-            if done(now):
+            # Not before the faults are all out: a fast run can complete
+            # before them, and what is tested is that nothing is lost
+            # whenever they strike, the end of the mission included.
+            faults_over = no_faults or events >= schedule or time.time() - t0 > FAULTS_UNTIL_S
+            if done(now) and faults_over:
                 break
             mark = (read_checkpoint_tick(run.path("world.ckpt")), tuple(sorted((r, i) for r, i in now.items())))
             if mark != progress:
@@ -225,6 +229,12 @@ class CrashTest(unittest.TestCase):
         now = sample()
         self.assertTrue(done(now), "the mission did not complete (%s after %.0f s): state files %s (%s)" % (
             "no progress for %d s" % STALL_S if stalled else "the %d s limit" % LIMIT_S, wall, now, ctx))
+        # The mission can complete just as the bridge was crashed and
+        # restarted: let the new bridge get as far as its run (its first log
+        # line from Run) before it is stopped, or it writes no record.
+        deadline = time.time() + 60
+        while run.bridge is not None and " mode, " not in read(run.bridge_log()) and time.time() < deadline:
+            time.sleep(0.1)
         run.close()
 
         # Every restart: the index persisted before it, resumed as such, or
