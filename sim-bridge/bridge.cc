@@ -353,6 +353,7 @@ int Bridge::Run() {
   // time cap and reporting success would be a false one. (A tracker's poses,
   // or a fixed --max-ticks, are worth recording without robots.)
   const size_t joined = WaitForRobots();
+  world_started_ = Clock::now();
   const bool nobody = joined == 0 && !stop_.load(std::memory_order_relaxed) && options_.mode != Mode::kTracker &&
                       !options_.max_ticks;
   if (nobody) {
@@ -821,7 +822,12 @@ Status Bridge::WriteRecord(const std::string& stopped_by) const {
   facts.tracker = tracker_;
   facts.stopped_by = stopped_by;
   facts.resumed_at_ticks = resumed_at_ticks_;
-  facts.wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
+  const auto now = Clock::now();
+  facts.wall_s = std::chrono::duration<double>(now - started_).count();
+  if (world_started_) {
+    facts.robots_matched_s = std::chrono::duration<double>(*world_started_ - started_).count();
+    facts.world_wall_s = std::chrono::duration<double>(now - *world_started_).count();
+  }
   const std::string text = BuildRecord(facts).dump() + "\n";
   return WriteFileAtomic(*options_.fs, options_.record_path,
                          std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));

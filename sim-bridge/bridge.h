@@ -245,6 +245,10 @@ class Bridge {
   bool unversioned_logged_ = false;
   RateLimiter forward_log_;
   Clock::time_point started_;
+  // When the wait for the robots ended (the world's first tick): the wall
+  // time before it is discovery's, after it the world's (the record's
+  // robots_matched_s and world_wall_s).
+  std::optional<Clock::time_point> world_started_;
   Sealer sealer_;
   Keyring keyring_;
   uint64_t trust_refused_ = 0;  // credentials, revocations and samples refused at the trust boundary

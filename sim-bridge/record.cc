@@ -45,6 +45,8 @@ ordered_json BuildRecord(const RecordFacts& f) {
   r["time_cap_reached"] = w.time_ms() >= o.time_cap_ms;
   r["stopped_by"] = f.stopped_by;
   r["wall_s"] = f.wall_s;
+  r["robots_matched_s"] = f.robots_matched_s;
+  r["world_wall_s"] = f.world_wall_s;
   r["resumed_at_ticks"] = f.resumed_at_ticks;
 
   ordered_json tasks = ordered_json::array();

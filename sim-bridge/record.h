@@ -5,6 +5,10 @@
 //   config           the world's parameters and the bridge's options
 //   seed, ticks, time_ms, time_cap_reached, stopped_by ("time_cap",
 //                    "max_ticks" or "signal"), wall_s (of this process)
+//   robots_matched_s the wall time this process waited for the robots to
+//                    match (discovery) before the world's first tick;
+//   world_wall_s     the wall time from then to the record (0 for both
+//                    when it stopped before the wait ended)
 //   resumed_at_ticks [tick, ...]: where this run carried on from a
 //                    checkpoint (--resume), oldest first; [] for none
 //   tasks            [{colour, cell: [x, y], delivered_tick (or null)}]
@@ -42,6 +46,8 @@ struct RecordFacts {
   TrackerCounters tracker;
   std::string stopped_by;
   double wall_s = 0;
+  double robots_matched_s = 0;
+  double world_wall_s = 0;
   std::vector<uint64_t> resumed_at_ticks;
 };
 

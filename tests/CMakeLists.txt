@@ -103,6 +103,7 @@ swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS syn
 swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc support/limit_malloc.cc DEPS sync adversary UNIT)
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)
 swarmproof_test(sync_tree_fetch_test SRCS sync/tree_fetch_test.cc DEPS sync UNIT)
+swarmproof_test(sync_cells_test SRCS sync/cells_test.cc DEPS sync util UNIT)
 swarmproof_test(sync_chunk_server_test SRCS sync/chunk_server_test.cc DEPS sync UNIT)
 swarmproof_test(robot_controller_test SRCS robot/controller_test.cc DEPS robot UNIT)
 swarmproof_test(robot_bridge_clock_test SRCS robot/bridge_clock_test.cc DEPS robot UNIT)

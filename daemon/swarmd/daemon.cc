@@ -400,7 +400,16 @@ void Daemon::TakeRecords() {
 }
 
 dds::Receiver Daemon::Me() const {
-  return dds::Receiver{options_.id, options_.identity.credential.serial, UnixNowMs()};
+  dds::Receiver me{options_.id, options_.identity.credential.serial, UnixNowMs()};
+  // With the tree held, what comes from beyond C_range is of no use (the
+  // sync engine drops it by distance): dropped before its signature is
+  // checked, which was most of a daemon's own CPU in a large swarm
+  // (docs/scale.md). While fetching, every beacon names a possible source.
+  if (robot_.has_mission() && !fetching_) {
+    me.hearing_at = position_;
+    me.hearing_range_m = options_.robot.sync.comm_range_m;
+  }
+  return me;
 }
 
 template <typename Batch>
@@ -486,7 +495,8 @@ bool Daemon::Lost(bool beacon) {
 
 void Daemon::MoveTo(const Position& p) {
   position_ = p;
-  const Cell c = CellOf(p, options_.cell_size_m);
+  const Cell c = FollowCell(cell_, p, options_.cell_size_m,
+                            CellKeepingSlack(options_.cell_size_m, options_.robot.sync.comm_range_m));
   if (c == cell_) return;
   cell_ = c;
   // Cyclone 0.10 cannot change partitions in place: the wrappers recreate,

@@ -4,6 +4,16 @@
 // platform/dds/topics.h); with cells no smaller than C_range, every robot within
 // C_range is in that block. The exact distance check in SyncEngine then drops
 // what the block lets through from farther away.
+//
+// A robot changes cells with some slack (CellKeepingSlack, FollowCell): it
+// keeps its cell until it is more than `slack` beyond it, so that one
+// wobbling on a boundary does not change partitions at every step (each
+// change makes the DDS endpoints anew, and every participant of the swarm
+// hears of it). The invariant still holds: with slack h <= (s - C_range) / 2
+// for cells of side s, two robots within C_range have cells at most one
+// apart on each axis. (A robot is in [c s - h, (c + 1) s + h) of its cell c
+// on each axis; cells two apart put the robots more than s - 2h >= C_range
+// apart.)
 #ifndef SWARMPROOF_SYNC_CELLS_H_
 #define SWARMPROOF_SYNC_CELLS_H_
 
@@ -21,6 +31,26 @@ struct Cell {
 // REQUIRES: cell_size_m > 0
 inline Cell CellOf(const Position& p, double cell_size_m) {
   return Cell{static_cast<long>(std::floor(p.x / cell_size_m)), static_cast<long>(std::floor(p.y / cell_size_m))};
+}
+
+// The slack a robot keeps its cell with: 0.45 (s - C_range), inside the
+// invariant's (s - C_range) / 2 with room for rounding.
+// REQUIRES: cell_size_m >= comm_range_m
+inline double CellKeepingSlack(double cell_size_m, double comm_range_m) {
+  return 0.45 * (cell_size_m - comm_range_m);
+}
+
+// The cell a robot at `p` is in, given the one it was in: `current` while p
+// is less than `slack_m` beyond it on both axes (within [c s - h,
+// (c + 1) s + h)), otherwise the cell p is in.
+// REQUIRES: cell_size_m > 0, 0 <= slack_m <= (cell_size_m - C_range) / 2
+inline Cell FollowCell(const Cell& current, const Position& p, double cell_size_m, double slack_m) {
+  auto keeps = [&](long c, double v) {
+    const double lo = static_cast<double>(c) * cell_size_m - slack_m;
+    return v >= lo && v < lo + cell_size_m + 2 * slack_m;
+  };
+  if (keeps(current.x, p.x) && keeps(current.y, p.y)) return current;
+  return CellOf(p, cell_size_m);
 }
 
 }  // namespace swarmproof

@@ -1,6 +1,7 @@
 #include "platform/dds/sealed_codec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "util/byte_codec.h"
@@ -462,7 +463,14 @@ TrustUpdates TakeTrustUpdates(Reader<swarmproof_wire_Credential>& credentials,
 
 // ---- Opening.
 
+bool Receiver::BeyondHearing(double x, double y) const {
+  if (!hearing_at) return false;
+  // NaN or infinite claims are beyond: !(d <= range) holds for them.
+  return !(std::hypot(x - hearing_at->x, y - hearing_at->y) <= hearing_range_m);
+}
+
 Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const Receiver& r) {
+  if (r.BeyondHearing(s.x, s.y)) return Error::NotFound("Beacon: from beyond hearing range");
   auto o = OpenSigned<Beacon>(s, k, r, Channel::kBeacon, "Beacon");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("Beacon", o->sender, o->message.from); !c.ok()) return c.failure();
@@ -676,6 +684,10 @@ Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_
   ReplyBatch batch;
   Result<size_t> taken = reader.TakeEach(max, [&](const swarmproof_wire_ProofReply& sample) {
     if (sample.to != receiver.id) {
+      if (receiver.BeyondHearing(sample.x, sample.y)) {
+        ++batch.not_for_us;
+        return;
+      }
       auto decoded = Decode(sample);
       if (!decoded.ok()) {
         ++batch.garbled;

@@ -48,6 +48,7 @@
 #define SWARMPROOF_PLATFORM_DDS_SEALED_CODEC_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -121,9 +122,27 @@ TrustUpdates TakeTrustUpdates(Reader<swarmproof_wire_Credential>& credentials,
 // Who is opening: the receiving participant's id (robots) and credential
 // serial, and the wall clock that credentials' validity is checked against.
 struct Receiver {
+  Receiver() = default;
+  Receiver(uint32_t id_in, uint64_t serial_in, uint64_t now_unix_ms_in)
+      : id(id_in), serial(serial_in), now_unix_ms(now_unix_ms_in) {}
+
   uint32_t id = 0;
   uint64_t serial = 0;
   uint64_t now_unix_ms = 0;
+  // Where the receiver is and how far it hears, when it wants what comes from
+  // farther away dropped before any seal is checked: a beacon, or an
+  // overheard reply, whose claimed position is beyond `hearing_range_m` of
+  // `hearing_at` is not for us (kNotFound), as the core would drop it by the
+  // same distance (SyncEngine, "out of range") after the costlier check.
+  // Dropping on an unchecked claim is safe: a liar who places itself far
+  // away only silences itself, and one who claims to be near must still
+  // pass the seal. Unset: everything is opened (a robot still fetching its
+  // tree takes any beacon sender as a source, wherever it is).
+  std::optional<Position> hearing_at;
+  double hearing_range_m = 0;
+
+  // Whether a sender claiming to be at (x, y) is beyond hearing.
+  bool BeyondHearing(double x, double y) const;
 };
 
 template <typename Message>

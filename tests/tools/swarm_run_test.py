@@ -216,6 +216,12 @@ class SwarmRunTest(unittest.TestCase):
         self.assertLessEqual(per_sim["mean"], per_sim["max"])
         self.assertGreater(rec["bridge_cpu_s"], 0)
         self.assertGreater(rec["mission_held_s"], 0)
+        # Discovery and the world's own wall time, from the bridge's record:
+        # together no more than the bridge's whole life.
+        self.assertGreater(rec["bridge_matched_s"], 0)
+        self.assertGreater(rec["world_wall_s"], 0)
+        self.assertLessEqual(rec["bridge_matched_s"] + rec["world_wall_s"], world["wall_s"] + 1e-6)
+        self.assertAlmostEqual(world["robots_matched_s"], rec["bridge_matched_s"])
         # The run gave every participant the roster (credentials/); a swarmd
         # given one with a credential the operator did not sign refuses to
         # start, naming the file.

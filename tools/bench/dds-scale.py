@@ -12,7 +12,10 @@ even unicast port (7400 + 250 x domain + 10 + 2i) and data to the odd one
 beside it, so the parity of the destination port splits the two.
 
 Per size it prints: the wall time from the push until every robot was seen
-holding the mission (discovery included); wall ms per tick; each daemon's CPU
+holding the mission (discovery included); the bridge's wait for its robots
+to match (its discovery of them); the world's wall ms per tick (from its
+first tick: without the wait before it, which is discovery's, for a build
+whose bridge records the two apart); each daemon's CPU
 per simulated second while the world ran (mean and max over the daemons,
 from swarmctl run's record); the bridge's; and UDP bytes per robot, discovery
 for the whole run and data per simulated second. With --before-bin DIR the
@@ -104,7 +107,10 @@ def measure(bin_dir, robots, sim_s, seed, domain, work):
         "finished": rec["finished"],
         "simulated_s": rec["simulated_s"],
         "mission_held_s": rec.get("mission_held_s"),
-        "wall_ms_per_tick": 1000.0 * rec["wall_s"] / ticks if ticks else float("nan"),
+        "bridge_matched_s": rec.get("bridge_matched_s"),
+        # The world's own wall time: the bridge's wait for the robots is
+        # discovery's (bridge_matched_s), not the ticks'.
+        "wall_ms_per_tick": 1000.0 * (rec.get("world_wall_s") or rec["wall_s"]) / ticks if ticks else float("nan"),
         "daemon_cpu_per_sim_s_mean": cpu["mean"],
         "daemon_cpu_per_sim_s_max": cpu["max"],
         "bridge_cpu_per_sim_s": rec.get("bridge_cpu_s", float("nan")) / rec["simulated_s"],
@@ -116,7 +122,8 @@ def measure(bin_dir, robots, sim_s, seed, domain, work):
     }
 
 
-COLUMNS = [("robots", "%d"), ("arena_side_m", "%.2f"), ("mission_held_s", "%.1f"), ("wall_ms_per_tick", "%.1f"),
+COLUMNS = [("robots", "%d"), ("arena_side_m", "%.2f"), ("mission_held_s", "%.1f"), ("bridge_matched_s", "%.1f"),
+           ("wall_ms_per_tick", "%.1f"),
            ("daemon_cpu_per_sim_s_mean", "%.4f"), ("daemon_cpu_per_sim_s_max", "%.4f"),
            ("bridge_cpu_per_sim_s", "%.4f"), ("discovery_bytes_per_robot", "%.0f"),
            ("discovery_packets_per_robot", "%.0f"), ("data_bytes_per_robot_per_sim_s", "%.0f"),

@@ -494,10 +494,19 @@ int RunSwarm(const RunOptions& given) {
   // has its last tick (WorldStatus is sampled, so the last one heard can be
   // behind a robot's last acceptance).
   uint64_t simulated_ms = seen.world.time_ms;
+  // And how long it waited for the robots to match (discovery), and how
+  // long the world then ran: wall time per tick is the world's alone.
+  json bridge_matched_s = nullptr, world_wall_s = nullptr;
   if (auto text = ReadFileBytes(dir + "/world.json", 1ULL << 30); text.ok()) {
     const json world = json::parse(text->begin(), text->end(), nullptr, /*allow_exceptions=*/false);
     if (world.is_object() && world.contains("time_ms") && world["time_ms"].is_number_unsigned()) {
       simulated_ms = std::max(simulated_ms, world["time_ms"].get<uint64_t>());
+    }
+    if (world.is_object() && world.contains("robots_matched_s") && world["robots_matched_s"].is_number()) {
+      bridge_matched_s = world["robots_matched_s"];
+    }
+    if (world.is_object() && world.contains("world_wall_s") && world["world_wall_s"].is_number()) {
+      world_wall_s = world["world_wall_s"];
     }
   }
 
@@ -593,6 +602,8 @@ int RunSwarm(const RunOptions& given) {
               {"until", o.until},
               {"arena_side_m", o.arena_side_m > 0 ? o.arena_side_m : static_cast<double>(profile->world.arena.side_m)},
               {"mission_held_s", mission_held_s},
+              {"bridge_matched_s", bridge_matched_s},
+              {"world_wall_s", world_wall_s},
               {"daemon_cpu_s", cpu},
               {"bridge_cpu_s", bridge_cpu_s},
               {"daemon_cpu_per_sim_s",

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -92,6 +94,41 @@ TEST_F(SealedCodecTest, ASealedBeaconOpensAndOneClaimingAnotherRobotDoesNot) {
   EXPECT_EQ(got.messages[0].sender.serial, robot1.credential.serial);
   EXPECT_EQ(got.refused, 1u);
   EXPECT_NE(got.last_refusal.find("claims robot 3"), std::string::npos) << got.last_refusal;
+}
+
+// A receiver that says where it is and how far it hears drops a beacon from
+// beyond that range as not for it, before its seal is checked: an unsealed
+// beacon from far away is not counted as refused, the same one from within
+// range is; an honest one within range opens, and a claim of NaN or an
+// infinite position is beyond any range.
+TEST_F(SealedCodecTest, BeaconsFromBeyondHearingAreDroppedBeforeTheirSealIsChecked) {
+  Channel<swarmproof_wire_Beacon> c(domain.participant());
+  Receiver here = me2();
+  here.hearing_at = Position{0.0, 0.0};
+  here.hearing_range_m = 0.7;
+  Beacon near = MakeBeacon(1);
+  near.position = {0.3, 0.6};  // 0.67 m away
+  Beacon far = MakeBeacon(1);
+  far.position = {0.5, 0.5001};  // just over 0.7 m
+  // One at a time: the topic keeps the last beacon per sender.
+  auto one = [&](const Beacon& b, bool sealed) {
+    EXPECT_TRUE((sealed ? WriteSealed(c.writer, b, sealer1) : EncodeAndWrite(c.writer, b)).ok());
+    return c.TakeAll(1, [&] { return Must(TakeOpened(c.reader, 16, ring2, here)); });
+  };
+  auto got = one(near, true);
+  ASSERT_EQ(got.messages.size(), 1u);
+  EXPECT_EQ(got.messages[0].message.position, near.position);
+  EXPECT_EQ(one(far, true).not_for_us, 1u);
+  auto unsealed_far = one(far, false);  // not even looked at
+  EXPECT_EQ(unsealed_far.not_for_us, 1u);
+  EXPECT_EQ(unsealed_far.refused, 0u);
+  EXPECT_EQ(one(near, false).refused, 1u);  // refused as ever
+
+  EXPECT_FALSE(here.BeyondHearing(0.7, 0.0));
+  EXPECT_TRUE(here.BeyondHearing(0.7000001, 0.0));
+  EXPECT_TRUE(here.BeyondHearing(std::nan(""), 0.0));
+  EXPECT_TRUE(here.BeyondHearing(0.0, std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(me2().BeyondHearing(1e9, 1e9));  // no hearing range: everything is opened
 }
 
 // Chunk traffic is addressed by credential serial: a reply sealed by the
