@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> peers;
   bool multicast = false, lockstep = false, tracker = false, resume = false, resume_or_fresh = false;
   int lease_ms = 0;
+  int heartbeat_ms = 0;
   double speed = 0, time_cap_s = static_cast<double>(wc.time_cap_s);
   uint64_t max_ticks = 0;
   size_t robots = 0;
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--peer", peers, "Unicast discovery address (repeat for every host) instead of multicast");
   app.add_option("--lease-ms", lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)")
       ->check(CLI::Range(1, 3600000));
+  app.add_option("--heartbeat-ms", heartbeat_ms,
+                 "DDS heartbeat interval of reliable writers, ms (default Cyclone's 100): raise it for large swarms, as `swarmctl run` does (10 ms per robot, up to 1000), since each heartbeat is a datagram to every reader")
+      ->check(CLI::Range(10, 10000));
 
   app.add_option("--robots", robots, "Number of robots; their ids are 1..N")->required()->check(CLI::Range(1, 100000));
   app.add_option("--seed", o.world.seed, "Seed of the world: task cells and robot placement")
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
     o.network.peers.clear();
   }
   if (lease_ms > 0) o.network.lease_ms = lease_ms;
+  if (heartbeat_ms > 0) o.network.heartbeat_interval_ms = heartbeat_ms;
   if (tracker) {
     o.mode = Mode::kTracker;
     if (speed < 0 || (app.count("--speed") > 0 && !(speed > 0))) return fail("--speed must be positive");

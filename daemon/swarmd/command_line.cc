@@ -90,6 +90,9 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   app.add_option("--peer", cl->peers, "Unicast discovery address (repeat for every robot) instead of multicast");
   app.add_option("--lease-ms", cl->lease_ms, "DDS lease: how soon a crashed peer is noticed (default 10 s)")
       ->check(CLI::Range(1, 3600000));
+  app.add_option("--heartbeat-ms", cl->heartbeat_ms,
+                 "DDS heartbeat interval of reliable writers, ms (default Cyclone's 100): raise it for large swarms, as `swarmctl run` does (10 ms per robot, up to 1000), since each heartbeat is a datagram to every reader")
+      ->check(CLI::Range(10, 10000));
   app.add_option("--log-level", cl->log_level, "trace, debug, info, warn, error")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -181,6 +184,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   if (!cl.peers.empty()) o.network.peers = cl.peers;
   else if (cl.multicast) o.network.peers.clear();
   if (cl.lease_ms > 0) o.network.lease_ms = cl.lease_ms;
+  if (cl.heartbeat_ms > 0) o.network.heartbeat_interval_ms = cl.heartbeat_ms;
   if (cl.delay_max->count() == 0) faults.max_delay_ms = 4 * faults.mean_delay_ms;
   if (cl.fault_seed->count() == 0) faults.seed = (o.robot.seed * 1000003 + o.id) ^ 0x6c696e6b6661756cULL;
 

@@ -28,6 +28,7 @@ struct DaemonCommandLine {
   std::vector<std::string> peers;
   bool multicast = false;
   int lease_ms = 0;
+  int heartbeat_ms = 0;
   CLI::Option* delay_max = nullptr;
   CLI::Option* fault_seed = nullptr;
   std::string profile_path;  // --profile: a world profile's range, loss and controller constants

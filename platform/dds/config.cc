@@ -11,6 +11,8 @@ namespace {
 constexpr int kMaxParticipantsPerHost = 120;
 constexpr int kMinLeaseMs = 100;
 constexpr int kMaxLeaseMs = 3'600'000;
+constexpr int kMinHeartbeatMs = 10;
+constexpr int kMaxHeartbeatMs = 10'000;
 // Linux interface names are at most 15 bytes, but an address may stand in.
 constexpr size_t kMaxNameLength = 253;
 
@@ -56,6 +58,10 @@ Result<std::string> CycloneConfigXml(const NetworkConfig& config) {
     return Error{"lease_ms " + std::to_string(*config.lease_ms) + " is not in [" + std::to_string(kMinLeaseMs) + ", " +
                  std::to_string(kMaxLeaseMs) + "]"};
   }
+  if (config.heartbeat_interval_ms < kMinHeartbeatMs || config.heartbeat_interval_ms > kMaxHeartbeatMs) {
+    return Error{"heartbeat_interval_ms " + std::to_string(config.heartbeat_interval_ms) + " is not in [" +
+                 std::to_string(kMinHeartbeatMs) + ", " + std::to_string(kMaxHeartbeatMs) + "]"};
+  }
   // With multicast, the loopback default would make every robot also probe
   // 127.0.0.1, which finds only itself: treat it as "no peers given".
   const bool write_peers = config.multicast ? config.peers != LoopbackPeers() : true;
@@ -87,6 +93,9 @@ Result<std::string> CycloneConfigXml(const NetworkConfig& config) {
     xml += "ms</LeaseDuration>";
   }
   xml += "</Discovery>";
+  xml += "<Internal><HeartbeatInterval>";
+  xml += std::to_string(config.heartbeat_interval_ms);
+  xml += "ms</HeartbeatInterval></Internal>";
   return xml;
 }
 

@@ -29,6 +29,7 @@
 #ifndef SWARMPROOF_PLATFORM_DDS_CONFIG_H_
 #define SWARMPROOF_PLATFORM_DDS_CONFIG_H_
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,7 +58,26 @@ struct NetworkConfig {
   int max_participants = 120;
   // Participant lease duration; Cyclone's default (10 s) when unset.
   std::optional<int> lease_ms;
+  // Cyclone's Internal/HeartbeatInterval: how often a reliable writer with
+  // unacknowledged data asks its readers to acknowledge (it backs off from
+  // there); 100 ms is Cyclone's default. Without multicast each heartbeat is
+  // a datagram per matched reader and each answer another, so a swarm's
+  // all-to-all writers cost N datagrams a round: with 64 daemons on 2 cores
+  // at 100 ms those storms starved the very acknowledgements they asked
+  // for, and the bridge took 22 to 26 s to match its robots (under a second
+  // at 1 s). HeartbeatMsForSwarm scales it with the swarm.
+  int heartbeat_interval_ms = 100;
 };
+
+// The heartbeat interval for a swarm of `participants` on one network: 10 ms
+// per participant, so that a writer's heartbeat datagrams per second stay
+// about the same whatever the swarm's size, within [100 ms, 1 s] (Cyclone's
+// default for small swarms; at most 1 s, since a lost last sample waits for
+// the next heartbeat). docs/scale.md, "The DDS swarm", has the figures.
+inline int HeartbeatMsForSwarm(size_t participants) {
+  const size_t ms = 10 * participants;
+  return ms < 100 ? 100 : ms > 1000 ? 1000 : static_cast<int>(ms);
+}
 
 // The Cyclone XML fragment (children of <Domain>, no wrapper) for `config`,
 // as dds_create_domain() accepts it. For the defaults:
@@ -66,12 +86,13 @@ struct NetworkConfig {
 //   <ParticipantIndex>auto</ParticipantIndex>
 //   <MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
 //   <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+//   <Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>
 // With multicast = true, AllowMulticast is true and Peers is written only when
 // peers differs from LoopbackPeers().
 // Refuses an empty interface, an interface or peer with a character outside
 // [A-Za-z0-9._:%@-] (peers may also use [ and ] for IPv6), no multicast and
-// no peers, max_participants outside [1, 120] and lease_ms outside
-// [100, 3600000].
+// no peers, max_participants outside [1, 120], lease_ms outside
+// [100, 3600000] and heartbeat_interval_ms outside [10, 10000].
 Result<std::string> CycloneConfigXml(const NetworkConfig& config);
 
 }  // namespace swarmproof::dds

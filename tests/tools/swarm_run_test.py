@@ -222,6 +222,16 @@ class SwarmRunTest(unittest.TestCase):
         self.assertGreater(rec["world_wall_s"], 0)
         self.assertLessEqual(rec["bridge_matched_s"] + rec["world_wall_s"], world["wall_s"] + 1e-6)
         self.assertAlmostEqual(world["robots_matched_s"], rec["bridge_matched_s"])
+        # Four robots heartbeat at Cyclone's 100 ms (the interval grows only
+        # with larger swarms), and each swarmd started where the bridge's
+        # world placed it, not at (0, 0).
+        self.assertEqual(rec["dds_heartbeat_ms"], 100)
+        for t in world["trajectories"]:
+            with open(os.path.join(out, "wide", "swarmd-%d.log" % t["robot"])) as f:
+                at = re.search(r"swarmd robot \d+ on DDS domain \d+ \(lo\), at \(([-\d.]+), ([-\d.]+)\)", f.read())
+            self.assertIsNotNone(at, "robot %d logged where it starts" % t["robot"])
+            self.assertAlmostEqual(float(at.group(1)), t["points"][0][1], delta=0.006)
+            self.assertAlmostEqual(float(at.group(2)), t["points"][0][2], delta=0.006)
         # The run gave every participant the roster (credentials/); a swarmd
         # given one with a credential the operator did not sign refuses to
         # start, naming the file.
@@ -237,6 +247,11 @@ class SwarmRunTest(unittest.TestCase):
                             os.path.join(out, "bad-roster")], capture_output=True, text=True, timeout=60)
         self.assertNotEqual(r.returncode, 0, r.stderr)
         self.assertIn("robot-9/credential", r.stderr)
+        r = subprocess.run([os.path.join(BIN_DIR, "swarmd"), "--id", "1", "--domain", str(DOMAIN), "--credential",
+                            os.path.join(out, "wide", "credentials", "robot-1"), "--heartbeat-ms", "5"],
+                           capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(r.returncode, 0, r.stderr)
+        self.assertIn("--heartbeat-ms", r.stderr)
         r = subprocess.run(command("foraging-2.json", 2, 1, os.path.join(out, "refused"), "--arena-side", "5",
                                    "--profile", os.path.join(MISSIONS_DIR, "profiles", "authors-code.json")),
                            capture_output=True, text=True, timeout=60)

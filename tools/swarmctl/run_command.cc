@@ -35,6 +35,7 @@
 #include "mission/tree_file.h"
 #include "robot/controller.h"
 #include "view/view_record.h"
+#include "world/world.h"
 #include "tools/swarmctl/commands.h"
 #include "tools/swarmctl/live_view.h"
 #include "tools/swarmctl/trust_io.h"
@@ -225,7 +226,12 @@ int RunSwarm(const RunOptions& given) {
     enrolled.push_back(std::move(c).value());
   }
 
-  auto domain = dds::Domain::Create(o.domain);
+  // Every participant of the run (the robots, the bridge, this process)
+  // heartbeats at the swarm's interval (platform/dds/config.h).
+  dds::NetworkConfig network;
+  network.heartbeat_interval_ms = dds::HeartbeatMsForSwarm(o.robots + 2);
+  const std::string heartbeat_ms = std::to_string(network.heartbeat_interval_ms);
+  auto domain = dds::Domain::Create(o.domain, network);
   if (!domain.ok()) {
     PrintError("DDS domain " + std::to_string(o.domain) + ": " + domain.error());
     return kExitUsage;
@@ -335,6 +341,28 @@ int RunSwarm(const RunOptions& given) {
   // Robot r walks with the in-process runner's stream for robot r
   // (lib/sim/swarm_sim.cc), so one seed means the same world and walks in both.
   if (!o.quiet) std::cerr << "run: starting " << o.robots << " swarmd processes on DDS domain " << o.domain << "\n";
+  // Each swarmd starts where the bridge's world will put it (the same
+  // world, made here from the same profile, arena, colours and seed). A
+  // swarmd without a position is at (0, 0) until its first perception: a
+  // hundred robots in one cell, each verifying every other's beacons,
+  // starved the bridge's discovery, and each then moved to its place at the
+  // world's first tick (docs/scale.md). Should the worlds ever differ, the
+  // first perception still moves the robot where it is.
+  std::vector<std::string> start_positions(o.robots);
+  {
+    world::WorldConfig wc = profile->world;
+    if (o.arena_side_m > 0) wc.arena.side_m = o.arena_side_m;
+    std::vector<std::string> colours;
+    if (mission->kind == MissionKind::kForaging) colours = mission->colours;
+    if (auto w = world::World::Create(wc, o.robots, colours, o.seed); w.ok()) {
+      for (size_t r = 0; r < o.robots; ++r) {
+        const world::Pose p = w->pose(r);
+        char xy[64];
+        std::snprintf(xy, sizeof xy, "%.6f,%.6f", p.x, p.y);
+        start_positions[r] = xy;
+      }
+    }
+  }
   for (size_t r = 1; r <= o.robots; ++r) {
     std::vector<std::string> args = {bin + "/swarmd", "--id", std::to_string(r), "--domain", std::to_string(o.domain),
                                      "--credential", dir + "/credentials/robot-" + std::to_string(r),
@@ -345,6 +373,8 @@ int RunSwarm(const RunOptions& given) {
                                      "--status-sim-ms", std::to_string(kStatusSimMs)};
     if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
     if (o.cell_size_m > 0) args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
+    if (!start_positions[r - 1].empty()) args.insert(args.end(), {"--position", start_positions[r - 1]});
+    args.insert(args.end(), {"--heartbeat-ms", heartbeat_ms});
     auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -420,7 +450,7 @@ int RunSwarm(const RunOptions& given) {
                                           std::to_string(o.robots), "--seed", std::to_string(o.seed), "--mission-kind",
                                           kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
                                           dir + "/world.json", "--credential", dir + "/credentials/bridge",
-                                          "--roster", roster};
+                                          "--roster", roster, "--heartbeat-ms", heartbeat_ms};
   if (mission->kind == MissionKind::kForaging) {
     std::string colours;
     for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
@@ -604,6 +634,7 @@ int RunSwarm(const RunOptions& given) {
               {"mission_held_s", mission_held_s},
               {"bridge_matched_s", bridge_matched_s},
               {"world_wall_s", world_wall_s},
+              {"dds_heartbeat_ms", network.heartbeat_interval_ms},
               {"daemon_cpu_s", cpu},
               {"bridge_cpu_s", bridge_cpu_s},
               {"daemon_cpu_per_sim_s",

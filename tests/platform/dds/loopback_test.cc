@@ -83,6 +83,8 @@ TEST(DdsConfigTest, DefaultIsLoopbackUnicast) {
   EXPECT_NE(xml->find("<MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>"), std::string::npos) << *xml;
   EXPECT_NE(xml->find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos) << *xml;
   EXPECT_EQ(xml->find("LeaseDuration"), std::string::npos) << *xml;
+  EXPECT_NE(xml->find("<Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>"), std::string::npos)
+      << *xml;
 }
 
 TEST(DdsConfigTest, MulticastAndPeersAndLease) {
@@ -130,6 +132,16 @@ TEST(DdsConfigTest, RefusesWhatWouldMakeBadXml) {
   NetworkConfig short_lease;
   short_lease.lease_ms = 5;
   EXPECT_FALSE(CycloneConfigXml(short_lease).ok());
+  EXPECT_EQ(HeartbeatMsForSwarm(1), 100);
+  EXPECT_EQ(HeartbeatMsForSwarm(16), 160);
+  EXPECT_EQ(HeartbeatMsForSwarm(64), 640);
+  EXPECT_EQ(HeartbeatMsForSwarm(100), 1000);
+  EXPECT_EQ(HeartbeatMsForSwarm(10000), 1000);
+  for (int hb : {0, 9, 10001, -300}) {
+    NetworkConfig config;
+    config.heartbeat_interval_ms = hb;
+    EXPECT_FALSE(CycloneConfigXml(config).ok()) << "accepted a heartbeat interval of " << hb << " ms";
+  }
 }
 
 TEST(DdsDomainTest, RefusesBadInterfacesAndIds) {
