@@ -397,6 +397,11 @@ add_test(NAME plot_figures_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_figures_test.sh $<TARGET_FILE:swarmctl>
                  ${SWARMPROOF_SOURCE_ROOT}/tools/plot-figures.py ${SWARMPROOF_SOURCE_ROOT}/missions/maze.json)
 set_tests_properties(plot_figures_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# The RTPS census (tools/bench/rtps-census.py) on a capture made byte by byte.
+add_test(NAME rtps_census_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/rtps_census_test.py
+                 ${SWARMPROOF_SOURCE_ROOT}/tools/bench/rtps-census.py)
+set_tests_properties(rtps_census_test PROPERTIES TIMEOUT 120)
 add_test(NAME plot_communication_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_communication_test.sh $<TARGET_FILE:swarmctl>
                  ${SWARMPROOF_SOURCE_ROOT}/tools/plot-communication.py ${SWARMPROOF_SOURCE_ROOT}/missions/maze.json)
