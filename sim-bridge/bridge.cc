@@ -226,11 +226,7 @@ Status Bridge::Open() {
     if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
     // Ours, for the robots (kept by the transient-local writer for late joiners).
     if (Status s = dds::WriteCredential(*credential_writer_, options_.identity.credential); !s.ok()) return s;
-    for (const Credential& c : options_.roster) {
-      if (auto admitted = keyring_.Admit(c, UnixNowMs()); !admitted.ok()) {
-        return Error{"roster: " + c.Describe() + ": " + admitted.error()};
-      }
-    }
+    if (auto admitted = keyring_.AdmitRoster(options_.roster, UnixNowMs()); !admitted.ok()) return admitted.failure();
   }
 
   // One writer and one reader per robot: a writer in robot N's partition

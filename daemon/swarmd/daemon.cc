@@ -112,13 +112,9 @@ Status Daemon::Init() {
   // by the transient-local writer for late joiners), and believed by us.
   if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
   SWARMD_TRY(dds::WriteCredential(*credential_writer_, options_.identity.credential));
-  size_t believed = 0;
-  for (const Credential& c : options_.roster) {
-    auto admitted = keyring_.Admit(c, UnixNowMs());
-    if (!admitted.ok()) return Error{"roster: " + c.Describe() + ": " + admitted.error()};
-    believed += *admitted ? 1 : 0;
-  }
-  if (!options_.roster.empty()) spdlog::info("believing {} participant(s) of the roster from the start", believed);
+  auto believed = keyring_.AdmitRoster(options_.roster, UnixNowMs());
+  if (!believed.ok()) return believed.failure();
+  if (!options_.roster.empty()) spdlog::info("believing {} participant(s) of the roster from the start", *believed);
 #undef SWARMD_TRY
   if (options_.link_faults.any()) link_faults_.emplace(options_.link_faults);
   return Restore();

@@ -163,6 +163,16 @@ Result<bool> Keyring::Admit(const Credential& c, uint64_t now_unix_ms) {
   return inserted;
 }
 
+Result<size_t> Keyring::AdmitRoster(std::span<const Credential> roster, uint64_t now_unix_ms) {
+  size_t fresh = 0;
+  for (const Credential& c : roster) {
+    auto admitted = Admit(c, now_unix_ms);
+    if (!admitted.ok()) return admitted.failure().Wrapped("roster: " + c.Describe() + ": ");
+    fresh += *admitted ? 1 : 0;
+  }
+  return fresh;
+}
+
 Result<bool> Keyring::Revoke(const Revocation& r) {
   if (auto s = CheckRevocation(r, operator_key_); !s.ok()) return s.failure();
   if (r.version <= revocation_version_) return false;

@@ -154,6 +154,11 @@ class Keyring {
   // Believes `c` from now on, if the operator signed it, it is valid at
   // `now_unix_ms` and not revoked. True if it is new to this keyring.
   Result<bool> Admit(const Credential& c, uint64_t now_unix_ms);
+  // Admits every credential of a roster (platform/credentials.h LoadRoster),
+  // all or nothing as far as the caller goes: the first one refused is the
+  // error, naming it (the ones before it stay believed; a caller refuses to
+  // start). The count is of those new to this keyring.
+  Result<size_t> AdmitRoster(std::span<const Credential> roster, uint64_t now_unix_ms);
 
   // Applies an operator-signed revocation list newer than the one held:
   // its serials are dropped and refused from now on. True if it was newer.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "trust/test_identities.h"
 
@@ -223,6 +224,26 @@ TEST(SealTest, ForgedBoxesAreRefused) {
   // The genuine one still opens, once.
   EXPECT_TRUE(open(boxed->seal, header, boxed->ciphertext));
   EXPECT_FALSE(open(boxed->seal, header, boxed->ciphertext));
+}
+
+// A roster is admitted whole: the count is of credentials new to the
+// keyring, and the first one refused (here one the operator did not sign:
+// its signature one bit off) is the error, naming it, with the code kept.
+TEST(SealTest, ARosterIsAdmittedUntilItsFirstRefusal) {
+  Swarm s;
+  Identity robot3 = s.op.Enroll(Role::kRobot, 3, 13);
+  Identity robot4 = s.op.Enroll(Role::kRobot, 4, 14);
+  auto fresh = s.ring2.AdmitRoster(std::vector<Credential>{s.robot1.credential, robot3.credential}, kNow);
+  ASSERT_TRUE(fresh.ok()) << fresh.error();
+  EXPECT_EQ(*fresh, 1u);  // robot 1 was believed already
+  EXPECT_EQ(*s.ring2.AdmitRoster(std::vector<Credential>{}, kNow), 0u);
+
+  Credential forged = robot4.credential;
+  forged.signature.back() ^= 1;
+  auto refused = s.ring2.AdmitRoster(std::vector<Credential>{forged, robot3.credential}, kNow);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("roster: " + forged.Describe() + ": "), std::string::npos) << refused.error();
+  EXPECT_TRUE(refused.Is(ErrorCode::kMismatch)) << refused.error();
 }
 
 TEST(SealTest, RevokedSignersAreDroppedAndStayDropped) {
