@@ -42,7 +42,7 @@ class Namespace:
         subprocess.run(["ip", "netns", "del", self.name], check=False)
 
 
-def capture_run(ns, workdir, mission, robots):
+def capture_run(ns, workdir, mission, robots, extra=()):
     """Runs the mission in the namespace under tcpdump; returns (record, capture bytes)."""
     pcap = os.path.join(workdir, "capture.pcap")
     err = open(os.path.join(workdir, "tcpdump.err"), "w")
@@ -60,7 +60,7 @@ def capture_run(ns, workdir, mission, robots):
         out = os.path.join(workdir, "run")
         r = subprocess.run(ns.cmd([os.path.join(BIN_DIR, "swarmctl"), "run", "--mission",
                                    os.path.join(MISSIONS_DIR, mission), "--robots", str(robots), "--domain",
-                                   str(DOMAIN), "--out", out, "--json", "--quiet", "--timeout-s", "300"]),
+                                   str(DOMAIN), "--out", out, "--json", "--quiet", "--timeout-s", "300"] + list(extra)),
                            capture_output=True, text=True, timeout=360)
         if r.returncode != 0:
             raise AssertionError("swarmctl run failed (%d): %s" % (r.returncode, r.stderr[-2000:]))
@@ -93,15 +93,21 @@ class EavesdropTest(unittest.TestCase):
         found = [s for s in secrets if any(f in capture for f in forms(s))]
         self.assertEqual(found, [], "secrets in clear on the wire")
 
+    # The token mission goes out as the signed head, and its tree in chunks
+    # (MissionHead, ChunkRequest, ChunkReply on the wire): those samples
+    # carry no secret in clear either.
     def test_token_mission_leaks_no_colour_token_or_action(self):
         with open(os.path.join(MISSIONS_DIR, "foraging-8-tokens.json")) as f:
             mission = json.load(f)["foraging"]
         secrets = list(mission["colours"]) + list(mission["tokens"]) + [mission["action"]]
         secrets += ["%s#%s" % (c, t) for c, t in zip(mission["colours"], mission["tokens"])]
         with tempfile.TemporaryDirectory(prefix="eavesdrop-") as d:
-            record, capture = capture_run(self.ns, d, "foraging-8-tokens.json", 8)
+            record, capture = capture_run(self.ns, d, "foraging-8-tokens.json", 8, ["--chunks"])
             self.check_capture(capture, secrets, record)
             self.assertEqual(record["world_deliveries"], 8)
+            for r in range(1, 9):  # control: the tree did travel in chunks
+                with open(os.path.join(d, "run", "swarmd-%d.log" % r)) as f:
+                    self.assertRegex(f.read(), r"fetched mission \w+ in \d+ ms", "robot %d fetched in chunks" % r)
             print("token mission: %d bytes captured, F_t %.1f s, none of %d secrets in clear"
                   % (len(capture), record["F_t_s"], len(secrets)))
 
