@@ -238,7 +238,7 @@ endforeach()
 set(outsider_baseline ${CMAKE_CURRENT_BINARY_DIR}/outsider-baseline.json)
 swarmproof_allocate_domains(outsider_domains 2)
 set(outsider_turn 0)
-foreach(case IN ITEMS baseline sensor_flood perception_ahead status_forge beacon_forge replay flood
+foreach(case IN ITEMS baseline sensor_flood perception_ahead status_forge beacon_forge chunk_forge replay flood
                       insider_wrong_role insider_revoked)
   math(EXPR domain "${outsider_domains} + ${outsider_turn} % 2")
   math(EXPR outsider_turn "${outsider_turn} + 1")

@@ -25,6 +25,16 @@ std::vector<uint8_t> SensorBox(uint32_t robot, uint64_t tick, const std::string&
   return b;
 }
 
+// A path of two random hashes, and the wire's view of it (which borrows
+// the bytes: moving the outer vector keeps the inner buffers in place).
+struct MadeUpPath {
+  explicit MadeUpPath(Noise& noise) : bytes{noise.Bytes(32), noise.Bytes(32)} {
+    for (auto& b : bytes) hashes.push_back(Borrow<swarmproof_wire_Hash>(b));
+  }
+  std::vector<std::vector<uint8_t>> bytes;
+  std::vector<swarmproof_wire_Hash> hashes;
+};
+
 }  // namespace
 
 Forger::Forger(const Target& target, bool fresh_sessions, Tally* tally)
@@ -57,6 +67,9 @@ Result<Forger> Forger::Open(const dds::Participant& p, const Target& target, boo
   open(&f.command_, false);
   open(&f.robot_status_, false);
   open(&f.world_status_, false);
+  open(&f.head_, true);
+  open(&f.chunk_request_, false);
+  open(&f.chunk_reply_, false);
   if (!s.ok()) return Error{s.error()};
   return f;
 }
@@ -66,6 +79,12 @@ void Forger::LearnRoot() {
     root_.assign(a.root._buffer, a.root._buffer + a.root._length);
   });
   (void)taken;  // nothing heard yet is not an error
+  // A mission sent by head (--chunks): its root from the head, not from
+  // this outsider's own (version 2) heads that its reader hears too.
+  auto heads = head_.reader->TakeEach(8, [&](const swarmproof_wire_MissionHead& h) {
+    if (h.version == 1) root_.assign(h.root._buffer, h.root._buffer + h.root._length);
+  });
+  (void)heads;
 }
 
 swarmproof_wire_Seal Forger::NextSeal(uint64_t honest_serial, std::vector<uint8_t>* tag, size_t tag_size) {
@@ -155,9 +174,7 @@ void Forger::Query(uint32_t from, uint32_t to) {
 void Forger::Reply(uint32_t from, uint32_t to, uint64_t index) {
   std::vector<uint8_t> tag;
   std::vector<uint8_t> h_s = noise_.Bytes(32), h_a = noise_.Bytes(32), empty;
-  std::vector<std::vector<uint8_t>> path_bytes = {noise_.Bytes(32), noise_.Bytes(32)};
-  std::vector<swarmproof_wire_Hash> path;
-  for (auto& p : path_bytes) path.push_back(Borrow<swarmproof_wire_Hash>(p));
+  MadeUpPath path(noise_);
   swarmproof_wire_ProofReply s{};
   s.from = from;
   s.to = to;
@@ -168,7 +185,7 @@ void Forger::Reply(uint32_t from, uint32_t to, uint64_t index) {
   s.h_s = Borrow<swarmproof_wire_Hash>(h_s);
   s.h_a = Borrow<swarmproof_wire_Hash>(h_a);
   s.h_l = Borrow<swarmproof_wire_Hash>(empty);
-  s.path = Borrow<dds_sequence_swarmproof_wire_Hash>(path);
+  s.path = Borrow<dds_sequence_swarmproof_wire_Hash>(path.hashes);
   s.x = 1.25;
   s.y = 1.25;
   s.seal = NextSeal(from, &tag, kMacSize);
@@ -209,6 +226,55 @@ void Forger::WorldDone() {
   s.stopped = target_.robots;
   s.seal = NextSeal(target_.bridge_serial(), &tag, kSignatureSize);
   tally_->Count("WorldStatus", world_status_.writer->Write(s));
+}
+
+void Forger::Head() {
+  std::vector<uint8_t> root = noise_.Bytes(32), update, sig;
+  swarmproof_wire_MissionHead s{};
+  s.version = 2;  // newer than the operator's first
+  s.scheme = 0;
+  s.algorithm = 0;
+  s.size = target_.operations;
+  s.root = Borrow<swarmproof_wire_Hash>(root);
+  ++count_;
+  if (SelfSigned()) {
+    auto signed_root = Ed25519Sign(own_key_, root);
+    if (signed_root.ok()) sig = std::move(signed_root).value();
+  } else {
+    sig = noise_.Bytes(kSignatureSize);
+  }
+  s.signature = Borrow<dds_sequence_octet>(sig);
+  s.update = Borrow<dds_sequence_octet>(update);
+  tally_->Count("MissionHead", head_.writer->Write(s));
+}
+
+void Forger::ChunkRequest(uint64_t from, uint64_t to) {
+  std::vector<uint8_t> tag;
+  swarmproof_wire_ChunkRequest s{};
+  s.from = from;
+  s.to = to;
+  s.root = Borrow<swarmproof_wire_Hash>(root_);
+  s.chunk_log2 = 1;
+  s.index = seq_ % target_.operations;
+  s.seal = NextSeal(from, &tag, kMacSize);
+  s.seal.signer = from;  // the holder looks up the asker's link key: the costly path
+  tally_->Count("ChunkRequest", chunk_request_.writer->Write(s));
+}
+
+void Forger::ChunkReply(uint64_t from, uint64_t to, uint64_t index) {
+  std::vector<uint8_t> tag, leaves = noise_.Bytes(2 * 32);
+  MadeUpPath path(noise_);
+  swarmproof_wire_ChunkReply s{};
+  s.from = from;
+  s.to = to;
+  s.root = Borrow<swarmproof_wire_Hash>(root_);
+  s.chunk_log2 = 1;
+  s.index = index;
+  s.tree_size = target_.operations;
+  s.leaves = Borrow<dds_sequence_octet>(leaves);
+  s.path = Borrow<dds_sequence_swarmproof_wire_Hash>(path.hashes);
+  s.seal = NextSeal(from, &tag, kMacSize);
+  tally_->Count("ChunkReply", chunk_reply_.writer->Write(s));
 }
 
 }  // namespace swarmproof::outsider

@@ -26,8 +26,9 @@ class Forger {
   // most a forged box can cost it.
   static Result<Forger> Open(const dds::Participant& p, const Target& target, bool fresh_sessions, Tally* tally);
 
-  // The mission's root, once the operator's announcement is heard (it is
-  // public), so that forged beacons and proofs name the real mission.
+  // The mission's root, once the operator's announcement or head is heard
+  // (it is public), so that forged beacons, proofs and chunks name the real
+  // mission.
   void LearnRoot();
 
   void SensorEvent(uint32_t robot, const std::string& label);
@@ -43,6 +44,14 @@ class Forger {
   void FinishedStatus(uint32_t robot);
   // "Every delivery is made".
   void WorldDone();
+  // A mission head of a newer version, for a tree that does not exist,
+  // unsigned or signed with the outsider's own key.
+  void Head();
+  // A request for a chunk, claimed by robot `from` (serial = id), to `to`.
+  void ChunkRequest(uint64_t from, uint64_t to);
+  // A made-up chunk (random leaves and path, of the mission's real root)
+  // to the asker `to`, claimed by holder `from`.
+  void ChunkReply(uint64_t from, uint64_t to, uint64_t index);
 
   Forger(Forger&&) = default;
 
@@ -75,6 +84,9 @@ class Forger {
   Pipe<swarmproof_wire_MotionCommand> command_;
   Pipe<swarmproof_wire_RobotStatus> robot_status_;
   Pipe<swarmproof_wire_WorldStatus> world_status_;
+  Pipe<swarmproof_wire_MissionHead> head_;
+  Pipe<swarmproof_wire_ChunkRequest> chunk_request_;
+  Pipe<swarmproof_wire_ChunkReply> chunk_reply_;
 };
 
 }  // namespace swarmproof::outsider

@@ -88,6 +88,26 @@ Status BeaconForge(Forger& f, const Options& o) {
   return OkStatus();
 }
 
+// The tree's distribution: newer heads for no tree, requests claimed by
+// every robot of every other, and made-up chunks to every robot, claimed by
+// every other robot and by serials nobody was issued.
+Status ChunkForge(Forger& f, const Options& o) {
+  const uint32_t n = o.target.robots;
+  uint64_t k = 0;
+  Every(milliseconds(100), Ms(o.duration_s), [&] {
+    f.LearnRoot();
+    f.Head();
+    for (uint64_t to = 1; to <= n; ++to) {
+      for (uint64_t from = 1; from <= n; ++from) {
+        if (from == to) continue;
+        f.ChunkRequest(from, to);
+        f.ChunkReply(from, to, k++ % o.target.operations);
+      }
+    }
+  });
+  return OkStatus();
+}
+
 Status Flood(Forger& f, const Options& o) {
   const uint32_t n = o.target.robots;
   uint64_t k = 0;
@@ -208,6 +228,7 @@ int Main(int argc, char** argv) {
   auto* ahead = common(app.add_subcommand("perception-ahead", "Forged Perceptions from the future to every robot"));
   auto* status = common(app.add_subcommand("status-forge", "RobotStatus 'finished' for every robot, and WorldStatus 'done'"));
   auto* beacon = common(app.add_subcommand("beacon-forge", "Beacons under fake and honest ids, queries, made-up proofs"));
+  auto* chunks = common(app.add_subcommand("chunk-forge", "Forged mission heads, chunk requests and chunks, 10/s each"));
   auto* replay = common(app.add_subcommand("replay", "Capture the swarm's real samples, then replay them repeatedly"));
   replay->add_option("--capture-s", o.capture_s, "Listening time (default: a third of the duration)");
   auto* flood = common(app.add_subcommand("flood", "Bad-signature samples on every topic, as fast as allowed"));
@@ -244,6 +265,7 @@ int Main(int argc, char** argv) {
     else if (ahead->parsed()) s = PerceptionAhead(*forger, o);
     else if (status->parsed()) s = StatusForge(*forger, o);
     else if (beacon->parsed()) s = BeaconForge(*forger, o);
+    else if (chunks->parsed()) s = ChunkForge(*forger, o);
     else if (flood->parsed()) s = Flood(*forger, o);
   }
   if (!s.ok()) {

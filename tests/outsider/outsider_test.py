@@ -114,7 +114,7 @@ def start_outsider(args):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def run_swarm(out, attack=None, before_attack=None):
+def run_swarm(out, attack=None, before_attack=None, run_args=()):
     """swarmctl run, with `attack` (swarm-outsider's arguments) beside it:
     started first, or, with `before_attack` (which gets the run's operator
     key and returns more arguments: a credential), once the run has made its
@@ -127,7 +127,7 @@ def run_swarm(out, attack=None, before_attack=None):
     run = subprocess.Popen([os.path.join(BIN_DIR, "swarmctl"), "run", "--mission",
                             os.path.join(MISSIONS_DIR, "foraging-4.json"), "--robots", str(ROBOTS), "--seed", "1",
                             "--domain", str(DOMAIN), "--out", out, "--json", "--quiet",
-                            "--timeout-s", str(WALL_TIMEOUT_S)],
+                            "--timeout-s", str(WALL_TIMEOUT_S)] + list(run_args),
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     sampler = Sampler()
     try:
@@ -208,9 +208,9 @@ class OutsiderTest(unittest.TestCase):
         with open(os.path.join(self.out, "sim-bridge.log")) as f:
             return "at tick 0 (no answer to tick 0" in f.read()
 
-    def attacked(self, attack, before_attack=None):
+    def attacked(self, attack, before_attack=None, run_args=()):
         baseline = read_baseline()
-        rc, rec, summary, figures = run_swarm(self.out, attack, before_attack)
+        rc, rec, summary, figures = run_swarm(self.out, attack, before_attack, run_args)
         if rec["finished"] and rec["F_t_s"] > 2 * baseline["F_t_s"] and self.bridge_lost_tick_0():
             # A known start-up race, not the attack's doing: a robot whose
             # first Perception arrives before the bridge's credential
@@ -218,7 +218,7 @@ class OutsiderTest(unittest.TestCase):
             # then takes another path (docs/security.md). Once more.
             print("\n%s: F_t %.1f s after a robot missed tick 0; running again" % (CASE, rec["F_t_s"]))
             self.creds = os.path.join(self.tmp.name, "insider-again")
-            rc, rec, summary, figures = run_swarm(self.out, attack, before_attack)
+            rc, rec, summary, figures = run_swarm(self.out, attack, before_attack, run_args)
         self.check_mission_intact(rc, rec, baseline)
         self.assertGreater(summary["written_total"], 0, summary)
         refused = [r["samples_refused"] for r in rec["per_robot"]]
@@ -268,6 +268,21 @@ class OutsiderTest(unittest.TestCase):
     def test_beacon_forge(self):
         rec, _, _ = self.attacked(["beacon-forge"])
         self.assert_every_robot_refused(rec)
+
+    def test_chunk_forge(self):
+        # The mission goes out by signed head and the tree in chunks
+        # (--chunks) while the outsider sends newer heads for no tree,
+        # requests in every robot's name and made-up chunks to every robot:
+        # every robot still fetches the real tree and completes.
+        rec, summary, _ = self.attacked(["chunk-forge"], run_args=["--chunks"])
+        self.assert_every_robot_refused(rec)
+        for kind in ("MissionHead", "ChunkRequest", "ChunkReply"):
+            self.assertGreater(summary["written"].get(kind, 0), 0, summary)
+        for robot in range(1, ROBOTS + 1):
+            with open(os.path.join(self.out, "swarmd-%d.log" % robot)) as f:
+                log = f.read()
+            self.assertRegex(log, r"fetched mission \w+ in \d+ ms", "robot %d fetched the real tree" % robot)
+            self.assertNotRegex(log, r"(accepted|fetching) mission \w+ version 2", "a forged head was believed")
 
     def test_replay(self):
         rec, summary, _ = self.attacked(["replay", "--capture-s", "1.2"])
