@@ -98,8 +98,11 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(record_writer_, ContractWriter(*record_topic_, here), "record writer"));
   SWARMD_TRY(mk(record_reader_, ContractReader(*record_topic_, here), "record reader"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
+  // Beacons do not wake the loop: they are only stepped on, and a step comes
+  // with each perception (lockstep) or each tick_ms. Woken by every beacon, a
+  // daemon that hears a whole swarm (one cell) stepped once per beacon too
+  // (docs/scale.md, "Session 9").
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
-  SWARMD_TRY(waitset_->Attach(*beacon_reader_));
   SWARMD_TRY(waitset_->Attach(*query_reader_));
   SWARMD_TRY(waitset_->Attach(*reply_reader_));
   SWARMD_TRY(waitset_->Attach(*mission_reader_));
@@ -227,6 +230,7 @@ int Daemon::Run() {
     if (stop_) break;
     const uint64_t t = NowMs();
     Iterate(t);
+    ++steps_;
     if (t >= next_tick) next_tick = t + options_.tick_ms;
   }
   if (link_faults_) {
@@ -240,7 +244,11 @@ int Daemon::Run() {
     spdlog::info("profile loss: {} received {} lost", lost_, options_.receive_loss_beacons_only ? "beacons" : "messages");
   }
   if (options_.tampering) spdlog::warn("TAMPERED ROBOT: {}", options_.tampering->Summary());
-  spdlog::info("stopping");
+  const SyncCounters& c = robot_.counters();
+  spdlog::info("stopping after {} steps and {} cell changes; {} peer messages received, {} beacons and {} queries "
+               "sent, {} proofs sent and {} accepted",
+               steps_, cell_changes_, c.messages_received, c.beacons_sent, c.queries_sent, c.proofs_sent,
+               c.proofs_accepted);
   return 0;
 }
 
@@ -495,6 +503,7 @@ void Daemon::MoveTo(const Position& p) {
                             CellKeepingSlack(options_.cell_size_m, options_.robot.sync.comm_range_m));
   if (c == cell_) return;
   cell_ = c;
+  ++cell_changes_;
   // Cyclone 0.10 cannot change partitions in place: the wrappers recreate,
   // and every participant of the swarm hears of it (discovery), so only the
   // endpoints the contract puts in cells move.

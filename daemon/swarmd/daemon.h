@@ -206,6 +206,8 @@ class Daemon {
   std::atomic<bool> stop_{false};
   std::chrono::steady_clock::time_point start_;
   uint64_t last_status_ms_ = 0;
+  uint64_t steps_ = 0;         // Iterate() calls, for the log
+  uint64_t cell_changes_ = 0;  // MoveTo() into another cell, for the log
   // When the held announcement was last republished because a peer in range
   // beacons another root (it may have missed an update; DDS's transient-local
   // history alone did not always reach a robot restarted meanwhile).

@@ -17,7 +17,9 @@
 #ifndef SWARMPROOF_SYNC_CELLS_H_
 #define SWARMPROOF_SYNC_CELLS_H_
 
+#include <algorithm>
 #include <cmath>
+
 #include "sync/messages.h"
 
 namespace swarmproof {
@@ -51,6 +53,17 @@ inline Cell FollowCell(const Cell& current, const Position& p, double cell_size_
   };
   if (keeps(current.x, p.x) && keeps(current.y, p.y)) return current;
   return CellOf(p, cell_size_m);
+}
+
+// The side of a cell that holds a whole square arena, [0, side]^2: every
+// robot in it is in cell (0, 0), so no robot ever changes cells and every
+// robot hears every other (the sync engine's distance check still applies).
+// It is the cheaper choice while a cell change costs more than the beacons
+// the cells keep out: Cyclone's discovery is all-to-all, so each change
+// costs every participant of the swarm (measured in docs/scale.md).
+// REQUIRES: arena_side_m > 0, comm_range_m > 0
+inline double SingleCellSide(double arena_side_m, double comm_range_m) {
+  return std::max(comm_range_m, 2.0 * arena_side_m);
 }
 
 }  // namespace swarmproof

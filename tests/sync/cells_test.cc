@@ -72,5 +72,28 @@ TEST(CellsTest, SlackSparesARobotWobblingOnABoundary) {
   EXPECT_EQ(FollowCell(Cell{0, 0}, {-0.2, -0.2}, side, CellKeepingSlack(side, kRange)), (Cell{-1, -1}));
 }
 
+// A single cell for the arena: robots anywhere in it, from any start in it,
+// stay in cell (0, 0), however they follow it; and it is never smaller than
+// C_range (the contract's REQUIRES).
+TEST(CellsTest, ASingleCellHoldsTheWholeArena) {
+  world::Rng rng(7);
+  for (double arena : {0.5, 2.5, 6.25, 25.0}) {
+    const double s = SingleCellSide(arena, kRange);
+    ASSERT_GE(s, kRange);
+    Cell c = CellOf({rng.UniformDouble() * arena, rng.UniformDouble() * arena}, s);
+    EXPECT_EQ(c, (Cell{0, 0}));
+    for (int k = 0; k < 1000; ++k) {
+      const Position p{rng.UniformDouble() * arena, rng.UniformDouble() * arena};
+      c = FollowCell(c, p, s, CellKeepingSlack(s, kRange));
+      ASSERT_EQ(c, (Cell{0, 0})) << "arena " << arena << " at (" << p.x << ", " << p.y << ")";
+    }
+    for (const Position corner : {Position{0, 0}, Position{arena, 0}, Position{0, arena}, Position{arena, arena}}) {
+      EXPECT_EQ(CellOf(corner, s), (Cell{0, 0}));
+    }
+  }
+  // A range wider than twice the arena: the cell is C_range.
+  EXPECT_EQ(SingleCellSide(0.2, kRange), kRange);
+}
+
 }  // namespace
 }  // namespace swarmproof

@@ -195,6 +195,16 @@ class SwarmRunTest(unittest.TestCase):
         self.assertEqual(summaries["paper"], summaries["none"], "paper-text.json is the default, to the byte")
         self.assertNotEqual(summaries["authors"], summaries["none"])
 
+    def cell_changes(self, run_dir, robots):
+        """How many times each swarmd of a run changed DDS cells (its log's last line)."""
+        changes = []
+        for robot in range(1, robots + 1):
+            with open(os.path.join(run_dir, "swarmd-%d.log" % robot)) as f:
+                m = re.search(r"stopping after \d+ steps and (\d+) cell changes", f.read())
+            self.assertIsNotNone(m, "swarmd %d logged its cell changes as it stopped" % robot)
+            changes.append(int(m.group(1)))
+        return changes
+
     def run_arena(self, out):
         """--arena-side reaches the bridge's world, and the record says what
         each daemon's CPU was while the world ran (tools/bench/dds-scale.py
@@ -232,6 +242,20 @@ class SwarmRunTest(unittest.TestCase):
             self.assertIsNotNone(at, "robot %d logged where it starts" % t["robot"])
             self.assertAlmostEqual(float(at.group(1)), t["points"][0][1], delta=0.006)
             self.assertAlmostEqual(float(at.group(2)), t["points"][0][2], delta=0.006)
+        # One DDS partition cell for the whole arena by default (twice its
+        # side): no swarmd changed cells. With 1 m cells some robot did.
+        self.assertEqual(rec["dds_cell_size_m"], 10.0)
+        self.assertEqual(self.cell_changes(os.path.join(out, "wide"), 4), [0, 0, 0, 0])
+        rc, cells = run("foraging-2.json", 4, 5, os.path.join(out, "cells"), "--arena-side", "5", "--time-cap-s", "30",
+                        "--cell-size", "1")
+        self.assertIn(rc, (0, 1), json.dumps({k: v for k, v in cells.items() if k != "view"}, indent=1))
+        self.assertEqual(cells["dds_cell_size_m"], 1.0)
+        self.assertGreater(sum(self.cell_changes(os.path.join(out, "cells"), 4)), 0)
+        r = subprocess.run(command("foraging-2.json", 2, 1, os.path.join(out, "small-cells"), "--cell-size", "0.5"),
+                           capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--cell-size", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "small-cells")), "a refused run makes nothing")
         # The run gave every participant the roster (credentials/); a swarmd
         # given one with a credential the operator did not sign refuses to
         # start, naming the file.

@@ -22,7 +22,10 @@ for the whole run and data per simulated second. With --before-bin DIR the
 same for another build's programs, in the same run.
 
   sudo /usr/bin/python3 tools/bench/dds-scale.py [--bin build/bin] [--before-bin DIR]
-       [--sizes 16,32,64,100] [--sim-s 60] [--seed 1] [--domain 7] [--json]
+       [--sizes 16,32,64,100] [--sim-s 60] [--seed 1] [--domain 7] [--cell-size M] [--json]
+
+--cell-size M gives every run `swarmctl run --cell-size M` (DDS partition
+cells of M metres); without it each build uses its own default.
 
 Needs root (ip netns, nft). Writes only under a temporary directory.
 """
@@ -80,7 +83,7 @@ class Namespace:
         return got
 
 
-def measure(bin_dir, robots, sim_s, seed, domain, work):
+def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None):
     side = 2.5 * math.sqrt(robots / 16.0)
     out = os.path.join(work, "run-%d" % robots)
     shutil.rmtree(out, ignore_errors=True)
@@ -88,6 +91,8 @@ def measure(bin_dir, robots, sim_s, seed, domain, work):
         cmd = [os.path.join(bin_dir, "swarmctl"), "run", "--mission", os.path.join(ROOT, "missions", "foraging-8.json"),
                "--robots", str(robots), "--seed", str(seed), "--arena-side", "%.6f" % side, "--time-cap-s",
                str(sim_s), "--domain", str(domain), "--out", out, "--json", "--quiet", "--timeout-s", "1800"]
+        if cell_size is not None:
+            cmd += ["--cell-size", "%g" % cell_size]
         r = ns.run(*cmd, check=False)
         c = ns.counters()
         try:
@@ -107,6 +112,7 @@ def measure(bin_dir, robots, sim_s, seed, domain, work):
         "finished": rec["finished"],
         "simulated_s": rec["simulated_s"],
         "mission_held_s": rec.get("mission_held_s"),
+        "dds_cell_size_m": rec.get("dds_cell_size_m", cell_size),
         "bridge_matched_s": rec.get("bridge_matched_s"),
         # The world's own wall time: the bridge's wait for the robots is
         # discovery's (bridge_matched_s), not the ticks'.
@@ -152,6 +158,7 @@ def main():
     p.add_argument("--sim-s", type=float, default=60)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--domain", type=int, default=7, help="DDS domain id (inside the namespace: nothing else sees it)")
+    p.add_argument("--cell-size", type=float, help="swarmctl run --cell-size for every run (default: each build's)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON instead of tables")
     a = p.parse_args()
     if os.geteuid() != 0:
@@ -169,11 +176,11 @@ def main():
             for r in sizes:
                 if sys.stderr.isatty():
                     print("dds-scale: %s, %d robots" % (name, r), file=sys.stderr)
-                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work))
+                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work, a.cell_size))
             results[name] = rows
     load = open("/proc/loadavg").read().split()[:3]
     if a.json:
-        print(json.dumps({"load": load, "sim_s": a.sim_s, "results": results}, indent=1))
+        print(json.dumps({"load": load, "sim_s": a.sim_s, "cell_size": a.cell_size, "results": results}, indent=1))
         return
     print("load average at the end: %s; %g s simulated per run" % (" ".join(load), a.sim_s))
     for name, rows in results.items():

@@ -34,6 +34,7 @@
 #include "tools/swarmctl/tree_server.h"
 #include "mission/tree_file.h"
 #include "robot/controller.h"
+#include "sync/cells.h"
 #include "view/view_record.h"
 #include "world/world.h"
 #include "tools/swarmctl/commands.h"
@@ -62,7 +63,7 @@ struct RunOptions {
   std::string out_dir;
   double time_cap_s = 0;  // 0: the profile's (5,100 s without one)
   double arena_side_m = 0;  // 0: the profile's (2.5 m without one)
-  double cell_size_m = 0;   // 0: swarmd's default
+  double cell_size_m = 0;   // 0: one cell for the whole arena (SingleCellSide)
   std::string profile_path;  // empty: the built-in paper-text settings
   int wall_timeout_s = 1800;
   bool json = false;
@@ -157,6 +158,17 @@ int RunSwarm(const RunOptions& given) {
     return kExitUsage;
   }
   if (!(o.time_cap_s > 0)) o.time_cap_s = static_cast<double>(profile->world.time_cap_s);
+  // One DDS partition cell for the whole arena unless asked otherwise: at
+  // the swarm sizes this machine runs, every cell change (all-to-all
+  // discovery) costs more than the beacons the cells keep out
+  // (docs/scale.md, "Session 9").
+  const double arena_side = o.arena_side_m > 0 ? o.arena_side_m : static_cast<double>(profile->world.arena.side_m);
+  if (!(o.cell_size_m > 0)) o.cell_size_m = SingleCellSide(arena_side, profile->sync.comm_range_m);
+  if (o.cell_size_m < profile->sync.comm_range_m) {
+    PrintError("--cell-size " + std::to_string(o.cell_size_m) + " m is smaller than the communication range " +
+               std::to_string(profile->sync.comm_range_m) + " m: a robot would not hear every robot in range");
+    return kExitUsage;
+  }
   if (!o.profile_path.empty()) o.profile_path = std::filesystem::absolute(o.profile_path).string();
   auto mission = LoadMission(o.mission_path);
   if (!mission.ok()) {
@@ -372,7 +384,7 @@ int RunSwarm(const RunOptions& given) {
                                      "--actions", actions, "--protocol", o.protocol,
                                      "--status-sim-ms", std::to_string(kStatusSimMs)};
     if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
-    if (o.cell_size_m > 0) args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
+    args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
     if (!start_positions[r - 1].empty()) args.insert(args.end(), {"--position", start_positions[r - 1]});
     args.insert(args.end(), {"--heartbeat-ms", heartbeat_ms});
     auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
@@ -635,6 +647,7 @@ int RunSwarm(const RunOptions& given) {
               {"bridge_matched_s", bridge_matched_s},
               {"world_wall_s", world_wall_s},
               {"dds_heartbeat_ms", network.heartbeat_interval_ms},
+              {"dds_cell_size_m", o.cell_size_m},
               {"daemon_cpu_s", cpu},
               {"bridge_cpu_s", bridge_cpu_s},
               {"daemon_cpu_per_sim_s",
@@ -775,8 +788,10 @@ void RegisterRunCommand(CLI::App& app) {
                                "density, e.g. 2.5 x sqrt(R / 16) for R robots");
   side->check(RealRange(0.1, 1000.0));
   run->add_option("--cell-size", o->cell_size_m,
-                  "Side of a DDS partition cell, m, for every swarmd (swarmd --cell-size; default swarmd's): a robot "
-                  "hears the 3 x 3 cells around its own, so it must be at least C_range")
+                  "Side of a DDS partition cell, m, for every swarmd (swarmd --cell-size): a robot hears the 3 x 3 "
+                  "cells around its own, so it must be at least C_range. Default: one cell for the whole arena "
+                  "(twice its side), as each cell change costs every participant of the swarm (DDS discovery is "
+                  "all-to-all) more than the beacons the cells keep out, at the sizes measured in docs/scale.md")
       ->check(RealRange(0.001, 1e6));
   auto* profile = run->add_option("--profile", o->profile_path,
                                   "World profile (missions/profiles/*.json): every setting of the world, the robots' "
