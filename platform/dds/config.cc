@@ -93,6 +93,13 @@ Result<std::string> CycloneConfigXml(const NetworkConfig& config) {
     xml += "ms</LeaseDuration>";
   }
   xml += "</Discovery>";
+  // Cyclone's receive buffers: 64 KiB blocks of 16 KiB chunks (a chunk
+  // holds a datagram of up to 14,720 B; a sample larger than a block spans
+  // blocks) instead of 1 MiB blocks of 128 KiB. A daemon that fetched a
+  // 10^6-operation tree in chunks held 2.4 to 2.9 MiB less (docs/scale.md,
+  // "Tree distribution").
+  xml += "<Sizing><ReceiveBufferSize>64KiB</ReceiveBufferSize><ReceiveBufferChunkSize>16KiB</ReceiveBufferChunkSize>"
+         "</Sizing>";
   xml += "<Internal><HeartbeatInterval>";
   xml += std::to_string(config.heartbeat_interval_ms);
   xml += "ms</HeartbeatInterval></Internal>";

@@ -85,6 +85,12 @@ TEST(DdsConfigTest, DefaultIsLoopbackUnicast) {
   EXPECT_EQ(xml->find("LeaseDuration"), std::string::npos) << *xml;
   EXPECT_NE(xml->find("<Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>"), std::string::npos)
       << *xml;
+  // Small receive buffers (a daemon's memory bound); samples larger than a
+  // block still cross (the whole-tree announcements of tests/daemon).
+  EXPECT_NE(xml->find("<Sizing><ReceiveBufferSize>64KiB</ReceiveBufferSize><ReceiveBufferChunkSize>16KiB"
+                      "</ReceiveBufferChunkSize></Sizing>"),
+            std::string::npos)
+      << *xml;
 }
 
 TEST(DdsConfigTest, MulticastAndPeersAndLease) {
