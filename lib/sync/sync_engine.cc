@@ -27,7 +27,8 @@ std::string_view RejectionName(Rejection r) {
 }
 
 void SyncEngine::Reset() {
-  peers_.clear();
+  peer_ids_.clear();
+  peer_state_.clear();
   max_claimed_index_ = 0;
   outstanding_.reset();
   satisfied_.reset();
@@ -66,18 +67,25 @@ void SyncEngine::Suspend(RobotId peer, uint64_t now_ms, std::string why, SyncOut
 }
 
 SyncEngine::Peer& SyncEngine::PeerEntry(RobotId id, uint64_t now_ms) {
-  auto it = peers_.find(id);
-  if (it != peers_.end()) return it->second;
-  if (peers_.size() >= config_.max_peers) {
-    // Forget the peer heard from longest ago; never the one we are querying.
-    auto oldest = peers_.end();
-    for (auto p = peers_.begin(); p != peers_.end(); ++p) {
-      if (outstanding_ && p->first == outstanding_->peer) continue;
-      if (oldest == peers_.end() || p->second.heard_ms < oldest->second.heard_ms) oldest = p;
+  auto at = std::lower_bound(peer_ids_.begin(), peer_ids_.end(), id);
+  if (at != peer_ids_.end() && *at == id) return peer_state_[static_cast<size_t>(at - peer_ids_.begin())];
+  if (peer_ids_.size() >= config_.max_peers) {
+    // Forget the peer heard from longest ago (the lowest id of those); never
+    // the one we are querying.
+    size_t oldest = peer_ids_.size();
+    for (size_t k = 0; k < peer_ids_.size(); ++k) {
+      if (outstanding_ && peer_ids_[k] == outstanding_->peer) continue;
+      if (oldest == peer_ids_.size() || peer_state_[k].heard_ms < peer_state_[oldest].heard_ms) oldest = k;
     }
-    if (oldest != peers_.end()) peers_.erase(oldest);
+    if (oldest != peer_ids_.size()) {
+      peer_ids_.erase(peer_ids_.begin() + static_cast<std::ptrdiff_t>(oldest));
+      peer_state_.erase(peer_state_.begin() + static_cast<std::ptrdiff_t>(oldest));
+    }
+    at = std::lower_bound(peer_ids_.begin(), peer_ids_.end(), id);
   }
-  Peer& p = peers_[id];
+  const auto k = at - peer_ids_.begin();
+  peer_ids_.insert(at, id);
+  Peer& p = *peer_state_.insert(peer_state_.begin() + k, Peer{});
   p.tokens = config_.queries_per_second_per_peer;
   p.tokens_ms = now_ms;
   return p;
@@ -179,7 +187,9 @@ void SyncEngine::MaybeQuery(uint64_t now_ms, const Position& here, const Mission
   const uint64_t fresh_ms = 2 * config_.beacon_period_ms + config_.query_timeout_ms;
   RobotId best = 0;
   uint64_t best_index = state.index();
-  for (const auto& [id, p] : peers_) {
+  for (size_t k = 0; k < peer_ids_.size(); ++k) {
+    const RobotId id = peer_ids_[k];
+    const Peer& p = peer_state_[k];
     if (p.suspended_until_ms > now_ms || p.retry_at_ms > now_ms || p.await_beacon || now_ms - p.heard_ms > fresh_ms) {
       continue;
     }

@@ -54,7 +54,6 @@
 
 #include <array>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -165,7 +164,7 @@ class SyncEngine {
 
   const SyncCounters& counters() const { return counters_; }
   RobotId self() const { return self_; }
-  size_t peer_count() const { return peers_.size(); }
+  size_t peer_count() const { return peer_ids_.size(); }
   bool querying() const { return outstanding_.has_value(); }
 
  private:
@@ -225,7 +224,13 @@ class SyncEngine {
   RobotId self_;
   SyncConfig config_;
   SyncCounters counters_;
-  std::map<RobotId, Peer> peers_;
+  // The peers heard from, by id ascending (the order MaybeQuery visits them
+  // in), their ids apart from their state so that a lookup reads the ids
+  // alone: at 10,000 robots a std::map's nodes, spread over the heap, made
+  // PeerEntry 11% of the in-process runner's time (docs/scale.md).
+  // Invariant: peer_ids_ is strictly ascending, one state per id.
+  std::vector<RobotId> peer_ids_;
+  std::vector<Peer> peer_state_;
   // At least every peer's claimed_index (claims only lowered are left in):
   // a bound that lets MaybeQuery skip its loop when no one can be asked.
   uint64_t max_claimed_index_ = 0;

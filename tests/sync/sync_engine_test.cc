@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <functional>
 #include <random>
 
@@ -645,6 +647,41 @@ TEST(SyncEngineTest, PeerTableIsBounded) {
     v.engine.Receive(Beacon{id, tree->root(), 0, {0, 0}}, id, v.position, v.state, v.hasher, &out);
   }
   EXPECT_LE(v.engine.peer_count(), 32u);
+}
+
+// A full table forgets the peer heard from longest ago. Robot 20 is asked
+// first (and so kept); robot 10, which claims the most, is then the one
+// heard from longest ago and is forgotten for 13. When the question to 20
+// times out, 13 is asked: had 11 or 12 been forgotten instead, robot 10
+// would be.
+TEST(SyncEngineTest, AFullPeerTableForgetsThePeerHeardFromLongestAgo) {
+  auto tree = MakeTree(4);
+  SyncConfig config;
+  config.max_peers = 4;
+  Node v(2, tree, {0, 0}, config);
+  SyncOutput out;
+  auto hear = [&](RobotId id, uint64_t index, uint64_t at) {
+    v.engine.Receive(Beacon{id, tree->root(), index, {0, 0}}, at, v.position, v.state, v.hasher, &out);
+  };
+  auto asked = [&]() -> std::optional<RobotId> {
+    std::optional<RobotId> to;
+    for (const PeerMessage& m : out.messages) {
+      if (const auto* q = std::get_if<ProofQuery>(&m)) to = q->to;
+    }
+    out.messages.clear();
+    return to;
+  };
+  hear(20, 1, 50);
+  ASSERT_EQ(asked(), std::optional<RobotId>(20));
+  hear(10, 3, 100);
+  hear(11, 1, 200);
+  hear(11, 1, 300);
+  hear(12, 1, 400);
+  hear(13, 2, 500);
+  EXPECT_EQ(v.engine.peer_count(), 4u);
+  EXPECT_EQ(asked(), std::nullopt) << "one question at a time";
+  v.engine.Tick(50 + config.query_timeout_ms, v.position, v.state, &out);
+  EXPECT_EQ(asked(), std::optional<RobotId>(13));
 }
 
 TEST(SyncEngineTest, BeaconsArePeriodicAndOnChange) {
