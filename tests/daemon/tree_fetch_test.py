@@ -63,21 +63,34 @@ class TreeFetchTest(unittest.TestCase):
 
         # The push process has exited: a robot that joins now fetches from
         # its peers. Robot 2 leaves, so that one honest robot serves among
-        # three forgers, each of which the fetch asks before it is done.
+        # three forgers. A newcomer learns its sources from their beacons
+        # (one a second) and may finish before a late one is offered, so
+        # newcomers join one at a time (each leaving before the next, so
+        # robot 1 stays the only honest source) until every forger has been
+        # asked by some newcomer; each refused every forger it asked and
+        # kept only checked chunks.
         s.kill(2)
-        self.start(6)
-        s.wait_until(self.holds([6]), timeout=30, what="robot 6 holds the fetched mission")
-        log6 = s.log(6)
-        for forger, mode in FORGERS.items():
-            self.assertRegex(log6, r"forged chunk \d+ of mission %s from robot %d \(serial %d\)" %
-                             (self.root[:12], forger, forger), "robot %d (%s) refused" % (forger, mode))
-        kept = re.search(r"fetched mission \w+ in \d+ ms: (\d+) chunk\(s\) kept of \d+ request\(s\), (\d+) forged", log6)
-        self.assertIsNotNone(kept, log6)
-        self.assertEqual(int(kept.group(1)), 20)
-        self.assertGreaterEqual(int(kept.group(2)), len(FORGERS))
+        refused = set()
+        for newcomer in range(6, 10):
+            self.start(newcomer)
+            s.wait_until(self.holds([newcomer]), timeout=30, what="robot %d holds the fetched mission" % newcomer)
+            log = s.log(newcomer)
+            s.kill(newcomer)
+            kept = re.search(r"fetched mission \w+ in \d+ ms: (\d+) chunk\(s\) kept of \d+ request\(s\), (\d+) forged",
+                             log)
+            self.assertIsNotNone(kept, log)
+            self.assertEqual(int(kept.group(1)), 20)
+            named = {f for f in FORGERS if re.search(r"forged chunk \d+ of mission %s from robot %d \(serial %d\)" %
+                                                   (self.root[:12], f, f), log)}
+            # One forged answer per forger: a forger is not asked again.
+            self.assertEqual(int(kept.group(2)), len(named), log)
+            self.assertNotRegex(log, r"forged chunk \d+ of mission \w+ from robot 1 ", "the honest robot is no forger")
+            refused |= named
+            if refused == set(FORGERS):
+                break
+        self.assertEqual(refused, set(FORGERS), "every forger (%s) was asked and refused" % FORGERS)
 
         # Restarted with its state: the tree is held, nothing is fetched.
-        s.kill(6)
         before = len(s.log(6))
         self.start(6)
         s.wait_until(self.holds([6]), timeout=20, what="robot 6 resumes the mission")
