@@ -426,11 +426,22 @@ TEST(DdsLoopbackTest, CrossesProcessesOverUdp) {
   pid_t peer = 0;
   ASSERT_EQ(posix_spawn(&peer, peer_path, nullptr, nullptr, argv, environ), 0) << peer_path;
 
+  // And a sample of 300,000 bytes, several receive buffer blocks, whole.
+  auto mission_topic = Must(Topic<swarmproof_wire_MissionAnnouncement>::Create(domain.participant()));
+  auto mission_reader = Must(Reader<swarmproof_wire_MissionAnnouncement>::Create(
+      mission_topic, {kMissionPartition}, Qos::ReliableTransientLocal()));
+
   std::optional<Beacon> got;
+  std::optional<MissionAnnouncement> big;
   const auto deadline = Clock::now() + milliseconds(10'000);  // includes discovery
-  while (!got && Clock::now() < deadline) {
+  while ((!got || !big) && Clock::now() < deadline) {
     for (const Beacon& b : Must(TakeDecoded(reader, 16)).messages) {
       if (b.from == 4242) got = b;
+    }
+    for (const Sample<swarmproof_wire_MissionAnnouncement>& sample : Must(mission_reader.Take(4))) {
+      auto decoded = Decode(*sample);
+      ASSERT_TRUE(decoded.ok()) << decoded.error();
+      big = std::move(decoded).value();
     }
     std::this_thread::sleep_for(milliseconds(10));
   }
@@ -440,6 +451,12 @@ TEST(DdsLoopbackTest, CrossesProcessesOverUdp) {
   ASSERT_TRUE(got.has_value()) << "no beacon from the peer process within 10 s";
   EXPECT_EQ(got->root, Digest(std::vector<uint8_t>(32, 0x5a)));
   EXPECT_GE(got->index, 1u);
+  ASSERT_TRUE(big.has_value()) << "no announcement from the peer process within 10 s";
+  EXPECT_EQ(big->version, 9u);
+  ASSERT_EQ(big->tree_file.size(), 300'000u);
+  size_t wrong = 0;
+  for (size_t k = 0; k < big->tree_file.size(); ++k) wrong += big->tree_file[k] == static_cast<uint8_t>(k * 7) ? 0 : 1;
+  EXPECT_EQ(wrong, 0u);
 }
 
 }  // namespace
