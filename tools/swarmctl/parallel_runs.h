@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <functional>
 #include <mutex>
@@ -39,6 +40,10 @@ inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const st
   std::atomic<size_t> next{0}, done{0};
   std::mutex error_mu;
   std::string error;
+  // The caller's clock stops when the last job does, not at the next redraw
+  // of the bar (a 200 ms sleep used to round every run's time up to it).
+  std::mutex done_mu;
+  std::condition_variable all_done;
   const auto start = Clock::now();
   quiet = quiet || isatty(STDERR_FILENO) != 1;
   auto worker = [&] {
@@ -48,7 +53,10 @@ inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const st
         std::lock_guard<std::mutex> l(error_mu);
         error = s.error();
       }
-      ++done;
+      if (++done == total) {
+        std::lock_guard<std::mutex> l(done_mu);
+        all_done.notify_one();
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -62,7 +70,8 @@ inline Status RunInParallel(size_t total, unsigned threads, bool quiet, const st
                    std::chrono::duration<double>(Clock::now() - start).count());
       std::fflush(stderr);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::unique_lock<std::mutex> l(done_mu);
+    all_done.wait_for(l, std::chrono::milliseconds(200), [&] { return done >= total; });
   }
   for (auto& t : pool) t.join();
   if (!quiet) std::fprintf(stderr, "\n");
