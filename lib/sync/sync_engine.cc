@@ -36,7 +36,6 @@ void SyncEngine::Reset() {
   last_beacon_index_ = 0;
   last_tick_ms_.reset();
   speed_mps_ = config_.max_speed_mps;
-  speed_dt_ms_ = 0;
   recent_count_ = 0;
   recent_next_ = 0;
 }
@@ -161,26 +160,11 @@ void SyncEngine::OnBeacon(const Beacon& b, uint64_t now_ms, const MissionState& 
   p.claimed_index = std::min(b.index, state.size());  // a hint, clamped to what can exist
   max_claimed_index_ = std::max(max_claimed_index_, p.claimed_index);
   if (p.heard_ms != 0 && now_ms > p.heard_ms) {
-    p.speed_from = p.heard_at;
-    p.speed_dt_ms = now_ms - p.heard_ms;
-  } else {
-    SettleSpeed(p);  // heard_at moves without a new pair
+    p.speed_mps = Distance(p.heard_at, b.position) * 1000.0 / static_cast<double>(now_ms - p.heard_ms);
   }
   p.heard_ms = now_ms;
   p.heard_at = b.position;
   p.await_beacon = false;
-}
-
-void SyncEngine::SettleSpeed(Peer& p) {
-  if (p.speed_dt_ms == 0) return;
-  p.speed_mps = Distance(p.speed_from, p.heard_at) * 1000.0 / static_cast<double>(p.speed_dt_ms);
-  p.speed_dt_ms = 0;
-}
-
-void SyncEngine::SettleOwnSpeed() {
-  if (speed_dt_ms_ == 0) return;
-  speed_mps_ = Distance(speed_from_, last_here_) * 1000.0 / static_cast<double>(speed_dt_ms_);
-  speed_dt_ms_ = 0;
 }
 
 bool SyncEngine::StillInRangeForAnAnswer(const Peer& p, uint64_t now_ms, const Position& here) const {
@@ -203,14 +187,12 @@ void SyncEngine::MaybeQuery(uint64_t now_ms, const Position& here, const Mission
   const uint64_t fresh_ms = 2 * config_.beacon_period_ms + config_.query_timeout_ms;
   RobotId best = 0;
   uint64_t best_index = state.index();
-  if (config_.notices) SettleOwnSpeed();
   for (size_t k = 0; k < peer_ids_.size(); ++k) {
     const RobotId id = peer_ids_[k];
-    Peer& p = peer_state_[k];
+    const Peer& p = peer_state_[k];
     if (p.suspended_until_ms > now_ms || p.retry_at_ms > now_ms || p.await_beacon || now_ms - p.heard_ms > fresh_ms) {
       continue;
     }
-    if (config_.notices) SettleSpeed(p);
     if (config_.notices && !StillInRangeForAnAnswer(p, now_ms, here)) continue;
     if (p.claimed_index > best_index) {
       best = id;
@@ -449,10 +431,7 @@ void SyncEngine::OnReply(const ProofReply& r, uint64_t now_ms, const Position& h
 void SyncEngine::Tick(uint64_t now_ms, const Position& here, const MissionState& state, SyncOutput* out) {
   FollowClock(now_ms);
   if (last_tick_ms_ && now_ms > *last_tick_ms_) {
-    speed_from_ = last_here_;
-    speed_dt_ms_ = now_ms - *last_tick_ms_;
-  } else {
-    SettleOwnSpeed();  // last_here_ moves without a new pair
+    speed_mps_ = Distance(last_here_, here) * 1000.0 / static_cast<double>(now_ms - *last_tick_ms_);
   }
   last_tick_ms_ = now_ms;
   last_here_ = here;

@@ -179,11 +179,6 @@ class SyncEngine {
     uint64_t busy_told_until_ms = 0;  // we told it "busy" until then: quiet until it passes
     Position heard_at;                // where its last beacon said it was
     double speed_mps = 1e9;           // between its last two beacons (unknown: above any top speed)
-    // Speeds are worked out when a question needs them, from the last pair
-    // (speed_from, heard_at) over speed_dt_ms, to the bit what working them
-    // out at each beacon gave (hypot was 2% of the runner at 10,000 robots).
-    Position speed_from;
-    uint64_t speed_dt_ms = 0;  // 0: speed_mps is up to date
     uint64_t forgiven_ms = 0;         // when we last let a silence of its go (0: never)
     bool await_beacon = false;        // not asked again until heard again
   };
@@ -217,11 +212,7 @@ class SyncEngine {
   bool RecentlyProvedTo(uint64_t start, uint64_t end, bool with_path, const Position& asker, uint64_t now_ms,
                         uint64_t* window_left_ms) const;
   bool WantPaths(const MissionState& state) const;
-  // REQUIRES (for the speeds to be current): SettleSpeed(p) and
-  // SettleOwnSpeed() since the last beacon and tick.
   bool StillInRangeForAnAnswer(const Peer& p, uint64_t now_ms, const Position& here) const;
-  void SettleSpeed(Peer& p);
-  void SettleOwnSpeed();
   void MaybeQuery(uint64_t now_ms, const Position& here, const MissionState& state, SyncOutput* out);
   void Reject(Rejection why, RobotId peer, uint64_t index, std::string detail, SyncOutput* out);
   void Suspend(RobotId peer, uint64_t now_ms, std::string why, SyncOutput* out);
@@ -259,8 +250,6 @@ class SyncEngine {
   std::optional<uint64_t> last_tick_ms_;
   Position last_here_;
   double speed_mps_ = 0.15;  // ours, between the last two ticks
-  Position speed_from_;      // as Peer's: (speed_from_, last_here_) over speed_dt_ms_
-  uint64_t speed_dt_ms_ = 0;
   std::array<RecentProof, kRecentProofs> recent_{};  // a ring of the last proofs sent
   size_t recent_next_ = 0;
   size_t recent_count_ = 0;

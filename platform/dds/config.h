@@ -86,6 +86,8 @@ inline int HeartbeatMsForSwarm(size_t participants) {
 //   <ParticipantIndex>auto</ParticipantIndex>
 //   <MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
 //   <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+//   <Sizing><ReceiveBufferSize>64KiB</ReceiveBufferSize>
+//   <ReceiveBufferChunkSize>16KiB</ReceiveBufferChunkSize></Sizing>
 //   <Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>
 // With multicast = true, AllowMulticast is true and Peers is written only when
 // peers differs from LoopbackPeers().
