@@ -454,7 +454,7 @@ void Daemon::TakeTrust() {
   }
 }
 
-void Daemon::TakeInputs(RobotInput* in) {
+void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received) {
   const dds::Receiver me = Me();
   if (auto poses = dds::TakeOpened(*pose_reader_, 16, keyring_, me); poses.ok()) {
     CountDropped(*poses, "pose");
@@ -469,25 +469,26 @@ void Daemon::TakeInputs(RobotInput* in) {
     CountDropped(*b, "beacon");
     for (auto& m : b->messages) {
       OfferSource(m.sender.serial, m.message.root);
-      if (!Lost(true)) in->received.emplace_back(std::move(m.message));
+      if (!Lost(true)) received->emplace_back(std::move(m.message));
     }
   }
   if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) {
     CountDropped(*q, "query");
     for (auto& m : q->messages) {
-      if (!Lost(false)) in->received.emplace_back(std::move(m.message));
+      if (!Lost(false)) received->emplace_back(std::move(m.message));
     }
   }
   if (auto r = dds::TakeReplies(*reply_reader_, 1024, keyring_, me); r.ok()) {
     CountDropped(*r, "proof reply");
     for (auto& m : r->messages) {
-      if (!Lost(false)) in->received.emplace_back(std::move(m.message));
+      if (!Lost(false)) received->emplace_back(std::move(m.message));
     }
     // Unauthenticated: the core checks each against the tree, nothing more.
     for (auto& m : r->overheard) {
-      if (!Lost(false)) in->received.emplace_back(std::move(m));
+      if (!Lost(false)) received->emplace_back(std::move(m));
     }
   }
+  for (const PeerMessage& m : *received) in->received.push_back(&m);
 }
 
 bool Daemon::Lost(bool beacon) {
@@ -561,7 +562,8 @@ void Daemon::Iterate(uint64_t wall_ms) {
   }
 
   RobotInput in;
-  TakeInputs(&in);
+  std::vector<PeerMessage> received;  // what in.received points into
+  TakeInputs(&in, &received);
   if (perception) {
     MoveTo({perception->sense.perception.pose.x, perception->sense.perception.pose.y});
     theta_ = perception->sense.perception.pose.theta;

@@ -136,7 +136,9 @@ class Daemon {
   // Counts and logs samples that did not pass the sealed codec.
   template <typename Batch>
   void CountDropped(const Batch& batch, const char* what);
-  void TakeInputs(RobotInput* in);
+  // Fills `received` with the peer messages taken and points in->received
+  // at them, so `received` must outlive the step.
+  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received);
   // Whether a received message is lost to options_.receive_loss.
   bool Lost(bool beacon);
   void MoveTo(const Position& p);

@@ -89,7 +89,8 @@ void Adversary::Step(Robot& robot, const RobotInput& in, RobotOutput* out) {
   Adopt(robot.state().shared_tree());
   const Digest root = tree_->root();
   std::vector<ProofQuery> asked;
-  for (const PeerMessage& m : in.received) {
+  for (const PeerMessage* message : in.received) {
+    const PeerMessage& m = *message;
     if (SenderOf(m) == robot.id()) continue;
     if (const auto* q = std::get_if<ProofQuery>(&m); q != nullptr && q->to == robot.id() && q->root == root) {
       ++counters_.queries_received;
@@ -102,7 +103,7 @@ void Adversary::Step(Robot& robot, const RobotInput& in, RobotOutput* out) {
       if (peers_.size() >= kMaxPeers) peers_.erase(peers_.begin());
       peers_.push_back(b->from);
     }
-    own.received.push_back(m);
+    own.received.push_back(message);
   }
   robot.Step(own, out);
 

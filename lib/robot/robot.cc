@@ -49,7 +49,7 @@ void Robot::Step(const RobotInput& in, RobotOutput* out) {
     return;
   }
   const uint64_t before = state_->index();
-  for (const PeerMessage& m : in.received) sync_.Receive(m, in.now_ms, in.position, *state_, *hasher_, &out->sync);
+  for (const PeerMessage* m : in.received) sync_.Receive(*m, in.now_ms, in.position, *state_, *hasher_, &out->sync);
   for (const std::string& reading : in.sensed) {
     if (auto evidence = Check(reading)) {
       const uint64_t k = state_->index();

@@ -41,7 +41,12 @@ struct RobotInput {
   uint64_t now_ms = 0;
   Position position;
   std::vector<std::string> sensed;  // sensor readings since the last step
-  std::vector<PeerMessage> received;
+  // Peer messages since the last step, in the order they arrived. Borrowed,
+  // not owned: each must outlive the Step that reads it. The in-process bus
+  // hands every receiver in range a pointer to one copy (copying a 352-byte
+  // variant into 10,000 inboxes was a twentieth of a tick), and swarmd points
+  // into the samples it took.
+  std::vector<const PeerMessage*> received;
   const Sense* sense = nullptr;  // this tick's senses, for the controller
 };
 

@@ -124,7 +124,10 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   const double range = config.sync.comm_range_m;
   SwarmSimResult result;
   std::vector<InFlight> in_flight;
-  std::vector<std::vector<PeerMessage>> inbox(config.robots);
+  // The messages delivered this tick. Every receiver's inbox points into it,
+  // so it stays untouched until the robots have stepped.
+  std::vector<InFlight> delivering;
+  std::vector<std::vector<const PeerMessage*>> inbox(config.robots);
   std::vector<world::MotionCommand> commands(config.robots);
   std::vector<Sense> senses(config.robots);
   std::vector<uint32_t> near;
@@ -151,13 +154,22 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     if (range_is_finite && !in_flight.empty()) {
       for (size_t r = 0; r < config.robots; ++r) bus_grid.Move(r, w.pose(r).x, w.pose(r).y);
     }
-    size_t keep = 0;
-    for (size_t k = 0; k < in_flight.size(); ++k) {
-      InFlight& f = in_flight[k];
-      if (f.deliver_tick > w.tick()) {
-        in_flight[keep++] = std::move(f);
-        continue;
+    // What is due, in the order it was sent; the rest stays in flight.
+    delivering.clear();
+    if (std::all_of(in_flight.begin(), in_flight.end(), [&](const InFlight& f) { return f.deliver_tick <= w.tick(); })) {
+      delivering.swap(in_flight);
+    } else {
+      size_t keep = 0;
+      for (InFlight& f : in_flight) {
+        if (f.deliver_tick > w.tick()) {
+          in_flight[keep++] = std::move(f);
+        } else {
+          delivering.push_back(std::move(f));
+        }
       }
+      in_flight.resize(keep);
+    }
+    for (const InFlight& f : delivering) {
       // Only robots the grid puts near the sender's position, in index order:
       // the same robots, and the same draws of the bus's stream, as a loop
       // over every robot.
@@ -178,10 +190,9 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
           ++result.messages_dropped;
           continue;
         }
-        inbox[r].push_back(f.message);
+        inbox[r].push_back(&f.message);
       }
     }
-    in_flight.resize(keep);
 
     for (size_t r = 0; r < config.robots; ++r) {
       Sense& s = senses[r];

@@ -8,6 +8,13 @@
 namespace swarmproof {
 namespace {
 
+// RobotInput borrows its messages: `owned` must outlive the step.
+std::vector<const PeerMessage*> Borrow(const std::vector<PeerMessage>& owned) {
+  std::vector<const PeerMessage*> out;
+  for (const PeerMessage& m : owned) out.push_back(&m);
+  return out;
+}
+
 constexpr uint64_t kN = 16;
 constexpr uint64_t kProverHolds = 10;
 constexpr RobotId kProver = 1, kVerifier = 2, kTampered = 9;
@@ -63,7 +70,8 @@ struct Bench {
         RobotInput in;
         in.now_ms = now;
         in.position = {0.1 * static_cast<double>(r), 0.2};
-        in.received = std::move(inbox[r]);
+        const std::vector<PeerMessage> got = std::move(inbox[r]);
+        in.received = Borrow(got);
         if (r == 0 && !performed) {
           for (uint64_t k = 0; k < kProverHolds; ++k) in.sensed.push_back(mission.operations[k].sensor);
           performed = true;
@@ -300,17 +308,18 @@ TEST(SyncEngineUnderAttackTest, ForgedProofAheadOfTheVerifierGetsTheForgerSuspen
     to_verifier.push_back(Beacon{kTampered, b.tree->root(), kN, {0.2, 0.2}});
     RobotInput in;
     in.now_ms = b.now;
-    in.received = std::move(to_verifier);
+    std::vector<PeerMessage> got = std::move(to_verifier);
     to_verifier.clear();
-    for (PeerMessage& m : b.inbox[1]) in.received.push_back(std::move(m));
+    for (PeerMessage& m : b.inbox[1]) got.push_back(std::move(m));
     b.inbox[1].clear();
+    in.received = Borrow(got);
     RobotOutput out;
     b.verifier().Step(in, &out);
     RobotInput pin;
     pin.now_ms = b.now;
     RobotOutput pout;
     for (const PeerMessage& m : out.sync.messages) {
-      pin.received.push_back(m);
+      pin.received.push_back(&m);
       const auto* q = std::get_if<ProofQuery>(&m);
       if (q == nullptr || q->to != kTampered) continue;
       OperationProof p = b.tree->Prove(q->start + 1, {digest(), digest(), std::nullopt});
