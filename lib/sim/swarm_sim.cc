@@ -162,7 +162,10 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       size_t keep = 0;
       for (InFlight& f : in_flight) {
         if (f.deliver_tick > w.tick()) {
-          in_flight[keep++] = std::move(f);
+          // Never onto itself: a moved-onto-itself std::vector comes out
+          // empty, and a reply would lose its path.
+          if (&in_flight[keep] != &f) in_flight[keep] = std::move(f);
+          ++keep;
         } else {
           delivering.push_back(std::move(f));
         }
