@@ -244,6 +244,14 @@ int Daemon::Run() {
     spdlog::info("profile loss: {} received {} lost", lost_, options_.receive_loss_beacons_only ? "beacons" : "messages");
   }
   if (options_.tampering) spdlog::warn("TAMPERED ROBOT: {}", options_.tampering->Summary());
+  if (chunk_reply_writers_ && chunk_reply_writers_->counters().writers_made > 0) {
+    const auto& w = chunk_reply_writers_->counters();
+    const auto& served = chunk_server_.counters();
+    spdlog::info("served {} chunk(s) ({} over budget); {} reply writer(s) made, {} evicted; {} request(s) waited for "
+                 "one, {} expired, {} overflowed",
+                 served.answered, served.over_budget, w.writers_made, w.writers_evicted, w.held, w.expired,
+                 w.overflowed);
+  }
   const SyncCounters& c = robot_.counters();
   spdlog::info("stopping after {} steps and {} cell changes; {} peer messages received, {} beacons and {} queries "
                "sent, {} proofs sent and {} accepted",

@@ -15,10 +15,14 @@ namespace {
 
 std::string Short(const Digest& d) { return d.empty() ? "-" : d.hex().substr(0, 12); }
 
-// Wide enough that a chunk is worth its request, narrow enough that a small
-// tree still comes in about 16 chunks, so that several holders share it.
+// As wide as one sample comfortably carries (2^10 leaves, 32 KiB of
+// SHA-256), so a tree of up to 1,024 operations comes in one chunk. Cutting
+// small trees into ~16 chunks to share them among holders cost more than it
+// saved: each holder asked makes a writer for the asker (kAsker), and with
+// 100 robots fetching at once those writers' discovery made requests time
+// out (docs/scale.md, "Tree distribution").
 unsigned FetchChunkLog2(uint64_t size) {
-  const int w = static_cast<int>(std::bit_width(size > 0 ? size - 1 : 0)) - 4;
+  const int w = static_cast<int>(std::bit_width(size > 0 ? size - 1 : 0));
   return static_cast<unsigned>(std::clamp(w, 0, 10));
 }
 
@@ -189,8 +193,10 @@ void Daemon::TakeChunkReplies(uint64_t wall_ms) {
     Refused(done.head.version, done.head.head.root, verdict.error());
     return;
   }
-  spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept of {} request(s), {} forged, {} timed out",
-               Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.requests, c.forged, c.timed_out);
+  spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept ({} late) of {} request(s), {} forged, {} timed out, "
+               "{} unsolicited",
+               Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.late, c.requests, c.forged,
+               c.timed_out, c.unsolicited);
   AcceptHead(done.head, *verdict);
 }
 

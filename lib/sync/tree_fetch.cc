@@ -42,10 +42,11 @@ void TreeFetch::GiveUp(std::map<uint64_t, Outstanding>::iterator request) {
 std::vector<TreeFetch::Request> TreeFetch::Poll(uint64_t now_ms) {
   for (auto it = outstanding_.begin(); it != outstanding_.end();) {
     auto next = std::next(it);
-    if (now_ms - it->second.sent_ms >= config_.request_timeout_ms) {
-      Source& s = sources_[it->second.source];
+    Source& s = sources_[it->second.source];
+    if (now_ms - it->second.sent_ms >= (s.answered ? config_.request_timeout_ms : config_.first_request_timeout_ms)) {
       ++counters_.timed_out;
       timed_out_from_[it->first] = it->second.source;
+      timed_out_.insert({it->first, it->second.source});
       if (++s.silences >= config_.max_silences) {
         s.silences = 0;
         s.resting_until_ms = now_ms + config_.rest_ms;
@@ -75,11 +76,23 @@ std::vector<TreeFetch::Request> TreeFetch::Poll(uint64_t now_ms) {
 
 TreeFetch::Answer TreeFetch::Take(uint64_t source, const TreeChunk& chunk) {
   auto it = outstanding_.find(chunk.index);
+  bool late = false;
   if (it == outstanding_.end() || it->second.source != source) {
-    ++counters_.unsolicited;
-    return {Answer::Kind::kUnsolicited, std::nullopt};
+    // A late answer: to a request of ours that timed out, for a chunk still
+    // missing (one held needs no check). Each such request is checked once.
+    auto asked = timed_out_.find({chunk.index, source});
+    const bool missing = chunk.index < assembler_.chunks() && !assembler_.Holds(chunk.index);
+    if (asked == timed_out_.end() || !missing || IsForger(source)) {
+      ++counters_.unsolicited;
+      return {Answer::Kind::kUnsolicited, std::nullopt};
+    }
+    timed_out_.erase(asked);
+    late = true;
+    if (it != outstanding_.end()) GiveUp(it);  // asked of another meanwhile: this answers it
+  } else {
+    timed_out_.erase({chunk.index, source});
+    GiveUp(it);
   }
-  GiveUp(it);
   TreeAssembler::Verdict v = assembler_.Offer(chunk);
   Source& s = sources_[source];
   if (v.kind == TreeAssembler::Verdict::Kind::kRefused) {
@@ -97,6 +110,11 @@ TreeFetch::Answer TreeFetch::Take(uint64_t source, const TreeChunk& chunk) {
   // Only a chunk that was missing is ever asked for, so it is kept (a held
   // one would be kAlreadyHeld, which no outstanding request can meet).
   s.silences = 0;
+  s.answered = true;
+  if (late) {
+    s.resting_until_ms = 0;
+    ++counters_.late;
+  }
   timed_out_from_.erase(chunk.index);
   ++counters_.kept;
   return {Answer::Kind::kKept, std::nullopt};

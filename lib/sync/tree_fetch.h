@@ -20,13 +20,22 @@
 //   - a source whose answer is refused is a forger: it is never asked again
 //     for this tree, and its other requests are given up, their chunks asked
 //     of others;
-//   - a request unanswered for request_timeout_ms is given up and its chunk
+//   - a request unanswered for request_timeout_ms (first_request_timeout_ms
+//     while its source has never answered) is given up and its chunk
 //     asked again, of another source when there is one; a source that lets
 //     max_silences requests in a row time out rests for rest_ms (it may have
-//     left range or be busy: silence is no forgery).
+//     left range or be busy: silence is no forgery);
+//   - the answer to a request that timed out still counts when it comes
+//     while its chunk is missing (checked as any answer, once per request):
+//     with 100 robots fetching at once, a holder's writer to each asker is
+//     discovered seconds late, and the late answers were all dropped while
+//     every re-request made another holder another writer. A late answer
+//     also ends the source's rest: it is there.
 //
 // Invariants: every outstanding request is for a chunk not held, to a
-// source that is not a forger; no chunk has two requests out.
+// source that is not a forger; no chunk has two requests out; every
+// (chunk, source) in timed_out_ was asked and not yet answered, so a fetch
+// still checks at most as many chunks as it sent requests.
 //
 // Thread-safety: none; one owner.
 #ifndef SWARMPROOF_SYNC_TREE_FETCH_H_
@@ -35,6 +44,8 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "merkle/chunk_proof.h"
@@ -49,6 +60,11 @@ struct TreeFetchConfig {
   uint64_t request_timeout_ms = 3000;
   uint32_t max_silences = 2;
   uint64_t rest_ms = 10000;
+  // For a source that has not answered yet: its answer comes only once the
+  // asker has discovered its writer (platform/dds/chunk_reply_writers.h),
+  // seconds when a whole swarm starts fetching at once, and each source
+  // asked instead makes another writer.
+  uint64_t first_request_timeout_ms = 5000;
 };
 
 class TreeFetch {
@@ -76,7 +92,7 @@ class TreeFetch {
 
   struct Answer {
     enum class Kind {
-      kKept,         // checked and kept
+      kKept,         // checked and kept (also a late answer to a request that timed out)
       kUnsolicited,  // not the answer to an outstanding request: dropped unchecked
       kForged,       // refused (`error` says why): `source` is a forger from now on
     };
@@ -91,6 +107,7 @@ class TreeFetch {
     uint64_t forged = 0;
     uint64_t unsolicited = 0;
     uint64_t timed_out = 0;
+    uint64_t late = 0;  // of kept: answers to requests that had timed out
     uint64_t forgers = 0;
   };
   const Counters& counters() const { return counters_; }
@@ -105,6 +122,7 @@ class TreeFetch {
     uint64_t last_asked_ms = 0;
     uint32_t silences = 0;
     uint64_t resting_until_ms = 0;
+    bool answered = false;  // kept a chunk of it
     bool forger = false;
   };
   struct Outstanding {
@@ -120,6 +138,7 @@ class TreeFetch {
   std::map<uint64_t, Source> sources_;
   std::map<uint64_t, Outstanding> outstanding_;  // by chunk
   std::map<uint64_t, uint64_t> timed_out_from_;  // chunk -> the source whose request for it timed out last
+  std::set<std::pair<uint64_t, uint64_t>> timed_out_;  // (chunk, source) asked, timed out, not yet answered
   Counters counters_;
 };
 

@@ -14,9 +14,11 @@ Writer<swarmproof_wire_ChunkReply>* ChunkReplyWriters::For(uint64_t asker) {
     if (writers_.size() >= max_askers_) {
       writers_.erase(std::min_element(writers_.begin(), writers_.end(),
                                       [](const auto& a, const auto& b) { return a.second.used < b.second.used; }));
+      ++counters_.writers_evicted;
     }
     auto made = ContractWriter(*topic_, Place{.serial = asker});
     if (!made.ok()) return nullptr;
+    ++counters_.writers_made;
     it = writers_.emplace(asker, Entry{std::move(made).value(), 0, false}).first;
   }
   Entry& e = it->second;
@@ -29,15 +31,22 @@ Writer<swarmproof_wire_ChunkReply>* ChunkReplyWriters::For(uint64_t asker) {
 }
 
 void ChunkReplyWriters::Hold(const Opened<ChunkRequest>& request, uint64_t now_ms) {
-  if (held_.size() >= kMaxHeld) held_.pop_front();
+  if (held_.size() >= kMaxHeld) {
+    held_.pop_front();
+    ++counters_.overflowed;
+  }
   held_.push_back({request, now_ms});
+  ++counters_.held;
 }
 
 std::vector<Opened<ChunkRequest>> ChunkReplyWriters::TakeReady(uint64_t now_ms) {
   std::vector<Opened<ChunkRequest>> ready;
   std::deque<HeldRequest> still;
   for (HeldRequest& h : held_) {
-    if (now_ms - h.at_ms > kHoldMs) continue;
+    if (now_ms - h.at_ms > kHoldMs) {
+      ++counters_.expired;
+      continue;
+    }
     if (For(h.request.sender.serial) != nullptr) {
       ready.push_back(std::move(h.request));
     } else {

@@ -32,7 +32,7 @@ namespace swarmproof::dds {
 class ChunkReplyWriters {
  public:
   // REQUIRES: topic outlives this; max_askers >= 1
-  explicit ChunkReplyWriters(const Topic<swarmproof_wire_ChunkReply>& topic, size_t max_askers = 32)
+  explicit ChunkReplyWriters(const Topic<swarmproof_wire_ChunkReply>& topic, size_t max_askers = 256)
       : topic_(&topic), max_askers_(max_askers) {}
 
   // The writer to `asker`, made if need be; null while it has not matched
@@ -44,8 +44,23 @@ class ChunkReplyWriters {
   // held longer than kHoldMs are dropped.
   std::vector<Opened<ChunkRequest>> TakeReady(uint64_t now_ms);
 
-  static constexpr uint64_t kHoldMs = 2000;
-  static constexpr size_t kMaxHeld = 64;
+  struct Counters {
+    uint64_t writers_made = 0;
+    uint64_t writers_evicted = 0;  // the table was full: the one used longest ago went
+    uint64_t held = 0;             // requests that waited for a writer to match
+    uint64_t expired = 0;          // dropped after kHoldMs without a match
+    uint64_t overflowed = 0;       // dropped because kMaxHeld were waiting
+  };
+  const Counters& counters() const { return counters_; }
+
+  // As long as an asker waits for an answer (TreeFetchConfig's
+  // request_timeout_ms): a writer that matches later is no use to it.
+  static constexpr uint64_t kHoldMs = 3000;
+  // Above the swarm's size, as max_askers, so that a whole swarm asking at
+  // once fits. (At 100 robots no request was held: a new writer matches an
+  // asker's reader it already knows at once, on this side; it is the asker
+  // that discovers the writer later, docs/scale.md, "Session 10".)
+  static constexpr size_t kMaxHeld = 512;
 
  private:
   struct Entry {
@@ -62,6 +77,7 @@ class ChunkReplyWriters {
   std::map<uint64_t, Entry> writers_;  // by asker serial
   uint64_t uses_ = 0;
   std::deque<HeldRequest> held_;
+  Counters counters_;
 };
 
 // A holder's answers: the held requests that became ready and `requests`,

@@ -10,7 +10,7 @@
 //   ProofReply           prover -> verifier            kPeers                Reliable(256)
 //   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
 //   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal
-//   ChunkRequest         robot -> a holder             kMission              Reliable(64)
+//   ChunkRequest         robot -> a holder             kMission              Reliable(1024)
 //   ChunkReply           holder -> the asker           kAsker                Reliable(16)
 //   Credential           every participant -> all      kMission              ReliableTransientLocal
 //   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
@@ -42,11 +42,11 @@
 //
 // Invariants (tests/platform/dds/contract_test.cc): every wire type that
 // travels as a topic has an entry in kWireContracts; MissionAnnouncement,
-// MissionHead, Credential, Revocation and PerformanceRecord are the only transient-local
-// types (a late joiner must get the mission, the credentials of those it
-// will hear from, what the operator revoked, and, for a receipt, the work
-// done before it joined; for every other type an old sample is worthless
-// or harmful); the programs
+// MissionHead, Credential, Revocation and PerformanceRecord are the only
+// transient-local types (a late joiner must get the mission, the
+// credentials of those it will hear from, what the operator revoked, and,
+// for a receipt, the work done before it joined; for every other type an
+// old sample is worthless or harmful); the programs
 // (daemon/, sim-bridge/, tools/) make every endpoint from this table
 // (platform/dds/contract.h) and name no preset or partition themselves; only
 // the tests of the wrappers do.
@@ -140,7 +140,10 @@ SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableT
 // old request is worthless; an asker asks again, lib/sync/tree_fetch.h). A
 // reply is up to 256 KiB: a writer keeps at most 16 of them, its readers
 // ask again for one the history dropped, so no writer holds megabytes.
-SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(64), PartitionRule::kMission);
+// Requests are small, and a whole swarm asks the operator's push process at
+// once: a history of 64 dropped the requests of 36 of 100 robots before the
+// server took them.
+SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(1024), PartitionRule::kMission);
 SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kAsker);
 // Credentials: each participant's own, for every participant that joins
 // later (keyed by serial: one per credential).

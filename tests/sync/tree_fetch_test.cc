@@ -151,7 +151,7 @@ TEST(TreeFetchTest, OnlyAnswersToOutstandingRequestsAreChecked) {
 
 TEST(TreeFetchTest, ASilentSourceTimesOutRestsAndItsChunksGoToAnother) {
   Fixture f(64, {.max_in_flight = 2, .max_per_source = 2, .request_timeout_ms = 1000, .max_silences = 2,
-                 .rest_ms = 5000});
+                 .rest_ms = 5000, .first_request_timeout_ms = 1000});
   f.fetch.Offer(5);  // silent
   auto first = f.fetch.Poll(0);
   ASSERT_EQ(first.size(), 2u);
@@ -173,6 +173,72 @@ TEST(TreeFetchTest, ASilentSourceTimesOutRestsAndItsChunksGoToAnother) {
   }
   ASSERT_LT(now, 6000u);
   EXPECT_TRUE(f.fetch.Finish().ok());
+}
+
+// With 100 robots fetching at once, answers came after their requests had
+// timed out; dropping them all kept every asker waiting for tens of seconds.
+TEST(TreeFetchTest, ALateAnswerToATimedOutRequestIsKeptOnce) {
+  Fixture f(16, {.max_in_flight = 1, .max_per_source = 1, .request_timeout_ms = 1000, .max_silences = 1,
+                 .rest_ms = 60000, .first_request_timeout_ms = 1000});
+  f.fetch.Offer(5);
+  const auto first = f.fetch.Poll(0);
+  ASSERT_EQ(first.size(), 1u);
+  const uint64_t chunk = first[0].chunk;
+  f.fetch.Offer(6);
+  const auto again = f.fetch.Poll(1000);  // 5's request timed out: asked of 6, and 5 rests
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].source, 6u);
+  EXPECT_EQ(again[0].chunk, chunk);
+  // 5's answer comes now: kept, and it answers the chunk asked of 6 too.
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kKept);
+  EXPECT_EQ(f.fetch.counters().late, 1u);
+  EXPECT_EQ(f.fetch.Take(6, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  // 5 is resting no more: the next chunk may go to it.
+  const auto next = f.fetch.Poll(1001);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_NE(next[0].chunk, chunk);
+  EXPECT_EQ(f.fetch.held(), 1u);
+}
+
+TEST(TreeFetchTest, ALateForgeryMakesAForgerAndIsCheckedOnce) {
+  Fixture f(16, {.max_in_flight = 1, .max_per_source = 1, .request_timeout_ms = 1000, .max_silences = 5,
+                 .rest_ms = 1000, .first_request_timeout_ms = 1000});
+  f.fetch.Offer(5);
+  const auto first = f.fetch.Poll(0);
+  ASSERT_EQ(first.size(), 1u);
+  const uint64_t chunk = first[0].chunk;
+  ASSERT_EQ(f.fetch.Poll(1000).size(), 1u);  // timed out, asked of 5 again (the only source)
+  // Two answers of 5 are owed (the late one and the new one); the first
+  // forgery makes 5 a forger, and nothing of it is checked after that.
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.other, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kForged);
+  EXPECT_TRUE(f.fetch.IsForger(5));
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.other, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+  EXPECT_EQ(f.fetch.counters().forged, 1u);
+  EXPECT_EQ(f.fetch.held(), 0u);
+  // A chunk never asked of a source is no late answer.
+  EXPECT_EQ(f.fetch.Take(7, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
+}
+
+// A source that never answered gets first_request_timeout_ms; once it has
+// answered, request_timeout_ms.
+TEST(TreeFetchTest, AFirstRequestWaitsLonger) {
+  Fixture f(64, {.max_in_flight = 1, .max_per_source = 1, .request_timeout_ms = 1000, .max_silences = 10,
+                 .rest_ms = 1000, .first_request_timeout_ms = 5000});
+  f.fetch.Offer(5);
+  const auto first = f.fetch.Poll(0);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_TRUE(f.fetch.Poll(4999).empty());
+  EXPECT_EQ(f.fetch.counters().timed_out, 0u);
+  f.Serve(first, {});
+  const auto second = f.fetch.Poll(5000);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_TRUE(f.fetch.Poll(5999).empty());
+  const auto third = f.fetch.Poll(6000);  // answered once: the short timeout
+  EXPECT_EQ(f.fetch.counters().timed_out, 1u);
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].chunk, second[0].chunk);
 }
 
 TEST(TreeFetchTest, WithNoSourceNothingIsAsked) {

@@ -95,6 +95,16 @@ constexpr size_t kSpawnBatch = 10;
 volatile sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
 
+// What the operator's push process served (--chunks), for run.json.
+json TreeServerJson(const TreeServer& server) {
+  const auto& c = server.counters();
+  const auto& w = server.writer_counters();
+  return {{"chunks_answered", c.answered},       {"over_budget", c.over_budget},
+          {"no_such_chunk", c.no_such_chunk},     {"reply_writers_made", w.writers_made},
+          {"reply_writers_evicted", w.writers_evicted}, {"requests_held", w.held},
+          {"requests_expired", w.expired},        {"requests_overflowed", w.overflowed}};
+}
+
 // Everything the run started, stopped on every way out.
 struct Children {
   std::vector<pid_t> robots;
@@ -416,6 +426,21 @@ int RunSwarm(const RunOptions& given) {
     for (const auto& [id, r] : seen.robots) k += r.root == tree.root() ? 1 : 0;
     return k;
   };
+  // With --chunks, the server answers only robots whose credentials it
+  // holds: wait for all of them (on progress, as below) before pushing, or
+  // the last to be discovered ask in vain and wait out their timeouts.
+  if (tree_server) {
+    auto last_progress = Clock::now();
+    size_t known = tree_server->robots_known();
+    while (known < o.robots && Clock::now() - last_progress < std::chrono::seconds(kPushStallS) && !g_interrupted) {
+      poll();
+      if (tree_server->robots_known() > known) {
+        known = tree_server->robots_known();
+        last_progress = Clock::now();
+      }
+      std::this_thread::sleep_for(milliseconds(50));
+    }
+  }
   // Push, and wait until every robot holds the mission before the world starts.
   if (auto s = head_writer ? dds::EncodeAndWrite(*head_writer, *head) : dds::EncodeAndWrite(*mission_writer, *announcement);
       !s.ok()) {
@@ -648,6 +673,7 @@ int RunSwarm(const RunOptions& given) {
               {"world_wall_s", world_wall_s},
               {"dds_heartbeat_ms", network.heartbeat_interval_ms},
               {"dds_cell_size_m", o.cell_size_m},
+              {"tree_server", tree_server ? TreeServerJson(*tree_server) : json(nullptr)},
               {"daemon_cpu_s", cpu},
               {"bridge_cpu_s", bridge_cpu_s},
               {"daemon_cpu_per_sim_s",

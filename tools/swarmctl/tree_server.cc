@@ -71,7 +71,16 @@ Result<std::unique_ptr<TreeServer>> TreeServer::Create(const dds::Participant& p
 
 void TreeServer::Serve() {
   const uint64_t now_unix = UnixNowMs();
-  (void)dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, now_unix);
+  const dds::TrustUpdates trust = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, now_unix);
+  // A writer to each robot as soon as its credential is in: the robot
+  // discovers it before asking, so the first answer is not held up by
+  // discovery (100 writers made when 100 robots asked at once took up to
+  // 15 s to be discovered).
+  for (const Credential& c : trust.admitted) {
+    if (c.role != Role::kRobot) continue;
+    robots_known_.insert(c.serial);
+    (void)reply_writers_->For(c.serial);
+  }
   const dds::Receiver me{0, identity_.credential.serial, now_unix};
   auto batch = dds::TakeOpened(*request_reader_, 256, keyring_, me);
   if (!batch.ok()) return;

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "crypto/ed25519.h"
 #include "mission/mission_tree.h"
@@ -42,7 +43,10 @@ class TreeServer {
   void Serve();
 
   const ChunkServer::Counters& counters() const { return server_.counters(); }
+  const dds::ChunkReplyWriters::Counters& writer_counters() const { return reply_writers_->counters(); }
   uint64_t serial() const { return identity_.credential.serial; }
+  // Robots whose credentials it holds: it can answer no other.
+  size_t robots_known() const { return robots_known_.size(); }
 
  private:
   TreeServer(Identity identity, const Ed25519PublicKey& operator_public, uint32_t domain,
@@ -53,6 +57,7 @@ class TreeServer {
   Keyring keyring_;
   std::shared_ptr<const MissionTree> tree_;
   ChunkServer server_;
+  std::set<uint64_t> robots_known_;  // serials
   std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
   std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
   std::optional<dds::Topic<swarmproof_wire_ChunkRequest>> request_topic_;
