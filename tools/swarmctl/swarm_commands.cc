@@ -234,6 +234,16 @@ int RunPush(const PushOptions& o) {
       return kExitUsage;
     }
   }
+  // With --chunks, the server answers only robots whose credentials it
+  // holds: give discovery until --timeout-ms to bring those of every robot
+  // heard, so that none asks in vain (docs/scale.md, "Session 10").
+  if (server) {
+    for (const auto end = Clock::now() + milliseconds(o.timeout_ms);
+         server->robots_known() < robots.size() && Clock::now() < end;) {
+      poll();
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+  }
   if (auto s = a.head ? dds::EncodeAndWrite(*head_writer, *a.head) : dds::EncodeAndWrite(*writer, *a.announcement);
       !s.ok()) {
     PrintError("cannot publish: " + s.error());
