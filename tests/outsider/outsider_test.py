@@ -237,6 +237,7 @@ class OutsiderTest(unittest.TestCase):
     def test_baseline(self):
         rc, rec, _, figures = run_swarm(self.out)
         self.check_mission_intact(rc, rec)
+        self.assertIsNone(rec["tree_server"], "the whole tree travels: no chunks served")
         # Nobody attacks, yet a few samples are refused at start-up: those
         # that arrive before their sender's credential (unknown signer).
         # Few, or the counts the attacks are held to prove nothing.
@@ -278,6 +279,12 @@ class OutsiderTest(unittest.TestCase):
         self.assert_every_robot_refused(rec)
         for kind in ("MissionHead", "ChunkRequest", "ChunkReply"):
             self.assertGreater(summary["written"].get(kind, 0), 0, summary)
+        # The push process made a reply writer to each enrolled robot, and
+        # to nobody the outsider made up; it answered real requests only.
+        served = rec["tree_server"]
+        self.assertEqual(served["reply_writers_made"], ROBOTS, served)
+        self.assertGreaterEqual(served["chunks_answered"], 1, served)
+        self.assertEqual(served["requests_overflowed"], 0, served)
         for robot in range(1, ROBOTS + 1):
             with open(os.path.join(self.out, "swarmd-%d.log" % robot)) as f:
                 log = f.read()
