@@ -53,8 +53,8 @@ class ChunkReplyWriters {
   };
   const Counters& counters() const { return counters_; }
 
-  // As long as an asker waits for an answer (TreeFetchConfig's
-  // request_timeout_ms): a writer that matches later is no use to it.
+  // About as long as an asker waits for an answer (TreeFetchConfig: 3 s,
+  // 5 s for a source's first): a writer that matches later is no use to it.
   static constexpr uint64_t kHoldMs = 3000;
   // Above the swarm's size, as max_askers, so that a whole swarm asking at
   // once fits. (At 100 robots no request was held: a new writer matches an

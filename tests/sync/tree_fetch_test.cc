@@ -194,10 +194,12 @@ TEST(TreeFetchTest, ALateAnswerToATimedOutRequestIsKeptOnce) {
   EXPECT_EQ(f.fetch.counters().late, 1u);
   EXPECT_EQ(f.fetch.Take(6, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
   EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.tree, kWidth, chunk)).kind, TreeFetch::Answer::Kind::kUnsolicited);
-  // 5 is resting no more: the next chunk may go to it.
+  // 5 is resting no more: asked longest ago, it gets the next chunk (it
+  // would rest until 61000 otherwise, and 6 would).
   const auto next = f.fetch.Poll(1001);
   ASSERT_EQ(next.size(), 1u);
   EXPECT_NE(next[0].chunk, chunk);
+  EXPECT_EQ(next[0].source, 5u);
   EXPECT_EQ(f.fetch.held(), 1u);
 }
 
