@@ -376,6 +376,10 @@ int Bridge::Run() {
   const double wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
   spdlog::info("stopped ({}) at tick {}, {:.1f} s simulated, {:.1f} s wall: {} deliveries, {} robots stopped",
                stopped_by, w.tick(), w.time_s(), wall_s, w.deliveries().size(), driver_.stopped_count());
+  if (options_.radio_range_m > 0) {
+    spdlog::info("radio ({} m): {} beacons taken, {} refused, {} deliveries, {} left out (full perceptions)",
+                 options_.radio_range_m, radio_.taken, radio_.refused, radio_.delivered, radio_.overflowed);
+  }
   for (const auto& link : links_) {
     const RobotCounters& k = link->counters;
     spdlog::info("robot {}: {} answers, {} stale, {} refused, {} timeouts, {} comebacks, {} refused actions", link->id,
@@ -414,6 +418,7 @@ void Bridge::RunLockstep() {
     const uint64_t t = driver_.world().tick();
     if (t % options_.record_every == 0) driver_.SampleTrajectories();
     if (t % options_.status_every == 0) PublishStatus();
+    NextRadioRound();
     bool served = true;
     if (options_.sequential) {
       for (size_t i = 0; i < links_.size() && served; ++i) {
@@ -471,11 +476,19 @@ bool Bridge::Serve(const std::vector<size_t>& group) {
 // counted and logged (rate-limited). Which of them count is answers_'s.
 std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms) {
   const dds::Receiver me{0, options_.identity.credential.serial, UnixNowMs()};
-  auto batch = dds::TakeOpened(*link.commands, kTakeBatch, keyring_, me);
-  if (!batch.ok()) {
-    if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, batch.error());
+  dds::OpenedBatch<dds::MotionCommand> opened;
+  Result<size_t> taken = link.commands->TakeEach(kTakeBatch, [&](const swarmproof_wire_MotionCommand& sample) {
+    auto o = dds::Open(sample, keyring_, me);
+    const bool ok = o.ok();
+    dds::AddOpened(opened, std::move(o));
+    // Only what comes with a command robot `link` sealed is relayed.
+    if (ok && options_.radio_range_m > 0 && sample.beacon._length > 0) TakeRadio(link, sample, now_ms);
+  });
+  if (!taken.ok()) {
+    if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, taken.error());
     return {};
   }
+  dds::OpenedBatch<dds::MotionCommand>* batch = &opened;
   if (batch->garbled + batch->refused > 0) {
     link.counters.refused += batch->garbled + batch->refused;
     trust_refused_ += batch->refused;
@@ -488,6 +501,35 @@ std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms
   out.reserve(batch->messages.size());
   for (auto& o : batch->messages) out.push_back(std::move(o.message));
   return out;
+}
+
+void Bridge::TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t now_ms) {
+  dds::RadioBeacons r = dds::RadioOf(sample);
+  radio_.refused += r.garbled;
+  std::string why = r.last_garbled;
+  // Checked here as well as by every receiver, so that the bridge passes on
+  // nothing the commanding robot did not sign: no one can use it to spread
+  // another's beacons, or a forged one, to the swarm.
+  const dds::Receiver me{0, options_.identity.credential.serial, UnixNowMs()};
+  const world::Pose at = driver_.world().pose(link.index);
+  for (dds::SealedBeacon& b : r.beacons) {
+    auto o = dds::Open(b, keyring_, me);
+    if (!o.ok() || o->sender.id != link.id || o->sender.role != Role::kRobot) {
+      ++radio_.refused;
+      why = o.ok() ? "a beacon signed by robot " + std::to_string(o->sender.id) : o.error();
+      continue;
+    }
+    ++radio_.taken;
+    radio_next_.push_back({link.index, at.x, at.y, std::move(b)});
+  }
+  if (!why.empty() && radio_log_.Allow(now_ms)) {
+    spdlog::warn("robot {}'s command carried a beacon not relayed: {}", link.id, why);
+  }
+}
+
+void Bridge::NextRadioRound() {
+  radio_now_.clear();
+  std::swap(radio_now_, radio_next_);
 }
 
 void Bridge::TakeTrust() {
@@ -557,6 +599,7 @@ void Bridge::RunRealtime() {
     const uint64_t t = driver_.world().tick();
     if (t % options_.record_every == 0) driver_.SampleTrajectories();
     if (t % options_.status_every == 0) PublishStatus();
+    NextRadioRound();
     for (size_t i = 0; i < links_.size(); ++i) {
       // Tracker: a robot the tracker has not seen has no pose to report.
       if (!tracker || links_[i]->pose) Publish(i);
@@ -725,7 +768,21 @@ void Bridge::Publish(size_t index) {
     if (link.publish_log.Allow(NowMs())) spdlog::info("robot {}: no credential yet; not publishing to it", link.id);
     return;
   }
-  if (Status s = dds::WriteSealed(*link.perception, link.scratch, sealer_, *robot); !s.ok()) {
+  // The radio: every beacon of the round from another robot within range.
+  heard_scratch_.clear();
+  if (options_.radio_range_m > 0) {
+    const auto& me = link.scratch.sense.perception.pose;
+    for (const RadioBeacon& b : radio_now_) {
+      if (b.sender == index || !(std::hypot(b.x - me.x, b.y - me.y) <= options_.radio_range_m)) continue;
+      if (heard_scratch_.size() == dds::kMaxHeardBeacons) {
+        ++radio_.overflowed;
+        continue;
+      }
+      heard_scratch_.push_back(b.beacon);
+    }
+    radio_.delivered += heard_scratch_.size();
+  }
+  if (Status s = dds::WriteSealed(*link.perception, link.scratch, sealer_, *robot, heard_scratch_); !s.ok()) {
     if (link.publish_log.Allow(NowMs())) {
       spdlog::warn("robot {}: cannot publish Perception({}): {}", link.id, link.scratch.tick, s.error());
     }
@@ -816,6 +873,7 @@ Status Bridge::WriteRecord(const std::string& stopped_by) const {
   facts.driver = &driver_;
   for (const auto& link : links_) facts.robots.push_back(link->counters);
   facts.tracker = tracker_;
+  facts.radio = radio_;
   facts.stopped_by = stopped_by;
   facts.resumed_at_ticks = resumed_at_ticks_;
   const auto now = Clock::now();

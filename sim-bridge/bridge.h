@@ -45,6 +45,12 @@
 //   LockstepTracker (lib/lockstep/lockstep_tracker.h), on the bridge's
 //   milliseconds since Run() started; the bridge moves the samples and logs.
 //
+// The radio (--radio-range, sim-bridge/README.md): the beacons robots put in
+// their commands of one round (lockstep: tick t; real time: since the last
+// Perceptions) go, in the Perceptions of the next, to the other robots within
+// range of where their senders were when the bridge took them; only beacons
+// the commanding robot signed (checked) are kept.
+//
 // Checkpoints (--checkpoint, sim-bridge/checkpoint.h): written after a
 // tick's Step and before the next Perception, every checkpoint_every ticks,
 // after any tick with an action the world accepted, and on exit; --resume
@@ -128,6 +134,11 @@ struct BridgeOptions {
   std::string checkpoint_path;     // empty: no checkpoints
   uint64_t checkpoint_every = 50;  // ticks; also after any tick with an accepted action, and on exit
   Resume resume = Resume::kNo;
+  // The radio (swarmd --radio bridge): a beacon a robot puts in its
+  // MotionCommand goes, in the Perceptions of the next round, to every other
+  // robot within this range (m) of where the sender was when the bridge took
+  // it, as the in-process bus delivers (lib/sim/swarm_sim.h). 0: no radio.
+  double radio_range_m = 0;
   HostPort tracker_listen{"127.0.0.1", 7900};
   HostPort command_to{"127.0.0.1", 7901};
   // Where the checkpoint and the record are read and written: the operating
@@ -145,6 +156,14 @@ struct RobotCounters {
   uint64_t timeouts = 0;   // times it was marked not answering
   uint64_t comebacks = 0;  // times it answered again after that
   uint64_t action_failures = 0;  // actions the world refused
+};
+
+// The radio's counters, for the log and the record.
+struct RadioCounters {
+  uint64_t taken = 0;       // beacons taken from commands, their signatures checked
+  uint64_t refused = 0;     // beacons not signed by the commanding robot, or garbled
+  uint64_t delivered = 0;   // (beacon, robot in range) pairs passed on
+  uint64_t overflowed = 0;  // pairs left out: a Perception carries at most kMaxHeardBeacons
 };
 
 struct TrackerCounters {
@@ -185,6 +204,11 @@ class Bridge {
   // `group` (all robots, or one in sequential mode). False if stopped.
   bool Serve(const std::vector<size_t>& group);
   std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t now_ms);
+  // The radio: keeps the beacons of a command that opened, if robot `link`
+  // signed them, for the next round.
+  void TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t now_ms);
+  // Starts a round of Perceptions: what was taken since the last one goes out.
+  void NextRadioRound();
   bool Screened(Link& link, const dds::MotionCommand& command, const LockstepTracker::Taken& taken, uint64_t tick,
                 uint64_t now_ms);
   void DrainLockstep();
@@ -249,6 +273,19 @@ class Bridge {
   // time before it is discovery's, after it the world's (the record's
   // robots_matched_s and world_wall_s).
   std::optional<Clock::time_point> world_started_;
+  // The radio: beacons taken since the last round, and this round's, each
+  // with its sender's index and where the sender was.
+  struct RadioBeacon {
+    size_t sender = 0;
+    double x = 0;
+    double y = 0;
+    dds::SealedBeacon beacon;
+  };
+  std::vector<RadioBeacon> radio_next_;
+  std::vector<RadioBeacon> radio_now_;
+  std::vector<dds::SealedBeacon> heard_scratch_;
+  RadioCounters radio_;
+  RateLimiter radio_log_;
   Sealer sealer_;
   Keyring keyring_;
   uint64_t trust_refused_ = 0;  // credentials, revocations and samples refused at the trust boundary

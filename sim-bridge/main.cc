@@ -152,6 +152,11 @@ int main(int argc, char** argv) {
                "is reported and moved aside to FILE.corrupt)")
       ->needs(checkpoint_opt)
       ->excludes(resume_opt);
+  app.add_option("--radio-range", o.radio_range_m,
+                 "Relay the beacons robots put in their commands (swarmd --radio bridge) to the robots within this "
+                 "range, m (C_range), as a radio would; 0: no relay")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   auto* profile_opt = app.add_option("--profile", profile_path,
                                      "World profile (swarmctl run --profile): arena, start placement, body, sensing, "
                                      "tick and time cap from this file instead of the options above (--time-cap-s "

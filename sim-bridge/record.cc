@@ -93,6 +93,15 @@ ordered_json BuildRecord(const RecordFacts& f) {
   r["tracker_lines_stale"] = f.tracker.lines_stale;
   r["tracker_datagrams"] = f.tracker.datagrams;
   r["commands_forwarded"] = f.tracker.commands_forwarded;
+  if (o.radio_range_m > 0) {
+    r["radio"] = {{"range_m", o.radio_range_m},
+                  {"taken", f.radio.taken},
+                  {"refused", f.radio.refused},
+                  {"delivered", f.radio.delivered},
+                  {"overflowed", f.radio.overflowed}};
+  } else {
+    r["radio"] = nullptr;
+  }
 
   ordered_json trajectories = ordered_json::array();
   const auto& all = f.driver->trajectories();

@@ -19,6 +19,8 @@
 //                      comebacks, action_failures, carrying, stopped}]
 //   tracker_lines_ok, tracker_lines_bad, tracker_lines_stale,
 //   tracker_datagrams, commands_forwarded   (0 outside tracker mode)
+//   radio            {range_m, taken, refused, delivered, overflowed}: the
+//                    beacons relayed (RadioCounters); null without --radio-range
 //   trajectories     [{robot, points: [[t_ms, x, y], ...]}], in robot order,
 //                    sampled every record_every ticks and at the end
 //
@@ -44,6 +46,7 @@ struct RecordFacts {
   const WorldDriver* driver = nullptr;
   std::vector<RobotCounters> robots;  // by index
   TrackerCounters tracker;
+  RadioCounters radio;
   std::string stopped_by;
   double wall_s = 0;
   double robots_matched_s = 0;

@@ -324,7 +324,7 @@ target_compile_definitions(sim_bridge_tracker_protocol_doc_test PRIVATE SWARMPRO
 swarmproof_test(sim_bridge_world_driver_test SRCS sim-bridge/world_driver_test.cc support/limit_malloc.cc DEPS bridge sim)
 swarmproof_test(sim_bridge_checkpoint_test SRCS sim-bridge/checkpoint_test.cc DEPS bridge fault_fs)
 swarmproof_test(sim_bridge_bridge_resume_test SRCS sim-bridge/bridge_resume_test.cc DEPS bridge fault_fs platform trust DOMAINS 1)
-swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge platform trust DOMAINS 6
+swarmproof_test(sim_bridge_process_test SRCS sim-bridge/bridge_process_test.cc DEPS bridge platform trust DOMAINS 7
                 PROPERTIES TIMEOUT 120)
 target_compile_definitions(sim_bridge_process_test PRIVATE SWARMPROOF_SIM_BRIDGE="$<TARGET_FILE:sim-bridge>")
 add_dependencies(sim_bridge_process_test sim-bridge)

@@ -71,6 +71,12 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
   app.add_option("--cell-size", o.cell_size_m, "Side of a DDS partition cell (m), at least --comm-range")
       ->capture_default_str()
       ->check(RealRange(0.001, 1e6));
+  app.add_option("--radio", cl->radio,
+                 "How beacons travel: dds, on the Beacon topic in the cell's partition (every robot of the cell hears "
+                 "it); bridge, inside this robot's MotionCommand, which the bridge (sim-bridge --radio-range) passes "
+                 "only to the robots in range, as a radio would. Queries and proofs stay on DDS either way")
+      ->check(CLI::IsMember({"dds", "bridge"}))
+      ->capture_default_str();
   auto* beacon_opt = app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")
       ->capture_default_str()
       ->check(UnsignedRange(1, 3600000));
@@ -175,6 +181,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
     if (o.cell_size_m < o.robot.sync.comm_range_m) o.cell_size_m = o.robot.sync.comm_range_m;
   }
   o.robot.id = o.id;
+  o.beacons_via_bridge = cl.radio == "bridge";
   if (cl.controller == "foraging") o.robot.controller = MissionKind::kForaging;
   if (cl.controller == "maze") o.robot.controller = MissionKind::kMaze;
   if (cl.protocol == "baseline") UseBaselineProtocol(&o.robot.sync);

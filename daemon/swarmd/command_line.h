@@ -24,6 +24,7 @@ struct DaemonCommandLine {
   std::string actions = "stop,carry to target";
   std::string log_level = "info";
   std::string controller = "none";
+  std::string radio = "dds";  // --radio: how beacons travel (DaemonOptions::beacons_via_bridge)
   std::string protocol = "current";
   std::vector<std::string> peers;
   bool multicast = false;

@@ -78,7 +78,11 @@ Status Daemon::Init() {
   const dds::Place here{cell_.x, cell_.y, options_.id};
   using dds::ContractReader;
   using dds::ContractWriter;
-  SWARMD_TRY(mk(beacon_writer_, ContractWriter(*beacon_topic_, here), "beacon writer"));
+  // By the bridge's radio, beacons need no endpoints: two fewer for every
+  // participant of the swarm to discover and match.
+  if (!options_.beacons_via_bridge) {
+    SWARMD_TRY(mk(beacon_writer_, ContractWriter(*beacon_topic_, here), "beacon writer"));
+    }
   SWARMD_TRY(mk(query_writer_, ContractWriter(*query_topic_, here), "query writer"));
   SWARMD_TRY(mk(reply_writer_, ContractWriter(*reply_topic_, here), "reply writer"));
   SWARMD_TRY(mk(mission_writer_, ContractWriter(*mission_topic_, here), "mission writer"));
@@ -103,8 +107,15 @@ Status Daemon::Init() {
   // daemon that hears a whole swarm (one cell) stepped once per beacon too
   // (docs/scale.md, "Session 9").
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
-  SWARMD_TRY(waitset_->Attach(*query_reader_));
-  SWARMD_TRY(waitset_->Attach(*reply_reader_));
+  // By the bridge's radio a Perception comes every tick, and queries and
+  // replies wait for it, as the in-process bus delivers what was sent at
+  // tick t at t + 1. Woken by them, every daemon stepped once more for each
+  // query and reply of the swarm, since every robot hears them all (their
+  // partition is the whole swarm's): a cost that grew with the swarm.
+  if (!options_.beacons_via_bridge) {
+    SWARMD_TRY(waitset_->Attach(*query_reader_));
+    SWARMD_TRY(waitset_->Attach(*reply_reader_));
+  }
   SWARMD_TRY(waitset_->Attach(*mission_reader_));
   SWARMD_TRY(waitset_->Attach(*pose_reader_));
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
@@ -257,6 +268,9 @@ int Daemon::Run() {
                "sent, {} proofs sent and {} accepted",
                steps_, cell_changes_, c.messages_received, c.beacons_sent, c.queries_sent, c.proofs_sent,
                c.proofs_accepted);
+  if (options_.beacons_via_bridge) {
+    spdlog::info("by the bridge's radio: {} beacons sent, {} heard", radio_sent_, radio_heard_);
+  }
   return 0;
 }
 
@@ -462,7 +476,8 @@ void Daemon::TakeTrust() {
   }
 }
 
-void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received) {
+void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received,
+                        std::span<const dds::SealedBeacon> heard) {
   const dds::Receiver me = Me();
   if (auto poses = dds::TakeOpened(*pose_reader_, 16, keyring_, me); poses.ok()) {
     CountDropped(*poses, "pose");
@@ -473,12 +488,21 @@ void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received) {
     CountDropped(*events, "sensor event");
     for (auto& e : events->messages) in->sensed.push_back(std::move(e.message.sensor));
   }
-  if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) {
-    CountDropped(*b, "beacon");
-    for (auto& m : b->messages) {
+  auto take_beacons = [&](dds::OpenedBatch<Beacon>& b) {
+    CountDropped(b, "beacon");
+    for (auto& m : b.messages) {
       OfferSource(m.sender.serial, m.message.root);
       if (!Lost(true)) received->emplace_back(std::move(m.message));
     }
+  };
+  if (beacon_reader_) {
+    if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) take_beacons(*b);
+  }
+  if (!heard.empty()) {
+    dds::OpenedBatch<Beacon> b;
+    for (const dds::SealedBeacon& h : heard) dds::AddOpened(b, dds::Open(h, keyring_, me));
+    radio_heard_ += b.messages.size();
+    take_beacons(b);
   }
   if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) {
     CountDropped(*q, "query");
@@ -524,6 +548,7 @@ void Daemon::MoveTo(const Position& p) {
       spdlog::warn("moving to cell ({}, {}): {}", c.x, c.y, s.error());
     }
   };
+  if (!beacon_writer_) return;  // by the bridge's radio: nothing in cells
   move(beacon_writer_, dds::WriterPartitions<swarmproof_wire_Beacon>);
   move(query_writer_, dds::WriterPartitions<swarmproof_wire_ProofQuery>);
   move(reply_writer_, dds::WriterPartitions<swarmproof_wire_ProofReply>);
@@ -545,7 +570,9 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // open is not stepped on.
   std::vector<dds::PerceptionReport> perceptions;
   std::vector<uint64_t> bridge_serials;
-  TakePerceptions(wall_ms, &perceptions, &bridge_serials);
+  std::vector<std::vector<dds::SealedBeacon>> radio;
+  TakePerceptions(wall_ms, &perceptions, &bridge_serials, &radio);
+  std::vector<dds::SealedBeacon> heard;
   std::optional<dds::PerceptionReport> perception;
   uint64_t bridge_serial = 0;
   if (!perceptions.empty()) {
@@ -559,6 +586,11 @@ void Daemon::Iterate(uint64_t wall_ms) {
                    r.from_ms, r.to_ms, perceptions[r.index].tick, r.silence_ms);
     }
     if (taken.first) spdlog::info("bridge's clock from now on (tick {})", perceptions[taken.accepted.front()].tick);
+    // The radio's beacons of every perception the clock accepts, stepped on
+    // or not: a skipped tick's beacons are still news.
+    for (size_t i : taken.accepted) {
+      for (dds::SealedBeacon& b : radio[i]) heard.push_back(std::move(b));
+    }
     for (size_t i : taken.ahead) {
       spdlog::warn("perception of tick {} refused: its clock, {} ms, is too far ahead of ours, {} ms",
                    perceptions[i].tick, perceptions[i].time_ms, clock_.Now(wall_ms));
@@ -571,7 +603,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
 
   RobotInput in;
   std::vector<PeerMessage> received;  // what in.received points into
-  TakeInputs(&in, &received);
+  TakeInputs(&in, &received, heard);
   if (perception) {
     MoveTo({perception->sense.perception.pose.x, perception->sense.perception.pose.y});
     theta_ = perception->sense.perception.pose.theta;
@@ -594,6 +626,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
     if (s.ok() && state_unsaved_) spdlog::info("the state is persisted again");
     state_unsaved_ = !s.ok();
   }
+  if (options_.beacons_via_bridge) SealRadioBeacons(out);
   if (perception) AnswerPerception(*perception, bridge_serial, out, !state_unsaved_);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
@@ -636,23 +669,26 @@ void Daemon::Iterate(uint64_t wall_ms) {
   LogEvents(out);
   Publish(out);
   if (options_.tampering) {
-    options_.tampering->AfterPublish({&*beacon_writer_, &*query_writer_, &*reply_writer_}, robot_, position_, wall_ms);
+    options_.tampering->AfterPublish({beacon_writer_ ? &*beacon_writer_ : nullptr, &*query_writer_, &*reply_writer_},
+                                     robot_, position_, wall_ms);
   }
   const bool sim_due = options_.status_sim_ms > 0 && now_ms_ >= last_status_sim_ms_ + options_.status_sim_ms;
   if (out.state_changed || sim_due || wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
 }
 
 void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out,
-                             std::vector<uint64_t>* serials) {
+                             std::vector<uint64_t>* serials, std::vector<std::vector<dds::SealedBeacon>>* heard) {
   const dds::Receiver me = Me();
   dds::OpenedBatch<dds::PerceptionReport> dropped;
   // Opens one sample; true if it is to be held for its sender's credential.
-  auto open = [&](const swarmproof_wire_Perception& s) {
+  // `radio`: the beacons it carries (only kept if the sample opens).
+  auto open = [&](const swarmproof_wire_Perception& s, std::vector<dds::SealedBeacon>& radio) {
     const uint64_t unknown_before = keyring_.refused(SealRefusal::kUnknownSigner);
     auto o = dds::Open(s, keyring_, me);
     if (o.ok()) {
       out->push_back(std::move(o->message));
       serials->push_back(o->sender.serial);
+      heard->push_back(options_.beacons_via_bridge ? std::move(radio) : std::vector<dds::SealedBeacon>());
     } else if (o.Is(ErrorCode::kNotFound)) {
       ++dropped.not_for_us;
     } else if (o.Is(ErrorCode::kCorruption)) {
@@ -676,7 +712,7 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   };
   std::vector<HeldPerception> still;
   for (HeldPerception& h : held_perceptions_) {
-    if (!open(sample_of(h))) continue;
+    if (!open(sample_of(h), h.heard)) continue;
     if (wall_ms - h.held_at_ms < kHoldMs) {
       still.push_back(std::move(h));
     } else {
@@ -687,7 +723,14 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   }
   held_perceptions_ = std::move(still);
   Result<size_t> taken = perception_reader_->TakeEach(16, [&](const swarmproof_wire_Perception& s) {
-    if (!open(s)) return;
+    std::vector<dds::SealedBeacon> radio;
+    if (options_.beacons_via_bridge) {
+      dds::RadioBeacons r = dds::RadioOf(s);
+      dropped.garbled += r.garbled;
+      if (r.garbled > 0) dropped.last_garbled = r.last_garbled;
+      radio = std::move(r.beacons);
+    }
+    if (!open(s, radio)) return;
     if (held_perceptions_.size() >= kMaxHeld) {
       held_perceptions_.erase(held_perceptions_.begin());
       ++dropped.refused;
@@ -698,6 +741,7 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
     h.seal = Seal{s.seal.signer, s.seal.session, s.seal.seq, {}};
     if (s.seal.tag._buffer != nullptr) h.seal.tag.assign(s.seal.tag._buffer, s.seal.tag._buffer + s.seal.tag._length);
     if (s.box._buffer != nullptr) h.box.assign(s.box._buffer, s.box._buffer + s.box._length);
+    h.heard = std::move(radio);
     h.held_at_ms = wall_ms;
     held_perceptions_.push_back(std::move(h));
   });
@@ -728,9 +772,15 @@ void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_se
     spdlog::info("tick {}: acknowledged the bridge's delivery of {} (i = {}/{})", p.tick, *p.sense.delivered,
                  robot_.has_mission() ? robot_.state().index() : 0, robot_.has_mission() ? robot_.state().size() : 0);
   }
-  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge); !s.ok()) {
+  std::span<const dds::SealedBeacon> beacon;
+  if (radio_beacon_) beacon = std::span<const dds::SealedBeacon>(&*radio_beacon_, 1);
+  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge, beacon); !s.ok()) {
     spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
     return;
+  }
+  if (radio_beacon_) {
+    ++radio_sent_;
+    radio_beacon_.reset();
   }
   if (options_.tampering) options_.tampering->AfterCommand(c.action);
 }
@@ -778,8 +828,24 @@ void Daemon::LogEvents(const RobotOutput& out) {
   }
 }
 
+void Daemon::SealRadioBeacons(const RobotOutput& out) {
+  for (const PeerMessage& m : out.sync.messages) {
+    const auto* b = std::get_if<Beacon>(&m);
+    if (b == nullptr) continue;
+    auto sealed = dds::SealBeacon(*b, sealer_);
+    if (!sealed.ok()) {
+      spdlog::warn("cannot seal a beacon: {}", sealed.error());
+      continue;
+    }
+    radio_beacon_ = std::move(sealed).value();
+    seal_bytes_sent_ += SealedWireSize(m, kEd25519SignatureSize) - WireSize(m);
+  }
+}
+
 void Daemon::Publish(const RobotOutput& out) {
   for (const PeerMessage& m : out.sync.messages) {
+    // By the bridge's radio, beacons left with the MotionCommand (SealRadioBeacons).
+    if (options_.beacons_via_bridge && std::holds_alternative<Beacon>(m)) continue;
     if (link_faults_) link_faults_->Submit(m, NowMs());
     else WritePeer(m);
   }

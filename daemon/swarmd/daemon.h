@@ -48,6 +48,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -100,6 +101,12 @@ struct DaemonOptions {
   // in-process bus loses each delivery. Seeded from robot.seed and id.
   double receive_loss = 0;
   bool receive_loss_beacons_only = false;
+  // swarmd --radio bridge: beacons travel by the bridge's radio (in the
+  // MotionCommand out, in Perceptions in: only from robots in range), not on
+  // the Beacon topic, which this daemon then neither writes nor reads.
+  // Queries and replies stay on DDS. The bridge must relay (sim-bridge
+  // --radio-range), or the robot hears no beacon.
+  bool beacons_via_bridge = false;
   // Testing: null for an honest robot (always, in swarmd); else the tampered
   // robot's behaviour (daemon/swarmd/tampering.h).
   std::shared_ptr<Tampering> tampering;
@@ -138,7 +145,12 @@ class Daemon {
   void CountDropped(const Batch& batch, const char* what);
   // Fills `received` with the peer messages taken and points in->received
   // at them, so `received` must outlive the step.
-  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received);
+  // `heard`: the beacons the bridge's radio brought with this iteration's
+  // perceptions.
+  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, std::span<const dds::SealedBeacon> heard);
+  // Beacons through the bridge: seals the step's beacon for the next
+  // MotionCommand (the latest one waits there if no Perception came).
+  void SealRadioBeacons(const RobotOutput& out);
   // Whether a received message is lost to options_.receive_loss.
   bool Lost(bool beacon);
   void MoveTo(const Position& p);
@@ -178,7 +190,9 @@ class Daemon {
   // The perceptions that opened this iteration, with their sealers' serials:
   // first those held back for their sender's credential (see held_perceptions_), then
   // the new ones.
-  void TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out, std::vector<uint64_t>* serials);
+  // With each, the beacons it brought (beacons_via_bridge only).
+  void TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out, std::vector<uint64_t>* serials,
+                       std::vector<std::vector<dds::SealedBeacon>>* heard);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -247,8 +261,14 @@ class Daemon {
     uint32_t robot = 0;
     Seal seal;
     std::vector<uint8_t> box;
+    std::vector<dds::SealedBeacon> heard;
     uint64_t held_at_ms = 0;
   };
+  // beacons_via_bridge: the beacon the next MotionCommand carries, and
+  // counts of beacons sent and heard that way (logged at stop).
+  std::optional<dds::SealedBeacon> radio_beacon_;
+  uint64_t radio_sent_ = 0;
+  uint64_t radio_heard_ = 0;
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;

@@ -218,9 +218,22 @@ Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Cred
   return w.Write(sample);
 }
 
+// Wire samples of sealed beacons, borrowing from them: valid while they live.
+struct BorrowedBeacons {
+  std::vector<Encoded<swarmproof_wire_Beacon>> encoded;
+  std::vector<swarmproof_wire_Beacon> samples;
+
+  dds_sequence_swarmproof_wire_Beacon sequence() {
+    const auto n = static_cast<uint32_t>(samples.size());
+    return {n, n, samples.empty() ? nullptr : samples.data(), false};
+  }
+};
+
+Result<BorrowedBeacons> BorrowBeacons(std::span<const SealedBeacon> beacons);
+
 template <typename Wire>
 Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plaintext, size_t bound, Sealer& sealer,
-                   const Credential& to, Channel c) {
+                   const Credential& to, Channel c, std::span<const SealedBeacon> radio = {}) {
   if (plaintext.size() > bound) {
     return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
                                   " bytes does not fit its box");
@@ -231,7 +244,15 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
   sample.robot = robot;
   sample.seal = BorrowSeal(boxed->seal);
   sample.box = BorrowBytes(boxed->ciphertext);
-  return w.Write(sample);
+  if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> || std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
+    auto borrowed = BorrowBeacons(radio);
+    if (!borrowed.ok()) return borrowed.failure();
+    if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception>) sample.heard = borrowed->sequence();
+    else sample.beacon = borrowed->sequence();
+    return w.Write(sample);
+  } else {
+    return w.Write(sample);
+  }
 }
 
 template <typename Message, typename Wire>
@@ -354,15 +375,84 @@ Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m,
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
+  return WriteSealed(w, m, sealer, to, std::span<const SealedBeacon>());
+}
+Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
+                   const Credential& to, std::span<const SealedBeacon> heard) {
+  if (heard.size() > kMaxHeardBeacons) {
+    return Error::InvalidArgument("Perception: " + std::to_string(heard.size()) + " beacons heard, at most " +
+                                  std::to_string(kMaxHeardBeacons));
+  }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
   return BoxAndWrite(w, m.robot, ContentBytesOf(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
-                     Channel::kPerception);
+                     Channel::kPerception, heard);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to) {
+  return WriteSealed(w, m, sealer, to, std::span<const SealedBeacon>());
+}
+Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
+                   const Credential& to, std::span<const SealedBeacon> beacon) {
+  if (beacon.size() > kMaxCommandBeacons) {
+    return Error::InvalidArgument("MotionCommand: " + std::to_string(beacon.size()) + " beacons, at most " +
+                                  std::to_string(kMaxCommandBeacons));
+  }
   if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand);
+  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand, beacon);
+}
+
+Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return encoded.failure();
+  auto seal = sealer.Sign(Channel::kBeacon, Canonical(encoded->sample()));
+  if (!seal.ok()) return seal.failure();
+  return SealedBeacon{m, std::move(seal).value()};
+}
+
+namespace {
+
+Result<BorrowedBeacons> BorrowBeacons(std::span<const SealedBeacon> beacons) {
+  BorrowedBeacons out;
+  out.encoded.reserve(beacons.size());
+  out.samples.reserve(beacons.size());
+  for (const SealedBeacon& b : beacons) {
+    auto e = Encode(b.message);
+    if (!e.ok()) return e.failure();
+    out.encoded.push_back(std::move(e).value());
+    swarmproof_wire_Beacon sample = out.encoded.back().sample();
+    sample.seal = BorrowSeal(b.seal);
+    out.samples.push_back(sample);
+  }
+  return out;
+}
+
+RadioBeacons DecodeRadio(const dds_sequence_swarmproof_wire_Beacon& seq, size_t bound, std::string_view type) {
+  RadioBeacons out;
+  if (seq._length > bound || (seq._length > 0 && seq._buffer == nullptr)) {
+    out.garbled = 1;
+    out.last_garbled = std::string(type) + ": " + std::to_string(seq._length) + " beacons, garbled";
+    return out;
+  }
+  for (uint32_t i = 0; i < seq._length; ++i) {
+    const swarmproof_wire_Beacon& s = seq._buffer[i];
+    auto m = Decode(s);
+    auto seal = m.ok() ? SealOf(s.seal, "Beacon") : Result<Seal>(m.failure());
+    if (!seal.ok()) {
+      ++out.garbled;
+      out.last_garbled = std::string(type) + ": a beacon it carries: " + seal.error();
+      continue;
+    }
+    out.beacons.push_back(SealedBeacon{std::move(m).value(), std::move(seal).value()});
+  }
+  return out;
+}
+
+}  // namespace
+
+RadioBeacons RadioOf(const swarmproof_wire_Perception& s) { return DecodeRadio(s.heard, kMaxHeardBeacons, "Perception"); }
+RadioBeacons RadioOf(const swarmproof_wire_MotionCommand& s) {
+  return DecodeRadio(s.beacon, kMaxCommandBeacons, "MotionCommand");
 }
 
 Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c) {
@@ -475,6 +565,14 @@ Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const R
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("Beacon", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
+}
+
+Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r) {
+  auto e = Encode(b.message);
+  if (!e.ok()) return Garbled(e.failure());
+  swarmproof_wire_Beacon sample = e->sample();
+  sample.seal = BorrowSeal(b.seal);
+  return Open(sample, k, r);
 }
 
 Result<Opened<StatusReport>> Open(const swarmproof_wire_RobotStatus& s, Keyring& k, const Receiver& r) {

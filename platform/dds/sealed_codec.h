@@ -49,6 +49,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -80,6 +81,41 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
                    const Credential& to);
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to);
+
+// The bridge's radio (docs/scale.md, "Session 11"). A robot that beacons
+// through the bridge seals its beacon as it would for the Beacon topic and
+// puts it in its MotionCommand; the bridge checks that the commanding robot
+// signed it and passes it, unopened, in the Perceptions of the robots within
+// range; each of those opens it as a beacon from the Beacon topic, with the
+// same checks (seal, sender, replay window, hearing range). Neither sample's
+// own seal covers the beacons: each beacon's signature is what vouches for
+// it, so a relay can drop a beacon but not forge or alter one.
+inline constexpr size_t kMaxHeardBeacons = 64;   // Perception: sequence<Beacon, 64> heard
+inline constexpr size_t kMaxCommandBeacons = 1;  // MotionCommand: sequence<Beacon, 1> beacon
+
+// A beacon with its seal, kept whole so that it can travel on unopened.
+struct SealedBeacon {
+  Beacon message;
+  Seal seal;
+};
+// Seals `m` for the radio (the Beacon topic's signature, next sequence number).
+Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer);
+// REQUIRES: heard.size() <= kMaxHeardBeacons (else kInvalidArgument).
+Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
+                   const Credential& to, std::span<const SealedBeacon> heard);
+// REQUIRES: beacon.size() <= kMaxCommandBeacons (else kInvalidArgument).
+Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
+                   const Credential& to, std::span<const SealedBeacon> beacon);
+// The beacons a sample carries, decoded (the codec's checks and the seal's
+// shape), their signatures not checked yet. A garbled beacon is counted and
+// left out; lengths beyond the IDL bound garble them all.
+struct RadioBeacons {
+  std::vector<SealedBeacon> beacons;
+  size_t garbled = 0;
+  std::string last_garbled;
+};
+RadioBeacons RadioOf(const swarmproof_wire_Perception& s);
+RadioBeacons RadioOf(const swarmproof_wire_MotionCommand& s);
 Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
                    const Credential& to);
 Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to);
@@ -165,6 +201,8 @@ Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyri
 Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r);
 Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r);
 Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r);
+// A beacon that came by the radio, opened as the Beacon topic's are.
+Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r);
 
 // The plaintexts of the boxes, exposed for the tests and fuzzers.
 std::vector<uint8_t> ContentBytes(const SensorEvent& m);

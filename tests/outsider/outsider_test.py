@@ -267,7 +267,9 @@ class OutsiderTest(unittest.TestCase):
         self.assertGreater(rec["F_t_s"], 1.0, "not the forged finish time")
 
     def test_beacon_forge(self):
-        rec, _, _ = self.attacked(["beacon-forge"])
+        # On the Beacon topic (swarmctl run --radio dds), where an outsider
+        # can write beacons; by the bridge's radio no robot reads the topic.
+        rec, _, _ = self.attacked(["beacon-forge"], run_args=["--radio", "dds"])
         self.assert_every_robot_refused(rec)
 
     def test_chunk_forge(self):
@@ -292,7 +294,7 @@ class OutsiderTest(unittest.TestCase):
             self.assertNotRegex(log, r"(accepted|fetching) mission \w+ version 2", "a forged head was believed")
 
     def test_replay(self):
-        rec, summary, _ = self.attacked(["replay", "--capture-s", "1.2"])
+        rec, summary, _ = self.attacked(["replay", "--capture-s", "1.2"], run_args=["--radio", "dds"])
         self.assertGreater(sum(v for k, v in summary.items() if k.startswith("captured_")), 0, summary)
         # The outsider listens until it holds what robots read; the robots
         # refuse every replay of it (with a roster, none is refused at

@@ -6,6 +6,7 @@
 // wait is bounded.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -184,6 +185,98 @@ TEST(SimBridgeProcessTest, SequentialLockstepSensesRobotTwoAfterRobotOnesAnswer)
   EXPECT_EQ(record["ticks"], 40);
   EXPECT_EQ(record["robots"][0]["answers"], 40);
   EXPECT_EQ(record["robots"][1]["answers"], 40);
+}
+
+// The radio (--radio-range): the beacon each robot puts in its command for
+// tick t reaches, in the Perceptions of tick t + 1, exactly the other robots
+// within range of it, unopened (each opens it with its own keyring), and
+// never a beacon the commanding robot did not sign: one claiming another
+// robot, one another robot signed, one altered after signing, one unsigned.
+TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
+  constexpr uint32_t kDomain = TestDomain(6);
+  constexpr double kRange = 1.2;
+  constexpr uint64_t kTicks = 30;
+  constexpr size_t kRobots = 3;
+  TempDir dir("radio");
+  RobotPlayers players(kDomain, kRobots);
+  BridgeProcess bridge({"--domain", std::to_string(kDomain), "--robots", std::to_string(kRobots), "--seed", "4",
+                        "--max-ticks", std::to_string(kTicks), "--radio-range", "1.2", "--wait-robots-ms", "20000",
+                        "--record", dir / "record.json"},
+                       dir / "bridge.log");
+  ASSERT_TRUE(players.WaitMatched(kMatchTimeout)) << bridge.Log();
+  const std::set<uint64_t> forged = {5, 6, 7, 8};  // robot 1's ticks without an honest beacon
+  std::map<RobotId, world::Pose> at;                // robots stand still: where each is throughout
+  // heard[receiver][sender]: the beacon indexes (= the tick they answered).
+  std::map<RobotId, std::map<RobotId, std::set<uint64_t>>> heard;
+  size_t opened = 0;
+  const auto deadline = Clock::now() + 60s;
+  while (bridge.Running() && Clock::now() < deadline) {
+    for (RobotId r = 1; r <= kRobots; ++r) {
+      for (RobotPlayers::Heard& h : players.TakeHeard(r)) {
+        const uint64_t t = h.perception.tick;
+        at[r] = h.perception.sense.perception.pose;
+        for (const dds::SealedBeacon& b : h.beacons) {
+          auto o = players.OpenBeacon(r, b);
+          ASSERT_TRUE(o.ok()) << "robot " << r << " was passed a beacon that does not open: " << o.error();
+          ++opened;
+          EXPECT_NE(o->sender.id, r) << "its own beacon came back";
+          EXPECT_EQ(b.message.index + 1, t) << "a beacon of tick " << b.message.index << " heard at tick " << t;
+          heard[r][o->sender.id].insert(b.message.index);
+        }
+        Beacon mine;
+        mine.from = r;
+        mine.root = Digest(std::vector<uint8_t>(32, 7));
+        mine.index = t;
+        mine.position = {at[r].x, at[r].y};
+        dds::SealedBeacon beacon = players.SealBeaconAs(r, mine);
+        if (r == 1 && t == 5) {
+          mine.from = 2;  // robot 1 claiming to be robot 2
+          beacon = players.SealBeaconAs(1, mine);
+        } else if (r == 1 && t == 6) {
+          mine.from = 2;  // robot 2's own, genuine, carried by robot 1
+          beacon = players.SealBeaconAs(2, mine);
+        } else if (r == 1 && t == 7) {
+          beacon.message.index += 100;  // altered after signing
+        } else if (r == 1 && t == 8) {
+          beacon.seal.tag.clear();  // unsigned
+        }
+        players.AnswerWithBeacon(RobotPlayers::Forward(r, t, 0, 0), beacon);
+      }
+    }
+    std::this_thread::sleep_for(200us);
+  }
+  ASSERT_EQ(bridge.WaitExit(10s), 0) << bridge.Log();
+  ASSERT_EQ(at.size(), kRobots);
+
+  size_t in_range = 0, out_of_range = 0;
+  for (RobotId r = 1; r <= kRobots; ++r) {
+    for (RobotId s = 1; s <= kRobots; ++s) {
+      if (s == r) continue;
+      std::set<uint64_t> expected;
+      const double d = std::hypot(at[r].x - at[s].x, at[r].y - at[s].y);
+      if (d <= kRange) {
+        ++in_range;
+        // Answers to ticks 0..kTicks-2 reach the next tick; the last has none.
+        for (uint64_t t = 0; t + 1 < kTicks; ++t) {
+          if (s != 1 || !forged.contains(t)) expected.insert(t);
+        }
+      } else {
+        ++out_of_range;
+      }
+      EXPECT_EQ(heard[r][s], expected) << "robot " << r << " hearing robot " << s << " at " << d << " m";
+    }
+  }
+  // Seed 4 places some pairs within 1.2 m and some beyond: both are tested.
+  EXPECT_GT(in_range, 0u);
+  EXPECT_GT(out_of_range, 0u);
+  const json record = ReadRecord(dir / "record.json");
+  ASSERT_TRUE(record["radio"].is_object()) << record.dump();
+  EXPECT_EQ(record["radio"]["range_m"], kRange);
+  EXPECT_EQ(record["radio"]["taken"], kRobots * kTicks - forged.size());
+  EXPECT_EQ(record["radio"]["refused"], forged.size());
+  EXPECT_EQ(record["radio"]["delivered"], opened);
+  EXPECT_EQ(record["radio"]["overflowed"], 0);
+  EXPECT_NE(bridge.Log().find("command carried a beacon not relayed"), std::string::npos) << bridge.Log();
 }
 
 TEST(SimBridgeProcessTest, StopsAtOnceOnSigtermWhileWaitingAndWritesTheRecord) {

@@ -215,6 +215,46 @@ class RobotPlayers {
     EXPECT_TRUE(s.ok()) << s.error();
   }
 
+  // The bridge's radio (sim-bridge --radio-range): each perception that
+  // opened, with the beacons it carried (decoded; not opened yet).
+  struct Heard {
+    dds::PerceptionReport perception;
+    std::vector<dds::SealedBeacon> beacons;
+  };
+  std::vector<Heard> TakeHeard(RobotId robot) {
+    PollCredentials();
+    const dds::Receiver me{robot, identities_[robot - 1].credential.serial, UnixNowMs()};
+    std::vector<Heard> out;
+    (void)perceptions_[robot - 1]->TakeEach(64, [&](const swarmproof_wire_Perception& s) {
+      auto o = dds::Open(s, keyrings_[robot - 1], me);
+      if (!o.ok()) {
+        ADD_FAILURE() << o.error();
+        return;
+      }
+      bridge_serial_ = o->sender.serial;
+      dds::RadioBeacons r = dds::RadioOf(s);
+      EXPECT_EQ(r.garbled, 0u) << r.last_garbled;
+      out.push_back({std::move(o->message), std::move(r.beacons)});
+    });
+    return out;
+  }
+  // Opens a heard beacon as robot `robot`'s swarmd would.
+  Result<dds::Opened<Beacon>> OpenBeacon(RobotId robot, const dds::SealedBeacon& b) {
+    return dds::Open(b, keyrings_[robot - 1], dds::Receiver{robot, identities_[robot - 1].credential.serial, UnixNowMs()});
+  }
+  // `b` signed by robot `signer` (whatever b.from says).
+  dds::SealedBeacon SealBeaconAs(RobotId signer, const Beacon& b) { return Must(dds::SealBeacon(b, sealers_[signer - 1])); }
+  // Answers as Answer does, with `beacon` riding in the command.
+  void AnswerWithBeacon(const dds::MotionCommand& command, const dds::SealedBeacon& beacon) {
+    PollCredentials();
+    const RobotId r = command.robot;
+    const Credential* bridge = keyrings_[r - 1].BySerial(bridge_serial_);
+    ASSERT_NE(bridge, nullptr) << "no bridge credential heard yet";
+    Status s = dds::WriteSealed(*commands_[r - 1], command, sealers_[r - 1], *bridge,
+                                std::span<const dds::SealedBeacon>(&beacon, 1));
+    EXPECT_TRUE(s.ok()) << s.error();
+  }
+
   static dds::MotionCommand Forward(RobotId robot, uint64_t tick, double v = 0.1, double omega = 0.5) {
     dds::MotionCommand c;
     c.robot = robot;

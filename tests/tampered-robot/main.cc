@@ -54,7 +54,11 @@ class AdversaryTampering : public Tampering {
     size_t written = 0;
     for (const MalformedSample& m : malformed_->samples()) {
       Status s = OkStatus();
-      if (const auto* b = std::get_if<swarmproof_wire_Beacon>(&m.sample)) s = w.beacon->Write(*b);
+      if (const auto* b = std::get_if<swarmproof_wire_Beacon>(&m.sample)) {
+        // swarmd --radio bridge has no beacon writer.
+        if (w.beacon == nullptr) continue;
+        s = w.beacon->Write(*b);
+      }
       else if (const auto* q = std::get_if<swarmproof_wire_ProofQuery>(&m.sample)) s = w.query->Write(*q);
       else if (const auto* r = std::get_if<swarmproof_wire_ProofReply>(&m.sample)) s = w.reply->Write(*r);
       if (s.ok()) ++written;

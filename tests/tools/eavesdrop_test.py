@@ -86,7 +86,7 @@ class EavesdropTest(unittest.TestCase):
     def check_capture(self, capture, secrets, record):
         self.assertTrue(record["finished"], "the mission finished, so every secret was sensed and acted on")
         self.assertGreater(len(capture), 200000, "the capture holds the run's traffic")
-        self.assertIn(b"swarmproof_Beacon", capture, "control: discovery's topic names travel in clear")
+        self.assertIn(b"swarmproof_Perception", capture, "control: discovery's topic names travel in clear")
         def forms(s):
             b = s.encode()
             return [b] if len(b) >= 8 else [struct.pack("<I", len(b)) + b, struct.pack("<I", len(b) + 1) + b + b"\0"]

@@ -246,11 +246,32 @@ class SwarmRunTest(unittest.TestCase):
         # side): no swarmd changed cells. With 1 m cells some robot did.
         self.assertEqual(rec["dds_cell_size_m"], 10.0)
         self.assertEqual(self.cell_changes(os.path.join(out, "wide"), 4), [0, 0, 0, 0])
+        # Beacons by the bridge's radio by default: each robot sent and heard
+        # some, the bridge relayed only what it could check, and no robot
+        # heard more than the bridge delivered.
+        self.assertEqual(rec["radio"], "bridge")
+        self.assertEqual(world["radio"]["range_m"], 1.0)
+        self.assertGreater(world["radio"]["taken"], 0)
+        self.assertEqual(world["radio"]["refused"], 0)
+        heard = 0
+        for robot in range(1, 5):
+            with open(os.path.join(out, "wide", "swarmd-%d.log" % robot)) as f:
+                m = re.search(r"by the bridge's radio: (\d+) beacons sent, (\d+) heard", f.read())
+            self.assertIsNotNone(m, "swarmd %d logged its radio" % robot)
+            self.assertGreater(int(m.group(1)), 0)
+            heard += int(m.group(2))
+        self.assertGreater(heard, 0)
+        self.assertLessEqual(heard, world["radio"]["delivered"])
+        # On the Beacon topic instead, in 1 m partition cells: some robot
+        # changed cells, and the bridge relayed nothing.
         rc, cells = run("foraging-2.json", 4, 5, os.path.join(out, "cells"), "--arena-side", "5", "--time-cap-s", "30",
-                        "--cell-size", "1")
+                        "--cell-size", "1", "--radio", "dds")
         self.assertIn(rc, (0, 1), json.dumps({k: v for k, v in cells.items() if k != "view"}, indent=1))
         self.assertEqual(cells["dds_cell_size_m"], 1.0)
+        self.assertEqual(cells["radio"], "dds")
         self.assertGreater(sum(self.cell_changes(os.path.join(out, "cells"), 4)), 0)
+        with open(os.path.join(out, "cells", "world.json")) as f:
+            self.assertIsNone(json.load(f)["radio"])
         r = subprocess.run(command("foraging-2.json", 2, 1, os.path.join(out, "small-cells"), "--cell-size", "0.5"),
                            capture_output=True, text=True, timeout=60)
         self.assertNotEqual(r.returncode, 0)

@@ -22,10 +22,23 @@ for the whole run and data per simulated second. With --before-bin DIR the
 same for another build's programs, in the same run.
 
   sudo /usr/bin/python3 tools/bench/dds-scale.py [--bin build/bin] [--before-bin DIR]
-       [--sizes 16,32,64,100] [--sim-s 60] [--seed 1] [--domain 7] [--cell-size M] [--json]
+       [--sizes 16,32,64,100] [--sim-s 60] [--seed 1] [--domain 7] [--cell-size M]
+       [--radio dds|bridge] [--before-radio dds|bridge] [--speed X] [--json]
+
+--speed X runs every size's world in real time x X (`swarmctl run --speed
+X`) rather than in lockstep, as fast as the machine goes: in lockstep the
+16-robot world runs ten times faster than the 100-robot one on two cores,
+so what a daemon spends per wall second (DDS's timers, statuses) weighs
+ten times less per simulated second there. A real robot runs at x1.
 
 --cell-size M gives every run `swarmctl run --cell-size M` (DDS partition
-cells of M metres); without it each build uses its own default.
+cells of M metres); without it each build uses its own default. --radio
+MODE gives this build's runs `swarmctl run --radio MODE` (dds: beacons on
+the Beacon topic; bridge: by the bridge's radio, to the robots in range
+only), --before-radio MODE the other build's; without them each build's
+default. The same build twice compares the two:
+
+  sudo /usr/bin/python3 tools/bench/dds-scale.py --radio bridge --before-bin build/bin --before-radio dds
 
 Needs root (ip netns, nft). Writes only under a temporary directory.
 """
@@ -83,7 +96,7 @@ class Namespace:
         return got
 
 
-def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None):
+def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=None, speed=None):
     side = 2.5 * math.sqrt(robots / 16.0)
     out = os.path.join(work, "run-%d" % robots)
     shutil.rmtree(out, ignore_errors=True)
@@ -93,6 +106,10 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None):
                str(sim_s), "--domain", str(domain), "--out", out, "--json", "--quiet", "--timeout-s", "1800"]
         if cell_size is not None:
             cmd += ["--cell-size", "%g" % cell_size]
+        if radio is not None:
+            cmd += ["--radio", radio]
+        if speed is not None:
+            cmd += ["--speed", "%g" % speed]
         r = ns.run(*cmd, check=False)
         c = ns.counters()
         try:
@@ -113,6 +130,8 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None):
         "simulated_s": rec["simulated_s"],
         "mission_held_s": rec.get("mission_held_s"),
         "dds_cell_size_m": rec.get("dds_cell_size_m", cell_size),
+        "radio": rec.get("radio", "dds"),
+        "speed": speed,
         "bridge_matched_s": rec.get("bridge_matched_s"),
         # The world's own wall time: the bridge's wait for the robots is
         # discovery's (bridge_matched_s), not the ticks'.
@@ -159,28 +178,34 @@ def main():
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--domain", type=int, default=7, help="DDS domain id (inside the namespace: nothing else sees it)")
     p.add_argument("--cell-size", type=float, help="swarmctl run --cell-size for every run (default: each build's)")
+    p.add_argument("--radio", choices=["dds", "bridge"], help="swarmctl run --radio for this build's runs")
+    p.add_argument("--before-radio", choices=["dds", "bridge"], help="swarmctl run --radio for --before-bin's runs")
+    p.add_argument("--speed", type=float,
+                   help="run the world in real time x SPEED (swarmctl run --speed) instead of lockstep, at every size "
+                        "the same pace")
     p.add_argument("--json", action="store_true", help="print the figures as JSON instead of tables")
     a = p.parse_args()
     if os.geteuid() != 0:
         raise SystemExit("dds-scale: needs root for ip netns and nft")
     sizes = [int(s) for s in a.sizes.split(",")]
-    builds = [("this build", a.bin)] + ([("before", a.before_bin)] if a.before_bin else [])
-    for _, b in builds:
+    builds = [("this build", a.bin, a.radio)] + ([("before", a.before_bin, a.before_radio)] if a.before_bin else [])
+    for _, b, _ in builds:
         for prog in ("swarmctl", "swarmd", "sim-bridge"):
             if not os.access(os.path.join(b, prog), os.X_OK):
                 raise SystemExit("dds-scale: no %s in %s (build first: bash tools/build.sh)" % (prog, b))
     results = {}
     with tempfile.TemporaryDirectory(prefix="dds-scale-") as work:
-        for name, b in builds:
+        for name, b, radio in builds:
             rows = []
             for r in sizes:
                 if sys.stderr.isatty():
                     print("dds-scale: %s, %d robots" % (name, r), file=sys.stderr)
-                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work, a.cell_size))
+                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work, a.cell_size, radio, a.speed))
             results[name] = rows
     load = open("/proc/loadavg").read().split()[:3]
     if a.json:
-        print(json.dumps({"load": load, "sim_s": a.sim_s, "cell_size": a.cell_size, "results": results}, indent=1))
+        print(json.dumps({"load": load, "sim_s": a.sim_s, "cell_size": a.cell_size, "speed": a.speed, "radio": a.radio,
+                          "before_radio": a.before_radio, "results": results}, indent=1))
         return
     print("load average at the end: %s; %g s simulated per run" % (" ".join(load), a.sim_s))
     for name, rows in results.items():

@@ -64,6 +64,9 @@ struct RunOptions {
   double time_cap_s = 0;  // 0: the profile's (5,100 s without one)
   double arena_side_m = 0;  // 0: the profile's (2.5 m without one)
   double cell_size_m = 0;   // 0: one cell for the whole arena (SingleCellSide)
+  // How beacons travel: "bridge" (the bridge's radio: only to the robots in
+  // range) or "dds" (the Beacon topic: to every robot of the partition cell).
+  std::string radio = "bridge";
   std::string profile_path;  // empty: the built-in paper-text settings
   int wall_timeout_s = 1800;
   bool json = false;
@@ -394,7 +397,7 @@ int RunSwarm(const RunOptions& given) {
                                      "--actions", actions, "--protocol", o.protocol,
                                      "--status-sim-ms", std::to_string(kStatusSimMs)};
     if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
-    args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m)});
+    args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m), "--radio", o.radio});
     if (!start_positions[r - 1].empty()) args.insert(args.end(), {"--position", start_positions[r - 1]});
     args.insert(args.end(), {"--heartbeat-ms", heartbeat_ms});
     auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
@@ -496,6 +499,11 @@ int RunSwarm(const RunOptions& given) {
   if (o.speed > 0) bridge_args.insert(bridge_args.end(), {"--speed", std::to_string(o.speed)});
   else bridge_args.push_back("--lockstep");
   if (o.sequential) bridge_args.push_back("--sequential");
+  if (o.radio == "bridge") {
+    char range[32];
+    std::snprintf(range, sizeof range, "%.17g", profile->sync.comm_range_m);
+    bridge_args.insert(bridge_args.end(), {"--radio-range", range});
+  }
   if (!o.profile_path.empty()) bridge_args.insert(bridge_args.end(), {"--profile", o.profile_path});
   if (o.arena_side_m > 0) bridge_args.insert(bridge_args.end(), {"--arena-side-m", std::to_string(o.arena_side_m)});
   auto bridge = SpawnProcess(bridge_args, dir + "/sim-bridge.log");
@@ -673,6 +681,7 @@ int RunSwarm(const RunOptions& given) {
               {"world_wall_s", world_wall_s},
               {"dds_heartbeat_ms", network.heartbeat_interval_ms},
               {"dds_cell_size_m", o.cell_size_m},
+              {"radio", o.radio},
               {"tree_server", tree_server ? TreeServerJson(*tree_server) : json(nullptr)},
               {"daemon_cpu_s", cpu},
               {"bridge_cpu_s", bridge_cpu_s},
@@ -819,6 +828,15 @@ void RegisterRunCommand(CLI::App& app) {
                   "(twice its side), as each cell change costs every participant of the swarm (DDS discovery is "
                   "all-to-all) more than the beacons the cells keep out, at the sizes measured in docs/scale.md")
       ->check(RealRange(0.001, 1e6));
+  run->add_option("--radio", o->radio,
+                  "How beacons travel: bridge, by the bridge's radio: each robot's beacon rides in its "
+                  "MotionCommand and the bridge passes it, in their Perceptions, only to the robots within C_range "
+                  "(swarmd --radio bridge, sim-bridge --radio-range), so a daemon's cost follows its neighbours, not "
+                  "the swarm (docs/scale.md); dds, on the Beacon topic, as real robots without a bridge do (every "
+                  "robot of a partition cell hears every beacon of it, then drops those from beyond C_range). "
+                  "Queries and proofs stay on DDS")
+      ->check(CLI::IsMember({"dds", "bridge"}))
+      ->capture_default_str();
   auto* profile = run->add_option("--profile", o->profile_path,
                                   "World profile (missions/profiles/*.json): every setting of the world, the robots' "
                                   "range and loss and the controllers, given to sim-bridge and every swarmd (default: "

@@ -224,6 +224,73 @@ TEST_F(SealedCodecTest, PerceptionsAreSecretAndOnlyTheirRobotOpensThem) {
   EXPECT_EQ(got.messages[0].sender.role, Role::kBridge);
 }
 
+// The bridge's radio: beacons ride outside a Perception's box and seal, so
+// each is opened on its own signature. An honest one opens, once; the same
+// one altered after signing, one claiming another robot than its signer, and
+// one from beyond hearing do not; a Perception cannot carry more than its
+// bound, and lengths beyond it are garbled, not read.
+TEST_F(SealedCodecTest, RadioBeaconsInAPerceptionOpenOnlyOnTheirOwnSignatures) {
+  Channel<swarmproof_wire_Perception> c(domain.participant(), Place{.robot = 2});
+  PerceptionReport p;
+  p.robot = 2;
+  p.tick = 7;
+  p.time_ms = 700;
+  const SealedBeacon honest = Must(SealBeacon(MakeBeacon(1), sealer1));
+  SealedBeacon altered = Must(SealBeacon(MakeBeacon(1), sealer1));
+  altered.message.index = 99;
+  const SealedBeacon posing = Must(SealBeacon(MakeBeacon(3), sealer1));
+  const std::vector<SealedBeacon> heard = {honest, altered, posing};
+  ASSERT_TRUE(WriteSealed(c.writer, p, bridge_sealer, robot2.credential, heard).ok());
+  std::vector<SealedBeacon> got;
+  const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
+  while (got.empty() && std::chrono::steady_clock::now() < deadline) {
+    (void)c.reader.TakeEach(16, [&](const swarmproof_wire_Perception& s) {
+      ASSERT_TRUE(Open(s, ring2, me2()).ok());
+      RadioBeacons r = RadioOf(s);
+      EXPECT_EQ(r.garbled, 0u) << r.last_garbled;
+      got = std::move(r.beacons);
+    });
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_EQ(got.size(), 3u);
+  auto first = Open(got[0], ring2, me2());
+  ASSERT_TRUE(first.ok()) << first.error();
+  EXPECT_EQ(first->sender.serial, robot1.credential.serial);
+  EXPECT_EQ(first->message.index, 3u);
+  EXPECT_TRUE(Open(got[0], ring2, me2()).Is(ErrorCode::kMismatch)) << "a replay opened";
+  EXPECT_TRUE(Open(got[1], ring2, me2()).Is(ErrorCode::kMismatch)) << "an altered beacon opened";
+  auto third = Open(got[2], ring2, me2());
+  ASSERT_TRUE(third.Is(ErrorCode::kMismatch));
+  EXPECT_NE(third.error().find("claims robot 3"), std::string::npos) << third.error();
+  Receiver far = me2();
+  far.hearing_at = Position{5.0, 5.0};
+  far.hearing_range_m = 1.0;
+  EXPECT_TRUE(Open(Must(SealBeacon(MakeBeacon(1), sealer1)), ring2, far).Is(ErrorCode::kNotFound));
+
+  const std::vector<SealedBeacon> too_many(kMaxHeardBeacons + 1, honest);
+  EXPECT_TRUE(WriteSealed(c.writer, p, bridge_sealer, robot2.credential, too_many).Is(ErrorCode::kInvalidArgument));
+  MotionCommand m;
+  m.robot = 1;
+  Channel<swarmproof_wire_MotionCommand> commands(domain.participant(), Place{.robot = 1});
+  const std::vector<SealedBeacon> two(2, honest);
+  EXPECT_TRUE(WriteSealed(commands.writer, m, sealer1, bridge.credential, two).Is(ErrorCode::kInvalidArgument));
+
+  // Lengths a sender made up: beyond the bound, or with no buffer.
+  std::vector<swarmproof_wire_Beacon> beacons(kMaxHeardBeacons + 1);
+  swarmproof_wire_Perception sample{};
+  sample.heard = {static_cast<uint32_t>(beacons.size()), static_cast<uint32_t>(beacons.size()), beacons.data(), false};
+  RadioBeacons r = RadioOf(sample);
+  EXPECT_TRUE(r.beacons.empty());
+  EXPECT_EQ(r.garbled, 1u);
+  sample.heard = {2, 2, nullptr, false};
+  EXPECT_EQ(RadioOf(sample).garbled, 1u);
+  // A zeroed beacon (no root) is garbled.
+  sample.heard = {1, 1, beacons.data(), false};
+  r = RadioOf(sample);
+  EXPECT_EQ(r.garbled, 1u);
+  EXPECT_TRUE(r.beacons.empty());
+}
+
 // What swarmctl view reads: a robot's signed status, its proof exchanges
 // included, opens for an observer; the same status claiming another robot
 // does not.
