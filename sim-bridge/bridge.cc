@@ -482,7 +482,7 @@ std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms
     const bool ok = o.ok();
     dds::AddOpened(opened, std::move(o));
     // Only what comes with a command robot `link` sealed is relayed.
-    if (ok && options_.radio_range_m > 0 && sample.beacon._length > 0) TakeRadio(link, sample, now_ms);
+    if (ok && options_.radio_range_m > 0) TakeRadio(link, sample, opened.messages.back().sender.serial, now_ms);
   });
   if (!taken.ok()) {
     if (link.refusal_log.Allow(now_ms)) spdlog::warn("robot {}: taking commands: {}", link.id, taken.error());
@@ -503,13 +503,14 @@ std::vector<dds::MotionCommand> Bridge::TakeCommands(Link& link, uint64_t now_ms
   return out;
 }
 
-void Bridge::TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t now_ms) {
-  dds::RadioBeacons r = dds::RadioOf(sample);
+void Bridge::TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t serial, uint64_t now_ms) {
+  if (sample.beacon._length + sample.queries._length + sample.replies._length == 0) return;
+  dds::RadioBatch r = dds::RadioOf(sample);
   radio_.refused += r.garbled;
   std::string why = r.last_garbled;
-  // Checked here as well as by every receiver, so that the bridge passes on
-  // nothing the commanding robot did not sign: no one can use it to spread
-  // another's beacons, or a forged one, to the swarm.
+  // Beacons are checked here as well as by every receiver, so that the
+  // bridge passes on none the commanding robot did not sign: no one can use
+  // it to spread another's beacons, or a forged one, to the swarm.
   const dds::Receiver me{0, options_.identity.credential.serial, UnixNowMs()};
   const world::Pose at = driver_.world().pose(link.index);
   for (dds::SealedBeacon& b : r.beacons) {
@@ -520,16 +521,32 @@ void Bridge::TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, 
       continue;
     }
     ++radio_.taken;
-    radio_next_.push_back({link.index, at.x, at.y, std::move(b)});
+    radio_next_.beacons.push_back({link.index, at.x, at.y, std::move(b)});
   }
+  auto keep = [&](auto& list, auto& out, const char* what) {
+    for (auto& m : list) {
+      if (m.message.from != link.id || m.seal.signer != serial) {
+        ++radio_.refused;
+        why = std::string(what) + " from robot " + std::to_string(m.message.from) + ", sealed by serial " +
+              std::to_string(m.seal.signer);
+        continue;
+      }
+      ++radio_.taken;
+      out.push_back({link.index, at.x, at.y, std::move(m)});
+    }
+  };
+  keep(r.queries, radio_next_.queries, "a query");
+  keep(r.replies, radio_next_.replies, "a reply");
   if (!why.empty() && radio_log_.Allow(now_ms)) {
-    spdlog::warn("robot {}'s command carried a beacon not relayed: {}", link.id, why);
+    spdlog::warn("robot {}'s command carried a message not relayed: {}", link.id, why);
   }
 }
 
 void Bridge::NextRadioRound() {
-  radio_now_.clear();
   std::swap(radio_now_, radio_next_);
+  radio_next_.beacons.clear();
+  radio_next_.queries.clear();
+  radio_next_.replies.clear();
 }
 
 void Bridge::TakeTrust() {
@@ -768,18 +785,29 @@ void Bridge::Publish(size_t index) {
     if (link.publish_log.Allow(NowMs())) spdlog::info("robot {}: no credential yet; not publishing to it", link.id);
     return;
   }
-  // The radio: every beacon of the round from another robot within range.
+  // The radio: every message of the round from another robot within range
+  // (a query only to the robot it asks).
   heard_scratch_.clear();
   if (options_.radio_range_m > 0) {
     const auto& me = link.scratch.sense.perception.pose;
-    for (const RadioBeacon& b : radio_now_) {
-      if (b.sender == index || !(std::hypot(b.x - me.x, b.y - me.y) <= options_.radio_range_m)) continue;
-      if (heard_scratch_.size() == dds::kMaxHeardBeacons) {
-        ++radio_.overflowed;
-        continue;
+    auto gather = [&](const auto& round, auto& out, size_t bound, auto addressed) {
+      for (const auto& m : round) {
+        if (m.sender == index || !addressed(m.message.message) ||
+            !(std::hypot(m.x - me.x, m.y - me.y) <= options_.radio_range_m)) {
+          continue;
+        }
+        if (out.size() == bound) {
+          ++radio_.overflowed;
+          continue;
+        }
+        out.push_back(m.message);
       }
-      heard_scratch_.push_back(b.beacon);
-    }
+    };
+    auto anyone = [](const auto&) { return true; };
+    gather(radio_now_.beacons, heard_scratch_.beacons, dds::kMaxHeardBeacons, anyone);
+    gather(radio_now_.queries, heard_scratch_.queries, dds::kMaxHeardQueries,
+           [&](const ProofQuery& q) { return q.to == link.id; });
+    gather(radio_now_.replies, heard_scratch_.replies, dds::kMaxHeardReplies, anyone);
     radio_.delivered += heard_scratch_.size();
   }
   if (Status s = dds::WriteSealed(*link.perception, link.scratch, sealer_, *robot, heard_scratch_); !s.ok()) {

@@ -45,11 +45,12 @@
 //   LockstepTracker (lib/lockstep/lockstep_tracker.h), on the bridge's
 //   milliseconds since Run() started; the bridge moves the samples and logs.
 //
-// The radio (--radio-range, sim-bridge/README.md): the beacons robots put in
-// their commands of one round (lockstep: tick t; real time: since the last
-// Perceptions) go, in the Perceptions of the next, to the other robots within
-// range of where their senders were when the bridge took them; only beacons
-// the commanding robot signed (checked) are kept.
+// The radio (--radio-range, sim-bridge/README.md): the beacons, queries and
+// replies robots put in their commands of one round (lockstep: tick t; real
+// time: since the last Perceptions) go, in the Perceptions of the next, to
+// the other robots within range of where their senders were when the bridge
+// took them (a query only to its addressee); only what TakeRadio checks as
+// the commanding robot's is kept.
 //
 // Checkpoints (--checkpoint, sim-bridge/checkpoint.h): written after a
 // tick's Step and before the next Perception, every checkpoint_every ticks,
@@ -160,10 +161,10 @@ struct RobotCounters {
 
 // The radio's counters, for the log and the record.
 struct RadioCounters {
-  uint64_t taken = 0;       // beacons taken from commands, their signatures checked
-  uint64_t refused = 0;     // beacons not signed by the commanding robot, or garbled
-  uint64_t delivered = 0;   // (beacon, robot in range) pairs passed on
-  uint64_t overflowed = 0;  // pairs left out: a Perception carries at most kMaxHeardBeacons
+  uint64_t taken = 0;       // beacons, queries and replies taken from commands and checked
+  uint64_t refused = 0;     // not the commanding robot's (see TakeRadio), or garbled
+  uint64_t delivered = 0;   // (message, robot in range) pairs passed on
+  uint64_t overflowed = 0;  // pairs left out: a Perception carries at most kMaxHeard* of each kind
 };
 
 struct TrackerCounters {
@@ -204,9 +205,11 @@ class Bridge {
   // `group` (all robots, or one in sequential mode). False if stopped.
   bool Serve(const std::vector<size_t>& group);
   std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t now_ms);
-  // The radio: keeps the beacons of a command that opened, if robot `link`
-  // signed them, for the next round.
-  void TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t now_ms);
+  // The radio: keeps what a command that opened carries, for the next round:
+  // beacons robot `link` signed (checked), queries and replies that name it
+  // as their sender and carry its credential's `serial` (their MACs are for
+  // their receivers: the bridge holds no link key of two robots).
+  void TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t serial, uint64_t now_ms);
   // Starts a round of Perceptions: what was taken since the last one goes out.
   void NextRadioRound();
   bool Screened(Link& link, const dds::MotionCommand& command, const LockstepTracker::Taken& taken, uint64_t tick,
@@ -275,15 +278,21 @@ class Bridge {
   std::optional<Clock::time_point> world_started_;
   // The radio: beacons taken since the last round, and this round's, each
   // with its sender's index and where the sender was.
-  struct RadioBeacon {
+  template <typename Message>
+  struct Relayed {
     size_t sender = 0;
     double x = 0;
     double y = 0;
-    dds::SealedBeacon beacon;
+    dds::Sealed<Message> message;
   };
-  std::vector<RadioBeacon> radio_next_;
-  std::vector<RadioBeacon> radio_now_;
-  std::vector<dds::SealedBeacon> heard_scratch_;
+  struct RadioRound {
+    std::vector<Relayed<Beacon>> beacons;
+    std::vector<Relayed<ProofQuery>> queries;
+    std::vector<Relayed<ProofReply>> replies;
+  };
+  RadioRound radio_next_;
+  RadioRound radio_now_;
+  dds::Radio heard_scratch_;
   RadioCounters radio_;
   RateLimiter radio_log_;
   Sealer sealer_;

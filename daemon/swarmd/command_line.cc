@@ -72,9 +72,10 @@ void AddDaemonOptions(CLI::App& app, DaemonCommandLine* cl) {
       ->capture_default_str()
       ->check(RealRange(0.001, 1e6));
   app.add_option("--radio", cl->radio,
-                 "How beacons travel: dds, on the Beacon topic in the cell's partition (every robot of the cell hears "
-                 "it); bridge, inside this robot's MotionCommand, which the bridge (sim-bridge --radio-range) passes "
-                 "only to the robots in range, as a radio would. Queries and proofs stay on DDS either way")
+                 "How beacons, queries and proofs travel: dds, on their topics (beacons in the cell's partition: "
+                 "every robot of the cell hears them); bridge, inside this robot's MotionCommand, which the bridge "
+                 "(sim-bridge --radio-range) passes only to the robots in range, as a radio would; what arrives is "
+                 "stepped on with the next Perception")
       ->check(CLI::IsMember({"dds", "bridge"}))
       ->capture_default_str();
   auto* beacon_opt = app.add_option("--beacon-ms", o.robot.sync.beacon_period_ms, "Beacon period")

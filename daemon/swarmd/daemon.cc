@@ -78,18 +78,21 @@ Status Daemon::Init() {
   const dds::Place here{cell_.x, cell_.y, options_.id};
   using dds::ContractReader;
   using dds::ContractWriter;
-  // By the bridge's radio, beacons need no endpoints: two fewer for every
-  // participant of the swarm to discover and match.
+  // By the bridge's radio, peer messages need no endpoints: six fewer for
+  // every participant of the swarm to discover and match, and no reliable
+  // query and reply writers heartbeating to every robot of the swarm.
   if (!options_.beacons_via_bridge) {
     SWARMD_TRY(mk(beacon_writer_, ContractWriter(*beacon_topic_, here), "beacon writer"));
     }
-  SWARMD_TRY(mk(query_writer_, ContractWriter(*query_topic_, here), "query writer"));
-  SWARMD_TRY(mk(reply_writer_, ContractWriter(*reply_topic_, here), "reply writer"));
+  if (!options_.beacons_via_bridge) {
+    SWARMD_TRY(mk(query_writer_, ContractWriter(*query_topic_, here), "query writer"));
+    SWARMD_TRY(mk(reply_writer_, ContractWriter(*reply_topic_, here), "reply writer"));
+    SWARMD_TRY(mk(query_reader_, ContractReader(*query_topic_, here), "query reader"));
+    SWARMD_TRY(mk(reply_reader_, ContractReader(*reply_topic_, here), "reply reader"));
+  }
   SWARMD_TRY(mk(mission_writer_, ContractWriter(*mission_topic_, here), "mission writer"));
   SWARMD_TRY(mk(status_writer_, ContractWriter(*status_topic_, here), "status writer"));
   SWARMD_TRY(mk(beacon_reader_, ContractReader(*beacon_topic_, here), "beacon reader"));
-  SWARMD_TRY(mk(query_reader_, ContractReader(*query_topic_, here), "query reader"));
-  SWARMD_TRY(mk(reply_reader_, ContractReader(*reply_topic_, here), "reply reader"));
   SWARMD_TRY(mk(mission_reader_, ContractReader(*mission_topic_, here), "mission reader"));
   SWARMD_TRY(mk(pose_reader_, ContractReader(*pose_topic_, here), "pose reader"));
   SWARMD_TRY(mk(sensor_reader_, ContractReader(*sensor_topic_, here), "sensor reader"));
@@ -107,11 +110,7 @@ Status Daemon::Init() {
   // daemon that hears a whole swarm (one cell) stepped once per beacon too
   // (docs/scale.md, "Session 9").
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
-  // By the bridge's radio a Perception comes every tick, and queries and
-  // replies wait for it, as the in-process bus delivers what was sent at
-  // tick t at t + 1. Woken by them, every daemon stepped once more for each
-  // query and reply of the swarm, since every robot hears them all (their
-  // partition is the whole swarm's): a cost that grew with the swarm.
+  // By the bridge's radio, queries and replies come with the Perceptions.
   if (!options_.beacons_via_bridge) {
     SWARMD_TRY(waitset_->Attach(*query_reader_));
     SWARMD_TRY(waitset_->Attach(*reply_reader_));
@@ -269,7 +268,8 @@ int Daemon::Run() {
                steps_, cell_changes_, c.messages_received, c.beacons_sent, c.queries_sent, c.proofs_sent,
                c.proofs_accepted);
   if (options_.beacons_via_bridge) {
-    spdlog::info("by the bridge's radio: {} beacons sent, {} heard", radio_sent_, radio_heard_);
+    spdlog::info("by the bridge's radio: {} messages sent, {} heard, {} dropped unsent", radio_sent_, radio_heard_,
+                 radio_dropped_);
   }
   return 0;
 }
@@ -476,8 +476,7 @@ void Daemon::TakeTrust() {
   }
 }
 
-void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received,
-                        std::span<const dds::SealedBeacon> heard) {
+void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, const dds::Radio& heard) {
   const dds::Receiver me = Me();
   if (auto poses = dds::TakeOpened(*pose_reader_, 16, keyring_, me); poses.ok()) {
     CountDropped(*poses, "pose");
@@ -498,27 +497,39 @@ void Daemon::TakeInputs(RobotInput* in, std::vector<PeerMessage>* received,
   if (beacon_reader_) {
     if (auto b = dds::TakeOpened(*beacon_reader_, 256, keyring_, me); b.ok()) take_beacons(*b);
   }
-  if (!heard.empty()) {
-    dds::OpenedBatch<Beacon> b;
-    for (const dds::SealedBeacon& h : heard) dds::AddOpened(b, dds::Open(h, keyring_, me));
-    radio_heard_ += b.messages.size();
-    take_beacons(b);
-  }
-  if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) {
-    CountDropped(*q, "query");
-    for (auto& m : q->messages) {
+  auto take_queries = [&](dds::OpenedBatch<ProofQuery>& q) {
+    CountDropped(q, "query");
+    for (auto& m : q.messages) {
       if (!Lost(false)) received->emplace_back(std::move(m.message));
     }
-  }
-  if (auto r = dds::TakeReplies(*reply_reader_, 1024, keyring_, me); r.ok()) {
-    CountDropped(*r, "proof reply");
-    for (auto& m : r->messages) {
+  };
+  auto take_replies = [&](dds::ReplyBatch& r) {
+    CountDropped(r, "proof reply");
+    for (auto& m : r.messages) {
       if (!Lost(false)) received->emplace_back(std::move(m.message));
     }
     // Unauthenticated: the core checks each against the tree, nothing more.
-    for (auto& m : r->overheard) {
+    for (auto& m : r.overheard) {
       if (!Lost(false)) received->emplace_back(std::move(m));
     }
+  };
+  if (query_reader_) {
+    if (auto q = dds::TakeOpened(*query_reader_, 256, keyring_, me); q.ok()) take_queries(*q);
+  }
+  if (reply_reader_) {
+    if (auto r = dds::TakeReplies(*reply_reader_, 1024, keyring_, me); r.ok()) take_replies(*r);
+  }
+  if (heard.size() > 0) {
+    dds::OpenedBatch<Beacon> b;
+    for (const dds::SealedBeacon& h : heard.beacons) dds::AddOpened(b, dds::Open(h, keyring_, me));
+    dds::OpenedBatch<ProofQuery> q;
+    for (const dds::SealedQuery& h : heard.queries) dds::AddOpened(q, dds::Open(h, keyring_, me));
+    dds::ReplyBatch r;
+    for (const dds::SealedReply& h : heard.replies) dds::AddReply(r, h, keyring_, me);
+    radio_heard_ += b.messages.size() + q.messages.size() + r.messages.size() + r.overheard.size();
+    take_beacons(b);
+    take_queries(q);
+    take_replies(r);
   }
   for (const PeerMessage& m : *received) in->received.push_back(&m);
 }
@@ -570,9 +581,9 @@ void Daemon::Iterate(uint64_t wall_ms) {
   // open is not stepped on.
   std::vector<dds::PerceptionReport> perceptions;
   std::vector<uint64_t> bridge_serials;
-  std::vector<std::vector<dds::SealedBeacon>> radio;
+  std::vector<dds::Radio> radio;
   TakePerceptions(wall_ms, &perceptions, &bridge_serials, &radio);
-  std::vector<dds::SealedBeacon> heard;
+  dds::Radio heard;
   std::optional<dds::PerceptionReport> perception;
   uint64_t bridge_serial = 0;
   if (!perceptions.empty()) {
@@ -586,10 +597,12 @@ void Daemon::Iterate(uint64_t wall_ms) {
                    r.from_ms, r.to_ms, perceptions[r.index].tick, r.silence_ms);
     }
     if (taken.first) spdlog::info("bridge's clock from now on (tick {})", perceptions[taken.accepted.front()].tick);
-    // The radio's beacons of every perception the clock accepts, stepped on
-    // or not: a skipped tick's beacons are still news.
+    // What the radio brought with every perception the clock accepts,
+    // stepped on or not: a skipped tick's messages are still news.
     for (size_t i : taken.accepted) {
-      for (dds::SealedBeacon& b : radio[i]) heard.push_back(std::move(b));
+      for (auto& m : radio[i].beacons) heard.beacons.push_back(std::move(m));
+      for (auto& m : radio[i].queries) heard.queries.push_back(std::move(m));
+      for (auto& m : radio[i].replies) heard.replies.push_back(std::move(m));
     }
     for (size_t i : taken.ahead) {
       spdlog::warn("perception of tick {} refused: its clock, {} ms, is too far ahead of ours, {} ms",
@@ -626,7 +639,7 @@ void Daemon::Iterate(uint64_t wall_ms) {
     if (s.ok() && state_unsaved_) spdlog::info("the state is persisted again");
     state_unsaved_ = !s.ok();
   }
-  if (options_.beacons_via_bridge) SealRadioBeacons(out);
+  if (options_.beacons_via_bridge) SealRadioMessages(out);
   if (perception) AnswerPerception(*perception, bridge_serial, out, !state_unsaved_);
   if (!robot_.has_mission()) {
     if (wall_ms - last_status_ms_ >= options_.status_ms) PublishStatus();
@@ -669,7 +682,9 @@ void Daemon::Iterate(uint64_t wall_ms) {
   LogEvents(out);
   Publish(out);
   if (options_.tampering) {
-    options_.tampering->AfterPublish({beacon_writer_ ? &*beacon_writer_ : nullptr, &*query_writer_, &*reply_writer_},
+    options_.tampering->AfterPublish({beacon_writer_ ? &*beacon_writer_ : nullptr,
+                                      query_writer_ ? &*query_writer_ : nullptr,
+                                      reply_writer_ ? &*reply_writer_ : nullptr},
                                      robot_, position_, wall_ms);
   }
   const bool sim_due = options_.status_sim_ms > 0 && now_ms_ >= last_status_sim_ms_ + options_.status_sim_ms;
@@ -677,18 +692,18 @@ void Daemon::Iterate(uint64_t wall_ms) {
 }
 
 void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out,
-                             std::vector<uint64_t>* serials, std::vector<std::vector<dds::SealedBeacon>>* heard) {
+                             std::vector<uint64_t>* serials, std::vector<dds::Radio>* heard) {
   const dds::Receiver me = Me();
   dds::OpenedBatch<dds::PerceptionReport> dropped;
   // Opens one sample; true if it is to be held for its sender's credential.
   // `radio`: the beacons it carries (only kept if the sample opens).
-  auto open = [&](const swarmproof_wire_Perception& s, std::vector<dds::SealedBeacon>& radio) {
+  auto open = [&](const swarmproof_wire_Perception& s, dds::Radio& radio) {
     const uint64_t unknown_before = keyring_.refused(SealRefusal::kUnknownSigner);
     auto o = dds::Open(s, keyring_, me);
     if (o.ok()) {
       out->push_back(std::move(o->message));
       serials->push_back(o->sender.serial);
-      heard->push_back(options_.beacons_via_bridge ? std::move(radio) : std::vector<dds::SealedBeacon>());
+      heard->push_back(options_.beacons_via_bridge ? std::move(radio) : dds::Radio());
     } else if (o.Is(ErrorCode::kNotFound)) {
       ++dropped.not_for_us;
     } else if (o.Is(ErrorCode::kCorruption)) {
@@ -723,12 +738,12 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   }
   held_perceptions_ = std::move(still);
   Result<size_t> taken = perception_reader_->TakeEach(16, [&](const swarmproof_wire_Perception& s) {
-    std::vector<dds::SealedBeacon> radio;
+    dds::Radio radio;
     if (options_.beacons_via_bridge) {
-      dds::RadioBeacons r = dds::RadioOf(s);
+      dds::RadioBatch r = dds::RadioOf(s);
       dropped.garbled += r.garbled;
       if (r.garbled > 0) dropped.last_garbled = r.last_garbled;
-      radio = std::move(r.beacons);
+      radio = std::move(static_cast<dds::Radio&>(r));
     }
     if (!open(s, radio)) return;
     if (held_perceptions_.size() >= kMaxHeld) {
@@ -772,16 +787,13 @@ void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_se
     spdlog::info("tick {}: acknowledged the bridge's delivery of {} (i = {}/{})", p.tick, *p.sense.delivered,
                  robot_.has_mission() ? robot_.state().index() : 0, robot_.has_mission() ? robot_.state().size() : 0);
   }
-  std::span<const dds::SealedBeacon> beacon;
-  if (radio_beacon_) beacon = std::span<const dds::SealedBeacon>(&*radio_beacon_, 1);
-  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge, beacon); !s.ok()) {
+  const dds::Radio radio = NextRadio();
+  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge, radio); !s.ok()) {
     spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
+    radio_dropped_ += radio.size();
     return;
   }
-  if (radio_beacon_) {
-    ++radio_sent_;
-    radio_beacon_.reset();
-  }
+  radio_sent_ += radio.size();
   if (options_.tampering) options_.tampering->AfterCommand(c.action);
 }
 
@@ -828,24 +840,71 @@ void Daemon::LogEvents(const RobotOutput& out) {
   }
 }
 
-void Daemon::SealRadioBeacons(const RobotOutput& out) {
+void Daemon::SealRadioMessages(const RobotOutput& out) {
   for (const PeerMessage& m : out.sync.messages) {
-    const auto* b = std::get_if<Beacon>(&m);
-    if (b == nullptr) continue;
-    auto sealed = dds::SealBeacon(*b, sealer_);
-    if (!sealed.ok()) {
-      spdlog::warn("cannot seal a beacon: {}", sealed.error());
+    Status s = OkStatus();
+    size_t tag = kAeadTagSize;
+    if (const auto* b = std::get_if<Beacon>(&m)) {
+      auto sealed = dds::SealBeacon(*b, sealer_);
+      if (sealed.ok()) radio_beacon_ = std::move(sealed).value();
+      if (!sealed.ok()) s = sealed.failure();
+      tag = kEd25519SignatureSize;
+    } else {
+      const RobotId to = std::holds_alternative<ProofQuery>(m) ? std::get<ProofQuery>(m).to : std::get<ProofReply>(m).to;
+      const Credential* peer = keyring_.Find(Role::kRobot, to);
+      if (peer == nullptr) {
+        if (unsendable_++ == 0) spdlog::info("no credential of robot {} yet: not sending it anything", to);
+        continue;
+      }
+      if (const auto* q = std::get_if<ProofQuery>(&m)) {
+        auto sealed = dds::SealQuery(*q, sealer_, *peer);
+        if (sealed.ok()) radio_queries_.push_back(std::move(sealed).value());
+        if (!sealed.ok()) s = sealed.failure();
+      } else {
+        auto sealed = dds::SealReply(std::get<ProofReply>(m), sealer_, *peer);
+        if (sealed.ok()) radio_replies_.push_back(std::move(sealed).value());
+        if (!sealed.ok()) s = sealed.failure();
+      }
+    }
+    if (!s.ok()) {
+      spdlog::warn("cannot seal for the radio: {}", s.error());
       continue;
     }
-    radio_beacon_ = std::move(sealed).value();
-    seal_bytes_sent_ += SealedWireSize(m, kEd25519SignatureSize) - WireSize(m);
+    seal_bytes_sent_ += SealedWireSize(m, tag) - WireSize(m);
   }
+  // Without Perceptions (a bridge gone) the queue would grow without end:
+  // the oldest go first, as they are the least likely to be of use.
+  while (radio_queries_.size() > kMaxRadioQueue) {
+    radio_queries_.pop_front();
+    ++radio_dropped_;
+  }
+  while (radio_replies_.size() > kMaxRadioQueue) {
+    radio_replies_.pop_front();
+    ++radio_dropped_;
+  }
+}
+
+dds::Radio Daemon::NextRadio() {
+  dds::Radio r;
+  if (radio_beacon_) {
+    r.beacons.push_back(std::move(*radio_beacon_));
+    radio_beacon_.reset();
+  }
+  while (!radio_queries_.empty() && r.queries.size() < dds::kMaxCommandQueries) {
+    r.queries.push_back(std::move(radio_queries_.front()));
+    radio_queries_.pop_front();
+  }
+  while (!radio_replies_.empty() && r.replies.size() < dds::kMaxCommandReplies) {
+    r.replies.push_back(std::move(radio_replies_.front()));
+    radio_replies_.pop_front();
+  }
+  return r;
 }
 
 void Daemon::Publish(const RobotOutput& out) {
   for (const PeerMessage& m : out.sync.messages) {
-    // By the bridge's radio, beacons left with the MotionCommand (SealRadioBeacons).
-    if (options_.beacons_via_bridge && std::holds_alternative<Beacon>(m)) continue;
+    // By the bridge's radio, they left with the MotionCommand (SealRadioMessages).
+    if (options_.beacons_via_bridge) continue;
     if (link_faults_) link_faults_->Submit(m, NowMs());
     else WritePeer(m);
   }

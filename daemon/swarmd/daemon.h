@@ -101,11 +101,12 @@ struct DaemonOptions {
   // in-process bus loses each delivery. Seeded from robot.seed and id.
   double receive_loss = 0;
   bool receive_loss_beacons_only = false;
-  // swarmd --radio bridge: beacons travel by the bridge's radio (in the
-  // MotionCommand out, in Perceptions in: only from robots in range), not on
-  // the Beacon topic, which this daemon then neither writes nor reads.
-  // Queries and replies stay on DDS. The bridge must relay (sim-bridge
-  // --radio-range), or the robot hears no beacon.
+  // swarmd --radio bridge: beacons, queries and replies travel by the
+  // bridge's radio (in the MotionCommand out, in Perceptions in: only from
+  // robots in range), not on their topics, which this daemon then neither
+  // writes nor reads; what arrives is stepped on with the next Perception.
+  // The bridge must relay (sim-bridge --radio-range), or the robot hears no
+  // peer. Injected link faults (link_faults) do not apply to the radio.
   bool beacons_via_bridge = false;
   // Testing: null for an honest robot (always, in swarmd); else the tampered
   // robot's behaviour (daemon/swarmd/tampering.h).
@@ -147,10 +148,13 @@ class Daemon {
   // at them, so `received` must outlive the step.
   // `heard`: the beacons the bridge's radio brought with this iteration's
   // perceptions.
-  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, std::span<const dds::SealedBeacon> heard);
-  // Beacons through the bridge: seals the step's beacon for the next
-  // MotionCommand (the latest one waits there if no Perception came).
-  void SealRadioBeacons(const RobotOutput& out);
+  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, const dds::Radio& heard);
+  // By the bridge's radio: seals the step's peer messages for the next
+  // MotionCommands (the latest beacon; queries and replies in order, as many
+  // as each command holds, at most kMaxRadioQueue of each waiting).
+  void SealRadioMessages(const RobotOutput& out);
+  // Takes from the queue what the next MotionCommand carries.
+  dds::Radio NextRadio();
   // Whether a received message is lost to options_.receive_loss.
   bool Lost(bool beacon);
   void MoveTo(const Position& p);
@@ -192,7 +196,7 @@ class Daemon {
   // the new ones.
   // With each, the beacons it brought (beacons_via_bridge only).
   void TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out, std::vector<uint64_t>* serials,
-                       std::vector<std::vector<dds::SealedBeacon>>* heard);
+                       std::vector<dds::Radio>* heard);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -261,14 +265,19 @@ class Daemon {
     uint32_t robot = 0;
     Seal seal;
     std::vector<uint8_t> box;
-    std::vector<dds::SealedBeacon> heard;
+    dds::Radio heard;
     uint64_t held_at_ms = 0;
   };
-  // beacons_via_bridge: the beacon the next MotionCommand carries, and
-  // counts of beacons sent and heard that way (logged at stop).
+  // beacons_via_bridge: what the next MotionCommands carry, and counts of
+  // messages sent, heard and dropped from a full queue that way (logged at
+  // stop).
+  static constexpr size_t kMaxRadioQueue = 256;
   std::optional<dds::SealedBeacon> radio_beacon_;
+  std::deque<dds::SealedQuery> radio_queries_;
+  std::deque<dds::SealedReply> radio_replies_;
   uint64_t radio_sent_ = 0;
   uint64_t radio_heard_ = 0;
+  uint64_t radio_dropped_ = 0;
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;

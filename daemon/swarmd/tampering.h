@@ -23,7 +23,8 @@ namespace swarmproof {
 
 // The daemon's writers of the peer topics, in the robot's current cell.
 struct PeerWriters {
-  dds::Writer<swarmproof_wire_Beacon>* beacon = nullptr;  // null with swarmd --radio bridge
+  // All three null with swarmd --radio bridge (no peer topics).
+  dds::Writer<swarmproof_wire_Beacon>* beacon = nullptr;
   dds::Writer<swarmproof_wire_ProofQuery>* query = nullptr;
   dds::Writer<swarmproof_wire_ProofReply>* reply = nullptr;
 };

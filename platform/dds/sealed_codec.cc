@@ -218,22 +218,70 @@ Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Cred
   return w.Write(sample);
 }
 
-// Wire samples of sealed beacons, borrowing from them: valid while they live.
-struct BorrowedBeacons {
-  std::vector<Encoded<swarmproof_wire_Beacon>> encoded;
-  std::vector<swarmproof_wire_Beacon> samples;
+// Wire samples of sealed messages, borrowing from them: valid while they live.
+template <typename Wire, typename Sequence>
+struct Borrowed {
+  std::vector<Encoded<Wire>> encoded;
+  std::vector<Wire> samples;
 
-  dds_sequence_swarmproof_wire_Beacon sequence() {
+  Sequence sequence() {
     const auto n = static_cast<uint32_t>(samples.size());
     return {n, n, samples.empty() ? nullptr : samples.data(), false};
   }
 };
 
-Result<BorrowedBeacons> BorrowBeacons(std::span<const SealedBeacon> beacons);
+template <typename Wire, typename Sequence, typename Message>
+Result<Borrowed<Wire, Sequence>> Borrow(const std::vector<Sealed<Message>>& sealed) {
+  Borrowed<Wire, Sequence> out;
+  out.encoded.reserve(sealed.size());
+  out.samples.reserve(sealed.size());
+  for (const Sealed<Message>& m : sealed) {
+    auto e = Encode(m.message);
+    if (!e.ok()) return e.failure();
+    out.encoded.push_back(std::move(e).value());
+    Wire sample = out.encoded.back().sample();
+    sample.seal = BorrowSeal(m.seal);
+    out.samples.push_back(sample);
+  }
+  return out;
+}
+
+// The radio's three sequences of one sample, borrowed.
+struct BorrowedRadio {
+  Borrowed<swarmproof_wire_Beacon, dds_sequence_swarmproof_wire_Beacon> beacons;
+  Borrowed<swarmproof_wire_ProofQuery, dds_sequence_swarmproof_wire_ProofQuery> queries;
+  Borrowed<swarmproof_wire_ProofReply, dds_sequence_swarmproof_wire_ProofReply> replies;
+};
+
+Result<BorrowedRadio> BorrowRadio(const Radio& radio) {
+  BorrowedRadio out;
+  auto b = Borrow<swarmproof_wire_Beacon, dds_sequence_swarmproof_wire_Beacon>(radio.beacons);
+  if (!b.ok()) return b.failure();
+  auto q = Borrow<swarmproof_wire_ProofQuery, dds_sequence_swarmproof_wire_ProofQuery>(radio.queries);
+  if (!q.ok()) return q.failure();
+  auto r = Borrow<swarmproof_wire_ProofReply, dds_sequence_swarmproof_wire_ProofReply>(radio.replies);
+  if (!r.ok()) return r.failure();
+  out.beacons = std::move(b).value();
+  out.queries = std::move(q).value();
+  out.replies = std::move(r).value();
+  return out;
+}
+
+// Refuses a radio beyond a sample's bounds.
+Status RadioFits(const Radio& radio, size_t beacons, size_t queries, size_t replies, std::string_view type) {
+  if (radio.beacons.size() <= beacons && radio.queries.size() <= queries && radio.replies.size() <= replies) {
+    return OkStatus();
+  }
+  return Error::InvalidArgument(std::string(type) + ": " + std::to_string(radio.beacons.size()) + " beacons, " +
+                                std::to_string(radio.queries.size()) + " queries, " +
+                                std::to_string(radio.replies.size()) + " replies by radio; at most " +
+                                std::to_string(beacons) + ", " + std::to_string(queries) + ", " +
+                                std::to_string(replies));
+}
 
 template <typename Wire>
 Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plaintext, size_t bound, Sealer& sealer,
-                   const Credential& to, Channel c, std::span<const SealedBeacon> radio = {}) {
+                   const Credential& to, Channel c, const Radio* radio = nullptr) {
   if (plaintext.size() > bound) {
     return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
                                   " bytes does not fit its box");
@@ -245,12 +293,21 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
   sample.seal = BorrowSeal(boxed->seal);
   sample.box = BorrowBytes(boxed->ciphertext);
   if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> || std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
-    auto borrowed = BorrowBeacons(radio);
+    if (radio == nullptr || radio->size() == 0) return w.Write(sample);
+    auto borrowed = BorrowRadio(*radio);
     if (!borrowed.ok()) return borrowed.failure();
-    if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception>) sample.heard = borrowed->sequence();
-    else sample.beacon = borrowed->sequence();
+    if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception>) {
+      sample.heard_beacons = borrowed->beacons.sequence();
+      sample.heard_queries = borrowed->queries.sequence();
+      sample.heard_replies = borrowed->replies.sequence();
+    } else {
+      sample.beacon = borrowed->beacons.sequence();
+      sample.queries = borrowed->queries.sequence();
+      sample.replies = borrowed->replies.sequence();
+    }
     return w.Write(sample);
   } else {
+    (void)radio;
     return w.Write(sample);
   }
 }
@@ -375,31 +432,30 @@ Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m,
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
-  return WriteSealed(w, m, sealer, to, std::span<const SealedBeacon>());
+  return WriteSealed(w, m, sealer, to, Radio{});
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
-                   const Credential& to, std::span<const SealedBeacon> heard) {
-  if (heard.size() > kMaxHeardBeacons) {
-    return Error::InvalidArgument("Perception: " + std::to_string(heard.size()) + " beacons heard, at most " +
-                                  std::to_string(kMaxHeardBeacons));
+                   const Credential& to, const Radio& heard) {
+  if (auto fits = RadioFits(heard, kMaxHeardBeacons, kMaxHeardQueries, kMaxHeardReplies, "Perception"); !fits.ok()) {
+    return fits;
   }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
   return BoxAndWrite(w, m.robot, ContentBytesOf(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
-                     Channel::kPerception, heard);
+                     Channel::kPerception, &heard);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to) {
-  return WriteSealed(w, m, sealer, to, std::span<const SealedBeacon>());
+  return WriteSealed(w, m, sealer, to, Radio{});
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
-                   const Credential& to, std::span<const SealedBeacon> beacon) {
-  if (beacon.size() > kMaxCommandBeacons) {
-    return Error::InvalidArgument("MotionCommand: " + std::to_string(beacon.size()) + " beacons, at most " +
-                                  std::to_string(kMaxCommandBeacons));
+                   const Credential& to, const Radio& radio) {
+  if (auto fits = RadioFits(radio, kMaxCommandBeacons, kMaxCommandQueries, kMaxCommandReplies, "MotionCommand");
+      !fits.ok()) {
+    return fits;
   }
   if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand, beacon);
+  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand, &radio);
 }
 
 Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
@@ -412,47 +468,59 @@ Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
 
 namespace {
 
-Result<BorrowedBeacons> BorrowBeacons(std::span<const SealedBeacon> beacons) {
-  BorrowedBeacons out;
-  out.encoded.reserve(beacons.size());
-  out.samples.reserve(beacons.size());
-  for (const SealedBeacon& b : beacons) {
-    auto e = Encode(b.message);
-    if (!e.ok()) return e.failure();
-    out.encoded.push_back(std::move(e).value());
-    swarmproof_wire_Beacon sample = out.encoded.back().sample();
-    sample.seal = BorrowSeal(b.seal);
-    out.samples.push_back(sample);
-  }
-  return out;
+template <typename Message>
+Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return encoded.failure();
+  auto boxed = sealer.Box(c, to, Canonical(encoded->sample()), {});
+  if (!boxed.ok()) return boxed.failure();
+  return Sealed<Message>{m, std::move(boxed->seal)};
 }
 
-RadioBeacons DecodeRadio(const dds_sequence_swarmproof_wire_Beacon& seq, size_t bound, std::string_view type) {
-  RadioBeacons out;
+// One of a sample's radio sequences, decoded into `out`.
+template <typename Message, typename Sequence>
+void DecodeRadio(const Sequence& seq, size_t bound, std::string_view type, std::string_view what,
+                 std::vector<Sealed<Message>>* out, RadioBatch* batch) {
   if (seq._length > bound || (seq._length > 0 && seq._buffer == nullptr)) {
-    out.garbled = 1;
-    out.last_garbled = std::string(type) + ": " + std::to_string(seq._length) + " beacons, garbled";
-    return out;
+    ++batch->garbled;
+    batch->last_garbled = std::string(type) + ": " + std::to_string(seq._length) + " " + std::string(what) +
+                          " by radio, garbled";
+    return;
   }
   for (uint32_t i = 0; i < seq._length; ++i) {
-    const swarmproof_wire_Beacon& s = seq._buffer[i];
-    auto m = Decode(s);
-    auto seal = m.ok() ? SealOf(s.seal, "Beacon") : Result<Seal>(m.failure());
+    auto m = Decode(seq._buffer[i]);
+    auto seal = m.ok() ? SealOf(seq._buffer[i].seal, what) : Result<Seal>(m.failure());
     if (!seal.ok()) {
-      ++out.garbled;
-      out.last_garbled = std::string(type) + ": a beacon it carries: " + seal.error();
+      ++batch->garbled;
+      batch->last_garbled = std::string(type) + ": one of its " + std::string(what) + ": " + seal.error();
       continue;
     }
-    out.beacons.push_back(SealedBeacon{std::move(m).value(), std::move(seal).value()});
+    out->push_back(Sealed<Message>{std::move(m).value(), std::move(seal).value()});
   }
-  return out;
 }
 
 }  // namespace
 
-RadioBeacons RadioOf(const swarmproof_wire_Perception& s) { return DecodeRadio(s.heard, kMaxHeardBeacons, "Perception"); }
-RadioBeacons RadioOf(const swarmproof_wire_MotionCommand& s) {
-  return DecodeRadio(s.beacon, kMaxCommandBeacons, "MotionCommand");
+Result<SealedQuery> SealQuery(const ProofQuery& m, Sealer& sealer, const Credential& to) {
+  return MacSealed(m, sealer, to, Channel::kProofQuery);
+}
+Result<SealedReply> SealReply(const ProofReply& m, Sealer& sealer, const Credential& to) {
+  return MacSealed(m, sealer, to, Channel::kProofReply);
+}
+
+RadioBatch RadioOf(const swarmproof_wire_Perception& s) {
+  RadioBatch b;
+  DecodeRadio(s.heard_beacons, kMaxHeardBeacons, "Perception", "beacons", &b.beacons, &b);
+  DecodeRadio(s.heard_queries, kMaxHeardQueries, "Perception", "queries", &b.queries, &b);
+  DecodeRadio(s.heard_replies, kMaxHeardReplies, "Perception", "replies", &b.replies, &b);
+  return b;
+}
+RadioBatch RadioOf(const swarmproof_wire_MotionCommand& s) {
+  RadioBatch b;
+  DecodeRadio(s.beacon, kMaxCommandBeacons, "MotionCommand", "beacons", &b.beacons, &b);
+  DecodeRadio(s.queries, kMaxCommandQueries, "MotionCommand", "queries", &b.queries, &b);
+  DecodeRadio(s.replies, kMaxCommandReplies, "MotionCommand", "replies", &b.replies, &b);
+  return b;
 }
 
 Status WriteCredential(Writer<swarmproof_wire_Credential>& w, const Credential& c) {
@@ -572,6 +640,14 @@ Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r
   if (!e.ok()) return Garbled(e.failure());
   swarmproof_wire_Beacon sample = e->sample();
   sample.seal = BorrowSeal(b.seal);
+  return Open(sample, k, r);
+}
+
+Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver& r) {
+  auto e = Encode(q.message);
+  if (!e.ok()) return Garbled(e.failure());
+  swarmproof_wire_ProofQuery sample = e->sample();
+  sample.seal = BorrowSeal(q.seal);
   return Open(sample, k, r);
 }
 
@@ -780,27 +856,43 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
 Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,
                                const Receiver& receiver) {
   ReplyBatch batch;
-  Result<size_t> taken = reader.TakeEach(max, [&](const swarmproof_wire_ProofReply& sample) {
-    if (sample.to != receiver.id) {
-      if (receiver.BeyondHearing(sample.x, sample.y)) {
-        ++batch.not_for_us;
-        return;
-      }
-      auto decoded = Decode(sample);
-      if (!decoded.ok()) {
-        ++batch.garbled;
-        batch.last_garbled = decoded.error();
-      } else if (decoded->kind == ReplyKind::kProof) {
-        batch.overheard.push_back(std::move(decoded).value());
-      } else {
-        ++batch.not_for_us;
-      }
-      return;
-    }
-    AddOpened<ProofReply>(batch, Open(sample, keyring, receiver));
-  });
+  Result<size_t> taken = reader.TakeEach(
+      max, [&](const swarmproof_wire_ProofReply& sample) { AddReply(batch, sample, keyring, receiver); });
   if (!taken.ok()) return Error{taken.error()};
   return batch;
+}
+
+void AddReply(ReplyBatch& batch, const swarmproof_wire_ProofReply& sample, Keyring& keyring,
+              const Receiver& receiver) {
+  if (sample.to != receiver.id) {
+    if (receiver.BeyondHearing(sample.x, sample.y)) {
+      ++batch.not_for_us;
+      return;
+    }
+    auto decoded = Decode(sample);
+    if (!decoded.ok()) {
+      ++batch.garbled;
+      batch.last_garbled = decoded.error();
+    } else if (decoded->kind == ReplyKind::kProof) {
+      batch.overheard.push_back(std::move(decoded).value());
+    } else {
+      ++batch.not_for_us;
+    }
+    return;
+  }
+  AddOpened<ProofReply>(batch, Open(sample, keyring, receiver));
+}
+
+void AddReply(ReplyBatch& batch, const SealedReply& reply, Keyring& keyring, const Receiver& receiver) {
+  auto e = Encode(reply.message);
+  if (!e.ok()) {
+    ++batch.garbled;
+    batch.last_garbled = e.error();
+    return;
+  }
+  swarmproof_wire_ProofReply sample = e->sample();
+  sample.seal = BorrowSeal(reply.seal);
+  AddReply(batch, sample, keyring, receiver);
 }
 
 }  // namespace swarmproof::dds

@@ -82,40 +82,65 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to);
 
-// The bridge's radio (docs/scale.md, "Session 11"). A robot that beacons
-// through the bridge seals its beacon as it would for the Beacon topic and
-// puts it in its MotionCommand; the bridge checks that the commanding robot
-// signed it and passes it, unopened, in the Perceptions of the robots within
-// range; each of those opens it as a beacon from the Beacon topic, with the
-// same checks (seal, sender, replay window, hearing range). Neither sample's
-// own seal covers the beacons: each beacon's signature is what vouches for
-// it, so a relay can drop a beacon but not forge or alter one.
-inline constexpr size_t kMaxHeardBeacons = 64;   // Perception: sequence<Beacon, 64> heard
-inline constexpr size_t kMaxCommandBeacons = 1;  // MotionCommand: sequence<Beacon, 1> beacon
+// The bridge's radio (docs/scale.md, "Session 11"). A robot that talks
+// through the bridge seals its beacons, queries and replies as it would for
+// their topics and puts them in its MotionCommand; the bridge relays them,
+// unopened, in the Perceptions of the robots within range; each of those
+// opens them as if they came on their topics, with the same checks (seal,
+// sender, replay window, hearing range, addressee). Neither sample's own
+// seal covers them: each message's signature or MAC is what vouches for it,
+// so a relay can drop a message but not forge or alter one.
+inline constexpr size_t kMaxHeardBeacons = 64;    // Perception: sequence<Beacon, 64> heard_beacons
+inline constexpr size_t kMaxHeardQueries = 64;    // sequence<ProofQuery, 64> heard_queries
+inline constexpr size_t kMaxHeardReplies = 64;    // sequence<ProofReply, 64> heard_replies
+inline constexpr size_t kMaxCommandBeacons = 1;   // MotionCommand: sequence<Beacon, 1> beacon
+inline constexpr size_t kMaxCommandQueries = 16;  // sequence<ProofQuery, 16> queries
+inline constexpr size_t kMaxCommandReplies = 32;  // sequence<ProofReply, 32> replies
 
-// A beacon with its seal, kept whole so that it can travel on unopened.
-struct SealedBeacon {
-  Beacon message;
+// A message with its seal, kept whole so that it can travel on unopened.
+template <typename Message>
+struct Sealed {
+  Message message;
   Seal seal;
 };
-// Seals `m` for the radio (the Beacon topic's signature, next sequence number).
-Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer);
-// REQUIRES: heard.size() <= kMaxHeardBeacons (else kInvalidArgument).
-Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
-                   const Credential& to, std::span<const SealedBeacon> heard);
-// REQUIRES: beacon.size() <= kMaxCommandBeacons (else kInvalidArgument).
-Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
-                   const Credential& to, std::span<const SealedBeacon> beacon);
-// The beacons a sample carries, decoded (the codec's checks and the seal's
-// shape), their signatures not checked yet. A garbled beacon is counted and
-// left out; lengths beyond the IDL bound garble them all.
-struct RadioBeacons {
+using SealedBeacon = Sealed<Beacon>;
+using SealedQuery = Sealed<ProofQuery>;
+using SealedReply = Sealed<ProofReply>;
+
+// What one sample carries by the radio.
+struct Radio {
   std::vector<SealedBeacon> beacons;
+  std::vector<SealedQuery> queries;
+  std::vector<SealedReply> replies;
+
+  size_t size() const { return beacons.size() + queries.size() + replies.size(); }
+  void clear() {
+    beacons.clear();
+    queries.clear();
+    replies.clear();
+  }
+};
+
+// Seals for the radio: the Beacon topic's signature, the ProofQuery and
+// ProofReply topics' MAC to `to`, each at the next sequence number.
+Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer);
+Result<SealedQuery> SealQuery(const ProofQuery& m, Sealer& sealer, const Credential& to);
+Result<SealedReply> SealReply(const ProofReply& m, Sealer& sealer, const Credential& to);
+// REQUIRES: the radio within the Perception's bounds (else kInvalidArgument).
+Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
+                   const Credential& to, const Radio& heard);
+// REQUIRES: the radio within the MotionCommand's bounds (else kInvalidArgument).
+Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
+                   const Credential& to, const Radio& radio);
+// What a sample carries by the radio, decoded (the codec's checks and the
+// seals' shape), no seal checked yet. A garbled message is counted and left
+// out; lengths beyond an IDL bound garble that whole sequence.
+struct RadioBatch : Radio {
   size_t garbled = 0;
   std::string last_garbled;
 };
-RadioBeacons RadioOf(const swarmproof_wire_Perception& s);
-RadioBeacons RadioOf(const swarmproof_wire_MotionCommand& s);
+RadioBatch RadioOf(const swarmproof_wire_Perception& s);
+RadioBatch RadioOf(const swarmproof_wire_MotionCommand& s);
 Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
                    const Credential& to);
 Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to);
@@ -201,8 +226,9 @@ Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyri
 Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r);
 Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r);
 Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r);
-// A beacon that came by the radio, opened as the Beacon topic's are.
+// Messages that came by the radio, opened as their topics' are.
 Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r);
+Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver& r);
 
 // The plaintexts of the boxes, exposed for the tests and fuzzers.
 std::vector<uint8_t> ContentBytes(const SensorEvent& m);
@@ -265,6 +291,9 @@ struct ReplyBatch : OpenedBatch<ProofReply> {
 // REQUIRES: max >= 1
 Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,
                                const Receiver& receiver);
+// Files one reply, from the topic or the radio, in `batch` as TakeReplies does.
+void AddReply(ReplyBatch& batch, const swarmproof_wire_ProofReply& sample, Keyring& keyring, const Receiver& receiver);
+void AddReply(ReplyBatch& batch, const SealedReply& reply, Keyring& keyring, const Receiver& receiver);
 
 }  // namespace swarmproof::dds
 

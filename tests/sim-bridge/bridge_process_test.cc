@@ -192,6 +192,8 @@ TEST(SimBridgeProcessTest, SequentialLockstepSensesRobotTwoAfterRobotOnesAnswer)
 // within range of it, unopened (each opens it with its own keyring), and
 // never a beacon the commanding robot did not sign: one claiming another
 // robot, one another robot signed, one altered after signing, one unsigned.
+// A query reaches only the robot it asks, if in range; one naming another
+// sender than the commanding robot reaches nobody.
 TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
   constexpr uint32_t kDomain = TestDomain(6);
   constexpr double kRange = 1.2;
@@ -208,6 +210,7 @@ TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
   std::map<RobotId, world::Pose> at;                // robots stand still: where each is throughout
   // heard[receiver][sender]: the beacon indexes (= the tick they answered).
   std::map<RobotId, std::map<RobotId, std::set<uint64_t>>> heard;
+  std::map<RobotId, size_t> queries_heard;  // by receiver: robot 1's queries to robot 2
   size_t opened = 0;
   const auto deadline = Clock::now() + 60s;
   while (bridge.Running() && Clock::now() < deadline) {
@@ -215,7 +218,15 @@ TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
       for (RobotPlayers::Heard& h : players.TakeHeard(r)) {
         const uint64_t t = h.perception.tick;
         at[r] = h.perception.sense.perception.pose;
-        for (const dds::SealedBeacon& b : h.beacons) {
+        for (const dds::SealedQuery& q : h.radio.queries) {
+          auto o = players.OpenQuery(r, q);
+          ASSERT_TRUE(o.ok()) << "robot " << r << " was passed a query it cannot open: " << o.error();
+          EXPECT_EQ(o->sender.id, 1u);
+          EXPECT_EQ(o->message.start, 10u);
+          ++queries_heard[r];
+          ++opened;
+        }
+        for (const dds::SealedBeacon& b : h.radio.beacons) {
           auto o = players.OpenBeacon(r, b);
           ASSERT_TRUE(o.ok()) << "robot " << r << " was passed a beacon that does not open: " << o.error();
           ++opened;
@@ -240,7 +251,20 @@ TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
         } else if (r == 1 && t == 8) {
           beacon.seal.tag.clear();  // unsigned
         }
-        players.AnswerWithBeacon(RobotPlayers::Forward(r, t, 0, 0), beacon);
+        dds::Radio radio;
+        radio.beacons.push_back(beacon);
+        if (r == 1 && t == 10) {
+          ProofQuery q;
+          q.from = 1;
+          q.to = 2;
+          q.root = mine.root;
+          q.start = 10;
+          q.count = 1;
+          radio.queries.push_back(players.SealQueryAs(1, q));  // to robot 2 alone
+          q.from = 3;  // claiming robot 3
+          radio.queries.push_back(players.SealQueryAs(1, q));
+        }
+        players.AnswerWithRadio(RobotPlayers::Forward(r, t, 0, 0), radio);
       }
     }
     std::this_thread::sleep_for(200us);
@@ -266,17 +290,20 @@ TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
       EXPECT_EQ(heard[r][s], expected) << "robot " << r << " hearing robot " << s << " at " << d << " m";
     }
   }
+  const bool two_hears_one = std::hypot(at[1].x - at[2].x, at[1].y - at[2].y) <= kRange;
+  EXPECT_EQ(queries_heard[2], two_hears_one ? 1u : 0u);
+  EXPECT_EQ(queries_heard[3], 0u) << "a query to robot 2 reached robot 3";
   // Seed 4 places some pairs within 1.2 m and some beyond: both are tested.
   EXPECT_GT(in_range, 0u);
   EXPECT_GT(out_of_range, 0u);
   const json record = ReadRecord(dir / "record.json");
   ASSERT_TRUE(record["radio"].is_object()) << record.dump();
   EXPECT_EQ(record["radio"]["range_m"], kRange);
-  EXPECT_EQ(record["radio"]["taken"], kRobots * kTicks - forged.size());
-  EXPECT_EQ(record["radio"]["refused"], forged.size());
+  EXPECT_EQ(record["radio"]["taken"], kRobots * kTicks - forged.size() + 1);
+  EXPECT_EQ(record["radio"]["refused"], forged.size() + 1);
   EXPECT_EQ(record["radio"]["delivered"], opened);
   EXPECT_EQ(record["radio"]["overflowed"], 0);
-  EXPECT_NE(bridge.Log().find("command carried a beacon not relayed"), std::string::npos) << bridge.Log();
+  EXPECT_NE(bridge.Log().find("command carried a message not relayed"), std::string::npos) << bridge.Log();
 }
 
 TEST(SimBridgeProcessTest, StopsAtOnceOnSigtermWhileWaitingAndWritesTheRecord) {

@@ -219,7 +219,7 @@ class RobotPlayers {
   // opened, with the beacons it carried (decoded; not opened yet).
   struct Heard {
     dds::PerceptionReport perception;
-    std::vector<dds::SealedBeacon> beacons;
+    dds::Radio radio;
   };
   std::vector<Heard> TakeHeard(RobotId robot) {
     PollCredentials();
@@ -232,9 +232,9 @@ class RobotPlayers {
         return;
       }
       bridge_serial_ = o->sender.serial;
-      dds::RadioBeacons r = dds::RadioOf(s);
+      dds::RadioBatch r = dds::RadioOf(s);
       EXPECT_EQ(r.garbled, 0u) << r.last_garbled;
-      out.push_back({std::move(o->message), std::move(r.beacons)});
+      out.push_back({std::move(o->message), std::move(static_cast<dds::Radio&>(r))});
     });
     return out;
   }
@@ -242,16 +242,22 @@ class RobotPlayers {
   Result<dds::Opened<Beacon>> OpenBeacon(RobotId robot, const dds::SealedBeacon& b) {
     return dds::Open(b, keyrings_[robot - 1], dds::Receiver{robot, identities_[robot - 1].credential.serial, UnixNowMs()});
   }
+  Result<dds::Opened<ProofQuery>> OpenQuery(RobotId robot, const dds::SealedQuery& q) {
+    return dds::Open(q, keyrings_[robot - 1], dds::Receiver{robot, identities_[robot - 1].credential.serial, UnixNowMs()});
+  }
   // `b` signed by robot `signer` (whatever b.from says).
   dds::SealedBeacon SealBeaconAs(RobotId signer, const Beacon& b) { return Must(dds::SealBeacon(b, sealers_[signer - 1])); }
-  // Answers as Answer does, with `beacon` riding in the command.
-  void AnswerWithBeacon(const dds::MotionCommand& command, const dds::SealedBeacon& beacon) {
+  // `q` MACed by robot `signer` to robot q.to.
+  dds::SealedQuery SealQueryAs(RobotId signer, const ProofQuery& q) {
+    return Must(dds::SealQuery(q, sealers_[signer - 1], identities_[q.to - 1].credential));
+  }
+  // Answers as Answer does, with `radio` riding in the command.
+  void AnswerWithRadio(const dds::MotionCommand& command, const dds::Radio& radio) {
     PollCredentials();
     const RobotId r = command.robot;
     const Credential* bridge = keyrings_[r - 1].BySerial(bridge_serial_);
     ASSERT_NE(bridge, nullptr) << "no bridge credential heard yet";
-    Status s = dds::WriteSealed(*commands_[r - 1], command, sealers_[r - 1], *bridge,
-                                std::span<const dds::SealedBeacon>(&beacon, 1));
+    Status s = dds::WriteSealed(*commands_[r - 1], command, sealers_[r - 1], *bridge, radio);
     EXPECT_TRUE(s.ok()) << s.error();
   }
 

@@ -55,12 +55,17 @@ class AdversaryTampering : public Tampering {
     for (const MalformedSample& m : malformed_->samples()) {
       Status s = OkStatus();
       if (const auto* b = std::get_if<swarmproof_wire_Beacon>(&m.sample)) {
-        // swarmd --radio bridge has no beacon writer.
+        // swarmd --radio bridge has no peer writers.
         if (w.beacon == nullptr) continue;
         s = w.beacon->Write(*b);
       }
-      else if (const auto* q = std::get_if<swarmproof_wire_ProofQuery>(&m.sample)) s = w.query->Write(*q);
-      else if (const auto* r = std::get_if<swarmproof_wire_ProofReply>(&m.sample)) s = w.reply->Write(*r);
+      else if (const auto* q = std::get_if<swarmproof_wire_ProofQuery>(&m.sample)) {
+        if (w.query == nullptr) continue;
+        s = w.query->Write(*q);
+      } else if (const auto* r = std::get_if<swarmproof_wire_ProofReply>(&m.sample)) {
+        if (w.reply == nullptr) continue;
+        s = w.reply->Write(*r);
+      }
       if (s.ok()) ++written;
       else spdlog::debug("malformed sample not written ({}): {}", m.what, s.error());
     }

@@ -256,7 +256,7 @@ class SwarmRunTest(unittest.TestCase):
         heard = 0
         for robot in range(1, 5):
             with open(os.path.join(out, "wide", "swarmd-%d.log" % robot)) as f:
-                m = re.search(r"by the bridge's radio: (\d+) beacons sent, (\d+) heard", f.read())
+                m = re.search(r"by the bridge's radio: (\d+) messages sent, (\d+) heard", f.read())
             self.assertIsNotNone(m, "swarmd %d logged its radio" % robot)
             self.assertGreater(int(m.group(1)), 0)
             heard += int(m.group(2))

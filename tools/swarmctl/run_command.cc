@@ -64,8 +64,8 @@ struct RunOptions {
   double time_cap_s = 0;  // 0: the profile's (5,100 s without one)
   double arena_side_m = 0;  // 0: the profile's (2.5 m without one)
   double cell_size_m = 0;   // 0: one cell for the whole arena (SingleCellSide)
-  // How beacons travel: "bridge" (the bridge's radio: only to the robots in
-  // range) or "dds" (the Beacon topic: to every robot of the partition cell).
+  // How peer messages travel: "bridge" (the bridge's radio: only to the
+  // robots in range) or "dds" (their topics: to every robot of the cell).
   std::string radio = "bridge";
   std::string profile_path;  // empty: the built-in paper-text settings
   int wall_timeout_s = 1800;
@@ -829,12 +829,12 @@ void RegisterRunCommand(CLI::App& app) {
                   "all-to-all) more than the beacons the cells keep out, at the sizes measured in docs/scale.md")
       ->check(RealRange(0.001, 1e6));
   run->add_option("--radio", o->radio,
-                  "How beacons travel: bridge, by the bridge's radio: each robot's beacon rides in its "
-                  "MotionCommand and the bridge passes it, in their Perceptions, only to the robots within C_range "
+                  "How beacons, queries and proofs travel: bridge, by the bridge's radio: each robot's ride in its "
+                  "MotionCommand and the bridge passes them, in their Perceptions, only to the robots within C_range "
                   "(swarmd --radio bridge, sim-bridge --radio-range), so a daemon's cost follows its neighbours, not "
-                  "the swarm (docs/scale.md); dds, on the Beacon topic, as real robots without a bridge do (every "
-                  "robot of a partition cell hears every beacon of it, then drops those from beyond C_range). "
-                  "Queries and proofs stay on DDS")
+                  "the swarm (docs/scale.md); dds, on their topics, as real robots without a bridge do (every robot "
+                  "of a partition cell hears every beacon of it, every query and proof of the swarm, and drops what "
+                  "comes from beyond C_range)")
       ->check(CLI::IsMember({"dds", "bridge"}))
       ->capture_default_str();
   auto* profile = run->add_option("--profile", o->profile_path,

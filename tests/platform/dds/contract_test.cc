@@ -61,9 +61,9 @@ std::set<std::string> IdlTopicTypes() {
     const std::regex used_as_member("[<\\s]" + s + R"(\s*[>,]|\n\s*)" + s + R"(\s+\w+\s*;)");
     // The *Content types travel encrypted inside a topic's box, not as topics.
     const bool content = s.size() > 7 && s.ends_with("Content");
-    // A Beacon is a topic of its own and also rides, whole, inside the
-    // Perception and the MotionCommand (the bridge's radio).
-    const bool also_topic = s == "Beacon";
+    // The peer messages are topics of their own and also ride, whole,
+    // inside the Perception and the MotionCommand (the bridge's radio).
+    const bool also_topic = s == "Beacon" || s == "ProofQuery" || s == "ProofReply";
     if (!content && (also_topic || !std::regex_search(idl, used_as_member))) topics.insert("swarmproof_" + s);
   }
   return topics;

@@ -239,16 +239,29 @@ TEST_F(SealedCodecTest, RadioBeaconsInAPerceptionOpenOnlyOnTheirOwnSignatures) {
   SealedBeacon altered = Must(SealBeacon(MakeBeacon(1), sealer1));
   altered.message.index = 99;
   const SealedBeacon posing = Must(SealBeacon(MakeBeacon(3), sealer1));
-  const std::vector<SealedBeacon> heard = {honest, altered, posing};
+  Radio heard;
+  heard.beacons = {honest, altered, posing};
+  // A query to robot 2 and one to robot 3: each opens only for its addressee.
+  ProofQuery q;
+  q.from = 1;
+  q.to = 2;
+  q.root = Digest(std::vector<uint8_t>(32, 7));
+  q.start = 0;
+  q.count = 1;
+  heard.queries.push_back(Must(SealQuery(q, sealer1, robot2.credential)));
+  q.to = 3;
+  heard.queries.push_back(Must(SealQuery(q, sealer1, authority.Robot(3).credential)));
   ASSERT_TRUE(WriteSealed(c.writer, p, bridge_sealer, robot2.credential, heard).ok());
   std::vector<SealedBeacon> got;
+  std::vector<SealedQuery> queries;
   const auto deadline = std::chrono::steady_clock::now() + milliseconds(5000);
   while (got.empty() && std::chrono::steady_clock::now() < deadline) {
     (void)c.reader.TakeEach(16, [&](const swarmproof_wire_Perception& s) {
       ASSERT_TRUE(Open(s, ring2, me2()).ok());
-      RadioBeacons r = RadioOf(s);
+      RadioBatch r = RadioOf(s);
       EXPECT_EQ(r.garbled, 0u) << r.last_garbled;
       got = std::move(r.beacons);
+      queries = std::move(r.queries);
     });
     std::this_thread::sleep_for(milliseconds(5));
   }
@@ -262,30 +275,41 @@ TEST_F(SealedCodecTest, RadioBeaconsInAPerceptionOpenOnlyOnTheirOwnSignatures) {
   auto third = Open(got[2], ring2, me2());
   ASSERT_TRUE(third.Is(ErrorCode::kMismatch));
   EXPECT_NE(third.error().find("claims robot 3"), std::string::npos) << third.error();
+  ASSERT_EQ(queries.size(), 2u);
+  auto mine = Open(queries[0], ring2, me2());
+  ASSERT_TRUE(mine.ok()) << mine.error();
+  EXPECT_EQ(mine->message.to, 2u);
+  EXPECT_TRUE(Open(queries[1], ring2, me2()).Is(ErrorCode::kNotFound));
+  SealedQuery forged = queries[0];
+  forged.message.count = 2;  // altered after its MAC
+  EXPECT_TRUE(Open(forged, ring2, me2()).Is(ErrorCode::kMismatch));
   Receiver far = me2();
   far.hearing_at = Position{5.0, 5.0};
   far.hearing_range_m = 1.0;
   EXPECT_TRUE(Open(Must(SealBeacon(MakeBeacon(1), sealer1)), ring2, far).Is(ErrorCode::kNotFound));
 
-  const std::vector<SealedBeacon> too_many(kMaxHeardBeacons + 1, honest);
+  Radio too_many;
+  too_many.beacons.assign(kMaxHeardBeacons + 1, honest);
   EXPECT_TRUE(WriteSealed(c.writer, p, bridge_sealer, robot2.credential, too_many).Is(ErrorCode::kInvalidArgument));
   MotionCommand m;
   m.robot = 1;
   Channel<swarmproof_wire_MotionCommand> commands(domain.participant(), Place{.robot = 1});
-  const std::vector<SealedBeacon> two(2, honest);
+  Radio two;
+  two.beacons.assign(2, honest);
   EXPECT_TRUE(WriteSealed(commands.writer, m, sealer1, bridge.credential, two).Is(ErrorCode::kInvalidArgument));
 
   // Lengths a sender made up: beyond the bound, or with no buffer.
   std::vector<swarmproof_wire_Beacon> beacons(kMaxHeardBeacons + 1);
   swarmproof_wire_Perception sample{};
-  sample.heard = {static_cast<uint32_t>(beacons.size()), static_cast<uint32_t>(beacons.size()), beacons.data(), false};
-  RadioBeacons r = RadioOf(sample);
+  sample.heard_beacons = {static_cast<uint32_t>(beacons.size()), static_cast<uint32_t>(beacons.size()), beacons.data(),
+                          false};
+  RadioBatch r = RadioOf(sample);
   EXPECT_TRUE(r.beacons.empty());
   EXPECT_EQ(r.garbled, 1u);
-  sample.heard = {2, 2, nullptr, false};
+  sample.heard_beacons = {2, 2, nullptr, false};
   EXPECT_EQ(RadioOf(sample).garbled, 1u);
   // A zeroed beacon (no root) is garbled.
-  sample.heard = {1, 1, beacons.data(), false};
+  sample.heard_beacons = {1, 1, beacons.data(), false};
   r = RadioOf(sample);
   EXPECT_EQ(r.garbled, 1u);
   EXPECT_TRUE(r.beacons.empty());
