@@ -79,6 +79,20 @@ inline int HeartbeatMsForSwarm(size_t participants) {
   return ms < 100 ? 100 : ms > 1000 ? 1000 : static_cast<int>(ms);
 }
 
+// The lease for a swarm of `participants`: Cyclone's 10 s up to 16, then
+// 600 ms per participant. A participant announces itself (SPDP, to every
+// port of the peer list) and asserts its liveliness (a participant message
+// to every other participant, acknowledged) every 0.8 lease, so at a fixed
+// lease what each daemon sends and hears for them grows with the swarm: at
+// 100 robots, 50 datagrams a second each, more than its perceptions and
+// commands in real time x2 (docs/scale.md, "Session 11"). A crashed peer is
+// then noticed after the longer lease; nothing in a lockstep run waits on
+// that (the bridge has its own answer deadline).
+inline int LeaseMsForSwarm(size_t participants) {
+  const size_t ms = 600 * participants;
+  return ms < 10000 ? 10000 : ms > 3600000 ? 3600000 : static_cast<int>(ms);
+}
+
 // The Cyclone XML fragment (children of <Domain>, no wrapper) for `config`,
 // as dds_create_domain() accepts it. For the defaults:
 //   <General><Interfaces><NetworkInterface name="lo"/></Interfaces>

@@ -236,6 +236,7 @@ class SwarmRunTest(unittest.TestCase):
         # with larger swarms), and each swarmd started where the bridge's
         # world placed it, not at (0, 0).
         self.assertEqual(rec["dds_heartbeat_ms"], 100)
+        self.assertEqual(rec["dds_lease_ms"], 10000)
         for t in world["trajectories"]:
             with open(os.path.join(out, "wide", "swarmd-%d.log" % t["robot"])) as f:
                 at = re.search(r"swarmd robot \d+ on DDS domain \d+ \(lo\), at \(([-\d.]+), ([-\d.]+)\)", f.read())

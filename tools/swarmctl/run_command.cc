@@ -256,6 +256,8 @@ int RunSwarm(const RunOptions& given) {
   dds::NetworkConfig network;
   network.heartbeat_interval_ms = dds::HeartbeatMsForSwarm(o.robots + 2);
   const std::string heartbeat_ms = std::to_string(network.heartbeat_interval_ms);
+  network.lease_ms = dds::LeaseMsForSwarm(o.robots + 2);
+  const std::string lease_ms = std::to_string(*network.lease_ms);
   auto domain = dds::Domain::Create(o.domain, network);
   if (!domain.ok()) {
     PrintError("DDS domain " + std::to_string(o.domain) + ": " + domain.error());
@@ -399,7 +401,7 @@ int RunSwarm(const RunOptions& given) {
     if (!o.profile_path.empty()) args.insert(args.end(), {"--profile", o.profile_path});
     args.insert(args.end(), {"--cell-size", std::to_string(o.cell_size_m), "--radio", o.radio});
     if (!start_positions[r - 1].empty()) args.insert(args.end(), {"--position", start_positions[r - 1]});
-    args.insert(args.end(), {"--heartbeat-ms", heartbeat_ms});
+    args.insert(args.end(), {"--heartbeat-ms", heartbeat_ms, "--lease-ms", lease_ms});
     auto pid = SpawnProcess(args, dir + "/swarmd-" + std::to_string(r) + ".log");
     if (!pid.ok()) {
       PrintError(pid.error());
@@ -490,7 +492,8 @@ int RunSwarm(const RunOptions& given) {
                                           std::to_string(o.robots), "--seed", std::to_string(o.seed), "--mission-kind",
                                           kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
                                           dir + "/world.json", "--credential", dir + "/credentials/bridge",
-                                          "--roster", roster, "--heartbeat-ms", heartbeat_ms};
+                                          "--roster", roster, "--heartbeat-ms", heartbeat_ms,
+                                          "--lease-ms", lease_ms};
   if (mission->kind == MissionKind::kForaging) {
     std::string colours;
     for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
@@ -680,6 +683,7 @@ int RunSwarm(const RunOptions& given) {
               {"bridge_matched_s", bridge_matched_s},
               {"world_wall_s", world_wall_s},
               {"dds_heartbeat_ms", network.heartbeat_interval_ms},
+              {"dds_lease_ms", *network.lease_ms},
               {"dds_cell_size_m", o.cell_size_m},
               {"radio", o.radio},
               {"tree_server", tree_server ? TreeServerJson(*tree_server) : json(nullptr)},

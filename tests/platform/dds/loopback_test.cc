@@ -141,6 +141,10 @@ TEST(DdsConfigTest, RefusesWhatWouldMakeBadXml) {
   EXPECT_EQ(HeartbeatMsForSwarm(1), 100);
   EXPECT_EQ(HeartbeatMsForSwarm(16), 160);
   EXPECT_EQ(HeartbeatMsForSwarm(64), 640);
+  EXPECT_EQ(LeaseMsForSwarm(4), 10000);
+  EXPECT_EQ(LeaseMsForSwarm(16), 10000);
+  EXPECT_EQ(LeaseMsForSwarm(18), 10800);
+  EXPECT_EQ(LeaseMsForSwarm(102), 61200);
   EXPECT_EQ(HeartbeatMsForSwarm(100), 1000);
   EXPECT_EQ(HeartbeatMsForSwarm(10000), 1000);
   for (int hb : {0, 9, 10001, -300}) {
