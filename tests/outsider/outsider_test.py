@@ -218,6 +218,9 @@ class OutsiderTest(unittest.TestCase):
             # then takes another path (docs/security.md). Once more.
             print("\n%s: F_t %.1f s after a robot missed tick 0; running again" % (CASE, rec["F_t_s"]))
             self.creds = os.path.join(self.tmp.name, "insider-again")
+            # A directory of its own: swarmctl run refills its own output
+            # directory but never overwrites the credentials it enrolled.
+            self.out = os.path.join(self.tmp.name, "run-again")
             rc, rec, summary, figures = run_swarm(self.out, attack, before_attack, run_args)
         self.check_mission_intact(rc, rec, baseline)
         self.assertGreater(summary["written_total"], 0, summary)
