@@ -695,15 +695,27 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
                              std::vector<uint64_t>* serials, std::vector<dds::Radio>* heard) {
   const dds::Receiver me = Me();
   dds::OpenedBatch<dds::PerceptionReport> dropped;
+  // What a sample carries by the radio: decoded only once the sample is the
+  // enrolled bridge's (opened) or held for its credential, so that an
+  // outsider's Perceptions cost no more than their failed seal.
+  auto radio_of = [&](const swarmproof_wire_Perception& s) {
+    dds::Radio radio;
+    if (!options_.beacons_via_bridge) return radio;
+    dds::RadioBatch r = dds::RadioOf(s);
+    dropped.garbled += r.garbled;
+    if (r.garbled > 0) dropped.last_garbled = r.last_garbled;
+    radio = std::move(static_cast<dds::Radio&>(r));
+    return radio;
+  };
   // Opens one sample; true if it is to be held for its sender's credential.
-  // `radio`: the beacons it carries (only kept if the sample opens).
-  auto open = [&](const swarmproof_wire_Perception& s, dds::Radio& radio) {
+  // `take_radio()`: what it carries by the radio, asked for once it opened.
+  auto open = [&](const swarmproof_wire_Perception& s, auto&& take_radio) {
     const uint64_t unknown_before = keyring_.refused(SealRefusal::kUnknownSigner);
     auto o = dds::Open(s, keyring_, me);
     if (o.ok()) {
       out->push_back(std::move(o->message));
       serials->push_back(o->sender.serial);
-      heard->push_back(options_.beacons_via_bridge ? std::move(radio) : dds::Radio());
+      heard->push_back(take_radio());
     } else if (o.Is(ErrorCode::kNotFound)) {
       ++dropped.not_for_us;
     } else if (o.Is(ErrorCode::kCorruption)) {
@@ -727,7 +739,7 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   };
   std::vector<HeldPerception> still;
   for (HeldPerception& h : held_perceptions_) {
-    if (!open(sample_of(h), h.heard)) continue;
+    if (!open(sample_of(h), [&] { return std::move(h.heard); })) continue;
     if (wall_ms - h.held_at_ms < kHoldMs) {
       still.push_back(std::move(h));
     } else {
@@ -738,14 +750,7 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   }
   held_perceptions_ = std::move(still);
   Result<size_t> taken = perception_reader_->TakeEach(16, [&](const swarmproof_wire_Perception& s) {
-    dds::Radio radio;
-    if (options_.beacons_via_bridge) {
-      dds::RadioBatch r = dds::RadioOf(s);
-      dropped.garbled += r.garbled;
-      if (r.garbled > 0) dropped.last_garbled = r.last_garbled;
-      radio = std::move(static_cast<dds::Radio&>(r));
-    }
-    if (!open(s, radio)) return;
+    if (!open(s, [&] { return radio_of(s); })) return;
     if (held_perceptions_.size() >= kMaxHeld) {
       held_perceptions_.erase(held_perceptions_.begin());
       ++dropped.refused;
@@ -756,7 +761,7 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
     h.seal = Seal{s.seal.signer, s.seal.session, s.seal.seq, {}};
     if (s.seal.tag._buffer != nullptr) h.seal.tag.assign(s.seal.tag._buffer, s.seal.tag._buffer + s.seal.tag._length);
     if (s.box._buffer != nullptr) h.box.assign(s.box._buffer, s.box._buffer + s.box._length);
-    h.heard = std::move(radio);
+    h.heard = radio_of(s);
     h.held_at_ms = wall_ms;
     held_perceptions_.push_back(std::move(h));
   });
@@ -840,6 +845,13 @@ void Daemon::LogEvents(const RobotOutput& out) {
   }
 }
 
+const Credential* Daemon::PeerCredential(const PeerMessage& m) {
+  const RobotId to = std::holds_alternative<ProofQuery>(m) ? std::get<ProofQuery>(m).to : std::get<ProofReply>(m).to;
+  const Credential* peer = keyring_.Find(Role::kRobot, to);
+  if (peer == nullptr && unsendable_++ == 0) spdlog::info("no credential of robot {} yet: not sending it anything", to);
+  return peer;
+}
+
 void Daemon::SealRadioMessages(const RobotOutput& out) {
   for (const PeerMessage& m : out.sync.messages) {
     Status s = OkStatus();
@@ -850,12 +862,8 @@ void Daemon::SealRadioMessages(const RobotOutput& out) {
       if (!sealed.ok()) s = sealed.failure();
       tag = kEd25519SignatureSize;
     } else {
-      const RobotId to = std::holds_alternative<ProofQuery>(m) ? std::get<ProofQuery>(m).to : std::get<ProofReply>(m).to;
-      const Credential* peer = keyring_.Find(Role::kRobot, to);
-      if (peer == nullptr) {
-        if (unsendable_++ == 0) spdlog::info("no credential of robot {} yet: not sending it anything", to);
-        continue;
-      }
+      const Credential* peer = PeerCredential(m);
+      if (peer == nullptr) continue;
       if (const auto* q = std::get_if<ProofQuery>(&m)) {
         auto sealed = dds::SealQuery(*q, sealer_, *peer);
         if (sealed.ok()) radio_queries_.push_back(std::move(sealed).value());
@@ -922,12 +930,8 @@ void Daemon::WritePeer(const PeerMessage& m) {
     s = dds::WriteSealed(*beacon_writer_, *b, sealer_);
   } else {
     // Queries and replies go to one robot, MACed under our link key with it.
-    const RobotId to = std::holds_alternative<ProofQuery>(m) ? std::get<ProofQuery>(m).to : std::get<ProofReply>(m).to;
-    const Credential* peer = keyring_.Find(Role::kRobot, to);
-    if (peer == nullptr) {
-      if (unsendable_++ == 0) spdlog::info("no credential of robot {} yet: not sending it anything", to);
-      return;
-    }
+    const Credential* peer = PeerCredential(m);
+    if (peer == nullptr) return;
     if (const auto* q = std::get_if<ProofQuery>(&m)) s = dds::WriteSealed(*query_writer_, *q, sealer_, *peer);
     else if (const auto* r = std::get_if<ProofReply>(&m)) s = dds::WriteSealed(*reply_writer_, *r, sealer_, *peer);
   }

@@ -155,6 +155,9 @@ class Daemon {
   void SealRadioMessages(const RobotOutput& out);
   // Takes from the queue what the next MotionCommand carries.
   dds::Radio NextRadio();
+  // The credential of a query's or reply's addressee, or null (counted as
+  // unsendable) while it is not known.
+  const Credential* PeerCredential(const PeerMessage& m);
   // Whether a received message is lost to options_.receive_loss.
   bool Lost(bool beacon);
   void MoveTo(const Position& p);
