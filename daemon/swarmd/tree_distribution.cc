@@ -143,8 +143,13 @@ void Daemon::OfferSource(uint64_t serial, const Digest& root) {
 
 void Daemon::PollFetch(uint64_t wall_ms) {
   if (!fetching_) return;
-  // The operator's push process serves the tree it announced.
+  // The operator's push process serves the tree it announced; every robot
+  // believed may hold it (asked only when no claiming source can be: a
+  // robot that joins late and hears no holder, sync/tree_fetch.h).
   if (const Credential* op = keyring_.Find(Role::kOperator, 0); op != nullptr) fetching_->fetch.Offer(op->serial);
+  for (uint64_t serial : keyring_.Serials(Role::kRobot)) {
+    if (serial != options_.identity.credential.serial) fetching_->fetch.OfferCandidate(serial);
+  }
   const Digest& root = fetching_->head.head.root;
   const unsigned w = fetching_->fetch.target().chunk_log2;
   for (const TreeFetch::Request& r : fetching_->fetch.Poll(wall_ms)) {
@@ -193,10 +198,10 @@ void Daemon::TakeChunkReplies(uint64_t wall_ms) {
     Refused(done.head.version, done.head.head.root, verdict.error());
     return;
   }
-  spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept ({} late) of {} request(s), {} forged, {} timed out, "
-               "{} unsolicited",
-               Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.late, c.requests, c.forged,
-               c.timed_out, c.unsolicited);
+  spdlog::info("fetched mission {} in {} ms: {} chunk(s) kept ({} late) of {} request(s) ({} to peers not heard "
+               "holding it), {} forged, {} timed out, {} unsolicited",
+               Short(done.head.head.root), wall_ms - done.started_ms, c.kept, c.late, c.requests,
+               c.candidate_requests, c.forged, c.timed_out, c.unsolicited);
   AcceptHead(done.head, *verdict);
 }
 

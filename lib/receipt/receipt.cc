@@ -144,18 +144,19 @@ Status CheckRecordForTree(const PerformanceRecord& r, const MissionTree& tree, c
   return CheckRecordAgainst(r, tree.root(), tree.size(), hasher, tree.Prove(r.index, r.evidence).inclusion, performer);
 }
 
-AssembledReceipt AssembleReceipt(const MissionTree& tree, const MissionAnnouncement& announcement,
-                                 std::span<const PerformanceRecord> records, std::span<const Credential> credentials,
-                                 const Ed25519PublicKey& operator_key) {
+namespace {
+
+// The receipt of either form: `signed_by` has its announcement fields set.
+AssembledReceipt Assemble(const MissionTree& tree, Receipt signed_by, std::span<const PerformanceRecord> records,
+                          std::span<const Credential> credentials, const Ed25519PublicKey& operator_key) {
   AssembledReceipt out;
+  out.receipt = std::move(signed_by);
   Receipt& rc = out.receipt;
   rc.scheme = tree.scheme();
   rc.hash = tree.algorithm();
   rc.root = tree.root();
   rc.size = tree.size();
   rc.operator_key = operator_key;
-  rc.announcement_version = announcement.version;
-  rc.announcement_signature = announcement.signature;
   std::map<uint64_t, const Credential*> believed;
   for (const Credential& c : credentials) {
     if (Ed25519Verify(operator_key, CredentialSignedBytes(c), c.signature)) believed[c.serial] = &c;
@@ -188,6 +189,33 @@ AssembledReceipt AssembleReceipt(const MissionTree& tree, const MissionAnnouncem
   return out;
 }
 
+// The announcement's part of a receipt.
+Receipt AnnouncedBy(AnnouncementForm form, uint64_t version, const std::optional<MissionUpdate>& update,
+                    const std::vector<uint8_t>& signature) {
+  Receipt rc;
+  rc.announcement_form = form;
+  rc.announcement_version = version;
+  rc.announcement_update = update;
+  rc.announcement_signature = signature;
+  return rc;
+}
+
+}  // namespace
+
+AssembledReceipt AssembleReceipt(const MissionTree& tree, const MissionAnnouncement& a,
+                                 std::span<const PerformanceRecord> records, std::span<const Credential> credentials,
+                                 const Ed25519PublicKey& operator_key) {
+  return Assemble(tree, AnnouncedBy(AnnouncementForm::kTreeFile, a.version, a.update, a.signature), records,
+                  credentials, operator_key);
+}
+
+AssembledReceipt AssembleReceipt(const MissionTree& tree, const HeadAnnouncement& a,
+                                 std::span<const PerformanceRecord> records, std::span<const Credential> credentials,
+                                 const Ed25519PublicKey& operator_key) {
+  return Assemble(tree, AnnouncedBy(AnnouncementForm::kHead, a.version, a.update, a.signature), records, credentials,
+                  operator_key);
+}
+
 ReceiptReport VerifyReceipt(const Receipt& receipt, const MissionTree& tree, std::span<const uint8_t> tree_file,
                             const Ed25519PublicKey& operator_key, const Mission* mission) {
   ReceiptReport report;
@@ -201,11 +229,21 @@ ReceiptReport VerifyReceipt(const Receipt& receipt, const MissionTree& tree, std
             "), not the tree's " + tree.root().hex() + " (" + std::to_string(tree.size()) + ", " +
             std::string(TreeSchemeName(tree.scheme())) + ", " + std::string(HashAlgorithmName(tree.algorithm())) + ")");
   }
-  // 2. The operator announced this very tree file.
-  if (!Ed25519Verify(operator_key, AnnouncementSignedBytes(receipt.announcement_version, tree.root(), tree_file),
-                     receipt.announcement_signature)) {
-    problem("the announcement (version " + std::to_string(receipt.announcement_version) +
-            ") is not signed by the operator's key for this tree");
+  // 2. The operator announced this very tree: its file, or its head.
+  const uint64_t v = receipt.announcement_version;
+  const std::optional<MissionUpdate>& update = receipt.announcement_update;
+  const std::vector<uint8_t>& sig = receipt.announcement_signature;
+  bool announced = false;
+  if (receipt.announcement_form == AnnouncementForm::kHead) {
+    announced = Ed25519Verify(operator_key, AnnouncementSignedBytesV3(v, HeadOf(tree), update), sig);
+  } else {
+    announced = Ed25519Verify(operator_key, AnnouncementSignedBytes(v, tree.root(), tree_file, update), sig) ||
+                (!update && Ed25519Verify(operator_key, AnnouncementSignedBytesV1(v, tree.root(), tree_file), sig));
+  }
+  if (!announced) {
+    problem("the announcement (version " + std::to_string(v) + ", by " +
+            (receipt.announcement_form == AnnouncementForm::kHead ? "head" : "tree file") +
+            (update ? ", with an update" : "") + ") is not signed by the operator's key for this tree");
   }
   // 3. The credentials.
   std::map<uint64_t, const Credential*> believed;
@@ -301,7 +339,10 @@ std::string ReceiptToJson(const Receipt& rc, int indent) {
   j["root"] = rc.root.hex();
   j["size"] = rc.size;
   j["operator_key"] = BytesHex(rc.operator_key);
-  j["announcement"] = {{"version", rc.announcement_version}, {"signature", BytesHex(rc.announcement_signature)}};
+  j["announcement"] = {{"form", rc.announcement_form == AnnouncementForm::kHead ? "head" : "tree"},
+                       {"version", rc.announcement_version},
+                       {"signature", BytesHex(rc.announcement_signature)}};
+  if (rc.announcement_update) j["announcement"]["update"] = BytesHex(EncodeUpdate(*rc.announcement_update));
   j["credentials"] = json::array();
   for (const Credential& c : rc.credentials) j["credentials"].push_back(BytesHex(EncodeCredential(c)));
   j["operations"] = json::array();
@@ -343,8 +384,20 @@ Result<Receipt> ParseReceipt(std::string_view text) {
   }
   if (const json* a = top.Get("announcement")) {
     Fields f(*a, "receipt: announcement", &error);
+    if (const json* form = f.Get("form", false)) {
+      if (*form == "head") rc.announcement_form = AnnouncementForm::kHead;
+      else if (*form != "tree") f.Fail("\"form\" must be \"tree\" or \"head\"");
+    }
     rc.announcement_version = f.Uint("version");
     rc.announcement_signature = f.Bytes("signature");
+    if (f.Get("update", false) != nullptr) {
+      const std::vector<uint8_t> u = f.Bytes("update");
+      if (f.ok()) {
+        auto decoded = DecodeUpdate(u);
+        if (!decoded.ok()) f.Fail("\"update\": " + decoded.error());
+        else rc.announcement_update = std::move(decoded).value();
+      }
+    }
     f.NoOthers();
   }
   if (const json* cs = top.Get("credentials"); cs != nullptr) {

@@ -5,15 +5,20 @@
 // them; here the customer checks them.
 //
 // A receipt holds, for the mission with root R:
-//   - the operator's announcement of R (version and signature; the tree file
-//     it signed is the customer's own, so it is not carried),
+//   - the operator's announcement of R: its form, version, update (if any)
+//     and signature. The operator signs either the tree file
+//     (MissionAnnouncement, form "tree") or the tree's head
+//     (HeadAnnouncement, form "head": the tree was handed over in chunks);
+//     the tree file or head it signed is the customer's own tree's, so it
+//     is not carried, but an update is (the signature covers it),
 //   - the credentials of the robots that signed records,
 //   - for every operation k: a PerformanceRecord (receipt/
 //     performance_record.h) and the inclusion proof of its leaf.
 // VerifyReceipt accepts it only if all of these hold, and lists every one
 // that does not:
 //   1. it is for the customer's tree: root, size, scheme and hash;
-//   2. the operator's key signed the announcement of that tree file;
+//   2. the operator's key signed the announcement of that tree (its tree
+//      file, or its head: scheme, hash, n and root), with its update;
 //   3. every credential is the operator's (signature only: validity periods
 //      are wall-clock times and records carry the bridge's clock, and a
 //      receipt carries no revocation list: see docs/security.md);
@@ -26,12 +31,15 @@
 //
 // JSON form (lowercase hex for every hash, key and signature):
 //   {"format": "swarmproof-receipt-v1", "scheme", "hash", "root", "size",
-//    "operator_key", "announcement": {"version", "signature"},
+//    "operator_key", "announcement": {"form": "tree" | "head", "version",
+//                                     ["update": hex of EncodeUpdate],
+//                                     "signature"},
 //    "credentials": [hex of the credential's binary form, ...],
 //    "operations": [{"index", "root", "size", "robot", "serial", "at_ms",
 //                    "h_s", "h_a", ["h_l"], "signature", "path": [...]}, ...]}
 // Each record's root and size are kept with it, since its signature covers
-// them: a record for another mission is then refused as such.
+// them: a record for another mission is then refused as such. A receipt
+// without "form" (written before heads existed) is of form "tree".
 //
 // Thread-safety: value types and pure functions.
 #ifndef SWARMPROOF_RECEIPT_RECEIPT_H_
@@ -39,6 +47,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -49,6 +58,7 @@
 #include "mission/announcement.h"
 #include "mission/mission.h"
 #include "mission/mission_tree.h"
+#include "mission/mission_update.h"
 #include "receipt/performance_record.h"
 #include "trust/credential.h"
 #include "util/result.h"
@@ -60,6 +70,12 @@ struct ReceiptEntry {
   InclusionProof proof;
 };
 
+// What the operator's signature in a receipt is over (announcement.h).
+enum class AnnouncementForm : uint8_t {
+  kTreeFile,  // MissionAnnouncement: the tree file's SHA-256 (v2, or v1 with no update)
+  kHead,      // HeadAnnouncement: scheme, hash, n and root (v3)
+};
+
 struct Receipt {
   TreeScheme scheme = TreeScheme::kRfc9162;
   HashAlgorithm hash = HashAlgorithm::kSha256;
@@ -68,7 +84,9 @@ struct Receipt {
   // The operator's public key as the collector trusted it: what a customer
   // who brings no key of their own is told the receipt was checked against.
   Ed25519PublicKey operator_key{};
+  AnnouncementForm announcement_form = AnnouncementForm::kTreeFile;
   uint64_t announcement_version = 0;
+  std::optional<MissionUpdate> announcement_update;
   std::vector<uint8_t> announcement_signature;
   std::vector<Credential> credentials;
   std::vector<ReceiptEntry> entries;  // in operation order when assembled
@@ -87,6 +105,11 @@ struct AssembledReceipt {
 };
 // REQUIRES: announcement.root == tree.root()
 AssembledReceipt AssembleReceipt(const MissionTree& tree, const MissionAnnouncement& announcement,
+                                 std::span<const PerformanceRecord> records,
+                                 std::span<const Credential> credentials, const Ed25519PublicKey& operator_key);
+// The same for a tree announced by its head.
+// REQUIRES: announcement.head == HeadOf(tree)
+AssembledReceipt AssembleReceipt(const MissionTree& tree, const HeadAnnouncement& announcement,
                                  std::span<const PerformanceRecord> records,
                                  std::span<const Credential> credentials, const Ed25519PublicKey& operator_key);
 

@@ -8,7 +8,11 @@ namespace swarmproof {
 TreeFetch::TreeFetch(TreeScheme scheme, HashAlgorithm algorithm, const ChunkTarget& target, TreeFetchConfig config)
     : assembler_(scheme, algorithm, target), config_(config) {}
 
-void TreeFetch::Offer(uint64_t source) { sources_.try_emplace(source); }
+void TreeFetch::Offer(uint64_t source) { sources_[source].claims = true; }
+
+void TreeFetch::OfferCandidate(uint64_t source) {
+  if (auto [it, added] = sources_.try_emplace(source); added) it->second.claims = false;
+}
 
 bool TreeFetch::IsForger(uint64_t source) const {
   auto it = sources_.find(source);
@@ -16,10 +20,20 @@ bool TreeFetch::IsForger(uint64_t source) const {
 }
 
 std::optional<uint64_t> TreeFetch::Pick(uint64_t now_ms, std::optional<uint64_t> avoid) const {
+  bool live = false;
+  if (auto id = PickAmong(true, now_ms, avoid, &live); id || live) return id;
+  if (!started_ms_ || now_ms - *started_ms_ < config_.candidate_after_ms) return std::nullopt;
+  return PickAmong(false, now_ms, avoid, &live);
+}
+
+std::optional<uint64_t> TreeFetch::PickAmong(bool claiming, uint64_t now_ms, std::optional<uint64_t> avoid,
+                                             bool* live) const {
   std::optional<uint64_t> best, fallback;
   std::tuple<size_t, bool, uint64_t> best_key{};
   for (const auto& [id, s] : sources_) {
-    if (s.forger || s.resting_until_ms > now_ms || s.in_flight >= config_.max_per_source) continue;
+    if (s.claims != claiming || s.forger || s.resting_until_ms > now_ms) continue;
+    *live = true;
+    if (s.in_flight >= config_.max_per_source) continue;
     if (avoid && id == *avoid) {
       fallback = id;
       continue;
@@ -40,6 +54,7 @@ void TreeFetch::GiveUp(std::map<uint64_t, Outstanding>::iterator request) {
 }
 
 std::vector<TreeFetch::Request> TreeFetch::Poll(uint64_t now_ms) {
+  if (!started_ms_) started_ms_ = now_ms;
   for (auto it = outstanding_.begin(); it != outstanding_.end();) {
     auto next = std::next(it);
     Source& s = sources_[it->second.source];
@@ -69,6 +84,7 @@ std::vector<TreeFetch::Request> TreeFetch::Poll(uint64_t now_ms) {
     s.last_asked_ms = now_ms;
     outstanding_[k] = {*source, now_ms};
     ++counters_.requests;
+    if (!s.claims) ++counters_.candidate_requests;
     out.push_back({*source, k});
   }
   return out;
@@ -111,6 +127,7 @@ TreeFetch::Answer TreeFetch::Take(uint64_t source, const TreeChunk& chunk) {
   // one would be kAlreadyHeld, which no outstanding request can meet).
   s.silences = 0;
   s.answered = true;
+  s.claims = true;  // a candidate that answers holds the tree
   if (late) {
     s.resting_until_ms = 0;
     ++counters_.late;

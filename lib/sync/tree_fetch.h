@@ -8,7 +8,15 @@
 // Sources are named by the shell (the serial of the credential that sealed
 // an answer, so that a forger cannot speak as an honest source) and offered
 // when they claim to hold the tree (a beacon with the signed root, the
-// operator's push process). The policy:
+// operator's push process). Candidates are the peers the robot believes but
+// has not heard claim the tree (every robot credential): a robot that
+// joins late, out of range of every holder, after the push process has
+// gone, still gets the tree. The policy:
+//   - a candidate is asked only once the fetch has run candidate_after_ms
+//     and no source that claims the tree can be asked (none offered, or
+//     every one a forger or resting): a candidate that lacks the tree stays
+//     silent, and its request holds its chunk until it times out. A
+//     candidate that answers, or is offered, is a claiming source from then;
 //   - at most max_in_flight requests at once and max_per_source to one
 //     source, each for a chunk no other request is out for, lowest chunks
 //     first; the source with the fewest requests out, then the one asked
@@ -65,6 +73,9 @@ struct TreeFetchConfig {
   // seconds when a whole swarm starts fetching at once, and each source
   // asked instead makes another writer.
   uint64_t first_request_timeout_ms = 5000;
+  // Before this, only claiming sources are asked: the push process's
+  // credential and the holders' beacons come within a second or two.
+  uint64_t candidate_after_ms = 3000;
 };
 
 class TreeFetch {
@@ -80,6 +91,9 @@ class TreeFetch {
   // A source that says it holds the tree. Offering one again changes
   // nothing; a forger stays one.
   void Offer(uint64_t source);
+  // A peer that may hold the tree. Offering a source as a candidate, or
+  // one again, changes nothing.
+  void OfferCandidate(uint64_t source);
   bool IsForger(uint64_t source) const;
 
   struct Request {
@@ -109,6 +123,7 @@ class TreeFetch {
     uint64_t timed_out = 0;
     uint64_t late = 0;  // of kept: answers to requests that had timed out
     uint64_t forgers = 0;
+    uint64_t candidate_requests = 0;  // of requests: to candidates
   };
   const Counters& counters() const { return counters_; }
 
@@ -124,13 +139,16 @@ class TreeFetch {
     uint64_t resting_until_ms = 0;
     bool answered = false;  // kept a chunk of it
     bool forger = false;
+    bool claims = true;  // false for a candidate
   };
   struct Outstanding {
     uint64_t source = 0;
     uint64_t sent_ms = 0;
   };
   // The source to ask next, other than `avoid` if any other may be asked.
+  // Claiming sources only while any of them can be asked at all.
   std::optional<uint64_t> Pick(uint64_t now_ms, std::optional<uint64_t> avoid) const;
+  std::optional<uint64_t> PickAmong(bool claiming, uint64_t now_ms, std::optional<uint64_t> avoid, bool* live) const;
   void GiveUp(std::map<uint64_t, Outstanding>::iterator request);
 
   TreeAssembler assembler_;
@@ -140,6 +158,7 @@ class TreeFetch {
   std::map<uint64_t, uint64_t> timed_out_from_;  // chunk -> the source whose request for it timed out last
   std::set<std::pair<uint64_t, uint64_t>> timed_out_;  // (chunk, source) asked, timed out, not yet answered
   Counters counters_;
+  std::optional<uint64_t> started_ms_;  // the first Poll
 };
 
 }  // namespace swarmproof

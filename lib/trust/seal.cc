@@ -198,6 +198,14 @@ const Credential* Keyring::BySerial(uint64_t serial) const {
   return it == by_serial_.end() ? nullptr : &it->second;
 }
 
+std::vector<uint64_t> Keyring::Serials(Role role) const {
+  std::vector<uint64_t> out;
+  for (const auto& [serial, c] : by_serial_) {
+    if (c.role == role) out.push_back(serial);
+  }
+  return out;
+}
+
 uint64_t Keyring::refused_total() const {
   uint64_t n = 0;
   for (size_t i = 0; i < kSealRefusalCount; ++i) {

@@ -183,6 +183,8 @@ class Keyring {
   const Credential* Find(Role role, uint32_t id) const;
   // The admitted, unrevoked credential with `serial`, or null.
   const Credential* BySerial(uint64_t serial) const;
+  // The serials of every admitted, unrevoked credential of `role`.
+  std::vector<uint64_t> Serials(Role role) const;
   size_t admitted() const { return by_serial_.size(); }
 
   // How many samples were refused, by reason.

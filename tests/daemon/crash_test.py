@@ -256,7 +256,7 @@ class CrashTest(unittest.TestCase):
                 self.assertIn("proof of operation 0 from robot", later, "rebuilt from peers (%s)" % ctx)
                 self.assertTrue(os.path.exists(run.state(r) + ".corrupt"))
             else:
-                m = re.search(r"resumed mission \w+ version 1: i = (\d+)/%d" % N, log)
+                m = re.search(r"resumed mission \w+ version 1 \(fetched in chunks, held whole\): i = (\d+)/%d" % N, log)
                 self.assertIsNotNone(m, "robot %d, start %d resumed its mission (%s)" % (r, k, ctx))
                 self.assertEqual(int(m.group(1)), persisted,
                                  "robot %d, start %d resumed at the persisted index (%s)" % (r, k, ctx))

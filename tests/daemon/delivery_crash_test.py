@@ -79,8 +79,12 @@ class DeliveryCrashTest(unittest.TestCase):
                 run.start_robot(r, "swarmd-tampered", ["--crash-after-release"])
             else:
                 run.start_robot(r)
+        # The whole tree in the announcement (not push's default, the head
+        # and chunks), so that a restart from a whole-tree announcement
+        # stays driven end to end: crash_test restarts robots on a head.
         push = subprocess.run([run.ctl, "push", tree, "--key", run.path("operator.key"), "--version", "1",
-                               "--domain", str(DOMAIN), "--wait-robots", str(ROBOTS), "--linger-ms", "500"],
+                               "--domain", str(DOMAIN), "--wait-robots", str(ROBOTS), "--linger-ms", "500",
+                               "--whole-tree"],
                               capture_output=True, text=True, timeout=90)
         self.assertEqual(push.returncode, 0, push.stderr)
         deadline = time.time() + 30

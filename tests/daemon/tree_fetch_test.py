@@ -76,7 +76,7 @@ class TreeFetchTest(unittest.TestCase):
             s.wait_until(self.holds([newcomer]), timeout=30, what="robot %d holds the fetched mission" % newcomer)
             log = s.log(newcomer)
             s.kill(newcomer)
-            kept = re.search(r"fetched mission \w+ in \d+ ms: (\d+) chunk\(s\) kept \(\d+ late\) of \d+ request\(s\), (\d+) forged",
+            kept = re.search(r"fetched mission \w+ in \d+ ms: (\d+) chunk\(s\) kept \(\d+ late\) of \d+ request\(s\) \(\d+ to peers not heard holding it\), (\d+) forged",
                              log)
             self.assertIsNotNone(kept, log)
             self.assertEqual(int(kept.group(1)), 20)

@@ -240,7 +240,9 @@ class OutsiderTest(unittest.TestCase):
     def test_baseline(self):
         rc, rec, _, figures = run_swarm(self.out)
         self.check_mission_intact(rc, rec)
-        self.assertIsNone(rec["tree_server"], "the whole tree travels: no chunks served")
+        # The mission goes out by its signed head, the tree in chunks (the default).
+        self.assertIsNotNone(rec["tree_server"], "the tree was served in chunks")
+        self.assertGreaterEqual(rec["tree_server"]["chunks_answered"], 1, rec["tree_server"])
         # Nobody attacks, yet a few samples are refused at start-up: those
         # that arrive before their sender's credential (unknown signer).
         # Few, or the counts the attacks are held to prove nothing.
@@ -276,8 +278,8 @@ class OutsiderTest(unittest.TestCase):
         self.assert_every_robot_refused(rec)
 
     def test_chunk_forge(self):
-        # The mission goes out by signed head and the tree in chunks
-        # (--chunks) while the outsider sends newer heads for no tree,
+        # The mission goes out by signed head and the tree in chunks (the
+        # default, said explicitly) while the outsider sends newer heads for no tree,
         # requests in every robot's name and made-up chunks to every robot:
         # every robot still fetches the real tree and completes.
         rec, summary, _ = self.attacked(["chunk-forge"], run_args=["--chunks"])

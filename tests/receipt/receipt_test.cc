@@ -7,6 +7,8 @@
 
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
+
 #include "mission/announcement.h"
 #include "mission/tree_file.h"
 #include "trust/test_identities.h"
@@ -245,7 +247,7 @@ TEST_F(ReceiptTest, AReceiptForAnotherRootIsRefused) {
 TEST_F(ReceiptTest, ATamperedAnnouncementIsRefused) {
   Receipt r = Honest();
   r.announcement_version += 1;  // the operator signed version 3
-  EXPECT_TRUE(Mentions(Verify(r), "the announcement (version 4) is not signed"));
+  EXPECT_TRUE(Mentions(Verify(r), "the announcement (version 4, by tree file) is not signed"));
   Receipt s = Honest();
   s.announcement_signature[5] ^= 1;
   EXPECT_TRUE(Mentions(Verify(s), "the announcement"));
@@ -253,6 +255,90 @@ TEST_F(ReceiptTest, ATamperedAnnouncementIsRefused) {
   Receipt t = Honest();
   t.announcement_signature = SignAnnouncement(3, tree_, testing::KeyFrom(7, 7))->signature;
   EXPECT_TRUE(Mentions(Verify(t), "the announcement"));
+}
+
+// A tree handed over in chunks is announced by its head (v3): the receipt
+// carries that signature, and is checked against the head of the
+// customer's tree, never passed off as a signature of the other form.
+TEST_F(ReceiptTest, AReceiptOfAMissionAnnouncedByItsHeadPassesAndItsSignatureStaysOfItsForm) {
+  const HeadAnnouncement head = *SignHeadAnnouncement(3, tree_, op_.key);
+  auto a = AssembleReceipt(tree_, head, HonestRecords(), Credentials(), op_.public_key());
+  ASSERT_TRUE(a.missing.empty());
+  EXPECT_EQ(a.receipt.announcement_form, AnnouncementForm::kHead);
+  EXPECT_NE(ReceiptToJson(a.receipt).find("\"form\": \"head\""), std::string::npos);
+  const ReceiptReport good = Verify(a.receipt);
+  EXPECT_TRUE(good.valid()) << Problems(good);
+  EXPECT_EQ(good.proven, 5u);
+  // The head's signature under the tree-file form, and the tree file's under
+  // the head form: each signs other bytes.
+  Receipt as_tree = a.receipt;
+  as_tree.announcement_form = AnnouncementForm::kTreeFile;
+  EXPECT_TRUE(Mentions(Verify(as_tree), "the announcement (version 3, by tree file) is not signed"));
+  Receipt as_head = Honest();
+  as_head.announcement_form = AnnouncementForm::kHead;
+  EXPECT_TRUE(Mentions(Verify(as_head), "the announcement (version 3, by head) is not signed"));
+  // Another version, another key.
+  Receipt later = a.receipt;
+  later.announcement_version = 4;
+  EXPECT_TRUE(Mentions(Verify(later), "the announcement (version 4, by head) is not signed"));
+  Receipt stranger = a.receipt;
+  stranger.announcement_signature = SignHeadAnnouncement(3, tree_, testing::KeyFrom(7, 7))->signature;
+  EXPECT_TRUE(Mentions(Verify(stranger), "is not signed by the operator's key"));
+  // The head of another tree under the same signature: the customer's tree
+  // is another, so its head is too.
+  const MissionTree other = MissionTree::Encode(Job(6));
+  const HeadAnnouncement other_head = *SignHeadAnnouncement(3, other, op_.key);
+  Receipt swapped = a.receipt;
+  swapped.announcement_signature = other_head.signature;
+  EXPECT_TRUE(Mentions(Verify(swapped), "the announcement"));
+}
+
+// An update's announcement signs the update too, so the receipt carries it
+// (of either form), and a receipt that drops or alters it is refused.
+TEST_F(ReceiptTest, AnUpdatedMissionsReceiptCarriesTheUpdateItsAnnouncementSigned) {
+  Mission longer = mission_;
+  longer.operations.push_back({"block extra", "push", std::nullopt});
+  const MissionTree old_tree = tree_;
+  const MissionUpdate update = *MakeUpdate(old_tree, MissionTree::Encode(longer), 3);
+  mission_ = longer;
+  tree_ = MissionTree::Encode(longer);
+  tree_file_ = EncodeTreeFile(tree_);
+  std::vector<PerformanceRecord> records;
+  for (uint64_t k = 0; k < tree_.size(); ++k) records.push_back(Record(k, robot1_));
+  const MissionAnnouncement by_file = *SignAnnouncement(4, tree_, op_.key, update);
+  const HeadAnnouncement by_head = *SignHeadAnnouncement(4, tree_, op_.key, update);
+  for (const Receipt& r : {AssembleReceipt(tree_, by_file, records, Credentials(), op_.public_key()).receipt,
+                           AssembleReceipt(tree_, by_head, records, Credentials(), op_.public_key()).receipt}) {
+    ASSERT_TRUE(r.announcement_update.has_value());
+    const ReceiptReport good = Verify(r);
+    EXPECT_TRUE(good.valid()) << Problems(good);
+    EXPECT_EQ(good.proven, 6u);
+    Receipt dropped = r;
+    dropped.announcement_update.reset();
+    EXPECT_TRUE(Mentions(Verify(dropped), "the announcement (version 4")) << Problems(Verify(dropped));
+    Receipt altered = r;
+    altered.announcement_update->carried -= 1;
+    EXPECT_TRUE(Mentions(Verify(altered), "with an update) is not signed"));
+  }
+}
+
+// Receipts written before heads existed have no "form": they are of the
+// tree-file form, and still verify.
+TEST_F(ReceiptTest, AReceiptWithoutAFormIsOfTheTreeFileForm) {
+  auto j = nlohmann::json::parse(ReceiptToJson(Honest()));
+  ASSERT_EQ(j["announcement"]["form"], "tree");
+  j["announcement"].erase("form");
+  auto parsed = ParseReceipt(j.dump());
+  ASSERT_TRUE(parsed.ok()) << parsed.error();
+  EXPECT_EQ(parsed->announcement_form, AnnouncementForm::kTreeFile);
+  EXPECT_TRUE(VerifyReceipt(*parsed, tree_, tree_file_, op_.public_key(), &mission_).valid());
+  j["announcement"]["form"] = "leaf";
+  EXPECT_NE(ParseReceipt(j.dump()).error().find("\"form\" must be \"tree\" or \"head\""), std::string::npos);
+  j["announcement"]["form"] = "head";
+  j["announcement"]["update"] = "00ff";
+  EXPECT_NE(ParseReceipt(j.dump()).error().find("\"update\""), std::string::npos);
+  j["announcement"]["update"] = "not hex";
+  EXPECT_NE(ParseReceipt(j.dump()).error().find("\"update\" must be hex bytes"), std::string::npos);
 }
 
 TEST_F(ReceiptTest, AMissionFileOfAnotherTreeIsRefused) {

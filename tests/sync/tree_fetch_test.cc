@@ -243,6 +243,67 @@ TEST(TreeFetchTest, AFirstRequestWaitsLonger) {
   EXPECT_EQ(third[0].chunk, second[0].chunk);
 }
 
+// A robot that joins late, out of range of every holder, after the push
+// process has gone: the peers it believes are candidates, asked only once
+// the fetch has waited candidate_after_ms with no claiming source to ask.
+TEST(TreeFetchTest, CandidatesAreAskedOnlyWhenNoClaimingSourceCanBe) {
+  Fixture f(32, {.max_in_flight = 2, .max_per_source = 1, .request_timeout_ms = 1000, .max_silences = 1,
+                 .rest_ms = 60000, .first_request_timeout_ms = 1000, .candidate_after_ms = 3000});
+  for (uint64_t c : {7, 8, 9}) f.fetch.OfferCandidate(c);
+  EXPECT_TRUE(f.fetch.Poll(0).empty());
+  EXPECT_TRUE(f.fetch.Poll(2999).empty());
+  // A source that claims the tree (the push process that has exited) comes:
+  // it alone is asked, even past candidate_after_ms, while it can be.
+  f.fetch.Offer(5);
+  const auto first = f.fetch.Poll(3000);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].source, 5u);
+  EXPECT_TRUE(f.fetch.Poll(3999).empty()) << "a candidate asked while the claiming source is busy";
+  // 5 is silent, rests: now the candidates, one request each.
+  const auto second = f.fetch.Poll(4000);
+  ASSERT_EQ(second.size(), 2u);
+  std::set<uint64_t> asked;
+  for (const auto& r : second) asked.insert(r.source);
+  EXPECT_EQ(asked, (std::set<uint64_t>{7, 8}));
+  EXPECT_EQ(f.fetch.counters().candidate_requests, 2u);
+  // 7 lacks the tree (silent); 8 holds it and answers: from then on 8 is a
+  // claiming source, asked before any candidate.
+  f.Serve(second, {}, {7});
+  const auto third = f.fetch.Poll(4001);
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].source, 8u);
+  uint64_t now = 4002;
+  while (!f.fetch.complete() && now < 20000) {
+    const auto requests = f.fetch.Poll(now);
+    for (const auto& r : requests) EXPECT_NE(r.source, 7u);
+    f.Serve(requests, {}, {7});
+    now += 10;
+  }
+  EXPECT_TRUE(f.fetch.complete());
+  EXPECT_TRUE(f.fetch.Finish().ok());
+}
+
+// Offering a claiming source again as a candidate demotes nothing; a
+// candidate that sends a bad chunk is a forger like any source.
+TEST(TreeFetchTest, ACandidateThatForgesIsAForgerAndAClaimStaysAClaim) {
+  Fixture f(8, {.max_in_flight = 1, .max_per_source = 1, .candidate_after_ms = 0});
+  f.fetch.Offer(5);
+  f.fetch.OfferCandidate(5);
+  f.fetch.OfferCandidate(6);
+  const auto first = f.fetch.Poll(0);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].source, 5u);
+  EXPECT_EQ(f.fetch.counters().candidate_requests, 0u);
+  // 5 forges: the candidate is asked next, and finishes.
+  EXPECT_EQ(f.fetch.Take(5, ProveChunk(f.other, kWidth, first[0].chunk)).kind, TreeFetch::Answer::Kind::kForged);
+  const auto second = f.fetch.Poll(1);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].source, 6u);
+  EXPECT_EQ(f.fetch.Take(6, ProveChunk(f.other, kWidth, second[0].chunk)).kind, TreeFetch::Answer::Kind::kForged);
+  EXPECT_TRUE(f.fetch.IsForger(6));
+  EXPECT_TRUE(f.fetch.Poll(2).empty());
+}
+
 TEST(TreeFetchTest, WithNoSourceNothingIsAsked) {
   Fixture f(10);
   EXPECT_TRUE(f.fetch.Poll(0).empty());

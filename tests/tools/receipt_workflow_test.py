@@ -197,7 +197,7 @@ class ReceiptWorkflowTest(unittest.TestCase):
                     tree="other.tree")
             # A tampered announcement.
             refused(forged("announcement.json", lambda doc: doc["announcement"].update(version=2)),
-                    "the announcement (version 2) is not signed")
+                    "the announcement (version 2, by head) is not signed")
             # Everything under another operator's key: an unenrolled signer.
             refused("receipt.json", "not issued by the operator's key", extra=("--operator-key", "stranger.pub"))
             # Without a key of one's own, the receipt's own is used, and said so.
@@ -226,8 +226,16 @@ class ReceiptWorkflowTest(unittest.TestCase):
             swarm.swarmctl(["inject", "sensor", "--domain", str(swarm.domain), "--robot", "1", "--credential",
                             swarm.path("credentials", "bridge"), "crate A", "crate B"])
             swarm.wait_until(lambda s: 2 in s and s[2]["index"] == 2, what="robot 2 learns 2 operations")
+            # Pushed by head (the default), the tree in chunks: the announcement
+            # carries no tree, so collect is told which without --tree.
+            bare = ["receipt", "collect", "--domain", str(swarm.domain), "--operator-key", swarm.path("operator.pub"),
+                    "-o", swarm.path("receipt.json"), "--timeout-s", "30"]
+            r = swarm.swarmctl(bare, check=False)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("was handed over in chunks, announced by its signed head alone: give its tree file", r.stderr)
+            self.assertFalse(os.path.exists(swarm.path("receipt.json")))
             collect = ["receipt", "collect", "--domain", str(swarm.domain), "--operator-key",
-                       swarm.path("operator.pub"), "-o", swarm.path("receipt.json")]
+                       swarm.path("operator.pub"), "--tree", tree, "-o", swarm.path("receipt.json")]
             r = swarm.swarmctl(collect + ["--timeout-s", "2"], check=False)
             self.assertEqual(r.returncode, 1, r.stderr)
             self.assertIn("1 of 3 missing, operation(s) 2 (nothing written)", r.stderr)

@@ -250,6 +250,9 @@ TEST(SealTest, RevokedSignersAreDroppedAndStayDropped) {
   Swarm s;
   const auto body = Bytes("beacon");
   ASSERT_TRUE(s.ring2.CheckSigned(Channel::kBeacon, *s.seal1.Sign(Channel::kBeacon, body), body, kNow).ok());
+  auto has = [](const std::vector<uint64_t>& v, uint64_t x) { return std::find(v.begin(), v.end(), x) != v.end(); };
+  EXPECT_TRUE(has(s.ring2.Serials(Role::kRobot), 11));
+  EXPECT_FALSE(has(s.ring2.Serials(Role::kBridge), 11));
   auto revocation = SignRevocation(1, {11}, s.op.key);
   ASSERT_TRUE(revocation.ok());
   ASSERT_TRUE(*s.ring2.Revoke(*revocation));
@@ -257,6 +260,7 @@ TEST(SealTest, RevokedSignersAreDroppedAndStayDropped) {
   EXPECT_EQ(s.ring2.refused(SealRefusal::kRevoked), 1u);
   EXPECT_FALSE(s.ring2.Admit(s.robot1.credential, kNow).ok()) << "its credential cannot be brought back";
   EXPECT_EQ(s.ring2.Find(Role::kRobot, 1), nullptr);
+  EXPECT_FALSE(has(s.ring2.Serials(Role::kRobot), 11)) << "a revoked robot is no source of anything";
   // An older or equal list does not undo it; a forged list is refused.
   EXPECT_FALSE(*s.ring2.Revoke(*SignRevocation(1, {}, s.op.key)));
   EXPECT_TRUE(s.ring2.IsRevoked(11));

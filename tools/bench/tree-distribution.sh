@@ -12,11 +12,13 @@
 #     (VmRSS), against the bound 2n x 32 B + 16 MiB (issue 15).
 #
 #   tools/bench/tree-distribution.sh [--ops N] [--robots R] [--domain D]
-#                                    [--bin DIR] [--timeout-s S] [--chunks] [--json]
+#                                    [--bin DIR] [--timeout-s S] [--whole-tree] [--json]
 #
-# --chunks measures the head-and-chunks path (`swarmctl push --chunks`: the
-# signed head only, every robot fetching the tree in chunks from push and
-# from its peers); without it, the whole tree in the announcement.
+# By default it measures the head-and-chunks path (push's default, asked for
+# as `--chunks` so that a --bin of builds before it was the default measures
+# the same: the signed head only, every robot fetching the tree in chunks
+# from push and from its peers); --whole-tree, the whole tree in the
+# announcement. --chunks is still accepted.
 #
 # Not a test (minutes, and R x a few hundred MB at 10^6 operations). Domain
 # 220 by default (200..232 are the benchmarks'). Writes only under a temporary
@@ -29,7 +31,7 @@ robots=16
 domain=220
 timeout_s=600
 json=0
-chunks=()
+chunks=(--chunks)
 while [ $# -gt 0 ]; do
   case "$1" in
     --ops) ops=$2; shift 2 ;;
@@ -39,7 +41,8 @@ while [ $# -gt 0 ]; do
     --timeout-s) timeout_s=$2; shift 2 ;;
     --json) json=1; shift ;;
     --chunks) chunks=(--chunks); shift ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    --whole-tree) chunks=(--whole-tree); shift ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "tree-distribution.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done

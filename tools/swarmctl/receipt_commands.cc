@@ -1,7 +1,8 @@
 // swarmctl receipt collect | verify: the customer's proof that the job was
 // done (lib/receipt/receipt.h). `collect` gathers, over DDS, the operator's
-// announcement, the robots' performance records and their credentials, and
-// writes a receipt; `verify` checks one offline, against the customer's own
+// announcement (of the tree file, or of the head of a tree handed over in
+// chunks, which needs the tree from --tree), the robots' performance records
+// and their credentials, and writes a receipt; `verify` checks one offline, against the customer's own
 // tree (and plaintext mission), with no DDS at all.
 #include <unistd.h>
 
@@ -77,6 +78,7 @@ int RunCollect(const CollectOptions& o) {
     return kExitUsage;
   }
   std::optional<Digest> want_root;
+  std::shared_ptr<const MissionTree> given_tree;  // --tree's
   std::vector<std::string> inputs;
   if (!o.tree_path.empty()) {
     auto loaded = LoadTreeOrMission(o.tree_path);
@@ -85,6 +87,7 @@ int RunCollect(const CollectOptions& o) {
       return kExitUsage;
     }
     want_root = loaded->tree.root();
+    given_tree = std::make_shared<const MissionTree>(std::move(loaded->tree));
     inputs.push_back(o.tree_path);
   }
   // Before any waiting, so that a refused target costs nothing.
@@ -100,21 +103,32 @@ int RunCollect(const CollectOptions& o) {
   }
   auto trust = SwarmTrust::Open(domain->participant(), *operator_key, o.net.domain);
   auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
+  auto head_topic = dds::Topic<swarmproof_wire_MissionHead>::Create(domain->participant());
   auto record_topic = dds::Topic<swarmproof_wire_PerformanceRecord>::Create(domain->participant());
-  if (!trust.ok() || !mission_topic.ok() || !record_topic.ok()) {
-    PrintError(!trust.ok() ? trust.error() : !mission_topic.ok() ? mission_topic.error() : record_topic.error());
+  if (!trust.ok() || !mission_topic.ok() || !head_topic.ok() || !record_topic.ok()) {
+    PrintError(!trust.ok()           ? trust.error()
+               : !mission_topic.ok() ? mission_topic.error()
+               : !head_topic.ok()    ? head_topic.error()
+                                     : record_topic.error());
     return kExitUsage;
   }
   auto mission_reader = dds::ContractReader(*mission_topic);
+  auto head_reader = dds::ContractReader(*head_topic);
   auto record_reader = dds::ContractReader(*record_topic);
-  if (!mission_reader.ok() || !record_reader.ok()) {
-    PrintError(!mission_reader.ok() ? mission_reader.error() : record_reader.error());
+  if (!mission_reader.ok() || !head_reader.ok() || !record_reader.ok()) {
+    PrintError(!mission_reader.ok() ? mission_reader.error()
+               : !head_reader.ok()  ? head_reader.error()
+                                    : record_reader.error());
     return kExitUsage;
   }
 
-  // The mission: the newest announcement the operator signed (of the
-  // customer's tree, with --tree).
+  // The mission: the newest announcement the operator signed, of either
+  // form (of the customer's tree, with --tree). A head names a tree it does
+  // not carry: only --tree's can be its tree.
   std::optional<MissionAnnouncement> announcement;
+  std::optional<HeadAnnouncement> head;
+  std::optional<HeadAnnouncement> head_without_tree;  // the newest, when no --tree was given
+  uint64_t version = 0;
   std::shared_ptr<const MissionTree> tree;
   size_t announcements_refused = 0;
   std::string last_announcement_refusal;
@@ -130,7 +144,7 @@ int RunCollect(const CollectOptions& o) {
       for (const auto& w : batch->messages) {
         const MissionAnnouncement& a = w;
         if (want_root && !(a.root == *want_root)) continue;
-        if (announcement && a.version <= announcement->version) continue;
+        if (tree && a.version <= version) continue;
         auto verdict = CheckAnnouncement(a, *operator_key, std::nullopt);
         if (!verdict.ok()) {
           ++announcements_refused;
@@ -138,7 +152,35 @@ int RunCollect(const CollectOptions& o) {
           continue;
         }
         announcement = a;
+        head.reset();
+        version = a.version;
         tree = verdict->tree;
+      }
+    }
+    if (auto batch = dds::TakeDecoded(*head_reader, 8); batch.ok()) {
+      for (const auto& w : batch->messages) {
+        const HeadAnnouncement& a = w;
+        if (want_root && !(a.head.root == *want_root)) continue;
+        if (tree && a.version <= version) continue;
+        if (auto checked = CheckHeadAnnouncement(a, *operator_key, std::nullopt); !checked.ok()) {
+          ++announcements_refused;
+          last_announcement_refusal = checked.error();
+          continue;
+        }
+        if (!given_tree) {
+          if (!head_without_tree || a.version > head_without_tree->version) head_without_tree = a;
+          continue;
+        }
+        if (!(HeadOf(*given_tree) == a.head)) {
+          ++announcements_refused;
+          last_announcement_refusal = "its head is not that of the tree of " + o.tree_path +
+                                      " (another scheme, hash or size under the same root)";
+          continue;
+        }
+        head = a;
+        announcement.reset();
+        version = a.version;
+        tree = given_tree;
       }
     }
     (void)record_reader->TakeEach(256, [&](const swarmproof_wire_PerformanceRecord& s) {
@@ -170,7 +212,8 @@ int RunCollect(const CollectOptions& o) {
         credentials.push_back(it->second);
       }
     }
-    return AssembleReceipt(*tree, *announcement, records, credentials, *operator_key);
+    return head ? AssembleReceipt(*tree, *head, records, credentials, *operator_key)
+                : AssembleReceipt(*tree, *announcement, records, credentials, *operator_key);
   };
 
   const bool progress = isatty(STDERR_FILENO) == 1 && !o.json;
@@ -179,11 +222,14 @@ int RunCollect(const CollectOptions& o) {
   uint64_t shown = UINT64_MAX;
   for (;;) {
     poll();
-    if (announcement) {
+    // A mission handed over in chunks, and no tree to collect it for: say
+    // so at once rather than at --timeout-s.
+    if (!tree && head_without_tree) break;
+    if (tree) {
       assembled = assemble();
       const uint64_t have = tree->size() - assembled->missing.size();
       if (progress && have != shown) {
-        std::fprintf(stderr, "\rcollecting mission %s: %llu/%llu operations", announcement->root.hex().substr(0, 12).c_str(),
+        std::fprintf(stderr, "\rcollecting mission %s: %llu/%llu operations", tree->root().hex().substr(0, 12).c_str(),
                      static_cast<unsigned long long>(have), static_cast<unsigned long long>(tree->size()));
         std::fflush(stderr);
         shown = have;
@@ -194,7 +240,14 @@ int RunCollect(const CollectOptions& o) {
     std::this_thread::sleep_for(milliseconds(50));
   }
   if (progress && shown != UINT64_MAX) std::fprintf(stderr, "\n");
-  if (!announcement) {
+  if (!tree && head_without_tree) {
+    PrintError("mission " + head_without_tree->head.root.hex() + " (version " +
+               std::to_string(head_without_tree->version) +
+               ") was handed over in chunks, announced by its signed head alone: give its tree file (or mission) "
+               "with --tree to collect its receipt");
+    return kExitUsage;
+  }
+  if (!tree) {
     std::string why = announcements_refused > 0 ? " (refused " + std::to_string(announcements_refused) +
                                                       ": " + last_announcement_refusal + ")"
                                                 : "";
@@ -210,7 +263,7 @@ int RunCollect(const CollectOptions& o) {
     if (assembled->refused > 0) why += "; refused " + std::to_string(assembled->refused) + ": " + assembled->last_refusal;
     PrintError(why);
     if (o.json) {
-      std::cout << json{{"written", false}, {"root", announcement->root.hex()}, {"operations", tree->size()},
+      std::cout << json{{"written", false}, {"root", tree->root().hex()}, {"operations", tree->size()},
                         {"missing", assembled->missing}}
                        .dump(2)
                 << "\n";
@@ -337,7 +390,9 @@ void RegisterReceiptCommands(CLI::App& app) {
   collect->add_option("--operator-key", co->operator_key,
                       "The operator's public key (PEM): only its announcement and the robots it enrolled count");
   collect->add_option("--credential", co->credential_dir, "Or a credential directory, whose operator.pub is used");
-  collect->add_option("--tree", co->tree_path, "Collect for this tree (or mission) only; default: the newest mission");
+  collect->add_option("--tree", co->tree_path,
+                      "Collect for this tree (or mission) only; default: the newest mission. Needed for a mission "
+                      "handed over in chunks (push's default), whose announcement carries only its signed head");
   collect->add_flag("--json", co->json, "Print {written, receipt, root, operations, by_robot, missing} as JSON");
   co->net.Add(collect);
   collect->callback([co] { ExitCode() = RunCollect(*co); });

@@ -56,7 +56,8 @@ struct RunOptions {
   uint64_t seed = 1;
   bool lockstep = false;
   bool sequential = false;  // lockstep robot by robot, as the in-process runner
-  bool chunks = false;      // push the signed head and serve the tree in chunks (as `push --chunks`)
+  bool chunks = false;      // --chunks, the default, said explicitly
+  bool whole_tree = false;  // push the tree in the announcement, not the head and chunks (as `push --whole-tree`)
   std::string protocol = "current";
   double speed = 0;  // > 0: real time x speed
   uint32_t domain = 42;
@@ -98,7 +99,7 @@ constexpr size_t kSpawnBatch = 10;
 volatile sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
 
-// What the operator's push process served (--chunks), for run.json.
+// What the operator's push process served (the tree in chunks), for run.json.
 json TreeServerJson(const TreeServer& server) {
   const auto& c = server.counters();
   const auto& w = server.writer_counters();
@@ -287,12 +288,12 @@ int RunSwarm(const RunOptions& given) {
     PrintError("cannot create DDS readers and writers");
     return kExitUsage;
   }
-  // --chunks: the head instead of the tree, and the tree served in chunks
-  // for as long as the run lasts (tools/swarmctl/tree_server.h).
+  // The head instead of the tree (unless --whole-tree), and the tree served
+  // in chunks for as long as the run lasts (tools/swarmctl/tree_server.h).
   std::optional<dds::Topic<swarmproof_wire_MissionHead>> head_topic;
   std::optional<dds::Writer<swarmproof_wire_MissionHead>> head_writer;
   std::unique_ptr<TreeServer> tree_server;
-  if (o.chunks) {
+  if (!o.whole_tree) {
     Status made = dds::Emplace(head_topic, dds::Topic<swarmproof_wire_MissionHead>::Create(participant), "head topic");
     if (made.ok()) made = dds::Emplace(head_writer, dds::ContractWriter(*head_topic), "head writer");
     auto server = TreeServer::Create(participant, *key, std::make_shared<const MissionTree>(tree),
@@ -431,7 +432,7 @@ int RunSwarm(const RunOptions& given) {
     for (const auto& [id, r] : seen.robots) k += r.root == tree.root() ? 1 : 0;
     return k;
   };
-  // With --chunks, the server answers only robots whose credentials it
+  // In chunks, the server answers only robots whose credentials it
   // holds: wait for all of them (on progress, as below) before pushing, or
   // the last to be discovered ask in vain and wait out their timeouts.
   if (tree_server) {
@@ -804,9 +805,12 @@ void RegisterRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(UnsignedRange(0, UINT64_MAX));
   auto* lock = run->add_flag("--lockstep", o->lockstep, "Advance a tick when every robot has answered (the default)");
-  run->add_flag("--chunks", o->chunks,
-                "Push the signed head only and serve the tree in chunks while the run lasts, as `swarmctl push "
-                "--chunks` (robots fetch it from this process and from each other)");
+  auto* chunks = run->add_flag("--chunks", o->chunks,
+                               "The default: push the signed head only and serve the tree in chunks while the run "
+                               "lasts, as `swarmctl push` (robots fetch it from this process and from each other)");
+  run->add_flag("--whole-tree", o->whole_tree,
+                "Push the whole tree file in the signed announcement instead, as `swarmctl push --whole-tree`")
+      ->excludes(chunks);
   auto* seq = run->add_flag("--sequential", o->sequential,
                             "Lockstep robot by robot: robot N+1 senses after robot N's action, as the in-process runner");
   run->add_option("--speed", o->speed, "Real time times this instead of lockstep")

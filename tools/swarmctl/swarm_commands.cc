@@ -50,7 +50,8 @@ struct PushOptions {
   bool restart = false;
   bool expect_none = false;
   bool json = false;
-  bool chunks = false;  // announce the signed head only, serve the tree in chunks
+  bool chunks = false;      // --chunks, the default, said explicitly
+  bool whole_tree = false;  // send the tree in the announcement instead of the head and chunks
   uint32_t wait_robots = 0;
   int timeout_ms = 10000;
   int linger_ms = 0;
@@ -88,7 +89,8 @@ Result<std::optional<MissionUpdate>> MakePushUpdate(const PushOptions& o, const 
 Result<MissionAnnouncement> MakeSignedAnnouncement(const PushOptions& o, const MissionTree& tree,
                                                    const std::optional<MissionUpdate>& update);
 
-// What push sends: the announcement with the tree, or (--chunks) the head.
+// What push sends: the head (by default), or (--whole-tree) the
+// announcement with the tree.
 struct Pushed {
   std::optional<MissionAnnouncement> announcement;
   std::optional<HeadAnnouncement> head;
@@ -101,8 +103,11 @@ struct Pushed {
 Result<Pushed> MakeAnnouncement(const PushOptions& o, const MissionTree& tree) {
   auto update = MakePushUpdate(o, tree);
   if (!update.ok()) return update.failure();
-  if (o.chunks) {
-    if (o.key_path.empty()) return Error{"--chunks needs --key: the tree is served under a credential it signs"};
+  if (!o.whole_tree) {
+    if (o.key_path.empty()) {
+      return Error{"--key is required: the tree is handed over in chunks, served under a credential the key signs "
+                   "(--whole-tree --unsigned sends an unsigned tree without one)"};
+    }
     auto key = ReadPrivateKeyPem(o.key_path);
     if (!key.ok()) return key.failure();
     Pushed p;
@@ -180,7 +185,7 @@ int RunPush(const PushOptions& o) {
     PrintError(!writer.ok() ? writer.error() : !head_writer.ok() ? head_writer.error() : status_reader.error());
     return kExitUsage;
   }
-  // With --chunks, the tree is served while push listens, under a credential
+  // In chunks, the tree is served while push listens, under a credential
   // it mints (tools/swarmctl/tree_server.h), valid for as long as it may run.
   std::unique_ptr<TreeServer> server;
   if (a.head) {
@@ -234,7 +239,7 @@ int RunPush(const PushOptions& o) {
       return kExitUsage;
     }
   }
-  // With --chunks, the server answers only robots whose credentials it
+  // In chunks, the server answers only robots whose credentials it
   // holds: give discovery until --timeout-ms to bring those of every robot
   // heard, so that none asks in vain (docs/scale.md, "Session 10").
   if (server) {
@@ -592,10 +597,14 @@ void RegisterSwarmCommands(CLI::App& app) {
                  "progress with it");
   push->add_flag("--expect-none", po->expect_none, "Exit 0 when no robot listens");
   push->add_flag("--json", po->json, "Print {listening, accepted, refused: [{robot, reason}], silent, ...} as JSON");
-  push->add_flag("--chunks", po->chunks,
-                 "Announce only the signed head (root, size, scheme, hash, version) and serve the tree in chunks "
-                 "while listening: robots fetch it from this process and from each other, checking every chunk "
-                 "against the signed root (docs/security.md, \"Tree distribution\")");
+  auto* chunks = push->add_flag(
+      "--chunks", po->chunks,
+      "The default: announce only the signed head (root, size, scheme, hash, version) and serve the tree in chunks "
+      "while listening; robots fetch it from this process and from each other, checking every chunk against the "
+      "signed root (docs/security.md, \"Tree distribution\")");
+  push->add_flag("--whole-tree", po->whole_tree,
+                 "Send the whole tree file in the signed announcement instead (every robot republishes it)")
+      ->excludes(chunks);
   push->add_flag("--unsigned", po->unsigned_push, "Send without a signature (to test that robots refuse it)");
   push->add_flag("--forge-proof", po->forge_proof,
                  "With --from: sign a consistency proof with one byte changed (to test that robots refuse it)");
