@@ -134,6 +134,24 @@ class SwarmRunTest(unittest.TestCase):
         self.assertTrue(lines[0].startswith("swarmctl: cannot write the run record: "), lines[0])
         self.assertIn("run.json", lines[0])
         self.assertEqual(stdout, "", "no record printed as if it had been written")
+        # Run again into the same directory (the main job run twice): the run
+        # refills its own directory, enrolling afresh over the credentials it
+        # enrolled before, and leaves alone what it did not make.
+        os.rmdir(os.path.join(out, "run.json", "in-the-way"))
+        os.rmdir(os.path.join(out, "run.json"))
+        with open(os.path.join(out, "credentials", "robot-1", "credential"), "rb") as f:
+            before = f.read()
+        with open(os.path.join(out, "notes.txt"), "w") as f:
+            f.write("mine\n")
+        again = subprocess.run(command("foraging-2.json", 1, 1, out, "--time-cap-s", "3"), capture_output=True,
+                               text=True, timeout=240)
+        self.assertIn(again.returncode, (0, 1), again.stderr)
+        self.assertNotIn("already exists", again.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(out, "run.json")), again.stderr)
+        with open(os.path.join(out, "credentials", "robot-1", "credential"), "rb") as f:
+            self.assertNotEqual(f.read(), before, "enrolled afresh, under the new run's operator key")
+        with open(os.path.join(out, "notes.txt")) as f:
+            self.assertEqual(f.read(), "mine\n")
 
     def run_profile(self, out):
         """swarmctl run --profile hands the file to the sim-bridge and every

@@ -129,20 +129,32 @@ struct Children {
 
 // The run's directory, by platform/output_file.h's rules. A directory an
 // earlier run made is refilled: its robots' state directories go, or the
-// daemons would restore the earlier run's mission. Nothing else is removed.
+// daemons would restore the earlier run's mission, and so do the
+// credentials it enrolled (credentials/robot-N, credentials/bridge), which
+// enrolling never overwrites: the run enrolls afresh under a new operator
+// key. Nothing else is removed.
 Result<OutputDir> PrepareRunDir(const std::string& dir, bool force) {
   auto out = PrepareOutputDir(dir, "swarmctl run", force);
   if (!out.ok()) return out;
+  const std::filesystem::path root(dir);
+  std::vector<std::filesystem::path> earlier;  // what an earlier run made here
   for (size_t r = 1; r <= kMaxRobots; ++r) {
-    const std::filesystem::path state = std::filesystem::path(dir) / ("robot-" + std::to_string(r));
+    const std::string robot = "robot-" + std::to_string(r);
     std::error_code ec;
-    if (!std::filesystem::exists(std::filesystem::symlink_status(state, ec))) continue;
-    if (!out->reused) {
-      return Error::InvalidArgument(state.string() + ": a robot state directory this tool did not make; a robot "
-                                    "would restore it. Name another --out");
+    if (std::filesystem::exists(std::filesystem::symlink_status(root / robot, ec))) {
+      if (!out->reused) {
+        return Error::InvalidArgument((root / robot).string() + ": a robot state directory this tool did not make; "
+                                      "a robot would restore it. Name another --out");
+      }
+      earlier.push_back(root / robot);
     }
-    std::filesystem::remove_all(state, ec);
-    if (ec) return Error::IoError(state.string() + ": " + ec.message());
+    if (out->reused) earlier.push_back(root / "credentials" / robot);
+  }
+  if (out->reused) earlier.push_back(root / "credentials" / "bridge");
+  for (const std::filesystem::path& made : earlier) {
+    std::error_code ec;
+    std::filesystem::remove_all(made, ec);
+    if (ec) return Error::IoError(made.string() + ": " + ec.message());
   }
   return out;
 }
