@@ -235,6 +235,7 @@ int Daemon::Run() {
     // Held peer messages are sent when due, not at the next tick.
     const auto due = link_faults_ ? link_faults_->NextDueMs() : std::nullopt;
     if (due) wait = std::min(wait, *due > now ? *due - now : 0);
+    if (held_command_) wait = std::min<uint64_t>(wait, 5);  // matching raises no condition we wait on
     auto woke = waitset_->Wait(std::chrono::milliseconds(wait));
     if (!woke.ok()) spdlog::warn("wait: {}", woke.error());
     if (stop_) break;
@@ -570,6 +571,7 @@ void Daemon::MoveTo(const Position& p) {
 }
 
 void Daemon::Iterate(uint64_t wall_ms) {
+  FlushHeldCommand();
   TakeTrust();
   TakeAnnouncements();
   TakeHeads();
@@ -792,9 +794,32 @@ void Daemon::AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_se
     spdlog::info("tick {}: acknowledged the bridge's delivery of {} (i = {}/{})", p.tick, *p.sense.delivered,
                  robot_.has_mission() ? robot_.state().index() : 0, robot_.has_mission() ? robot_.state().size() : 0);
   }
+  if (auto matched = command_writer_->MatchedCount(); matched.ok() && *matched == 0) {
+    if (!held_command_) spdlog::debug("tick {}: no reader of our commands matched yet: holding the answer", p.tick);
+    const uint64_t since = held_command_ ? held_command_->held_at_ms : NowMs();
+    held_command_ = HeldCommand{c, bridge_serial, since};
+    return;
+  }
+  held_command_.reset();  // superseded by this answer
+  WriteCommand(c, *bridge);
+}
+
+void Daemon::FlushHeldCommand() {
+  if (!held_command_) return;
+  if (auto matched = command_writer_->MatchedCount(); !matched.ok() || *matched == 0) return;
+  const HeldCommand held = std::move(*held_command_);
+  held_command_.reset();
+  const Credential* bridge = keyring_.BySerial(held.bridge_serial);
+  if (bridge == nullptr) return;  // revoked since
+  spdlog::info("tick {}: answered once a reader of our commands was matched ({} ms after the answer was ready)",
+               held.command.tick, NowMs() - held.held_at_ms);
+  WriteCommand(held.command, *bridge);
+}
+
+void Daemon::WriteCommand(const dds::MotionCommand& c, const Credential& bridge) {
   const dds::Radio radio = NextRadio();
-  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, *bridge, radio); !s.ok()) {
-    spdlog::warn("cannot answer tick {}: {}", p.tick, s.error());
+  if (auto s = dds::WriteSealed(*command_writer_, c, sealer_, bridge, radio); !s.ok()) {
+    spdlog::warn("cannot answer tick {}: {}", c.tick, s.error());
     radio_dropped_ += radio.size();
     return;
   }

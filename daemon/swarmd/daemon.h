@@ -194,6 +194,9 @@ class Daemon {
   // only if `persisted` (the step's state is on disk).
   void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
                         bool persisted);
+  // Writes the held command once the command writer has matched a reader.
+  void FlushHeldCommand();
+  void WriteCommand(const dds::MotionCommand& c, const Credential& bridge);
   // The perceptions that opened this iteration, with their sealers' serials:
   // first those held back for their sender's credential (see held_perceptions_), then
   // the new ones.
@@ -284,6 +287,17 @@ class Daemon {
   static constexpr size_t kMaxHeld = 8;
   static constexpr uint64_t kHoldMs = 2000;
   std::vector<HeldPerception> held_perceptions_;
+  // The newest command, while no reader of our commands is matched: the
+  // bridge's is discovered after its Perception writer when a hundred
+  // processes discover each other at once, and a command written before
+  // is lost (volatile), which in lockstep costs the bridge its whole answer
+  // timeout. Its radio messages stay queued until it is written.
+  struct HeldCommand {
+    dds::MotionCommand command;
+    uint64_t bridge_serial = 0;
+    uint64_t held_at_ms = 0;
+  };
+  std::optional<HeldCommand> held_command_;
   // Performance records held (own and relayed), by (root, robot, operation),
   // and others' records heard before any mission was (checked once one is;
   // at most kMaxPendingRecords, the oldest dropped).

@@ -109,6 +109,13 @@ json TreeServerJson(const TreeServer& server) {
           {"requests_expired", w.expired},        {"requests_overflowed", w.overflowed}};
 }
 
+// How long the bridge waits for a robot's answer before it stops waiting
+// for it: 2 s, or three heartbeats when they are slower (a command lost on
+// the wire is repaired only after the writer's next heartbeat, 1 s at 100
+// robots, and at the start discovery loses a few: docs/scale.md, "Session
+// 12").
+int AnswerTimeoutMsFor(int heartbeat_ms) { return std::max(2000, 3 * heartbeat_ms); }
+
 // Everything the run started, stopped on every way out.
 struct Children {
   std::vector<pid_t> robots;
@@ -506,7 +513,8 @@ int RunSwarm(const RunOptions& given) {
                                           kind, "--time-cap-s", std::to_string(o.time_cap_s), "--record",
                                           dir + "/world.json", "--credential", dir + "/credentials/bridge",
                                           "--roster", roster, "--heartbeat-ms", heartbeat_ms,
-                                          "--lease-ms", lease_ms};
+                                          "--lease-ms", lease_ms, "--answer-timeout-ms",
+                                          std::to_string(AnswerTimeoutMsFor(network.heartbeat_interval_ms))};
   if (mission->kind == MissionKind::kForaging) {
     std::string colours;
     for (const auto& c : mission->colours) colours += (colours.empty() ? "" : ",") + c;
