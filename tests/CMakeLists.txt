@@ -171,6 +171,11 @@ swarmproof_test(adversary_malformed_samples_test SRCS adversary/malformed_sample
 # file system, and the daemon's restore from it over DDS on loopback.
 swarmproof_test(daemon_state_store_test SRCS daemon/state_store_test.cc DEPS swarmd fault_fs)
 swarmproof_test(daemon_restore_test SRCS daemon/daemon_restore_test.cc DEPS swarmd fault_fs platform trust DOMAINS 1)
+# An answer ready before any reader of commands matched is held, not lost
+# (the test plays the bridge against a real swarmd, real DDS on loopback).
+swarmproof_test(daemon_answer_hold_test SRCS daemon/answer_hold_test.cc DEPS dds platform trust DOMAINS 1)
+target_compile_definitions(daemon_answer_hold_test PRIVATE SWARMPROOF_SWARMD="$<TARGET_FILE:swarmd>")
+add_dependencies(daemon_answer_hold_test swarmd)
 
 # ---- The operator's CLI, end to end, with the real binary.
 add_test(NAME swarmctl_cli_test

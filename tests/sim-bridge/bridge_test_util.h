@@ -30,6 +30,7 @@
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/sealed_codec.h"
+#include "tests/support/child_process.h"
 #include "tests/support/must.h"
 #include "tests/support/test_authority.h"
 
@@ -74,68 +75,22 @@ inline std::string ReadFile(const std::string& path) {
 // The sim-bridge binary running as a child, killed if still running at the
 // end of the test. It runs with the test authority's bridge credential
 // unless `args` name one.
-class BridgeProcess {
+class BridgeProcess : public swarmproof::testing::ChildProcess {
  public:
-  BridgeProcess(const std::vector<std::string>& args, const std::string& log_path) : log_path_(log_path) {
+  BridgeProcess(const std::vector<std::string>& args, const std::string& log_path)
+      : ChildProcess(Argv(args), log_path) {
+    if (!started()) ADD_FAILURE() << "cannot start " << SWARMPROOF_SIM_BRIDGE;
+  }
+
+ private:
+  static std::vector<std::string> Argv(const std::vector<std::string>& args) {
     std::vector<std::string> argv = {SWARMPROOF_SIM_BRIDGE};
     argv.insert(argv.end(), args.begin(), args.end());
     if (std::find(args.begin(), args.end(), "--credential") == args.end()) {
       argv.insert(argv.end(), {"--credential", swarmproof::testing::TestAuthority::Get().BridgeDir()});
     }
-    std::vector<char*> cargv;
-    for (auto& a : argv) cargv.push_back(a.data());
-    cargv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    const int rc = posix_spawn(&pid_, argv[0].c_str(), &actions, nullptr, cargv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-      ADD_FAILURE() << "cannot start " << argv[0];
-      pid_ = 0;
-    }
+    return argv;
   }
-  ~BridgeProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-    }
-  }
-  BridgeProcess(const BridgeProcess&) = delete;
-  BridgeProcess& operator=(const BridgeProcess&) = delete;
-
-  // Still running? Reaps it, keeping the status, once it has ended.
-  bool Running() {
-    if (pid_ <= 0) return false;
-    int status = 0;
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      status_ = status;
-      pid_ = 0;
-      return false;
-    }
-    return true;
-  }
-  void Signal(int sig) {
-    if (pid_ > 0) kill(pid_, sig);
-  }
-  // Waits up to `timeout` for the exit; its exit code, or nullopt (still
-  // running or killed by a signal).
-  std::optional<int> WaitExit(milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (Running() && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
-    if (Running()) return std::nullopt;
-    if (status_ && WIFEXITED(*status_)) return WEXITSTATUS(*status_);
-    return std::nullopt;
-  }
-  std::string Log() const { return ReadFile(log_path_); }
-
- private:
-  pid_t pid_ = 0;
-  std::optional<int> status_;
-  std::string log_path_;
 };
 
 // Robots played by the test: robot ids 1..n on one participant, each
