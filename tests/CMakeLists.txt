@@ -90,6 +90,7 @@ swarmproof_test(mission_tree_file_test SRCS mission/tree_file_test.cc DEPS missi
 swarmproof_test(mission_proof_json_test SRCS mission/proof_json_test.cc DEPS mission UNIT)
 swarmproof_test(mission_announcement_test SRCS mission/announcement_test.cc DEPS mission UNIT)
 swarmproof_test(receipt_receipt_test SRCS receipt/receipt_test.cc DEPS receipt UNIT)
+swarmproof_test(receipt_record_relay_test SRCS receipt/record_relay_test.cc DEPS receipt UNIT)
 swarmproof_test(mission_mission_update_test SRCS mission/mission_update_test.cc DEPS mission UNIT)
 swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
 swarmproof_test(world_neighbour_grid_test SRCS world/neighbour_grid_test.cc DEPS world UNIT)

@@ -8,6 +8,7 @@
 #include "platform/credentials.h"
 #include "platform/dds/contract.h"
 #include "receipt/receipt.h"
+#include "receipt/record_relay.h"
 
 namespace swarmproof {
 namespace {
@@ -375,6 +376,12 @@ void Daemon::KeepRecord(const SignedRecord& sr, bool own) {
   // On disk before on the wire, as the state: a record the swarm heard of
   // is one this robot still has after a crash.
   if (auto s = store_.SaveRecords(records_); !s.ok()) spdlog::error("cannot persist the records: {}", s.error());
+  // Another's record is relayed by a few robots only, the same few for
+  // every robot that believes the same swarm (receipt/record_relay.h).
+  if (!own && !IsRecordRelayer(r, options_.identity.credential.serial, keyring_.Serials(Role::kRobot))) {
+    spdlog::debug("keeping robot {}'s record of operation {} (relayed by others)", r.robot, r.index);
+    return;
+  }
   if (auto s = dds::WritePerformanceRecord(*record_writer_, r, sr.signer); !s.ok()) {
     spdlog::warn("cannot publish the record of operation {}: {}", r.index, s.error());
   }

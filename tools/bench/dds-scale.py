@@ -23,7 +23,8 @@ same for another build's programs, in the same run.
 
   sudo /usr/bin/python3 tools/bench/dds-scale.py [--bin build/bin] [--before-bin DIR]
        [--sizes 16,32,64,100] [--sim-s 60] [--seed 1] [--domain 7] [--cell-size M]
-       [--radio dds|bridge] [--before-radio dds|bridge] [--speed X] [--json]
+       [--radio dds|bridge] [--before-radio dds|bridge] [--tree chunks|whole]
+       [--before-tree chunks|whole] [--speed X] [--json]
 
 --speed X runs every size's world in real time x X (`swarmctl run --speed
 X`) rather than in lockstep, as fast as the machine goes: in lockstep the
@@ -39,6 +40,11 @@ only), --before-radio MODE the other build's; without them each build's
 default. The same build twice compares the two:
 
   sudo /usr/bin/python3 tools/bench/dds-scale.py --radio bridge --before-bin build/bin --before-radio dds
+
+--tree chunks|whole (and --before-tree) hands the tree over in chunks
+(`swarmctl run --chunks`, the default since session 12) or whole in the
+announcement (`--whole-tree`, which builds before session 12 did without a
+flag: give those none).
 
 Needs root (ip netns, nft). Writes only under a temporary directory.
 """
@@ -96,7 +102,7 @@ class Namespace:
         return got
 
 
-def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=None, speed=None):
+def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=None, speed=None, tree=None):
     side = 2.5 * math.sqrt(robots / 16.0)
     out = os.path.join(work, "run-%d" % robots)
     shutil.rmtree(out, ignore_errors=True)
@@ -108,6 +114,8 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=No
             cmd += ["--cell-size", "%g" % cell_size]
         if radio is not None:
             cmd += ["--radio", radio]
+        if tree is not None:
+            cmd += ["--chunks" if tree == "chunks" else "--whole-tree"]
         if speed is not None:
             cmd += ["--speed", "%g" % speed]
         r = ns.run(*cmd, check=False)
@@ -131,6 +139,7 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=No
         "mission_held_s": rec.get("mission_held_s"),
         "dds_cell_size_m": rec.get("dds_cell_size_m", cell_size),
         "radio": rec.get("radio", "dds"),
+        "tree": tree,
         "speed": speed,
         "bridge_matched_s": rec.get("bridge_matched_s"),
         # The world's own wall time: the bridge's wait for the robots is
@@ -180,6 +189,8 @@ def main():
     p.add_argument("--cell-size", type=float, help="swarmctl run --cell-size for every run (default: each build's)")
     p.add_argument("--radio", choices=["dds", "bridge"], help="swarmctl run --radio for this build's runs")
     p.add_argument("--before-radio", choices=["dds", "bridge"], help="swarmctl run --radio for --before-bin's runs")
+    p.add_argument("--tree", choices=["chunks", "whole"], help="the tree in chunks or whole, for this build's runs")
+    p.add_argument("--before-tree", choices=["chunks", "whole"], help="the same for --before-bin's runs")
     p.add_argument("--speed", type=float,
                    help="run the world in real time x SPEED (swarmctl run --speed) instead of lockstep, at every size "
                         "the same pace")
@@ -188,24 +199,26 @@ def main():
     if os.geteuid() != 0:
         raise SystemExit("dds-scale: needs root for ip netns and nft")
     sizes = [int(s) for s in a.sizes.split(",")]
-    builds = [("this build", a.bin, a.radio)] + ([("before", a.before_bin, a.before_radio)] if a.before_bin else [])
-    for _, b, _ in builds:
+    builds = [("this build", a.bin, a.radio, a.tree)] + (
+        [("before", a.before_bin, a.before_radio, a.before_tree)] if a.before_bin else [])
+    for _, b, _, _ in builds:
         for prog in ("swarmctl", "swarmd", "sim-bridge"):
             if not os.access(os.path.join(b, prog), os.X_OK):
                 raise SystemExit("dds-scale: no %s in %s (build first: bash tools/build.sh)" % (prog, b))
     results = {}
     with tempfile.TemporaryDirectory(prefix="dds-scale-") as work:
-        for name, b, radio in builds:
+        for name, b, radio, tree in builds:
             rows = []
             for r in sizes:
                 if sys.stderr.isatty():
                     print("dds-scale: %s, %d robots" % (name, r), file=sys.stderr)
-                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work, a.cell_size, radio, a.speed))
+                rows.append(measure(b, r, a.sim_s, a.seed, a.domain, work, a.cell_size, radio, a.speed, tree))
             results[name] = rows
     load = open("/proc/loadavg").read().split()[:3]
     if a.json:
         print(json.dumps({"load": load, "sim_s": a.sim_s, "cell_size": a.cell_size, "speed": a.speed, "radio": a.radio,
-                          "before_radio": a.before_radio, "results": results}, indent=1))
+                          "before_radio": a.before_radio, "tree": a.tree, "before_tree": a.before_tree,
+                          "results": results}, indent=1))
         return
     print("load average at the end: %s; %g s simulated per run" % (" ".join(load), a.sim_s))
     for name, rows in results.items():
