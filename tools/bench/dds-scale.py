@@ -18,7 +18,9 @@ first tick: without the wait before it, which is discovery's, for a build
 whose bridge records the two apart); each daemon's CPU
 per simulated second while the world ran (mean and max over the daemons,
 from swarmctl run's record); the bridge's; and UDP bytes per robot, discovery
-for the whole run and data per simulated second. With --before-bin DIR the
+for the whole run and data per simulated second, over the whole run and
+from the world's first tick on (world_data_*: without discovery, the push
+and the credentials, most of a short run's data at 100 robots). With --before-bin DIR the
 same for another build's programs, in the same run.
 
   sudo /usr/bin/python3 tools/bench/dds-scale.py [--bin build/bin] [--before-bin DIR]
@@ -56,6 +58,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -118,7 +121,24 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=No
             cmd += ["--chunks" if tree == "chunks" else "--whole-tree"]
         if speed is not None:
             cmd += ["--speed", "%g" % speed]
-        r = ns.run(*cmd, check=False)
+        # The counters at the world's first tick too: the data per simulated
+        # second of the world alone, without discovery, the push and the
+        # credentials, which at 20 simulated seconds and 100 robots are most
+        # of the run's data traffic.
+        proc = subprocess.Popen(["ip", "netns", "exec", ns.name] + cmd, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        at_world = None
+        first_log = os.path.join(out, "swarmd-1.log")
+        while at_world is None and proc.poll() is None:
+            try:
+                with open(first_log) as f:
+                    if "bridge's clock from now on" in f.read():
+                        at_world = ns.counters()
+            except OSError:
+                pass
+            time.sleep(0.1)
+        stdout, stderr = proc.communicate()
+        r = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
         c = ns.counters()
         try:
             rec = json.loads(r.stdout)
@@ -152,6 +172,11 @@ def measure(bin_dir, robots, sim_s, seed, domain, work, cell_size=None, radio=No
         "discovery_packets_per_robot": c["discovery"]["packets"] / robots,
         "data_bytes_per_robot_per_sim_s": c["data"]["bytes"] / robots / rec["simulated_s"],
         "data_packets_per_robot_per_sim_s": c["data"]["packets"] / robots / rec["simulated_s"],
+        # From the world's first tick to the end of the run.
+        "world_data_bytes_per_robot_per_sim_s":
+            (c["data"]["bytes"] - at_world["data"]["bytes"]) / robots / rec["simulated_s"] if at_world else None,
+        "world_data_packets_per_robot_per_sim_s":
+            (c["data"]["packets"] - at_world["data"]["packets"]) / robots / rec["simulated_s"] if at_world else None,
         "app_bytes_per_robot_per_sim_s": rec["bytes_sent"] / robots / rec["simulated_s"],
     }
 
@@ -161,7 +186,8 @@ COLUMNS = [("robots", "%d"), ("arena_side_m", "%.2f"), ("mission_held_s", "%.1f"
            ("daemon_cpu_per_sim_s_mean", "%.4f"), ("daemon_cpu_per_sim_s_max", "%.4f"),
            ("bridge_cpu_per_sim_s", "%.4f"), ("discovery_bytes_per_robot", "%.0f"),
            ("discovery_packets_per_robot", "%.0f"), ("data_bytes_per_robot_per_sim_s", "%.0f"),
-           ("data_packets_per_robot_per_sim_s", "%.1f")]
+           ("data_packets_per_robot_per_sim_s", "%.1f"), ("world_data_bytes_per_robot_per_sim_s", "%.0f"),
+           ("world_data_packets_per_robot_per_sim_s", "%.1f")]
 
 
 def table(title, rows):
