@@ -708,13 +708,11 @@ void Daemon::TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport
   // enrolled bridge's (opened) or held for its credential, so that an
   // outsider's Perceptions cost no more than their failed seal.
   auto radio_of = [&](const swarmproof_wire_Perception& s) {
-    dds::Radio radio;
-    if (!options_.beacons_via_bridge) return radio;
+    if (!options_.beacons_via_bridge) return dds::Radio();
     dds::RadioBatch r = dds::RadioOf(s);
     dropped.garbled += r.garbled;
     if (r.garbled > 0) dropped.last_garbled = r.last_garbled;
-    radio = std::move(static_cast<dds::Radio&>(r));
-    return radio;
+    return dds::Radio(std::move(static_cast<dds::Radio&>(r)));
   };
   // Opens one sample; true if it is to be held for its sender's credential.
   // `take_radio()`: what it carries by the radio, asked for once it opened.

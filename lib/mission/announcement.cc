@@ -50,14 +50,24 @@ Status SignInto(const Ed25519PrivateKey& key, const std::vector<uint8_t>& signed
 }
 
 bool SignatureHolds(const MissionAnnouncement& a, const Ed25519PublicKey& key) {
-  if (Ed25519Verify(key, AnnouncementSignedBytes(a.version, a.root, a.tree_file, a.update), a.signature)) return true;
-  // The v1 form says nothing of updates, so it can vouch only for none.
-  return !a.update && Ed25519Verify(key, AnnouncementSignedBytesV1(a.version, a.root, a.tree_file), a.signature);
+  return TreeFileSignatureHolds(a.version, a.root, a.tree_file, a.update, a.signature, key);
 }
 
 std::string Short(const Digest& d) { return d.hex().substr(0, 12) + "..."; }
 
 }  // namespace
+
+bool TreeFileSignatureHolds(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file,
+                            const std::optional<MissionUpdate>& update, std::span<const uint8_t> signature,
+                            const Ed25519PublicKey& key) {
+  if (Ed25519Verify(key, AnnouncementSignedBytes(version, root, tree_file, update), signature)) return true;
+  // The v1 form says nothing of updates, so it can vouch only for none.
+  return !update && Ed25519Verify(key, AnnouncementSignedBytesV1(version, root, tree_file), signature);
+}
+
+bool HeadSignatureHolds(const HeadAnnouncement& a, const Ed25519PublicKey& key) {
+  return Ed25519Verify(key, AnnouncementSignedBytesV3(a.version, a.head, a.update), a.signature);
+}
 
 std::vector<uint8_t> AnnouncementSignedBytesV1(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file) {
   return SignedBytes(kDomainTagV1, sizeof kDomainTagV1, version, root, tree_file);
@@ -175,7 +185,7 @@ Result<HeadAnnouncement> SignHeadAnnouncement(uint64_t version, const MissionTre
 
 Result<AnnouncementVerdict::Kind> CheckHeadAnnouncement(const HeadAnnouncement& a, const Ed25519PublicKey& operator_key,
                                                         const std::optional<HeldMission>& held) {
-  if (!Ed25519Verify(operator_key, AnnouncementSignedBytesV3(a.version, a.head, a.update), a.signature)) {
+  if (!HeadSignatureHolds(a, operator_key)) {
     return Error::Mismatch("signature is not the operator's (unsigned, wrongly signed, or altered in transit)");
   }
   // The operator's word, but bounded as a tree file is: what a robot will

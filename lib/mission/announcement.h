@@ -53,6 +53,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,15 @@ std::vector<uint8_t> AnnouncementSignedBytesV3(uint64_t version, const TreeHead&
                                                const std::optional<MissionUpdate>& update = std::nullopt);
 Result<HeadAnnouncement> SignHeadAnnouncement(uint64_t version, const MissionTree& tree, const Ed25519PrivateKey& key,
                                               std::optional<MissionUpdate> update = std::nullopt);
+
+// Whether `key` signed these fields of a tree-file announcement: the v2
+// form, or the v1 form when there is no update. Signature only, no other
+// rule: for a receipt, which keeps the fields and not the announcement.
+bool TreeFileSignatureHolds(uint64_t version, const Digest& root, std::span<const uint8_t> tree_file,
+                            const std::optional<MissionUpdate>& update, std::span<const uint8_t> signature,
+                            const Ed25519PublicKey& key);
+// Whether `key` signed the head announcement (v3). Signature only.
+bool HeadSignatureHolds(const HeadAnnouncement& a, const Ed25519PublicKey& key);
 
 struct HeldMission {
   uint64_t version = 0;

@@ -233,13 +233,9 @@ ReceiptReport VerifyReceipt(const Receipt& receipt, const MissionTree& tree, std
   const uint64_t v = receipt.announcement_version;
   const std::optional<MissionUpdate>& update = receipt.announcement_update;
   const std::vector<uint8_t>& sig = receipt.announcement_signature;
-  bool announced = false;
-  if (receipt.announcement_form == AnnouncementForm::kHead) {
-    announced = Ed25519Verify(operator_key, AnnouncementSignedBytesV3(v, HeadOf(tree), update), sig);
-  } else {
-    announced = Ed25519Verify(operator_key, AnnouncementSignedBytes(v, tree.root(), tree_file, update), sig) ||
-                (!update && Ed25519Verify(operator_key, AnnouncementSignedBytesV1(v, tree.root(), tree_file), sig));
-  }
+  const bool announced = receipt.announcement_form == AnnouncementForm::kHead
+                             ? HeadSignatureHolds(HeadAnnouncement{v, HeadOf(tree), update, sig}, operator_key)
+                             : TreeFileSignatureHolds(v, tree.root(), tree_file, update, sig, operator_key);
   if (!announced) {
     problem("the announcement (version " + std::to_string(v) + ", by " +
             (receipt.announcement_form == AnnouncementForm::kHead ? "head" : "tree file") +
