@@ -254,7 +254,8 @@ class OutsiderTest(unittest.TestCase):
                                       [r["samples_refused"] for r in rec["per_robot"]],
                                       rec["samples_refused_by_observer"]))
         with open(BASELINE, "w") as f:
-            json.dump({"F_t_s": rec["F_t_s"], "wall_s": rec["wall_s"], "figures": figures}, f)
+            json.dump({"F_t_s": rec["F_t_s"], "wall_s": rec["wall_s"], "figures": figures,
+                       "samples_refused_by_observer": rec["samples_refused_by_observer"]}, f)
 
     def test_sensor_flood(self):
         rec, summary, _ = self.attacked(["sensor-flood"])
@@ -329,7 +330,15 @@ class OutsiderTest(unittest.TestCase):
         rec, summary, _ = self.attacked(
             ["insider"], lambda key: ["--credential", self.enroll(key, "observer", "observer", serial=40)])
         self.assert_every_robot_refused(rec)
-        self.assertGreaterEqual(rec["samples_refused_by_observer"], START_UP_REFUSALS)
+        # The observer (swarmctl run) hears only the statuses sent while it
+        # runs, 2 s of wall time here, after the insider discovered it: it
+        # must refuse more than the unattacked run did, by at least a
+        # quarter of the statuses the insider wrote (a fixed count failed
+        # once the run got faster: 9 refused of 30 written).
+        statuses = summary["written"].get("RobotStatus", 0) + summary["written"].get("WorldStatus", 0)
+        self.assertGreater(statuses, 0, summary)
+        beyond = rec["samples_refused_by_observer"] - read_baseline().get("samples_refused_by_observer", 0)
+        self.assertGreaterEqual(beyond, max(1, statuses // 4), (rec["samples_refused_by_observer"], summary))
         self.assertIn("Beacon", summary["written"])
         self.assertIn("Perception", summary["written"])
         logs = "".join(open(os.path.join(self.out, "swarmd-%d.log" % r)).read() for r in range(1, ROBOTS + 1))
