@@ -43,10 +43,8 @@ AeadNonce NonceOf(Channel c, uint64_t seq) {
   return n;
 }
 
-Result<AeadKey> LinkKey(const X25519PrivateKey& mine, const X25519PublicKey& theirs, uint32_t domain,
-                        uint64_t sender, uint64_t receiver, uint64_t session) {
-  auto shared = X25519Agree(mine, theirs);
-  if (!shared.ok()) return shared.failure();
+Result<AeadKey> LinkKeyFrom(const SharedSecret& shared, uint32_t domain, uint64_t sender, uint64_t receiver,
+                            uint64_t session) {
   ByteWriter info;
   info.U32(domain);
   info.U64(sender);
@@ -54,7 +52,14 @@ Result<AeadKey> LinkKey(const X25519PrivateKey& mine, const X25519PublicKey& the
   info.U64(session);
   const std::vector<uint8_t> i = std::move(info).Finish();
   const auto* salt = reinterpret_cast<const uint8_t*>(kLinkSalt);
-  return HkdfSha256(std::span(salt, sizeof kLinkSalt - 1), *shared, i);
+  return HkdfSha256(std::span(salt, sizeof kLinkSalt - 1), shared, i);
+}
+
+Result<AeadKey> LinkKey(const X25519PrivateKey& mine, const X25519PublicKey& theirs, uint32_t domain,
+                        uint64_t sender, uint64_t receiver, uint64_t session) {
+  auto shared = X25519Agree(mine, theirs);
+  if (!shared.ok()) return shared.failure();
+  return LinkKeyFrom(*shared, domain, sender, receiver, session);
 }
 
 }  // namespace
@@ -181,6 +186,7 @@ Result<bool> Keyring::Revoke(const Revocation& r) {
     revoked_.insert(serial);
     by_serial_.erase(serial);
     verifiers_.erase(serial);
+    shared_.erase(serial);
   }
   return true;
 }
@@ -256,6 +262,30 @@ Status Keyring::Fresh(Channel c, const Seal& seal) {
   return OkStatus();
 }
 
+Result<const SharedSecret*> Keyring::SharedWith(const Credential& cred) {
+  auto it = shared_.find(cred.serial);
+  if (it == shared_.end()) {
+    auto shared = X25519Agree(self_->agreement_key, cred.agreement_key);
+    ++agreements_;
+    if (!shared.ok()) return shared.failure().Wrapped(cred.Describe() + ": ");
+    it = shared_.emplace(cred.serial, *shared).first;
+  }
+  return &it->second;
+}
+
+void Keyring::KeepLinkKey(std::pair<uint64_t, uint64_t> link, const AeadKey& key) {
+  if (link_keys_.size() >= kMaxLinkKeys) {
+    // A scan, not an ordered index: keys are kept once per sender session,
+    // which is rare next to the boxes opened under them.
+    auto oldest = link_keys_.begin();
+    for (auto i = link_keys_.begin(); i != link_keys_.end(); ++i) {
+      if (i->second.used < oldest->second.used) oldest = i;
+    }
+    link_keys_.erase(oldest);
+  }
+  link_keys_.emplace(link, LinkKeyEntry{key, ++use_clock_});
+}
+
 Result<Sender> Keyring::CheckSigned(Channel c, const Seal& seal, std::span<const uint8_t> body, uint64_t now_unix_ms) {
   if (!IsSigned(c)) return Refuse(SealRefusal::kMalformed, std::string(ChannelName(c)) + " is boxed, not signed");
   if (seal.tag.size() != kEd25519SignatureSize) {
@@ -290,17 +320,28 @@ Result<Keyring::Opened> Keyring::OpenBox(Channel c, const Seal& seal, uint64_t t
   if (!cred.ok()) return cred.failure();
   const std::pair<uint64_t, uint64_t> link{seal.signer, seal.session};
   auto it = link_keys_.find(link);
-  if (it == link_keys_.end()) {
-    auto key = LinkKey(self_->agreement_key, (*cred)->agreement_key, domain_, seal.signer, to_serial, seal.session);
-    if (!key.ok()) return Refuse(SealRefusal::kBadTag, key.error());
-    // Bounded: a sender's old sessions' keys are of no more use.
-    if (link_keys_.size() >= 4096) link_keys_.clear();
-    it = link_keys_.emplace(link, *key).first;
+  AeadKey key;
+  if (it != link_keys_.end()) {
+    key = it->second.key;
+  } else {
+    auto shared = SharedWith(**cred);
+    if (!shared.ok()) return Refuse(SealRefusal::kBadTag, shared.error());
+    auto derived = LinkKeyFrom(**shared, domain_, seal.signer, to_serial, seal.session);
+    ++derivations_;
+    if (!derived.ok()) return Refuse(SealRefusal::kBadTag, derived.error());
+    key = *derived;
   }
   std::vector<uint8_t> sealed(ciphertext.begin(), ciphertext.end());
   sealed.insert(sealed.end(), seal.tag.begin(), seal.tag.end());
-  auto opened = AeadOpen(it->second, NonceOf(c, seal.seq), BoxAad(domain_, c, seal, to_serial, header), sealed);
+  auto opened = AeadOpen(key, NonceOf(c, seal.seq), BoxAad(domain_, c, seal, to_serial, header), sealed);
   if (!opened.ok()) return Refuse(SealRefusal::kBadTag, "box claimed by " + (*cred)->Describe());
+  // Kept only now that a box opened under it: a forger's sessions are never
+  // kept, and so never displace a genuine link's key.
+  if (it != link_keys_.end()) {
+    it->second.used = ++use_clock_;
+  } else {
+    KeepLinkKey(link, key);
+  }
   if (auto s = Fresh(c, seal); !s.ok()) return s.failure();
   return Opened{Sender{(*cred)->role, (*cred)->id, (*cred)->serial}, std::move(opened).value()};
 }

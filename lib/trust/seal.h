@@ -34,6 +34,14 @@
 // ChunkReply. That the sender's id is the one the message claims (a
 // beacon's `from`) is the caller's check, on the Sender returned.
 //
+// Work before authentication is bounded: a sample under an admitted serial
+// costs its receiver at most one HKDF and one AEAD open (or one signature
+// check) before its tag fails. The X25519 agreement depends on the two
+// static keys only and is computed once per peer credential; a session's
+// link key is kept only once a box opened under it, so forged boxes with
+// ever new sessions neither cost an agreement each nor evict a genuine
+// link's key (kept least recently used first, at most kMaxLinkKeys).
+//
 // Thread-safety: none; a Sealer and a Keyring belong to one thread.
 #ifndef SWARMPROOF_TRUST_SEAL_H_
 #define SWARMPROOF_TRUST_SEAL_H_
@@ -49,6 +57,7 @@
 #include <vector>
 
 #include "crypto/aead.h"
+#include "crypto/x25519.h"
 #include "trust/credential.h"
 #include "trust/revocation.h"
 #include "util/result.h"
@@ -192,6 +201,14 @@ class Keyring {
   // All refusals but kNotForUs (which is ordinary traffic, not an attack).
   uint64_t refused_total() const;
 
+  // The link keys kept (one per sender session that opened a box), and how
+  // many X25519 agreements and HKDF derivations opening boxes has cost: what
+  // an attacker can make a receiver spend, for tests and benchmarks.
+  static constexpr size_t kMaxLinkKeys = 4096;
+  size_t link_keys() const { return link_keys_.size(); }
+  uint64_t agreements() const { return agreements_; }
+  uint64_t derivations() const { return derivations_; }
+
  private:
   struct Window {
     uint64_t session = 0;
@@ -203,6 +220,11 @@ class Keyring {
   // so forged samples cannot move a window.
   Status Fresh(Channel c, const Seal& seal);
   Error Refuse(SealRefusal r, std::string detail);
+  // The X25519 secret shared with `cred`'s agreement key, computed at the
+  // first box from it. REQUIRES: self_.
+  Result<const SharedSecret*> SharedWith(const Credential& cred);
+  // Keeps `key` for `link`, evicting the least recently used when full.
+  void KeepLinkKey(std::pair<uint64_t, uint64_t> link, const AeadKey& key);
 
   Ed25519PublicKey operator_key_;
   uint32_t domain_;
@@ -212,7 +234,15 @@ class Keyring {
   std::set<uint64_t> revoked_;
   uint64_t revocation_version_ = 0;
   std::map<std::pair<uint64_t, uint8_t>, Window> windows_;  // by (signer, channel)
-  std::map<std::pair<uint64_t, uint64_t>, AeadKey> link_keys_;  // by (sender serial, session)
+  struct LinkKeyEntry {
+    AeadKey key;
+    uint64_t used = 0;  // use_clock_ at its last box opened
+  };
+  std::map<std::pair<uint64_t, uint64_t>, LinkKeyEntry> link_keys_;  // by (sender serial, session)
+  std::map<uint64_t, SharedSecret> shared_;  // by peer serial: admitted credentials only
+  uint64_t use_clock_ = 0;
+  uint64_t agreements_ = 0;
+  uint64_t derivations_ = 0;
   std::array<uint64_t, kSealRefusalCount> refused_{};
 };
 

@@ -11,9 +11,9 @@
 namespace swarmproof {
 namespace {
 
-using testing::kDay;
-using testing::kNow;
-using testing::TestOperator;
+using test_support::kDay;
+using test_support::kNow;
+using test_support::TestOperator;
 
 constexpr uint32_t kDomain = 7;
 
@@ -214,7 +214,7 @@ TEST(SealTest, ForgedBoxesAreRefused) {
   // An outsider with a credential it signed itself is never admitted, so
   // its boxes come from an unknown signer.
   TestOperator outsider;
-  outsider.key = testing::KeyFrom(77, 7);
+  outsider.key = test_support::KeyFrom(77, 7);
   Identity fake = outsider.Enroll(Role::kRobot, 1, 11 + 1000);
   EXPECT_FALSE(s.ring2.Admit(fake.credential, kNow).ok());
   Sealer forger(fake, kDomain, 1);
@@ -224,6 +224,60 @@ TEST(SealTest, ForgedBoxesAreRefused) {
   // The genuine one still opens, once.
   EXPECT_TRUE(open(boxed->seal, header, boxed->ciphertext));
   EXPECT_FALSE(open(boxed->seal, header, boxed->ciphertext));
+}
+
+// An outsider that knows a robot's serial (beacons show it) floods boxes
+// under it, each with a session never seen: each costs one derivation and
+// one failed open, never a key agreement, and none is kept, so the genuine
+// link's key stays and the next genuine box opens without a derivation.
+TEST(SealTest, ForgedBoxesUnderNewSessionsCostNoAgreementAndEvictNoLink) {
+  Swarm s;
+  const auto header = Bytes("query: from 1 to 2");
+  auto open = [&](const Seal& seal, std::span<const uint8_t> c) {
+    return s.ring2.OpenBox(Channel::kProofQuery, seal, 12, header, c, kNow).ok();
+  };
+  auto first = s.seal1.Box(Channel::kProofQuery, s.robot2.credential, header, {});
+  ASSERT_TRUE(open(first->seal, first->ciphertext));
+  EXPECT_EQ(s.ring2.agreements(), 1u);
+  EXPECT_EQ(s.ring2.link_keys(), 1u);
+  constexpr uint64_t kForgeries = Keyring::kMaxLinkKeys + 500;
+  for (uint64_t i = 0; i < kForgeries; ++i) {
+    Seal forged{11, SessionOf(kNow, 1) + 1 + i, 1, std::vector<uint8_t>(kAeadTagSize, static_cast<uint8_t>(i))};
+    ASSERT_FALSE(open(forged, {}));
+  }
+  EXPECT_EQ(s.ring2.refused(SealRefusal::kBadTag), kForgeries);
+  EXPECT_EQ(s.ring2.agreements(), 1u) << "the agreement depends on the static keys only";
+  EXPECT_EQ(s.ring2.link_keys(), 1u) << "a forger's sessions are never kept";
+  EXPECT_EQ(s.ring2.derivations(), 1 + kForgeries);
+  auto second = s.seal1.Box(Channel::kProofQuery, s.robot2.credential, header, {});
+  EXPECT_TRUE(open(second->seal, second->ciphertext));
+  EXPECT_EQ(s.ring2.derivations(), 1 + kForgeries) << "the genuine link's key was kept";
+}
+
+// A full cache drops the link used longest ago, not every link.
+TEST(SealTest, LinkKeysAreEvictedLeastRecentlyUsedFirst) {
+  Swarm s;
+  const auto header = Bytes("query");
+  auto open = [&](Sealer& from, Channel c = Channel::kProofQuery) {
+    auto b = from.Box(c, s.robot2.credential, header, {});
+    return s.ring2.OpenBox(c, b->seal, 12, header, b->ciphertext, kNow).ok();
+  };
+  // Robot 1 restarted kMaxLinkKeys times: one genuine session each.
+  std::vector<Sealer> sessions;
+  sessions.reserve(Keyring::kMaxLinkKeys + 1);
+  for (size_t i = 0; i <= Keyring::kMaxLinkKeys; ++i) sessions.emplace_back(s.robot1, kDomain, 1000 + i);
+  Sealer bridge_link(s.bridge, kDomain, 5);
+  ASSERT_TRUE(open(bridge_link, Channel::kPose));
+  for (size_t i = 0; i + 1 < Keyring::kMaxLinkKeys; ++i) ASSERT_TRUE(open(sessions[i]));
+  ASSERT_EQ(s.ring2.link_keys(), Keyring::kMaxLinkKeys);
+  ASSERT_TRUE(open(bridge_link, Channel::kPose));  // the bridge's link is now the most recent
+  const uint64_t before = s.ring2.derivations();
+  ASSERT_TRUE(open(sessions[Keyring::kMaxLinkKeys - 1]));  // one more: the oldest goes
+  EXPECT_EQ(s.ring2.link_keys(), Keyring::kMaxLinkKeys);
+  EXPECT_EQ(s.ring2.derivations(), before + 1);
+  EXPECT_TRUE(open(bridge_link, Channel::kPose));
+  EXPECT_EQ(s.ring2.derivations(), before + 1) << "the bridge's link was kept";
+  EXPECT_EQ(s.ring2.agreements(), 2u) << "one agreement per peer credential";
 }
 
 // A roster is admitted whole: the count is of credentials new to the
@@ -265,7 +319,7 @@ TEST(SealTest, RevokedSignersAreDroppedAndStayDropped) {
   EXPECT_FALSE(*s.ring2.Revoke(*SignRevocation(1, {}, s.op.key)));
   EXPECT_TRUE(s.ring2.IsRevoked(11));
   TestOperator other;
-  other.key = testing::KeyFrom(66, 6);
+  other.key = test_support::KeyFrom(66, 6);
   EXPECT_FALSE(s.ring2.Revoke(*SignRevocation(9, {20}, other.key)).ok());
   EXPECT_FALSE(s.ring2.IsRevoked(20));
 }

@@ -196,6 +196,9 @@ jq -r '
     " reply MAC \($o.primitives.mac_reply.median_us | r1), check \($o.primitives.check_mac_reply.median_us | r1);" +
     " 600 B box seal \($o.primitives.box_perception_600B.median_us | r1), open \($o.primitives.open_perception_600B.median_us | r1);" +
     " bytes added: \($o.primitives.reply_seal_bytes) B per MACed sample, \($o.primitives.beacon_seal_bytes) B per signed one",
+  "  a forged box under a known serial and a new session costs its receiver \($o.primitives.forged_box_new_session.median_us | r1) us before it is refused" +
+    " (the X25519 agreement kept per peer; per session it would add \($o.primitives.x25519_agreement.median_us | r1) us:" +
+    " x\(($o.primitives.forged_box_new_session.median_us / ($o.primitives.forged_box_new_session.median_us + $o.primitives.x25519_agreement.median_us)) * 1000 | round / 1000) of that)",
   "  ours, medians (us): encode+write \($o.breakdown.write.median_us | r1), wait for the reply \($o.breakdown.wait.median_us | r1)" +
     " (of which the prover, wake-up -> reply written: \(if $o.prover then ($o.prover.service.median_us | r1) else "?" end))," +
     " take+decode \($o.breakdown.take_decode.median_us | r1), verify \($o.breakdown.verify.median_us | r1)",

@@ -68,6 +68,7 @@
 #include "mission/mission_tree.h"
 #include "sync/mission_state.h"
 #include "sync/messages.h"
+#include "crypto/x25519.h"
 #include "trust/credential.h"
 #include "trust/seal.h"
 
@@ -238,6 +239,10 @@ Result<std::pair<std::vector<Message>, size_t>> Take(dds::Reader<Wire>& r, size_
 // The primitives' costs per message, timed in this process.
 struct Costs {
   Summary sign, check_signature, mac, check_mac, box_perception, open_perception;
+  // A box an outsider forges under a known serial with a session never
+  // seen, refused (one HKDF and one failed open); and the X25519 agreement
+  // each such forgery cost on top when none was kept per peer.
+  Summary forged_box, agreement;
   size_t beacon_seal_bytes = 0, reply_seal_bytes = 0;
 };
 
@@ -251,7 +256,9 @@ Costs TimePrimitives(const Options& o, const ProofReply& reply, const Beacon& be
   const std::vector<uint8_t> beacon_body(WireSize(PeerMessage{beacon}), 0x42);
   const std::vector<uint8_t> reply_body(WireSize(PeerMessage{reply}), 0x42);
   const std::vector<uint8_t> perception(600, 0x24), header(4, 0);
-  std::vector<int64_t> sign, check, mac, check_mac, box, open;
+  std::vector<int64_t> sign, check, mac, check_mac, box, open, forged, agreement;
+  const X25519PrivateKey mine = BenchIdentity(2).agreement_key;
+  const X25519PublicKey theirs = BenchIdentity(1).credential.agreement_key;
   for (int i = 0; i < kRounds; ++i) {
     auto t0 = Clock::now();
     Seal s = a.Sign(Channel::kBeacon, beacon_body).value();
@@ -266,7 +273,13 @@ Costs TimePrimitives(const Options& o, const ProofReply& reply, const Beacon& be
     auto t5 = Clock::now();
     const bool ok3 = b.OpenBox(Channel::kProofQuery, p.seal, to.serial, header, p.ciphertext, 1).ok();
     auto t6 = Clock::now();
-    if (!ok1 || !ok2 || !ok3) {
+    const Seal forgery{1, 1000000 + static_cast<uint64_t>(i), 1, std::vector<uint8_t>(kAeadTagSize, 0x5a)};
+    auto t7 = Clock::now();
+    const bool refused = !b.OpenBox(Channel::kProofQuery, forgery, to.serial, header, p.ciphertext, 1).ok();
+    auto t8 = Clock::now();
+    const bool derived = X25519Agree(mine, theirs).ok();
+    auto t9 = Clock::now();
+    if (!ok1 || !ok2 || !ok3 || !refused || !derived) {
       std::fprintf(stderr, "verifier: a seal timed in process did not check\n");
       std::exit(1);
     }
@@ -276,8 +289,11 @@ Costs TimePrimitives(const Options& o, const ProofReply& reply, const Beacon& be
     check_mac.push_back(Ns(t4 - t3));
     box.push_back(Ns(t5 - t4));
     open.push_back(Ns(t6 - t5));
+    forged.push_back(Ns(t8 - t7));
+    agreement.push_back(Ns(t9 - t8));
   }
-  Costs c{Summarise(sign), Summarise(check), Summarise(mac), Summarise(check_mac), Summarise(box), Summarise(open)};
+  Costs c{Summarise(sign),      Summarise(check),  Summarise(mac),    Summarise(check_mac),
+          Summarise(box),       Summarise(open),   Summarise(forged), Summarise(agreement)};
   c.beacon_seal_bytes = SealedWireSize(PeerMessage{beacon}, kEd25519SignatureSize) - WireSize(PeerMessage{beacon});
   c.reply_seal_bytes = SealedWireSize(PeerMessage{reply}, kAeadTagSize) - WireSize(PeerMessage{reply});
   return c;
@@ -636,6 +652,8 @@ int RunVerifier(Options o) {
          {{"ed25519_sign", ToJson(costs.sign)}, {"ed25519_check", ToJson(costs.check_signature)},
           {"mac_reply", ToJson(costs.mac)}, {"check_mac_reply", ToJson(costs.check_mac)},
           {"box_perception_600B", ToJson(costs.box_perception)}, {"open_perception_600B", ToJson(costs.open_perception)},
+          {"forged_box_new_session", ToJson(costs.forged_box)},
+          {"x25519_agreement", ToJson(costs.agreement)},
           {"beacon_seal_bytes", costs.beacon_seal_bytes}, {"reply_seal_bytes", costs.reply_seal_bytes}}},
     };
     out["wire"]["reply_serdata_bytes"] = serdata_bytes ? nlohmann::ordered_json(*serdata_bytes) : nlohmann::ordered_json(nullptr);
@@ -669,6 +687,11 @@ int RunVerifier(Options o) {
                 costs.sign.median_us, costs.check_signature.median_us, costs.mac.median_us, costs.check_mac.median_us,
                 costs.box_perception.median_us, costs.open_perception.median_us, costs.beacon_seal_bytes,
                 costs.reply_seal_bytes);
+    std::printf("  forgeries   a box under a known serial and a new session, refused: median %.1f us; with an X25519"
+                " agreement per session as well (%.1f us), it cost %.1f us: x%.3f of that\n",
+                costs.forged_box.median_us, costs.agreement.median_us,
+                costs.forged_box.median_us + costs.agreement.median_us,
+                costs.forged_box.median_us / std::max(costs.forged_box.median_us + costs.agreement.median_us, 1e-9));
   }
   return 0;
 }
