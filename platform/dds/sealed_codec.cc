@@ -397,6 +397,35 @@ bool TakeBool(ByteReader& r, bool* out) {
 
 Error BadContent(std::string_view type) { return Error::Corruption(std::string(type) + ": box content is garbled"); }
 
+// Padding: a box is as long as its content would be with every text field
+// at its IDL bound, so that its length tells a listener nothing of which
+// colour, label or sensor reading it holds. What is left to see is what
+// the padded size depends on: the number of walls and tasks in a
+// Perception (the arena shows them to anyone).
+constexpr size_t kTextField = 4;  // a text field's length prefix
+constexpr size_t kPaddedSensorEvent = 4 + 8 + kTextField + kMaxSensorLength;
+constexpr size_t kPaddedMotionCommand = 4 + 8 + 8 + 8 + 4 + kTextField + kMaxColourLength + 8 + 8 + 1;
+constexpr size_t kPaddedObstacle = 16;
+constexpr size_t kPaddedTask = kTextField + kMaxColourLength + 4 + 4 + 4 * 8;
+constexpr size_t kPaddedPerceptionFixed = 4 + 8 + 8 + 3 * 8 + 4 + 4 + 1 + 4 + 4 + 2 * (kTextField + kMaxColourLength) +
+                                          1 + 3 * 8;
+size_t PaddedPerception(size_t obstacles, size_t tasks) {
+  return kPaddedPerceptionFixed + obstacles * kPaddedObstacle + tasks * kPaddedTask;
+}
+
+std::vector<uint8_t> PaddedTo(ByteWriter w, size_t size) {
+  std::vector<uint8_t> out = std::move(w).Finish();
+  if (out.size() < size) out.resize(size, 0);
+  return out;
+}
+
+// The rest of a content: zeros up to `size` in all, and nothing more.
+bool TakePadding(ByteReader& r, size_t total, size_t size) {
+  if (!r.ok() || total != size) return false;
+  auto rest = r.Bytes(r.remaining());
+  return std::all_of(rest.begin(), rest.end(), [](uint8_t b) { return b == 0; });
+}
+
 }  // namespace
 
 // ---- Writing.
@@ -720,7 +749,7 @@ std::vector<uint8_t> ContentBytes(const SensorEvent& m) {
   w.U32(m.robot);
   w.U64(m.tick);
   w.String(m.sensor);
-  return std::move(w).Finish();
+  return PaddedTo(std::move(w), kPaddedSensorEvent);
 }
 
 std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
@@ -734,7 +763,7 @@ std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
   w.F64(m.point.x);
   w.F64(m.point.y);
   w.U8(m.acknowledge ? 1 : 0);
-  return std::move(w).Finish();
+  return PaddedTo(std::move(w), kPaddedMotionCommand);
 }
 
 std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
@@ -773,7 +802,7 @@ std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s) 
   w.U8(s.stopped ? 1 : 0);
   PutText(w, s.delivered);
   for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
-  return std::move(w).Finish();
+  return PaddedTo(std::move(w), PaddedPerception(s.obstacles._length, s.tasks._length));
 }
 
 }  // namespace
@@ -783,7 +812,9 @@ Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes) {
   swarmproof_wire_SensorEventContent s{};
   s.robot = r.U32();
   s.tick = r.U64();
-  if (!TakeText(r, s.sensor, sizeof s.sensor) || !r.ok() || r.remaining() != 0) return BadContent("SensorEvent");
+  if (!TakeText(r, s.sensor, sizeof s.sensor) || !TakePadding(r, bytes.size(), kPaddedSensorEvent)) {
+    return BadContent("SensorEvent");
+  }
   auto m = Decode(s);
   if (!m.ok()) return Garbled(m.failure());
   return m;
@@ -800,7 +831,7 @@ Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes) 
   if (!TakeText(r, s.colour, sizeof s.colour)) return BadContent("MotionCommand");
   s.x = r.F64();
   s.y = r.F64();
-  if (!TakeBool(r, &s.ack) || !r.ok() || r.remaining() != 0) return BadContent("MotionCommand");
+  if (!TakeBool(r, &s.ack) || !TakePadding(r, bytes.size(), kPaddedMotionCommand)) return BadContent("MotionCommand");
   auto m = Decode(s);
   if (!m.ok()) return Garbled(m.failure());
   return m;
@@ -845,7 +876,7 @@ Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) 
   s.target_x = r.F64();
   s.target_y = r.F64();
   s.cell_size = r.F64();
-  if (!r.ok() || r.remaining() != 0) return BadContent("Perception");
+  if (!TakePadding(r, bytes.size(), PaddedPerception(obstacles, tasks))) return BadContent("Perception");
   s.obstacles = {obstacles, obstacles, obstacle_store.data(), false};
   s.tasks = {tasks, tasks, task_store.data(), false};
   auto m = Decode(s);

@@ -35,7 +35,12 @@
 // What is signed or MACed is the message's canonical bytes (its fields in
 // IDL order, little-endian, digests and strings length-prefixed), not the
 // CDR of the sample: DDS may re-encode a sample, the meaning must not move.
-// A box's plaintext is the *Content type's fields in the same encoding.
+// A box's plaintext is the *Content type's fields in the same encoding,
+// then zeros up to the length the content would have with every text field
+// at its IDL bound: a box's length shows no colour, label or sensor
+// reading (a Perception's still shows how many walls and tasks are in
+// range, which the arena shows anyone). The zeros are checked on opening,
+// so one content still has one encoding.
 //
 // Binding: a Beacon, ProofQuery, ProofReply, MotionCommand or RobotStatus
 // must be sealed by the robot it names as its sender (`from`, `robot`); a
@@ -82,7 +87,7 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to);
 
-// The bridge's radio (docs/scale.md, "Session 11"). A robot that talks
+// The bridge's radio (docs/scale.md). A robot that talks
 // through the bridge seals its beacons, queries and replies as it would for
 // their topics and puts them in its MotionCommand; the bridge relays them,
 // unopened, in the Perceptions of the robots within range; each of those

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -24,7 +25,7 @@ namespace swarmproof::dds {
 namespace {
 
 using std::chrono::milliseconds;
-using swarmproof::testing::TestAuthority;
+using swarmproof::test_support::TestAuthority;
 
 constexpr uint32_t kDomain = TestDomain(0);
 
@@ -468,7 +469,7 @@ TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
   bytes.push_back(0);
   EXPECT_TRUE(ParseMotionCommandContent(bytes).Is(ErrorCode::kCorruption)) << "trailing byte";
   bytes = ContentBytes(SensorEvent{1, 2, "red"});
-  bytes[bytes.size() - 2] = 0;  // a NUL inside the string
+  bytes[4 + 8 + 4 + 1] = 0;  // a NUL inside the string (robot, tick, its length, then "red")
   EXPECT_TRUE(ParseSensorEventContent(bytes).Is(ErrorCode::kCorruption));
   EXPECT_TRUE(ParsePerceptionContent(std::vector<uint8_t>(5, 0xff)).Is(ErrorCode::kCorruption));
 
@@ -492,6 +493,44 @@ TEST(SealedContentTest, BoxContentsRoundTripAndRefuseGarbage) {
   perceived = ParsePerceptionContent(ContentBytes(p));
   ASSERT_TRUE(perceived.ok()) << perceived.error();
   EXPECT_FALSE(perceived->sense.delivered.has_value());
+}
+
+// A box's length must not name what it holds: every colour, label and
+// sensor reading gives one length per type (a Perception's depends on the
+// number of walls and tasks in range only), and the padding is checked.
+TEST(SealedContentTest, BoxLengthsShowNoColourLabelOrReading) {
+  const std::string token_label = "magenta#YyT0e5L17kKIkOVk8z0P1w";
+  std::set<size_t> sensed, commanded, perceived;
+  for (const std::string& label : {std::string(), std::string("red"), std::string("magenta"), token_label}) {
+    sensed.insert(ContentBytes(SensorEvent{1, 2, label.empty() ? "x" : label}).size());
+    sensed.insert(ContentBytes(SensorEvent{1, 2, "(3,4)"}).size());
+    sensed.insert(ContentBytes(SensorEvent{1, 2, std::string(kMaxSensorLength, 's')}).size());
+    commanded.insert(ContentBytes(MotionCommand{2, 9, 0.1, -0.2, WorldAction::kTake, label, {1.25, 0.75}}).size());
+    PerceptionReport p;
+    p.robot = 2;
+    world::VisibleTask t;
+    t.colour = label;
+    p.sense.perception.tasks.push_back(t);
+    if (!label.empty()) p.sense.carrying = label;
+    if (!label.empty()) p.sense.delivered = label;
+    perceived.insert(ContentBytes(p).size());
+  }
+  EXPECT_EQ(sensed.size(), 1u);
+  EXPECT_EQ(commanded.size(), 1u);
+  EXPECT_EQ(perceived.size(), 1u);
+  // Each round-trips through its padding; a non-zero byte in it is refused.
+  MotionCommand c{2, 9, 0.1, -0.2, WorldAction::kTake, "red", {1.25, 0.75}};
+  std::vector<uint8_t> bytes = ContentBytes(c);
+  ASSERT_TRUE(ParseMotionCommandContent(bytes).ok());
+  bytes[bytes.size() - 3] = 1;
+  EXPECT_TRUE(ParseMotionCommandContent(bytes).Is(ErrorCode::kCorruption)) << "padding not zero";
+  bytes = ContentBytes(c);
+  bytes.pop_back();
+  EXPECT_TRUE(ParseMotionCommandContent(bytes).Is(ErrorCode::kCorruption)) << "padding cut short";
+  bytes = ContentBytes(SensorEvent{1, 2, "red"});
+  ASSERT_TRUE(ParseSensorEventContent(bytes).ok());
+  bytes.back() = 7;
+  EXPECT_TRUE(ParseSensorEventContent(bytes).Is(ErrorCode::kCorruption)) << "padding not zero";
 }
 
 }  // namespace
