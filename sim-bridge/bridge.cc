@@ -14,8 +14,8 @@
 #include "platform/dds/contract.h"
 #include "platform/file_io.h"
 #include "sim-bridge/checkpoint.h"
-#include "sim-bridge/rate_limit.h"
 #include "sim-bridge/record.h"
+#include "util/rate_limit.h"
 #include "world/world_snapshot.h"
 
 namespace swarmproof::bridge {
@@ -207,27 +207,13 @@ Status Bridge::Open() {
   auto waitset = dds::WaitSet::Create(p);
   if (!waitset.ok()) return Error{waitset.error()};
   waitset_.emplace(std::move(waitset).value());
-  {
-    auto ct = dds::Topic<swarmproof_wire_Credential>::Create(p);
-    auto rt = dds::Topic<swarmproof_wire_Revocation>::Create(p);
-    if (!ct.ok()) return Error{ct.error()};
-    if (!rt.ok()) return Error{rt.error()};
-    credential_topic_.emplace(std::move(ct).value());
-    revocation_topic_.emplace(std::move(rt).value());
-    auto cw = dds::ContractWriter(*credential_topic_);
-    auto cr = dds::ContractReader(*credential_topic_);
-    auto rr = dds::ContractReader(*revocation_topic_);
-    if (!cw.ok()) return Error{cw.error()};
-    if (!cr.ok()) return Error{cr.error()};
-    if (!rr.ok()) return Error{rr.error()};
-    credential_writer_.emplace(std::move(cw).value());
-    credential_reader_.emplace(std::move(cr).value());
-    revocation_reader_.emplace(std::move(rr).value());
-    if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
-    // Ours, for the robots (kept by the transient-local writer for late joiners).
-    if (Status s = dds::WriteCredential(*credential_writer_, options_.identity.credential); !s.ok()) return s;
-    if (auto admitted = keyring_.AdmitRoster(options_.roster, UnixNowMs()); !admitted.ok()) return admitted.failure();
+  // Ours, for the robots (kept by the transient-local writer for late joiners).
+  if (Status s = dds::Emplace(trust_, dds::TrustLink::Open(p, keyring_, {options_.identity.credential}, UnixNowMs()),
+                              "trust link");
+      !s.ok()) {
+    return s;
   }
+  if (auto admitted = keyring_.AdmitRoster(options_.roster, UnixNowMs()); !admitted.ok()) return admitted.failure();
 
   // One writer and one reader per robot: a writer in robot N's partition
   // reaches robot N only, and a reader per partition tells us for sure which
@@ -292,10 +278,10 @@ size_t Bridge::WaitForRobots() {
     // they refuse our first perceptions (unknown signer) and miss tick 0:
     // every robot has a credential reader, so at least as many readers
     // matched as robots, and each has acknowledged our credential.
-    const auto credential_readers = credential_writer_->MatchedCount();
+    const auto credential_readers = trust_->own_writer()->MatchedCount();
     const bool credential_out = !options_.roster.empty() ||
                                 (credential_readers.ok() && *credential_readers >= links_.size() &&
-                                 dds_wait_for_acks(credential_writer_->handle(), DDS_MSECS(200)) == DDS_RETCODE_OK);
+                                 dds_wait_for_acks(trust_->own_writer()->handle(), DDS_MSECS(200)) == DDS_RETCODE_OK);
     for (const auto& link : links_) {
       const auto readers = link->perception->MatchedCount();
       const auto writers = link->commands->MatchedCount();
@@ -550,7 +536,7 @@ void Bridge::NextRadioRound() {
 }
 
 void Bridge::TakeTrust() {
-  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, UnixNowMs());
+  const dds::TrustUpdates u = trust_->Take(keyring_, UnixNowMs());
   for (const Revocation& r : u.revocations) {
     spdlog::warn("operator's revocation version {}: {} serial(s) no longer believed", r.version, r.serials.size());
   }

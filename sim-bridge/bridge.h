@@ -83,12 +83,13 @@
 #include "platform/dds/config.h"
 #include "platform/dds/sealed_codec.h"
 #include "platform/dds/entities.h"
+#include "platform/dds/trust_link.h"
 #include "platform/file_system.h"
-#include "sim-bridge/rate_limit.h"
 #include "sim-bridge/tracker_line.h"
 #include "sim-bridge/udp.h"
 #include "sim-bridge/world_driver.h"
 #include "trust/seal.h"
+#include "util/rate_limit.h"
 #include "util/result.h"
 
 namespace swarmproof::bridge {
@@ -250,11 +251,7 @@ class Bridge {
   std::optional<dds::Topic<swarmproof_wire_MotionCommand>> command_topic_;
   std::optional<dds::Topic<swarmproof_wire_WorldStatus>> status_topic_;
   std::optional<dds::Writer<swarmproof_wire_WorldStatus>> status_writer_;
-  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
-  std::optional<dds::Writer<swarmproof_wire_Credential>> credential_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
-  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
+  std::optional<dds::TrustLink> trust_;
   std::optional<dds::WaitSet> waitset_;
   std::vector<std::unique_ptr<Link>> links_;
 

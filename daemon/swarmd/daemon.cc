@@ -69,8 +69,6 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(status_topic_, dds::Topic<swarmproof_wire_RobotStatus>::Create(p), "status topic"));
   SWARMD_TRY(mk(perception_topic_, dds::Topic<swarmproof_wire_Perception>::Create(p), "perception topic"));
   SWARMD_TRY(mk(command_topic_, dds::Topic<swarmproof_wire_MotionCommand>::Create(p), "command topic"));
-  SWARMD_TRY(mk(credential_topic_, dds::Topic<swarmproof_wire_Credential>::Create(p), "credential topic"));
-  SWARMD_TRY(mk(revocation_topic_, dds::Topic<swarmproof_wire_Revocation>::Create(p), "revocation topic"));
   SWARMD_TRY(mk(record_topic_, dds::Topic<swarmproof_wire_PerformanceRecord>::Create(p), "record topic"));
 
   // Partitions and QoS by contract (platform/dds/topics.h): cell types in
@@ -99,17 +97,18 @@ Status Daemon::Init() {
   SWARMD_TRY(mk(sensor_reader_, ContractReader(*sensor_topic_, here), "sensor reader"));
   SWARMD_TRY(mk(perception_reader_, ContractReader(*perception_topic_, here), "perception reader"));
   SWARMD_TRY(mk(command_writer_, ContractWriter(*command_topic_, here), "command writer"));
-  SWARMD_TRY(mk(credential_writer_, ContractWriter(*credential_topic_, here), "credential writer"));
-  SWARMD_TRY(mk(credential_reader_, ContractReader(*credential_topic_, here), "credential reader"));
-  SWARMD_TRY(mk(revocation_writer_, ContractWriter(*revocation_topic_, here), "revocation writer"));
-  SWARMD_TRY(mk(revocation_reader_, ContractReader(*revocation_topic_, here), "revocation reader"));
+  // Our own credential, for every participant that will hear from us (kept
+  // by the transient-local writer for late joiners), and believed by us.
+  SWARMD_TRY(mk(trust_,
+                dds::TrustLink::Open(p, keyring_, {options_.identity.credential, true, true}, UnixNowMs()),
+                "trust link"));
   SWARMD_TRY(mk(record_writer_, ContractWriter(*record_topic_, here), "record writer"));
   SWARMD_TRY(mk(record_reader_, ContractReader(*record_topic_, here), "record reader"));
   SWARMD_TRY(mk(waitset_, dds::WaitSet::Create(p), "wait set"));
   // Beacons do not wake the loop: they are only stepped on, and a step comes
   // with each perception (lockstep) or each tick_ms. Woken by every beacon, a
   // daemon that hears a whole swarm (one cell) stepped once per beacon too
-  // (docs/scale.md, "Session 9").
+  // (docs/scale.md).
   SWARMD_TRY(waitset_->Attach(*perception_reader_));
   // By the bridge's radio, queries and replies come with the Perceptions.
   if (!options_.beacons_via_bridge) {
@@ -119,13 +118,8 @@ Status Daemon::Init() {
   SWARMD_TRY(waitset_->Attach(*mission_reader_));
   SWARMD_TRY(waitset_->Attach(*pose_reader_));
   SWARMD_TRY(waitset_->Attach(*sensor_reader_));
-  SWARMD_TRY(waitset_->Attach(*credential_reader_));
-  SWARMD_TRY(waitset_->Attach(*revocation_reader_));
+  SWARMD_TRY(trust_->AttachTo(*waitset_));
   SWARMD_TRY(InitTreeDistribution(here));
-  // Our own credential, for every participant that will hear from us (kept
-  // by the transient-local writer for late joiners), and believed by us.
-  if (auto own = keyring_.Admit(options_.identity.credential, UnixNowMs()); !own.ok()) return own.failure();
-  SWARMD_TRY(dds::WriteCredential(*credential_writer_, options_.identity.credential));
   auto believed = keyring_.AdmitRoster(options_.roster, UnixNowMs());
   if (!believed.ok()) return believed.failure();
   if (!options_.roster.empty()) spdlog::info("believing {} participant(s) of the roster from the start", *believed);
@@ -154,7 +148,7 @@ Status Daemon::Restore() {
     } else {
       spdlog::info("operator's revocation version {} held: {} serial(s) not believed", (*rev)->version,
                    (*rev)->serials.size());
-      if (auto s = dds::WriteRevocation(*revocation_writer_, **rev); !s.ok()) spdlog::warn("republishing: {}", s.error());
+      if (auto s = trust_->Republish(**rev); !s.ok()) spdlog::warn("republishing: {}", s.error());
     }
   }
   // The records next: they are signed statements that stand on their own,
@@ -323,7 +317,11 @@ void Daemon::Refused(uint64_t version, const Digest& root, const std::string& wh
   refused_version_ = version;
   refused_root_ = root;
   refused_reason_ = why;
-  PublishStatus();  // the operator's push is waiting for this answer
+  // The operator's push is waiting for this answer. A flood of refused
+  // forgeries gets one signed status per 100 ms; the periodic status
+  // carries the last refusal anyway.
+  ++rejected_;
+  if (refusal_status_.Allow(NowMs())) PublishStatus();
 }
 
 void Daemon::TakeAnnouncements() {
@@ -334,14 +332,20 @@ void Daemon::TakeAnnouncements() {
   }
   if (batch->refused > 0) {
     garbled_ += batch->refused;
-    spdlog::warn("refused {} garbled mission announcement(s): {}", batch->refused, batch->last_refusal);
+    if (garbled_log_.Allow(NowMs())) {
+      spdlog::warn("refused {} garbled mission announcement(s) ({} garbled samples so far): {}", batch->refused,
+                   garbled_, batch->last_refusal);
+    }
   }
   for (const auto& w : batch->messages) {
     const MissionAnnouncement& a = w;
     const std::optional<HeldMission> held = Held();
     auto verdict = CheckAnnouncement(a, options_.operator_key, held);
     if (!verdict.ok()) {
-      spdlog::warn("mission announcement {} version {} rejected: {}", Short(a.root), a.version, verdict.error());
+      if (rejected_log_.Allow(NowMs())) {
+        spdlog::warn("mission announcement {} version {} rejected ({} announcements and heads so far): {}",
+                     Short(a.root), a.version, rejected_ + 1, verdict.error());
+      }
       Refused(a.version, a.root, verdict.error());
       continue;
     }
@@ -422,8 +426,8 @@ void Daemon::TakeRecords() {
     Status fits = signer.ok() ? CheckRecordForTree(r, robot_.state().tree(), **signer) : signer.failure();
     if (!fits.ok()) {
       // Logged as CountDropped logs: a flood of forgeries is not a flood of lines.
-      const uint64_t before = refused_++;
-      if (before == 0 || before / 100 != refused_ / 100) {
+      ++refused_;
+      if (refused_log_.Allow(NowMs())) {
         spdlog::warn("refused a record said to be robot {}'s, of operation {} ({} samples refused so far): {}",
                      r.robot, r.index, refused_, fits.error());
       }
@@ -450,14 +454,15 @@ template <typename Batch>
 void Daemon::CountDropped(const Batch& batch, const char* what) {
   if (batch.garbled > 0) {
     garbled_ += batch.garbled;
-    spdlog::warn("dropped {} garbled {} sample(s): {}", batch.garbled, what, batch.last_garbled);
+    if (garbled_logs_[what].Allow(NowMs())) {
+      spdlog::warn("dropped {} garbled {} sample(s) ({} garbled so far): {}", batch.garbled, what, garbled_,
+                   batch.last_garbled);
+    }
   }
   if (batch.refused > 0) {
-    // Logged at the first and then every 100th, so that a flood of forgeries
-    // does not become a flood of log lines.
-    const uint64_t before = refused_;
+    // A flood of forgeries does not become a flood of log lines.
     refused_ += batch.refused;
-    if (before == 0 || before / 100 != refused_ / 100) {
+    if (refused_log_.Allow(NowMs())) {
       spdlog::warn("dropped {} unauthenticated {} sample(s) ({} in all so far): {}", batch.refused, what, refused_,
                    batch.last_refusal);
     }
@@ -465,7 +470,7 @@ void Daemon::CountDropped(const Batch& batch, const char* what) {
 }
 
 void Daemon::TakeTrust() {
-  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, UnixNowMs());
+  const dds::TrustUpdates u = trust_->Take(keyring_, UnixNowMs());
   for (const Revocation& r : u.revocations) {
     std::string serials;
     for (uint64_t s : r.serials) serials += (serials.empty() ? "" : ", ") + std::to_string(s);
@@ -474,13 +479,16 @@ void Daemon::TakeTrust() {
     // Kept, and republished as missions are, so that it outlives the
     // operator's tool and this process.
     if (auto s = store_.SaveRevocation(r); !s.ok()) spdlog::error("cannot persist the revocation: {}", s.error());
-    if (auto s = dds::WriteRevocation(*revocation_writer_, r); !s.ok()) spdlog::warn("republishing: {}", s.error());
+    if (auto s = trust_->Republish(r); !s.ok()) spdlog::warn("republishing: {}", s.error());
   }
   for (const Credential& c : u.admitted) spdlog::info("believing {} from now on", c.Describe());
   if (u.garbled + u.refused > 0) {
     garbled_ += u.garbled;
     refused_ += u.refused;
-    spdlog::warn("refused {} credential or revocation sample(s): {}", u.garbled + u.refused, u.last_refusal);
+    if (refused_log_.Allow(NowMs())) {
+      spdlog::warn("refused {} credential or revocation sample(s) ({} samples refused so far): {}",
+                   u.garbled + u.refused, refused_, u.last_refusal);
+    }
   }
 }
 

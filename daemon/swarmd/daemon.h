@@ -45,6 +45,7 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -58,6 +59,7 @@
 #include "platform/dds/codec.h"
 #include "platform/dds/sealed_codec.h"
 #include "platform/dds/entities.h"
+#include "platform/dds/trust_link.h"
 #include "platform/file_system.h"
 #include "robot/bridge_clock.h"
 #include "robot/robot.h"
@@ -68,6 +70,7 @@
 #include "sync/tree_fetch.h"
 #include "sync/link_faults.h"
 #include "trust/seal.h"
+#include "util/rate_limit.h"
 
 namespace swarmproof {
 
@@ -259,6 +262,15 @@ class Daemon {
   Sealer sealer_;
   Keyring keyring_;
   uint64_t refused_ = 0;      // samples that failed the trust boundary
+  // Log lines of what an outsider can send in floods: a few per window,
+  // each with the count so far.
+  RateLimiter refused_log_;
+  RateLimiter garbled_log_;
+  std::map<std::string, RateLimiter> garbled_logs_;  // by kind of sample: CountDropped's `what`
+  RateLimiter rejected_log_;  // announcements and heads refused
+  uint64_t rejected_ = 0;
+  // Refusals that publish a status at once (Refused()): one per 100 ms.
+  RateLimiter refusal_status_{1, 100};
   uint64_t unsendable_ = 0;   // messages to robots whose credential is not known yet
   uint64_t seal_bytes_sent_ = 0;  // what the seals added to the core's wire bytes
   // Perceptions from a sender whose credential had not arrived yet: the
@@ -331,12 +343,7 @@ class Daemon {
   std::optional<dds::Reader<swarmproof_wire_MissionAnnouncement>> mission_reader_;
   std::optional<dds::Reader<swarmproof_wire_Pose>> pose_reader_;
   std::optional<dds::Reader<swarmproof_wire_SensorEvent>> sensor_reader_;
-  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
-  std::optional<dds::Writer<swarmproof_wire_Credential>> credential_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
-  std::optional<dds::Writer<swarmproof_wire_Revocation>> revocation_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
+  std::optional<dds::TrustLink> trust_;
   std::optional<dds::Topic<swarmproof_wire_PerformanceRecord>> record_topic_;
   std::optional<dds::Writer<swarmproof_wire_PerformanceRecord>> record_writer_;
   std::optional<dds::Reader<swarmproof_wire_PerformanceRecord>> record_reader_;

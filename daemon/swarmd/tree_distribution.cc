@@ -104,14 +104,20 @@ void Daemon::TakeHeads() {
   }
   if (batch->refused > 0) {
     garbled_ += batch->refused;
-    spdlog::warn("refused {} garbled mission head(s): {}", batch->refused, batch->last_refusal);
+    if (garbled_log_.Allow(NowMs())) {
+      spdlog::warn("refused {} garbled mission head(s) ({} garbled samples so far): {}", batch->refused, garbled_,
+                   batch->last_refusal);
+    }
   }
   const uint64_t now = NowMs();
   for (const HeadAnnouncement& a : batch->messages) {
     const std::optional<HeldMission> held = Held();
     auto kind = CheckHeadAnnouncement(a, options_.operator_key, held);
     if (!kind.ok()) {
-      spdlog::warn("mission head {} version {} rejected: {}", Short(a.head.root), a.version, kind.error());
+      if (rejected_log_.Allow(NowMs())) {
+        spdlog::warn("mission head {} version {} rejected ({} announcements and heads so far): {}",
+                     Short(a.head.root), a.version, rejected_ + 1, kind.error());
+      }
       Refused(a.version, a.head.root, kind.error());
       continue;
     }

@@ -1,13 +1,15 @@
 // RateLimiter: lets at most `burst` log lines through per window of
 // `window_ms`, and counts the rest, so that a tracker spraying garbage or a
 // robot sending nonsense every tick cannot flood the log (or slow the tick
-// loop down with logging). Pure: the caller passes the time.
-#ifndef SWARMPROOF_SIM_BRIDGE_RATE_LIMIT_H_
-#define SWARMPROOF_SIM_BRIDGE_RATE_LIMIT_H_
+// loop down with logging), nor an outsider's flood of forgeries a flood of
+// a daemon's log lines or of its signed answers. Pure: the caller passes the
+// time.
+#ifndef SWARMPROOF_UTIL_RATE_LIMIT_H_
+#define SWARMPROOF_UTIL_RATE_LIMIT_H_
 
 #include <cstdint>
 
-namespace swarmproof::bridge {
+namespace swarmproof {
 
 class RateLimiter {
  public:
@@ -42,6 +44,6 @@ class RateLimiter {
   uint64_t suppressed_ = 0;
 };
 
-}  // namespace swarmproof::bridge
+}  // namespace swarmproof
 
-#endif  // SWARMPROOF_SIM_BRIDGE_RATE_LIMIT_H_
+#endif  // SWARMPROOF_UTIL_RATE_LIMIT_H_

@@ -27,6 +27,6 @@ if(swarmproof_wire_options)
 endif()
 
 swarmproof_component(NAME dds KIND STATIC
-  SRCS config.cc entities.cc codec.cc sealed_codec.cc topics.cc chunk_reply_writers.cc
+  SRCS config.cc entities.cc codec.cc sealed_codec.cc topics.cc chunk_reply_writers.cc trust_link.cc
   DEPS receipt trust robot sync mission crypto util
   EXTERNAL swarmproof_wire CycloneDDS::ddsc)

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim-bridge/rate_limit.h"
 #include "sim-bridge/udp.h"
 #include "sim-bridge/world_driver.h"
+#include "util/rate_limit.h"
 
 namespace swarmproof::bridge {
 namespace {

@@ -241,7 +241,7 @@ int RunPush(const PushOptions& o) {
   }
   // In chunks, the server answers only robots whose credentials it
   // holds: give discovery until --timeout-ms to bring those of every robot
-  // heard, so that none asks in vain (docs/scale.md, "Session 10").
+  // heard, so that none asks in vain (docs/scale.md).
   if (server) {
     for (const auto end = Clock::now() + milliseconds(o.timeout_ms);
          server->robots_known() < robots.size() && Clock::now() < end;) {
@@ -516,19 +516,10 @@ int InjectAll(const InjectOptions& o, const std::vector<Message>& messages) {
     PrintError(domain.error());
     return kExitUsage;
   }
-  auto trust = SwarmTrust::Open(domain->participant(), me->operator_key, o.net.domain, me->identity);
+  // Ours published: the robot opens nothing from a sender it cannot find.
+  auto trust = SwarmTrust::Open(domain->participant(), me->operator_key, o.net.domain, me->identity, true);
   if (!trust.ok()) {
-    PrintError(trust.error());
-    return 1;
-  }
-  auto credential_topic = dds::Topic<swarmproof_wire_Credential>::Create(domain->participant());
-  if (!credential_topic.ok()) {
-    PrintError(credential_topic.error());
-    return 1;
-  }
-  auto credential_writer = dds::ContractWriter(*credential_topic);
-  if (!credential_writer.ok() || !dds::WriteCredential(*credential_writer, me->identity.credential).ok()) {
-    PrintError("cannot publish the bridge's credential");
+    PrintError("cannot publish the bridge's credential: " + trust.error());
     return 1;
   }
   auto topic = dds::Topic<Wire>::Create(domain->participant());

@@ -50,28 +50,22 @@ Result<std::unique_ptr<TreeServer>> TreeServer::Create(const dds::Participant& p
   std::unique_ptr<TreeServer> s(new TreeServer(*identity, *operator_public, participant.domain_id(), std::move(tree)));
   using dds::Emplace;
   using dds::ContractReader;
-  using dds::ContractWriter;
-  for (Status st : {Emplace(s->credential_topic_, dds::Topic<swarmproof_wire_Credential>::Create(participant), "credential topic"),
-                    Emplace(s->revocation_topic_, dds::Topic<swarmproof_wire_Revocation>::Create(participant), "revocation topic"),
+  for (Status st : {Emplace(s->trust_, dds::TrustLink::Open(participant, s->keyring_, {s->identity_.credential}, now),
+                            "trust link"),
                     Emplace(s->request_topic_, dds::Topic<swarmproof_wire_ChunkRequest>::Create(participant), "chunk request topic"),
                     Emplace(s->reply_topic_, dds::Topic<swarmproof_wire_ChunkReply>::Create(participant), "chunk reply topic")}) {
     if (!st.ok()) return st.failure();
   }
-  for (Status st : {Emplace(s->credential_writer_, ContractWriter(*s->credential_topic_), "credential writer"),
-                    Emplace(s->credential_reader_, ContractReader(*s->credential_topic_), "credential reader"),
-                    Emplace(s->revocation_reader_, ContractReader(*s->revocation_topic_), "revocation reader"),
-                    Emplace(s->request_reader_, ContractReader(*s->request_topic_), "chunk request reader")}) {
-    if (!st.ok()) return st.failure();
+  if (Status st = Emplace(s->request_reader_, ContractReader(*s->request_topic_), "chunk request reader"); !st.ok()) {
+    return st.failure();
   }
   s->reply_writers_.emplace(*s->reply_topic_, 256);
-  if (auto own = s->keyring_.Admit(s->identity_.credential, now); !own.ok()) return own.failure();
-  if (auto st = dds::WriteCredential(*s->credential_writer_, s->identity_.credential); !st.ok()) return st.failure();
   return s;
 }
 
 void TreeServer::Serve() {
   const uint64_t now_unix = UnixNowMs();
-  const dds::TrustUpdates trust = dds::TakeTrustUpdates(*credential_reader_, *revocation_reader_, keyring_, now_unix);
+  const dds::TrustUpdates trust = trust_->Take(keyring_, now_unix);
   // A writer to each robot as soon as its credential is in: the robot
   // discovers it before asking, so the first answer is not held up by
   // discovery (100 writers made when 100 robots asked at once took up to

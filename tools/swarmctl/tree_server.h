@@ -26,6 +26,7 @@
 #include "platform/dds/chunk_reply_writers.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/sealed_codec.h"
+#include "platform/dds/trust_link.h"
 #include "sync/chunk_server.h"
 #include "trust/seal.h"
 
@@ -58,13 +59,9 @@ class TreeServer {
   std::shared_ptr<const MissionTree> tree_;
   ChunkServer server_;
   std::set<uint64_t> robots_known_;  // serials
-  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
+  std::optional<dds::TrustLink> trust_;
   std::optional<dds::Topic<swarmproof_wire_ChunkRequest>> request_topic_;
   std::optional<dds::Topic<swarmproof_wire_ChunkReply>> reply_topic_;
-  std::optional<dds::Writer<swarmproof_wire_Credential>> credential_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Credential>> credential_reader_;
-  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocation_reader_;
   std::optional<dds::Reader<swarmproof_wire_ChunkRequest>> request_reader_;
   std::optional<dds::ChunkReplyWriters> reply_writers_;
 };

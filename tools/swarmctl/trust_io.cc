@@ -6,28 +6,20 @@
 namespace swarmproof::swarmctl {
 
 Result<SwarmTrust> SwarmTrust::Open(const dds::Participant& participant, const Ed25519PublicKey& operator_key,
-                                    uint32_t domain, std::optional<Identity> self) {
+                                    uint32_t domain, std::optional<Identity> self, bool publish_self) {
   SwarmTrust t(Keyring(operator_key, domain, self), self);
-  auto ct = dds::Topic<swarmproof_wire_Credential>::Create(participant);
-  auto rt = dds::Topic<swarmproof_wire_Revocation>::Create(participant);
-  if (!ct.ok()) return ct.failure();
-  if (!rt.ok()) return rt.failure();
-  t.credential_topic_.emplace(std::move(ct).value());
-  t.revocation_topic_.emplace(std::move(rt).value());
-  auto cr = dds::ContractReader(*t.credential_topic_);
-  auto rr = dds::ContractReader(*t.revocation_topic_);
-  if (!cr.ok()) return cr.failure();
-  if (!rr.ok()) return rr.failure();
-  t.credentials_.emplace(std::move(cr).value());
-  t.revocations_.emplace(std::move(rr).value());
-  if (self) {
-    if (auto own = t.keyring_.Admit(self->credential, UnixNowMs()); !own.ok()) return own.failure();
+  dds::TrustLink::Options options;
+  if (self) options.own = self->credential;
+  options.publish_own = publish_self;
+  if (Status s = dds::Emplace(t.link_, dds::TrustLink::Open(participant, t.keyring_, options, UnixNowMs()), "trust link");
+      !s.ok()) {
+    return s.failure();
   }
   return t;
 }
 
 void SwarmTrust::Poll() {
-  const dds::TrustUpdates u = dds::TakeTrustUpdates(*credentials_, *revocations_, keyring_, UnixNowMs());
+  const dds::TrustUpdates u = link_->Take(keyring_, UnixNowMs());
   refused_ += u.garbled + u.refused;
 }
 

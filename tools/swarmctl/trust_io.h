@@ -10,15 +10,19 @@
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "platform/dds/sealed_codec.h"
+#include "platform/dds/trust_link.h"
 #include "trust/seal.h"
 
 namespace swarmproof::swarmctl {
 
 class SwarmTrust {
  public:
-  // REQUIRES: `participant` outlives the SwarmTrust.
+  // REQUIRES: `participant` outlives the SwarmTrust. `self`, when given, is
+  // believed, and published when `publish_self` (a bridge-role tool, whose
+  // boxes the robots must open).
   static Result<SwarmTrust> Open(const dds::Participant& participant, const Ed25519PublicKey& operator_key,
-                                 uint32_t domain, std::optional<Identity> self = std::nullopt);
+                                 uint32_t domain, std::optional<Identity> self = std::nullopt,
+                                 bool publish_self = false);
 
   // Takes the credentials and revocations that arrived.
   void Poll();
@@ -37,10 +41,7 @@ class SwarmTrust {
 
   Keyring keyring_;
   std::optional<Identity> self_;
-  std::optional<dds::Topic<swarmproof_wire_Credential>> credential_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Revocation>> revocation_topic_;
-  std::optional<dds::Reader<swarmproof_wire_Credential>> credentials_;
-  std::optional<dds::Reader<swarmproof_wire_Revocation>> revocations_;
+  std::optional<dds::TrustLink> link_;
   uint64_t refused_ = 0;
 };
 
