@@ -374,7 +374,7 @@ add_test(NAME swarm_crash_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/crash_test.py
                  $<TARGET_FILE_DIR:swarmd> ${SWARMPROOF_SOURCE_ROOT}/missions ${domain})
 set_tests_properties(swarm_crash_test PROPERTIES TIMEOUT 240)
-# The foraging crash window (issue 18): a swarmd killed right after its
+# The foraging crash window: a swarmd killed right after its
 # release (swarmd-tampered --crash-after-release) records the operation once
 # restarted, from the bridge's word on what it delivered.
 swarmproof_allocate_domains(domain 1)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Draws what the reply side of the protocol costs, before and after issue 13.
+"""Draws what the reply side of the protocol costs, against the baseline exchange.
 
 Two figures from the summary CSVs of `swarmctl experiment` in the layout of
 docs/data (foraging-summary.csv, maze-summary.csv):

@@ -6,7 +6,7 @@
 // so that it outlives its performer (a receipt still comes whole after the
 // robot that did the work is gone). When every robot relayed every record,
 // one record cost the swarm N x (N - 1) samples: at 100 robots in lockstep
-// those relays were half of all user DATA (docs/scale.md, "Session 12").
+// those relays were half of all user DATA (docs/scale.md).
 //
 // The relayers of a record are chosen by rendezvous hashing: each robot
 // scores SHA-256("swarmproof-record-relay-v1" 0x00 | root | robot (u32 BE) |

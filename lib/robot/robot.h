@@ -94,8 +94,6 @@ class Robot {
   void Step(const RobotInput& in, RobotOutput* out);
 
  private:
-  void EnsureHasher();
-
   RobotConfig config_;
   SyncEngine sync_;
   std::optional<MissionState> state_;

@@ -180,7 +180,7 @@ void SyncEngine::MaybeQuery(uint64_t now_ms, const Position& here, const Mission
   if (outstanding_ || state.done()) return;
   // Nobody ever claimed more than this robot holds: the loop below would pick
   // no one. Checked first because it is the common case, and the loop is
-  // over every peer this robot has heard (issue 15's profile: a third of the
+  // over every peer this robot has heard (profiled: a third of the
   // in-process runner's time at 10,000 robots).
   if (max_claimed_index_ <= state.index()) return;
   // The peer that claims most, heard recently and not suspended, is asked.

@@ -74,8 +74,8 @@ struct SyncConfig {
   uint64_t suspend_ms = 15000;      // how long a peer whose claim failed is ignored
   uint32_t max_out_of_order = 3;    // valid replies out of order in a row before a peer is suspended
   size_t max_peers = 256;           // peer table bound
-  // Issue 13's protocol; with all three off, the exchange is the one before
-  // it (full paths, only the asker applies a reply, silence over budget),
+  // The reply side's protocol; with all three off, the exchange is the
+  // baseline one (full paths, only the asker applies a reply, silence over budget),
   // which `swarmctl experiment --protocol baseline` runs for comparison.
   bool want_paths = false;          // ask for inclusion paths even holding the tree
   bool apply_overheard = true;      // apply replies addressed to others
@@ -93,7 +93,8 @@ struct SyncConfig {
   uint64_t answer_round_trip_ms = 300;
 };
 
-// The exchange before issue 13, for comparisons with the same seeds.
+// The baseline exchange (full paths, no overheard replies, no notices),
+// for comparisons with the same seeds.
 inline void UseBaselineProtocol(SyncConfig* c) {
   c->want_paths = true;
   c->apply_overheard = false;

@@ -2,8 +2,8 @@
 // robots could be within d of this point" visits the cells a 2d-wide box
 // touches instead of every robot. It is what keeps the world's sensing and
 // contacts, and the in-process bus's range filter, proportional to the robots
-// nearby rather than to the swarm (issue 15: 10,000 robots at the paper's
-// density).
+// nearby rather than to the swarm (10,000 robots at the paper's density run
+// in process).
 //
 // The grid answers with candidates only: a superset of the robots within the
 // box, which the caller then tests exactly as it would have tested every

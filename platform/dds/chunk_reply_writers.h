@@ -59,7 +59,7 @@ class ChunkReplyWriters {
   // Above the swarm's size, as max_askers, so that a whole swarm asking at
   // once fits. (At 100 robots no request was held: a new writer matches an
   // asker's reader it already knows at once, on this side; it is the asker
-  // that discovers the writer later, docs/scale.md, "Session 10".)
+  // that discovers the writer later; docs/scale.md.)
   static constexpr size_t kMaxHeld = 512;
 
  private:

@@ -85,7 +85,7 @@ inline int HeartbeatMsForSwarm(size_t participants) {
 // to every other participant, acknowledged) every 0.8 lease, so at a fixed
 // lease what each daemon sends and hears for them grows with the swarm: at
 // 100 robots, 50 datagrams a second each, more than its perceptions and
-// commands in real time x2 (docs/scale.md, "Session 11"). A crashed peer is
+// commands in real time x2 (docs/scale.md). A crashed peer is
 // then noticed after the longer lease; nothing in a lockstep run waits on
 // that (the bridge has its own answer deadline).
 inline int LeaseMsForSwarm(size_t participants) {

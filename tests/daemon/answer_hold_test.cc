@@ -43,11 +43,11 @@ bool Until(Pred pred, milliseconds timeout, milliseconds every = milliseconds(10
 
 TEST(AnswerHoldTest, AnAnswerReadyBeforeAnyReaderOfCommandsIsWrittenOnceOneMatches) {
   constexpr uint32_t kDomain = TestDomain(0);
-  auto& authority = testing::TestAuthority::Get();
+  auto& authority = test_support::TestAuthority::Get();
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("answer-hold-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  testing::ChildProcess swarmd({SWARMPROOF_SWARMD, "--id", "1", "--domain", std::to_string(kDomain), "--credential", authority.RobotDir(1),
+  test_support::ChildProcess swarmd({SWARMPROOF_SWARMD, "--id", "1", "--domain", std::to_string(kDomain), "--credential", authority.RobotDir(1),
                         "--state-dir", (dir / "state").string(), "--log-level", "debug"},
                               (dir / "swarmd.log").string());
   auto logged = [&](const std::string& what) { return swarmd.Log().find(what) != std::string::npos; };

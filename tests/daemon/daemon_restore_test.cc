@@ -20,7 +20,7 @@
 namespace swarmproof {
 namespace {
 
-using testing::FaultInjectingFileSystem;
+using test_support::FaultInjectingFileSystem;
 
 constexpr char kDir[] = "state/robot1";
 

@@ -1,4 +1,4 @@
-"""The foraging crash window (issue 18): a swarmd dies after the bridge
+"""The foraging crash window: a swarmd dies after the bridge
 applied its release and before it saw the next Perception. Real swarmd
 processes and a real sim-bridge in lockstep, over DDS on loopback.
 

@@ -15,9 +15,9 @@
 namespace swarmproof {
 namespace {
 
-using testing::CrashPoint;
-using testing::FaultInjectingFileSystem;
-using testing::SweepCrashes;
+using test_support::CrashPoint;
+using test_support::FaultInjectingFileSystem;
+using test_support::SweepCrashes;
 
 constexpr char kDir[] = "/var/swarmd/robot1";
 

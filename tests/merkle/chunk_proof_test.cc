@@ -12,11 +12,11 @@
 namespace swarmproof {
 namespace {
 
-using testing::Concatenate;
-using testing::FlipBit;
-using testing::ReferencePath;
-using testing::ReferenceRoot;
-using testing::SyntheticLeaves;
+using test_support::Concatenate;
+using test_support::FlipBit;
+using test_support::ReferencePath;
+using test_support::ReferenceRoot;
+using test_support::SyntheticLeaves;
 
 struct Fixture {
   Fixture(size_t n, TreeScheme scheme, const std::string& salt = "")

@@ -11,13 +11,13 @@
 namespace swarmproof {
 namespace {
 
-using testing::Concatenate;
-using testing::CtTree;
-using testing::kCtRoots;
-using testing::FlipBit;
-using testing::ReferenceRoot;
-using testing::SplitPoint;
-using testing::SyntheticLeaves;
+using test_support::Concatenate;
+using test_support::CtTree;
+using test_support::kCtRoots;
+using test_support::FlipBit;
+using test_support::ReferenceRoot;
+using test_support::SplitPoint;
+using test_support::SyntheticLeaves;
 
 // SUBPROOF(m, D[begin:end], b) straight from RFC 9162 section 2.1.4.1, over
 // the recursive MTH of test_util.h: shares no code with the library, which

@@ -14,9 +14,9 @@
 namespace swarmproof {
 namespace {
 
-using testing::Concatenate;
-using testing::FlipBit;
-using testing::SyntheticLeaves;
+using test_support::Concatenate;
+using test_support::FlipBit;
+using test_support::SyntheticLeaves;
 
 struct Fixture {
   explicit Fixture(size_t n, TreeScheme scheme = TreeScheme::kRfc9162)

@@ -9,12 +9,12 @@
 namespace swarmproof {
 namespace {
 
-using testing::Concatenate;
-using testing::CtTree;
-using testing::kCtRoots;
-using testing::ReferencePath;
-using testing::ReferenceRoot;
-using testing::SyntheticLeaves;
+using test_support::Concatenate;
+using test_support::CtTree;
+using test_support::kCtRoots;
+using test_support::ReferencePath;
+using test_support::ReferenceRoot;
+using test_support::SyntheticLeaves;
 
 TEST(MerkleTreeTest, CertificateTransparencyRoots) {
   for (size_t n = 1; n <= 8; ++n) EXPECT_EQ(CtTree(n).root().hex(), kCtRoots[n - 1]) << "size " << n;

@@ -10,7 +10,7 @@
 #include "merkle/merkle_tree.h"
 #include "merkle/tree_hasher.h"
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 // The largest power of two strictly less than n. REQUIRES: n >= 2
 inline uint64_t SplitPoint(uint64_t n) {
@@ -104,6 +104,6 @@ inline Digest FlipBit(Digest d, size_t bit) {
   return d;
 }
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_MERKLE_TEST_UTIL_H_

@@ -12,8 +12,8 @@
 namespace swarmproof {
 namespace {
 
-using testing::Concatenate;
-using testing::SyntheticLeaves;
+using test_support::Concatenate;
+using test_support::SyntheticLeaves;
 
 MerkleTree Built(TreeScheme scheme, size_t n, const std::string& salt = "leaf ") {
   TreeHasher th(scheme, HashAlgorithm::kSha256);

@@ -8,7 +8,7 @@
 namespace swarmproof {
 namespace {
 
-using testing::FlipBit;
+using test_support::FlipBit;
 
 Mission Foraging(size_t n, TreeScheme scheme) {
   Mission m = PaperForagingMission(n);

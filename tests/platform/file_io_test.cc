@@ -18,9 +18,9 @@
 namespace swarmproof {
 namespace {
 
-using testing::CrashPoint;
-using testing::FaultInjectingFileSystem;
-using testing::SweepCrashes;
+using test_support::CrashPoint;
+using test_support::FaultInjectingFileSystem;
+using test_support::SweepCrashes;
 
 std::span<const uint8_t> Bytes(const std::string& s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
 

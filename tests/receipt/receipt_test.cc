@@ -16,7 +16,7 @@
 namespace swarmproof {
 namespace {
 
-using testing::TestOperator;
+using test_support::TestOperator;
 
 Mission Job(size_t n, const std::string& salt = "") {
   Mission m;
@@ -179,7 +179,7 @@ TEST_F(ReceiptTest, AForgedHsFailsTheLeafAndWithTheMissionTheHashOfTheInput) {
 TEST_F(ReceiptTest, ASignatureByAnUnenrolledKeyIsRefused) {
   // Someone with a key of their own and a credential they made themselves.
   TestOperator stranger;
-  stranger.key = testing::KeyFrom(99, 9);
+  stranger.key = test_support::KeyFrom(99, 9);
   const Identity fake = stranger.Enroll(Role::kRobot, 1, 77);
   Receipt r = Honest();
   r.entries[0].record = Record(0, fake);
@@ -253,7 +253,7 @@ TEST_F(ReceiptTest, ATamperedAnnouncementIsRefused) {
   EXPECT_TRUE(Mentions(Verify(s), "the announcement"));
   // Signed by another key: an operator the customer did not hire.
   Receipt t = Honest();
-  t.announcement_signature = SignAnnouncement(3, tree_, testing::KeyFrom(7, 7))->signature;
+  t.announcement_signature = SignAnnouncement(3, tree_, test_support::KeyFrom(7, 7))->signature;
   EXPECT_TRUE(Mentions(Verify(t), "the announcement"));
 }
 
@@ -282,7 +282,7 @@ TEST_F(ReceiptTest, AReceiptOfAMissionAnnouncedByItsHeadPassesAndItsSignatureSta
   later.announcement_version = 4;
   EXPECT_TRUE(Mentions(Verify(later), "the announcement (version 4, by head) is not signed"));
   Receipt stranger = a.receipt;
-  stranger.announcement_signature = SignHeadAnnouncement(3, tree_, testing::KeyFrom(7, 7))->signature;
+  stranger.announcement_signature = SignHeadAnnouncement(3, tree_, test_support::KeyFrom(7, 7))->signature;
   EXPECT_TRUE(Mentions(Verify(stranger), "is not signed by the operator's key"));
   // The head of another tree under the same signature: the customer's tree
   // is another, so its head is too.

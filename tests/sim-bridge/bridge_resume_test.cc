@@ -15,12 +15,12 @@
 namespace swarmproof::bridge {
 namespace {
 
-using testing::FaultInjectingFileSystem;
+using test_support::FaultInjectingFileSystem;
 
 BridgeOptions Options(FaultInjectingFileSystem& fs, Resume resume) {
   BridgeOptions o;
-  o.identity = swarmproof::testing::TestAuthority::Get().Enroll(Role::kBridge, 0, 1000);
-  o.operator_key = swarmproof::testing::TestAuthority::Get().public_key();
+  o.identity = swarmproof::test_support::TestAuthority::Get().Enroll(Role::kBridge, 0, 1000);
+  o.operator_key = swarmproof::test_support::TestAuthority::Get().public_key();
   o.domain = TestDomain(0);
   o.world.robots = 2;
   o.world.tasks = {{"red", {0, 0}}, {"green", {4, 4}}};

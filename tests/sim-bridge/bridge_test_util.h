@@ -75,7 +75,7 @@ inline std::string ReadFile(const std::string& path) {
 // The sim-bridge binary running as a child, killed if still running at the
 // end of the test. It runs with the test authority's bridge credential
 // unless `args` name one.
-class BridgeProcess : public swarmproof::testing::ChildProcess {
+class BridgeProcess : public swarmproof::test_support::ChildProcess {
  public:
   BridgeProcess(const std::vector<std::string>& args, const std::string& log_path)
       : ChildProcess(Argv(args), log_path) {
@@ -87,7 +87,7 @@ class BridgeProcess : public swarmproof::testing::ChildProcess {
     std::vector<std::string> argv = {SWARMPROOF_SIM_BRIDGE};
     argv.insert(argv.end(), args.begin(), args.end());
     if (std::find(args.begin(), args.end(), "--credential") == args.end()) {
-      argv.insert(argv.end(), {"--credential", swarmproof::testing::TestAuthority::Get().BridgeDir()});
+      argv.insert(argv.end(), {"--credential", swarmproof::test_support::TestAuthority::Get().BridgeDir()});
     }
     return argv;
   }
@@ -107,7 +107,7 @@ class RobotPlayers {
         credential_topic_(Must(dds::Topic<swarmproof_wire_Credential>::Create(domain_.participant()))),
         status_reader_(Must(dds::ContractReader(status_topic_))),
         credential_writer_(Must(dds::ContractWriter(credential_topic_))) {
-    auto& authority = swarmproof::testing::TestAuthority::Get();
+    auto& authority = swarmproof::test_support::TestAuthority::Get();
     for (size_t i = 1; i <= robots; ++i) {
       const auto id = static_cast<RobotId>(i);
       identities_.push_back(authority.Robot(id));

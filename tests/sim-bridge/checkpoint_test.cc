@@ -182,7 +182,7 @@ TEST(CheckpointTest, MemoryThatDoesNotFitTheWorldIsRefusedAndChangesNothing) {
 }
 
 TEST(CheckpointFileTest, NoneIsNulloptAndUnreadableIsAnIoError) {
-  testing::FaultInjectingFileSystem fs;
+  test_support::FaultInjectingFileSystem fs;
   auto none = ReadCheckpointFile(fs, "c.ckpt");
   ASSERT_TRUE(none.ok()) << none.error();
   EXPECT_FALSE(none->has_value());
@@ -205,13 +205,13 @@ TEST(CheckpointFileTest, APowerLossAtAnyStepOfWritingLeavesTheOldOrTheNewCheckpo
   new_c.resumed_at_ticks.push_back(30);
   new_c.robots[0].answers = 31;
   const std::vector<uint8_t> old_bytes = EncodeCheckpoint(old_c), new_bytes = EncodeCheckpoint(new_c);
-  auto counts = testing::SweepCrashes(
-      [&](testing::FaultInjectingFileSystem& fs) {
+  auto counts = test_support::SweepCrashes(
+      [&](test_support::FaultInjectingFileSystem& fs) {
         ASSERT_TRUE(fs.CreateDir("run").ok());
         ASSERT_TRUE(WriteCheckpointFile(fs, "run/c.ckpt", old_c).ok());
       },
-      [&](testing::FaultInjectingFileSystem& fs) { return WriteCheckpointFile(fs, "run/c.ckpt", new_c); },
-      [&](testing::FaultInjectingFileSystem& fs, const testing::CrashPoint& at) {
+      [&](test_support::FaultInjectingFileSystem& fs) { return WriteCheckpointFile(fs, "run/c.ckpt", new_c); },
+      [&](test_support::FaultInjectingFileSystem& fs, const test_support::CrashPoint& at) {
         // What `sim-bridge --resume` reads.
         auto read = ReadCheckpointFile(fs, "run/c.ckpt");
         ASSERT_TRUE(read.ok()) << "refused: " << read.error() << ": " << at.Describe();

@@ -292,7 +292,7 @@ size_t PerceiveAllocations(const std::vector<std::string>& colours, Reports repo
   };
   for (int t = 0; t < 200; ++t) tick();
   *carried_seen = 0;
-  testing::AllocationCounter counter;
+  test_support::AllocationCounter counter;
   for (int t = 0; t < 2000; ++t) tick();
   return counter.allocations();
 }
@@ -304,7 +304,7 @@ const std::vector<std::string> kLongColours = {"green#Q2hlY2tpbmcgdGhlIGNsYWlt",
 const std::vector<std::string> kPaperColours = {"green", "magenta", "blue", "yellow"};
 
 TEST(WorldDriverAllocationTest, TheCounterCountsInThisBinary) {
-  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
+  EXPECT_EQ(test_support::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(WorldDriverAllocationTest, PerceiveIntoAReportPerRobotAllocatesNothing) {

@@ -20,7 +20,7 @@
 
 extern char** environ;
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 class ChildProcess {
  public:
@@ -85,6 +85,6 @@ class ChildProcess {
   std::string log_path_;
 };
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_SUPPORT_CHILD_PROCESS_H_

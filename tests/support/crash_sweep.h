@@ -11,7 +11,7 @@
 
 #include "tests/support/fault_injecting_file_system.h"
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 struct CrashPoint {
   uint64_t step;         // the step that did not happen; == steps: none did not
@@ -68,6 +68,6 @@ inline SweepCounts SweepCrashes(const std::function<void(FaultInjectingFileSyste
   return counts;
 }
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_SUPPORT_CRASH_SWEEP_H_

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 class FaultInjectingFileSystem::File final : public WritableFile {
  public:
@@ -303,4 +303,4 @@ void FaultInjectingFileSystem::Settle() {
   steps_ = 0;
 }
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support

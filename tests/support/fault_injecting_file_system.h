@@ -36,7 +36,7 @@
 
 #include "platform/file_system.h"
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 class FaultInjectingFileSystem final : public FileSystem {
  public:
@@ -110,6 +110,6 @@ class FaultInjectingFileSystem final : public FileSystem {
   std::vector<std::string> unreadable_;
 };
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_SUPPORT_FAULT_INJECTING_FILE_SYSTEM_H_

@@ -33,7 +33,7 @@ void* AllocateAligned(size_t n, std::align_val_t alignment) {
 
 }  // namespace
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 AllocationCounter::AllocationCounter() : allocations_at_start_(t_allocations), bytes_at_start_(t_bytes) {
   ++t_active;
@@ -47,7 +47,7 @@ size_t AllocationCounter::bytes() const { return t_bytes - bytes_at_start_; }
 
 void Escape(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 // ---- The replacements. Throwing forms throw std::bad_alloc as the standard
 // ones do; every delete goes to free(), posix_memalign's memory included.

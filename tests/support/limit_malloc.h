@@ -23,7 +23,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 class AllocationCounter {
  public:
@@ -60,6 +60,6 @@ inline size_t CountedAllocationsOfOnePushBack() {
   return counter.allocations();
 }
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_SUPPORT_LIMIT_MALLOC_H_

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 namespace {
 
 TEST(AllocationCounterTest, CatchesAVectorPushBack) {
@@ -103,4 +103,4 @@ TEST(AllocationCounterTest, NothingCountedOutsideAScope) {
 }
 
 }  // namespace
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support

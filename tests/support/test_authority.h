@@ -14,7 +14,7 @@
 #include "tests/support/must.h"
 #include "trust/credential.h"
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 class TestAuthority {
  public:
@@ -81,6 +81,6 @@ class TestAuthority {
   int made_ = 0;
 };
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_SUPPORT_TEST_AUTHORITY_H_

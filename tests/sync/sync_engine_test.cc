@@ -560,7 +560,7 @@ TEST(SyncEngineTest, NeighboursLearnFromOverheardReplies) {
   EXPECT_EQ(a.engine.counters().suspensions + b.engine.counters().suspensions, 0u);
   EXPECT_EQ(a.engine.counters().proofs_rejected + b.engine.counters().proofs_rejected, 0u)
       << "an asked-for proof that an overheard one brought first is redundant, not refused";
-  // The same swarm with issue 13's protocol off proves everything twice.
+  // The same swarm with the reply side's protocol off proves everything twice.
   SyncConfig off;
   off.apply_overheard = false;
   off.notices = false;
@@ -702,7 +702,7 @@ TEST(SyncEngineTest, BeaconsArePeriodicAndOnChange) {
 // reused SyncOutput (cleared, capacity kept), allocates nothing.
 
 TEST(SyncEngineAllocationTest, TheCounterCountsInThisBinary) {
-  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
+  EXPECT_EQ(test_support::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(SyncEngineAllocationTest, TickInSteadyStateAllocatesNothing) {
@@ -733,7 +733,7 @@ TEST(SyncEngineAllocationTest, TickInSteadyStateAllocatesNothing) {
   const uint64_t beacons_before = robot.engine.counters().beacons_sent;
   size_t allocations = 0;
   {
-    testing::AllocationCounter counter;
+    test_support::AllocationCounter counter;
     for (int t = 0; t < 2000; ++t) tick();
     allocations = counter.allocations();
   }

@@ -63,7 +63,7 @@ class SwarmRunTest(unittest.TestCase):
         per_proof = rec["AC_ul_bytes"] // (n * (robots - 1))
         self.assertEqual(rec["AC_bytes"], rec["proofs_accepted_at_F_t"] * per_proof)
         self.assertGreater(rec["bytes_sent"], 0)
-        # The reply side (issue 13): evidence alone between tree-holding
+        # The reply side: evidence alone between tree-holding
         # robots, so 64 bytes per proof sent; some proofs came from replies
         # overheard; no honest robot ignored another.
         self.assertEqual(rec["AC_sent_counted_at"], "F_t")

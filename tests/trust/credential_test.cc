@@ -8,9 +8,9 @@
 namespace swarmproof {
 namespace {
 
-using testing::kDay;
-using testing::kNow;
-using testing::TestOperator;
+using test_support::kDay;
+using test_support::kNow;
+using test_support::TestOperator;
 
 TEST(CredentialTest, EncodesDecodesAndChecks) {
   TestOperator op;
@@ -62,7 +62,7 @@ TEST(CredentialTest, EveryChangedBitBreaksTheSignature) {
 TEST(CredentialTest, RefusesAnotherOperatorsCredential) {
   TestOperator op;
   TestOperator other;
-  other.key = testing::KeyFrom(99, 9);
+  other.key = test_support::KeyFrom(99, 9);
   Identity id = other.Enroll(Role::kRobot, 1, 5);
   auto s = CheckCredential(id.credential, op.public_key(), kNow);
   ASSERT_TRUE(s.Is(ErrorCode::kMismatch));
@@ -114,7 +114,7 @@ TEST(RevocationTest, SignedListsRoundTripAndForgeriesFail) {
   shorter.serials = {5};
   EXPECT_TRUE(CheckRevocation(shorter, op.public_key()).Is(ErrorCode::kMismatch));
   TestOperator other;
-  other.key = testing::KeyFrom(98, 8);
+  other.key = test_support::KeyFrom(98, 8);
   EXPECT_TRUE(CheckRevocation(*SignRevocation(3, {}, other.key), op.public_key()).Is(ErrorCode::kMismatch));
   auto bytes = EncodeRevocation(*r);
   bytes.pop_back();

@@ -7,7 +7,7 @@
 
 #include "trust/credential.h"
 
-namespace swarmproof::testing {
+namespace swarmproof::test_support {
 
 inline constexpr uint64_t kNow = 1'800'000'000'000;  // a Unix time, ms
 inline constexpr uint64_t kDay = 86'400'000;
@@ -43,6 +43,6 @@ struct TestOperator {
   }
 };
 
-}  // namespace swarmproof::testing
+}  // namespace swarmproof::test_support
 
 #endif  // SWARMPROOF_TESTS_TRUST_TEST_IDENTITIES_H_

@@ -744,7 +744,7 @@ World PaperForagingWorld() {
 }
 
 TEST(WorldAllocationTest, TheCounterCountsInThisBinary) {
-  EXPECT_EQ(testing::CountedAllocationsOfOnePushBack(), 1u);
+  EXPECT_EQ(test_support::CountedAllocationsOfOnePushBack(), 1u);
 }
 
 TEST(WorldAllocationTest, StepAndSenseIntoReusedPerceptionsAllocateNothing) {
@@ -763,7 +763,7 @@ TEST(WorldAllocationTest, StepAndSenseIntoReusedPerceptionsAllocateNothing) {
   size_t obstacles = 0, robots = 0, tasks = 0;
   size_t allocations = 0;
   {
-    testing::AllocationCounter counter;
+    test_support::AllocationCounter counter;
     for (int t = 0; t < 3000; ++t) {
       tick();
       for (const Perception& p : seen) {

@@ -44,9 +44,8 @@ default. The same build twice compares the two:
   sudo /usr/bin/python3 tools/bench/dds-scale.py --radio bridge --before-bin build/bin --before-radio dds
 
 --tree chunks|whole (and --before-tree) hands the tree over in chunks
-(`swarmctl run --chunks`, the default since session 12) or whole in the
-announcement (`--whole-tree`, which builds before session 12 did without a
-flag: give those none).
+(`swarmctl run --chunks`, the default) or whole in the announcement
+(`--whole-tree`, which older builds did without a flag: give those none).
 
 Needs root (ip netns, nft). Writes only under a temporary directory.
 """

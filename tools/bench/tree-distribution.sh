@@ -9,7 +9,7 @@
 #   - the bytes sent on loopback meanwhile (every process on the machine:
 #     /proc/net/dev "lo" transmit counter, so run it on a quiet machine);
 #   - each daemon's peak resident memory (VmHWM) and resident memory after
-#     (VmRSS), against the bound 2n x 32 B + 16 MiB (issue 15).
+#     (VmRSS), against the bound 2n x 32 B + 16 MiB.
 #
 #   tools/bench/tree-distribution.sh [--ops N] [--robots R] [--domain D]
 #                                    [--bin DIR] [--timeout-s S] [--whole-tree] [--json]

@@ -194,7 +194,7 @@ int RunSwarm(const RunOptions& given) {
   // One DDS partition cell for the whole arena unless asked otherwise: at
   // the swarm sizes this machine runs, every cell change (all-to-all
   // discovery) costs more than the beacons the cells keep out
-  // (docs/scale.md, "Session 9").
+  // (docs/scale.md).
   const double arena_side = o.arena_side_m > 0 ? o.arena_side_m : static_cast<double>(profile->world.arena.side_m);
   if (!(o.cell_size_m > 0)) o.cell_size_m = SingleCellSide(arena_side, profile->sync.comm_range_m);
   if (o.cell_size_m < profile->sync.comm_range_m) {

@@ -19,7 +19,7 @@ namespace swarmproof::dds {
 namespace {
 
 using std::chrono::milliseconds;
-using swarmproof::testing::TestAuthority;
+using swarmproof::test_support::TestAuthority;
 
 constexpr uint32_t kDomain = TestDomain(0);
 
