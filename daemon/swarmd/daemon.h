@@ -2,11 +2,21 @@
 // (robot/robot.h) and the outside: DDS topics in, DDS topics out, the state
 // directory on disk, the log. It decides nothing about the mission itself.
 //
-// Each iteration: take the announcements, performance records, poses, sensor events and peer
-// messages that arrived; step the Robot; persist its state if it changed
-// (before anything is sent, so nothing the swarm heard of is lost in a
-// crash); log what happened; publish the Robot's messages in the partition
-// of the robot's current cell; now and then publish a RobotStatus.
+// It is a composition of parts, each owning its endpoints and state
+// (docs/architecture.md, "Processes built from parts"): the PeerLink
+// (beacons, queries, replies), the BridgeLink (perceptions and commands, the
+// bridge's clock), the RecordBook (performance records), the StatusReporter
+// (RobotStatus), the TrustLink (credentials, revocations) and the
+// DropCounter. The Daemon itself holds the Robot, the state store and the
+// mission: announcements, heads, and the fetch and serving of a tree in
+// chunks (tree_distribution.cc).
+//
+// Each iteration: flush a held answer; take credentials, announcements,
+// heads, chunks and records; take this tick's Perception and the peer
+// messages; step the Robot; persist its state if it changed (before
+// anything is sent, so nothing the swarm heard of is lost in a crash);
+// answer the Perception; record what was performed; log; send the Robot's
+// messages; now and then publish a RobotStatus.
 //
 // Tree distribution (docs/security.md, "Tree distribution"): a MissionHead
 // (the operator's signed head, without the tree) that passes
@@ -19,23 +29,6 @@
 // announcements do), saved with its head (mission.head) and the head, not
 // the tree, republished. Every robot serves chunks of the tree it holds,
 // within ChunkServer's budgets, to robots that ask.
-//
-// Performance records (receipt/performance_record.h): for each operation it
-// performs, the robot signs a record with its credential key at the step's
-// time, persists it (records.bin) and publishes it; it keeps and republishes
-// every other robot's record it can check (for the mission it holds), so
-// that `swarmctl receipt collect` finds a record while any robot that heard
-// it lives. A restart republishes them all.
-// With injected link faults (testing: options.link_faults), peer messages
-// pass through LinkFaults first and are written when due, on the wall clock.
-//
-// Time: until the bridge's first Perception arrives the robot runs on the
-// wall clock; from then on it runs on the bridge's clock. Each Perception of
-// tick t is one controller step at the tick's time, answered by a
-// MotionCommand of tick t (in lockstep the bridge waits for it); messages
-// from peers arriving between ticks are handled at once, at the last tick's
-// time. Which Perceptions are stepped on, and which clock is followed when a
-// restarted bridge's starts behind, is robot/bridge_clock.h's policy.
 //
 // Thread-safety: one thread runs the daemon; Stop() may be called from a
 // signal handler's thread.
@@ -63,7 +56,12 @@
 #include "platform/file_system.h"
 #include "robot/bridge_clock.h"
 #include "robot/robot.h"
+#include "daemon/swarmd/bridge_link.h"
+#include "daemon/swarmd/drop_counter.h"
+#include "daemon/swarmd/peer_link.h"
+#include "daemon/swarmd/record_book.h"
 #include "daemon/swarmd/state_store.h"
+#include "daemon/swarmd/status_reporter.h"
 #include "daemon/swarmd/tampering.h"
 #include "sync/cells.h"
 #include "sync/chunk_server.h"
@@ -134,41 +132,17 @@ class Daemon {
   Status Restore();
   void Iterate(uint64_t now_ms);
   void TakeAnnouncements();
-  // Checks, keeps and relays the records other robots published.
-  void TakeRecords();
-  // Signs and keeps the record of operation k, performed at `now_ms`.
-  void RecordPerformance(uint64_t k, uint64_t now_ms);
-  // Keeps `r` (persisted, then published) if it is not held yet.
-  void KeepRecord(const SignedRecord& r, bool own);
   // Believes the credentials and revocations the operator signed; keeps and
   // republishes a newer revocation list.
   void TakeTrust();
   dds::Receiver Me() const;
-  // Counts and logs samples that did not pass the sealed codec.
-  template <typename Batch>
-  void CountDropped(const Batch& batch, const char* what);
   // Fills `received` with the peer messages taken and points in->received
-  // at them, so `received` must outlive the step.
-  // `heard`: the beacons the bridge's radio brought with this iteration's
-  // perceptions.
-  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, const dds::Radio& heard);
-  // By the bridge's radio: seals the step's peer messages for the next
-  // MotionCommands (the latest beacon; queries and replies in order, as many
-  // as each command holds, at most kMaxRadioQueue of each waiting).
-  void SealRadioMessages(const RobotOutput& out);
-  // Takes from the queue what the next MotionCommand carries.
-  dds::Radio NextRadio();
-  // The credential of a query's or reply's addressee, or null (counted as
-  // unsendable) while it is not known.
-  const Credential* PeerCredential(const PeerMessage& m);
-  // Whether a received message is lost to options_.receive_loss.
-  bool Lost(bool beacon);
+  // at them, so `received` must outlive the step; takes the poses and sensor
+  // readings too. `heard`: what the bridge's radio brought with this
+  // iteration's perceptions.
+  void TakeInputs(RobotInput* in, std::vector<PeerMessage>* received, const dds::Radio& heard, uint64_t wall_ms);
   void MoveTo(const Position& p);
-  void Publish(const RobotOutput& out);
-  void WritePeer(const PeerMessage& m);
-  void ReleaseDelayed();
   void LogEvents(const RobotOutput& out);
-  void NoteExchange(const SyncEvent& e, uint64_t now_ms);
   void PublishStatus();
   void AcceptMission(const MissionAnnouncement& a, const AnnouncementVerdict& verdict);
   // Notes an announcement or head refused, for RobotStatus, and publishes it.
@@ -193,19 +167,6 @@ class Daemon {
   void TakeChunkReplies(uint64_t wall_ms);
   void ServeChunks(uint64_t wall_ms);
   void AcceptHead(const HeadAnnouncement& a, const AnnouncementVerdict& verdict);
-  // Sends the robot's command for `p`; its acknowledgement of a delivery
-  // only if `persisted` (the step's state is on disk).
-  void AnswerPerception(const dds::PerceptionReport& p, uint64_t bridge_serial, const RobotOutput& out,
-                        bool persisted);
-  // Writes the held command once the command writer has matched a reader.
-  void FlushHeldCommand();
-  void WriteCommand(const dds::MotionCommand& c, const Credential& bridge);
-  // The perceptions that opened this iteration, with their sealers' serials:
-  // first those held back for their sender's credential (see held_perceptions_), then
-  // the new ones.
-  // With each, the beacons it brought (beacons_via_bridge only).
-  void TakePerceptions(uint64_t wall_ms, std::vector<dds::PerceptionReport>* out, std::vector<uint64_t>* serials,
-                       std::vector<dds::Radio>* heard);
   uint64_t NowMs() const;
 
   DaemonOptions options_;
@@ -226,127 +187,38 @@ class Daemon {
   std::optional<Fetching> fetching_;
   ChunkServer chunk_server_;
   uint64_t forged_chunks_ = 0;
-  // The last announcement refused, for RobotStatus (what `swarmctl push` reads).
-  uint64_t refused_version_ = 0;
-  Digest refused_root_;
-  std::string refused_reason_;
   Position position_;
   Cell cell_;
   std::atomic<bool> stop_{false};
   std::chrono::steady_clock::time_point start_;
-  uint64_t last_status_ms_ = 0;
   uint64_t steps_ = 0;         // Iterate() calls, for the log
   uint64_t cell_changes_ = 0;  // MoveTo() into another cell, for the log
   // When the held announcement was last republished because a peer in range
   // beacons another root (it may have missed an update; DDS's transient-local
   // history alone did not always reach a robot restarted meanwhile).
   std::optional<uint64_t> republished_ms_;
-  uint64_t garbled_ = 0;
-  BridgeClock clock_;  // the wall's until the first Perception, then the bridge's
-  uint64_t finished_ms_ = 0;
-  std::vector<uint64_t> accepted_at_ms_;  // robot time of each proof accepted, the first kMaxAcceptedTimes
-  // For `swarmctl view` (RobotStatus): the heading from the last Perception,
-  // the robot's time, peers suspended, and the latest proofs judged.
+  // For RobotStatus: the heading from the last Perception, and the robot's
+  // time when it follows the bridge's clock (0 before).
   double theta_ = 0;
   uint64_t now_ms_ = 0;
-  uint64_t last_status_sim_ms_ = 0;
-  uint64_t suspensions_ = 0;
-  uint64_t exchanges_total_ = 0;
-  std::deque<dds::StatusReport::Exchange> exchanges_;  // the latest kMaxStatusExchanges
-  std::vector<uint64_t> sent_at_ms_;      // robot time of each proof sent, the first kMaxAcceptedTimes
-  std::vector<uint32_t> sent_bytes_;      // and its proof bytes
-  uint64_t sent_recorded_ = 0;            // proofs sent that the two above have seen
-  std::optional<LinkFaults> link_faults_;  // set when options_.link_faults.any()
-  world::Rng loss_rng_;                     // options_.receive_loss's draws
-  uint64_t lost_ = 0;                       // received messages discarded by it
   Sealer sealer_;
   Keyring keyring_;
-  uint64_t refused_ = 0;      // samples that failed the trust boundary
-  // Log lines of what an outsider can send in floods: a few per window,
-  // each with the count so far.
-  RateLimiter refused_log_;
-  RateLimiter garbled_log_;
-  std::map<std::string, RateLimiter> garbled_logs_;  // by kind of sample: CountDropped's `what`
+  DropCounter drops_;  // samples refused at the trust boundary or garbled, by every part
   RateLimiter rejected_log_;  // announcements and heads refused
   uint64_t rejected_ = 0;
-  // Refusals that publish a status at once (Refused()): one per 100 ms.
-  RateLimiter refusal_status_{1, 100};
-  uint64_t unsendable_ = 0;   // messages to robots whose credential is not known yet
-  uint64_t seal_bytes_sent_ = 0;  // what the seals added to the core's wire bytes
-  // Perceptions from a sender whose credential had not arrived yet: the
-  // bridge's credential and its first perception travel on different topics
-  // and may arrive in either order, and a robot that dropped its first
-  // perception would miss a lockstep tick. Each is tried again, after the
-  // credentials of the next iterations, for kHoldMs; at most kMaxHeld are
-  // kept (an outsider's stream of them only ever costs this much).
-  struct HeldPerception {
-    uint32_t robot = 0;
-    Seal seal;
-    std::vector<uint8_t> box;
-    dds::Radio heard;
-    uint64_t held_at_ms = 0;
-  };
-  // beacons_via_bridge: what the next MotionCommands carry, and counts of
-  // messages sent, heard and dropped from a full queue that way (logged at
-  // stop).
-  static constexpr size_t kMaxRadioQueue = 256;
-  std::optional<dds::SealedBeacon> radio_beacon_;
-  std::deque<dds::SealedQuery> radio_queries_;
-  std::deque<dds::SealedReply> radio_replies_;
-  uint64_t radio_sent_ = 0;
-  uint64_t radio_heard_ = 0;
-  uint64_t radio_dropped_ = 0;
-  static constexpr size_t kMaxHeld = 8;
-  static constexpr uint64_t kHoldMs = 2000;
-  std::vector<HeldPerception> held_perceptions_;
-  // The newest command, while no reader of our commands is matched: the
-  // bridge's is discovered after its Perception writer when a hundred
-  // processes discover each other at once, and a command written before
-  // is lost (volatile), which in lockstep costs the bridge its whole answer
-  // timeout. Its radio messages stay queued until it is written.
-  struct HeldCommand {
-    dds::MotionCommand command;
-    uint64_t bridge_serial = 0;
-    uint64_t held_at_ms = 0;
-  };
-  std::optional<HeldCommand> held_command_;
-  // Performance records held (own and relayed), by (root, robot, operation),
-  // and others' records heard before any mission was (checked once one is;
-  // at most kMaxPendingRecords, the oldest dropped).
-  std::vector<SignedRecord> records_;
-  std::set<std::tuple<std::string, uint32_t, uint64_t>> record_keys_;
-  std::deque<SignedRecord> pending_records_;
-  static constexpr size_t kMaxPendingRecords = 256;
-  bool state_unsaved_ = false;          // the last save failed: no acknowledgement until one succeeds
-  std::set<std::string> acknowledged_;  // deliveries acknowledged, for logging each once
 
-  // Declared after domain_ so that they are destroyed before it.
-  std::optional<dds::Topic<swarmproof_wire_Beacon>> beacon_topic_;
-  std::optional<dds::Topic<swarmproof_wire_ProofQuery>> query_topic_;
-  std::optional<dds::Topic<swarmproof_wire_ProofReply>> reply_topic_;
+  bool state_unsaved_ = false;          // the last save failed: no acknowledgement until one succeeds
+
+  // The parts, and the mission's endpoints; declared after domain_ so that
+  // they are destroyed before it.
+  std::optional<PeerLink> peers_;
+  std::optional<BridgeLink> bridge_;
   std::optional<dds::Topic<swarmproof_wire_MissionAnnouncement>> mission_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Pose>> pose_topic_;
-  std::optional<dds::Topic<swarmproof_wire_SensorEvent>> sensor_topic_;
-  std::optional<dds::Topic<swarmproof_wire_RobotStatus>> status_topic_;
-  std::optional<dds::Topic<swarmproof_wire_Perception>> perception_topic_;
-  std::optional<dds::Topic<swarmproof_wire_MotionCommand>> command_topic_;
-  std::optional<dds::Writer<swarmproof_wire_MotionCommand>> command_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Perception>> perception_reader_;
-  std::optional<dds::Writer<swarmproof_wire_Beacon>> beacon_writer_;
-  std::optional<dds::Writer<swarmproof_wire_ProofQuery>> query_writer_;
-  std::optional<dds::Writer<swarmproof_wire_ProofReply>> reply_writer_;
   std::optional<dds::Writer<swarmproof_wire_MissionAnnouncement>> mission_writer_;
-  std::optional<dds::Writer<swarmproof_wire_RobotStatus>> status_writer_;
-  std::optional<dds::Reader<swarmproof_wire_Beacon>> beacon_reader_;
-  std::optional<dds::Reader<swarmproof_wire_ProofQuery>> query_reader_;
-  std::optional<dds::Reader<swarmproof_wire_ProofReply>> reply_reader_;
+  std::optional<StatusReporter> status_;
   std::optional<dds::Reader<swarmproof_wire_MissionAnnouncement>> mission_reader_;
-  std::optional<dds::Reader<swarmproof_wire_Pose>> pose_reader_;
-  std::optional<dds::Reader<swarmproof_wire_SensorEvent>> sensor_reader_;
   std::optional<dds::TrustLink> trust_;
-  std::optional<dds::Topic<swarmproof_wire_PerformanceRecord>> record_topic_;
-  std::optional<dds::Writer<swarmproof_wire_PerformanceRecord>> record_writer_;
-  std::optional<dds::Reader<swarmproof_wire_PerformanceRecord>> record_reader_;
+  std::optional<RecordBook> records_;
   std::optional<dds::Topic<swarmproof_wire_MissionHead>> head_topic_;
   std::optional<dds::Writer<swarmproof_wire_MissionHead>> head_writer_;
   std::optional<dds::Reader<swarmproof_wire_MissionHead>> head_reader_;

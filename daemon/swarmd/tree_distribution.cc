@@ -102,13 +102,7 @@ void Daemon::TakeHeads() {
     spdlog::warn("{}", batch.error());
     return;
   }
-  if (batch->refused > 0) {
-    garbled_ += batch->refused;
-    if (garbled_log_.Allow(NowMs())) {
-      spdlog::warn("refused {} garbled mission head(s) ({} garbled samples so far): {}", batch->refused, garbled_,
-                   batch->last_refusal);
-    }
-  }
+  if (batch->refused > 0) drops_.Garbled(batch->refused, "mission head", batch->last_refusal, NowMs());
   const uint64_t now = NowMs();
   for (const HeadAnnouncement& a : batch->messages) {
     const std::optional<HeldMission> held = Held();
@@ -174,13 +168,13 @@ void Daemon::TakeChunkReplies(uint64_t wall_ms) {
     spdlog::warn("{}", batch.error());
     return;
   }
-  CountDropped(*batch, "chunk reply");
+  drops_.Count(*batch, "chunk reply", NowMs());
   if (!fetching_) return;  // late answers to a fetch done
   for (const auto& m : batch->messages) {
     const TreeFetch::Answer answer = fetching_->fetch.Take(m.sender.serial, m.message.chunk);
     if (answer.kind != TreeFetch::Answer::Kind::kForged) continue;
     ++forged_chunks_;
-    ++suspensions_;
+    status_->NoteSuspension();
     const Credential* c = keyring_.BySerial(m.sender.serial);
     spdlog::warn("forged chunk {} of mission {} from {}: {} ({}); not asking it again for this tree",
                  m.message.chunk.index, Short(fetching_->head.head.root),
@@ -226,7 +220,7 @@ void Daemon::ServeChunks(uint64_t wall_ms) {
     spdlog::warn("{}", batch.error());
     return;
   }
-  CountDropped(*batch, "chunk request");
+  drops_.Count(*batch, "chunk request", NowMs());
   if (!robot_.has_mission()) return;
   const MerkleTree& tree = robot_.state().tree().tree();
   std::function<void(TreeChunk*)> tamper;
