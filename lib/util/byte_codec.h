@@ -50,6 +50,8 @@ class ByteWriter {
     Bytes(b);
   }
 
+  // Room for n bytes in all, so that writing them allocates once.
+  void Reserve(size_t n) { out_.reserve(n); }
   size_t size() const { return out_.size(); }
   // The bytes written so far.
   std::vector<uint8_t> Finish() && { return std::move(out_); }
