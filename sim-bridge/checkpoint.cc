@@ -1,17 +1,20 @@
 #include "sim-bridge/checkpoint.h"
 
-#include <cstring>
 #include <string>
 
-#include "crypto/checksum.h"
+#include "crypto/framed_file.h"
 #include "platform/file_io.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::bridge {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'W', 'P', 'B', 'R', 'C', 'K', 'P'};
-constexpr uint32_t kVersion = 1;
+constexpr FrameFormat kFrame{.magic = "SWPBRCKP",
+                             .version_field = FrameVersion::kU32,
+                             .version = 1,
+                             .oldest_version = 1,
+                             .kind = "sim-bridge checkpoint",
+                             .name = "checkpoint"};
 constexpr size_t kStopBytes = 8 + 4 + 2 * 8;
 constexpr size_t kPointBytes = 3 * 8;
 constexpr size_t kCounters = 7;
@@ -31,9 +34,7 @@ RobotCounters ReadCounters(ByteReader& in) {
 }  // namespace
 
 std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c) {
-  ByteWriter out;
-  out.Raw(std::string_view(kMagic, sizeof kMagic));
-  out.U32(kVersion);
+  ByteWriter out = BeginFrame(kFrame);
   out.Blob(c.world);
   const size_t robots = c.robots.size();
   out.U32(static_cast<uint32_t>(robots));
@@ -63,21 +64,13 @@ std::vector<uint8_t> EncodeCheckpoint(const Checkpoint& c) {
   }
   out.U64(c.resumed_at_ticks.size());
   for (uint64_t tick : c.resumed_at_ticks) out.U64(tick);
-  return AppendChecksum(std::move(out).Finish());
+  return EndFrame(kFrame, std::move(out));
 }
 
 Result<Checkpoint> DecodeCheckpoint(std::span<const uint8_t> bytes) {
-  if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
-      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error::Corruption("not a sim-bridge checkpoint (bad magic or too short)");
-  }
-  if (!HasValidChecksum(bytes)) return Error::Corruption("checkpoint checksum does not match: truncated or corrupt");
-  ByteReader in(bytes.first(bytes.size() - kChecksumSize));
-  (void)in.Bytes(sizeof kMagic);
-  if (const uint32_t v = in.U32(); v != kVersion) {
-    return Error::Corruption("checkpoint format version " + std::to_string(v) + " is not supported (this build reads " +
-                             std::to_string(kVersion) + ")");
-  }
+  const auto frame = Unframe(kFrame, bytes);
+  if (!frame.ok()) return frame.failure();
+  ByteReader in(frame->payload);
   Checkpoint c;
   const auto world = in.Blob();
   c.world.assign(world.begin(), world.end());

@@ -10,6 +10,7 @@
 //   per robot: trajectory (u64 count; t_ms u64, x, y f64), visible (u8),
 //   7 counters (u64) | sampled at (u8 flag, u64 ms) | 6 tracker counters (u64) |
 //   resumes (u64 count; tick u64) | SHA-256 of all bytes before it
+// (the magic, version and checksum frame it as crypto/framed_file.h says)
 //
 // Decoding checks the format (magic, version, checksum, lengths, no
 // trailing bytes); whether the contents fit the world being resumed is

@@ -6,15 +6,20 @@
 #include <numbers>
 #include <string>
 
-#include "crypto/checksum.h"
+#include "crypto/framed_file.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::world {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'W', 'P', 'W', 'O', 'R', 'L', 'D'};
 constexpr uint32_t kVersion = 2;
 constexpr uint32_t kVersionWithoutAcks = 1;  // still read
+constexpr FrameFormat kFrame{.magic = "SWPWORLD",
+                             .version_field = FrameVersion::kU32,
+                             .version = kVersion,
+                             .oldest_version = kVersionWithoutAcks,
+                             .kind = "world snapshot",
+                             .name = "world snapshot"};
 // Bytes per serialized item, to refuse counts the input cannot hold before
 // allocating for them.
 constexpr size_t kRobotBytes = 3 * 8 + 1 + 4;
@@ -131,9 +136,7 @@ Result<std::vector<TaskEvent>> ReadEvents(ByteReader& in, const char* what, cons
 }  // namespace
 
 std::vector<uint8_t> EncodeWorldSnapshot(const World& w) {
-  ByteWriter out;
-  out.Raw(std::string_view(kMagic, sizeof kMagic));
-  out.U32(kVersion);
+  ByteWriter out = BeginFrame(kFrame);
   WriteIdentity(w, out);
   out.U64(w.tick());
   out.U64(w.blocked_moves());
@@ -157,23 +160,14 @@ std::vector<uint8_t> EncodeWorldSnapshot(const World& w) {
     out.I32(pending ? static_cast<int32_t>(pending->task) : -1);
     out.U64(pending ? pending->tick : 0);
   }
-  return AppendChecksum(std::move(out).Finish());
+  return EndFrame(kFrame, std::move(out));
 }
 
 Status RestoreWorldSnapshot(std::span<const uint8_t> bytes, World* w) {
-  if (bytes.size() < sizeof kMagic + 4 + kChecksumSize ||
-      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error::Corruption("not a world snapshot (bad magic or too short)");
-  }
-  if (!HasValidChecksum(bytes)) return Error::Corruption("world snapshot checksum does not match: truncated or corrupt");
-  ByteReader in(bytes.first(bytes.size() - kChecksumSize));
-  (void)in.Bytes(sizeof kMagic);
-  const uint32_t version = in.U32();
-  if (version != kVersion && version != kVersionWithoutAcks) {
-    return Error::Corruption("world snapshot format version " + std::to_string(version) +
-                             " is not supported (this build reads " + std::to_string(kVersionWithoutAcks) + " and " +
-                             std::to_string(kVersion) + ")");
-  }
+  const auto frame = Unframe(kFrame, bytes);
+  if (!frame.ok()) return frame.failure();
+  const uint32_t version = frame->version;
+  ByteReader in(frame->payload);
   if (Status s = CheckIdentity(in, *w); !s.ok()) return s;
 
   const size_t robots = w->robot_count();

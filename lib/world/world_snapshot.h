@@ -23,6 +23,7 @@
 //     u64 each); per robot: its unacknowledged delivery's task (i32, -1
 //     none) and tick (u64, 0 with none) |
 //   SHA-256 of all bytes before it
+// (the magic, version and checksum frame it as crypto/framed_file.h says)
 //
 // Version 1 (before unacknowledged deliveries) is still read: it is the
 // same without the last per-robot list, and restores with no robot owing an
