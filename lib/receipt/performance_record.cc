@@ -2,15 +2,18 @@
 
 #include <string>
 
-#include "crypto/checksum.h"
+#include "crypto/framed_file.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof {
 namespace {
 
 constexpr char kDomainTag[] = "swarmproof-performance-record-v1";  // sizeof includes the 0x00
-constexpr char kMagic[] = "SPR1";
-constexpr char kFileMagic[] = "SWPRECS1";
+// Its signature guards a record, and a records file's checksum the records
+// it holds: a record has no checksum of its own.
+constexpr FrameFormat kRecordFrame{
+    .magic = "SPR1", .checksum = false, .kind = "performance record", .name = "performance record"};
+constexpr FrameFormat kFileFrame{.magic = "SWPRECS1", .kind = "records file", .name = "records file"};
 constexpr size_t kMaxRecordsInFile = size_t{1} << 24;  // a tree's operations at most
 
 void PutDigest(ByteWriter& w, const Digest& d) {
@@ -71,11 +74,10 @@ Status CheckPerformanceRecord(const PerformanceRecord& r, const Credential& perf
 }
 
 std::vector<uint8_t> EncodePerformanceRecord(const PerformanceRecord& r) {
-  ByteWriter w;
-  w.Raw(std::string_view(kMagic, 4));
+  ByteWriter w = BeginFrame(kRecordFrame);
   PutBody(w, r);
   w.Bytes(r.signature);
-  return std::move(w).Finish();
+  return EndFrame(kRecordFrame, std::move(w));
 }
 
 Result<PerformanceRecord> DecodePerformanceRecord(std::span<const uint8_t> bytes) {
@@ -83,11 +85,9 @@ Result<PerformanceRecord> DecodePerformanceRecord(std::span<const uint8_t> bytes
     return Error::Corruption("performance record of " + std::to_string(bytes.size()) + " bytes, above " +
                              std::to_string(kMaxPerformanceRecordSize));
   }
-  ByteReader in(bytes);
-  const auto magic = in.Bytes(4);
-  if (!in.ok() || std::string_view(reinterpret_cast<const char*>(magic.data()), 4) != kMagic) {
-    return Error::Corruption("not a performance record (bad magic)");
-  }
+  const auto frame = Unframe(kRecordFrame, bytes);
+  if (!frame.ok()) return frame.failure();
+  ByteReader in(frame->payload);
   PerformanceRecord r;
   bool digests = GetDigest(in, &r.root);
   r.size = in.U64();
@@ -122,8 +122,7 @@ Result<PerformanceRecord> DecodePerformanceRecord(std::span<const uint8_t> bytes
 }
 
 std::vector<uint8_t> EncodeRecordFile(std::span<const SignedRecord> records) {
-  ByteWriter w;
-  w.Raw(std::string_view(kFileMagic, 8));
+  ByteWriter w = BeginFrame(kFileFrame);
   w.U32(static_cast<uint32_t>(records.size()));
   for (const SignedRecord& r : records) {
     const std::vector<uint8_t> b = EncodePerformanceRecord(r.record);
@@ -131,16 +130,13 @@ std::vector<uint8_t> EncodeRecordFile(std::span<const SignedRecord> records) {
     w.Bytes(b);
     w.Bytes(EncodeCredential(r.signer));
   }
-  return AppendChecksum(std::move(w).Finish());
+  return EndFrame(kFileFrame, std::move(w));
 }
 
 Result<std::vector<SignedRecord>> DecodeRecordFile(std::span<const uint8_t> bytes) {
-  if (bytes.size() < 8 + 4 + kChecksumSize ||
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), 8) != std::string_view(kFileMagic, 8)) {
-    return Error::Corruption("not a records file (bad magic or too short)");
-  }
-  if (!HasValidChecksum(bytes)) return Error::Corruption("records file: bad checksum (truncated or corrupted)");
-  ByteReader in(bytes.first(bytes.size() - kChecksumSize).subspan(8));
+  const auto frame = Unframe(kFileFrame, bytes, /*count*/ 4);
+  if (!frame.ok()) return frame.failure();
+  ByteReader in(frame->payload);
   const uint32_t count = in.U32();
   if (count > kMaxRecordsInFile) return Error::Corruption("records file: " + std::to_string(count) + " records");
   std::vector<SignedRecord> out;

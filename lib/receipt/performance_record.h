@@ -7,6 +7,7 @@
 //   "swarmproof-performance-record-v1" 0x00 | body
 // and the binary form (files, the wire) is
 //   "SPR1" | body | signature (64)
+// (a frame of crypto/framed_file.h with neither version nor checksum)
 // with body, integers little-endian, digests length-prefixed (1 byte):
 //   root | size u64 | index u64 | robot u32 | serial u64 | at_ms u64 |
 //   h_s | h_a | has_l u8 [| h_l]
@@ -96,7 +97,7 @@ struct SignedRecord {
 
 // A robot's records.bin: "SWPRECS1" | count u32 | count x (length u32 |
 // record | credential) | SHA-256 of all bytes before it, length counting
-// both. Decoding refuses the whole file on any error (checksum,
+// both (framed as crypto/framed_file.h says). Decoding refuses the whole file on any error (checksum,
 // truncation, a bad record or credential), with the reason; it checks no
 // signature (the daemon checks them again).
 std::vector<uint8_t> EncodeRecordFile(std::span<const SignedRecord> records);
