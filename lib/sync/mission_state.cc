@@ -1,51 +1,21 @@
 #include "sync/mission_state.h"
 
 #include <algorithm>
-#include <cstring>
 #include <string>
+
+#include "crypto/framed_file.h"
+#include "util/byte_codec.h"
 
 namespace swarmproof {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'W', 'P', 'S', 'T', 'A', 'T', 'E'};
-constexpr uint8_t kVersion = 1;
-constexpr size_t kChecksum = 32;
-
-void PutU64(std::vector<uint8_t>* out, uint64_t v) {
-  for (int i = 0; i < 8; ++i) out->push_back(static_cast<uint8_t>(v >> (8 * i)));
-}
-void PutU32(std::vector<uint8_t>* out, uint32_t v) {
-  for (int i = 0; i < 4; ++i) out->push_back(static_cast<uint8_t>(v >> (8 * i)));
-}
-void PutDigest(std::vector<uint8_t>* out, const Digest& d) { out->insert(out->end(), d.data(), d.data() + d.size()); }
-
-// Reads fixed-size fields from a byte span, remembering whether it ran out.
-class Reader {
- public:
-  explicit Reader(std::span<const uint8_t> b) : b_(b) {}
-  bool Has(size_t n) const { return b_.size() - pos_ >= n; }
-  uint8_t U8() { return b_[pos_++]; }
-  uint32_t U32() {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= uint32_t{b_[pos_++]} << (8 * i);
-    return v;
-  }
-  uint64_t U64() {
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= uint64_t{b_[pos_++]} << (8 * i);
-    return v;
-  }
-  Digest Take(size_t n) {
-    Digest d(b_.subspan(pos_, n));
-    pos_ += n;
-    return d;
-  }
-  size_t pos() const { return pos_; }
-
- private:
-  std::span<const uint8_t> b_;
-  size_t pos_ = 0;
-};
+constexpr FrameFormat kFrame{.magic = "SWPSTATE",
+                             .version_field = FrameVersion::kU8,
+                             .version = 1,
+                             .oldest_version = 1,
+                             .kind = "swarmproof state file",
+                             .name = "state file"};
+constexpr size_t kReservedBytes = 6;
 
 }  // namespace
 
@@ -73,46 +43,34 @@ Result<MissionState> MissionState::Carry(std::shared_ptr<const MissionTree> tree
 }
 
 std::vector<uint8_t> EncodeMissionState(const MissionState& state) {
-  std::vector<uint8_t> out(kMagic, kMagic + sizeof kMagic);
-  out.push_back(kVersion);
-  out.push_back(static_cast<uint8_t>(state.tree().algorithm()));
-  out.insert(out.end(), 6, 0);
-  PutDigest(&out, state.tree().root());
-  PutU64(&out, state.index());
+  ByteWriter out = BeginFrame(kFrame);
+  out.U8(static_cast<uint8_t>(state.tree().algorithm()));
+  for (size_t i = 0; i < kReservedBytes; ++i) out.U8(0);
+  out.Bytes(state.tree().root().span());
+  out.U64(state.index());
   for (const OperationRecord& r : state.records()) {
-    out.push_back(static_cast<uint8_t>(r.origin));
-    PutU32(&out, r.from);
-    out.push_back(r.evidence.h_l ? 1 : 0);
-    PutDigest(&out, r.evidence.h_s);
-    PutDigest(&out, r.evidence.h_a);
-    if (r.evidence.h_l) PutDigest(&out, *r.evidence.h_l);
+    out.U8(static_cast<uint8_t>(r.origin));
+    out.U32(r.from);
+    out.U8(r.evidence.h_l ? 1 : 0);
+    out.Bytes(r.evidence.h_s.span());
+    out.Bytes(r.evidence.h_a.span());
+    if (r.evidence.h_l) out.Bytes(r.evidence.h_l->span());
   }
-  out.resize(out.size() + kChecksum);
-  Hasher sha(HashAlgorithm::kSha256);
-  sha.Hash({std::span<const uint8_t>(out.data(), out.size() - kChecksum)}, out.data() + out.size() - kChecksum);
-  return out;
+  return EndFrame(kFrame, std::move(out));
 }
 
 Result<MissionState> DecodeMissionState(std::shared_ptr<const MissionTree> tree, std::span<const uint8_t> bytes) {
   const size_t h = DigestSize(tree->algorithm());
-  if (bytes.size() < 16 + h + 8 + kChecksum || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error::Corruption("not a swarmproof state file (bad magic or too short)");
-  }
-  uint8_t sum[32];
-  Hasher sha(HashAlgorithm::kSha256);
-  sha.Hash({bytes.first(bytes.size() - kChecksum)}, sum);
-  if (std::memcmp(sum, bytes.data() + bytes.size() - kChecksum, kChecksum) != 0) {
-    return Error::Corruption("state file checksum does not match: truncated or corrupt");
-  }
-  Reader r(bytes.first(bytes.size() - kChecksum));
-  r.Take(8);
-  if (r.U8() != kVersion) return Error::Corruption("state file format version is not supported");
+  // The algorithm, the reserved bytes, the root and the count.
+  const auto frame = Unframe(kFrame, bytes, 1 + kReservedBytes + h + 8);
+  if (!frame.ok()) return frame.failure();
+  ByteReader r(frame->payload);
   if (r.U8() != static_cast<uint8_t>(tree->algorithm())) return Error::Corruption("state file uses another hash algorithm than the mission");
   // Zero as the format says, so that one state has exactly one file.
-  for (int i = 0; i < 6; ++i) {
+  for (size_t i = 0; i < kReservedBytes; ++i) {
     if (r.U8() != 0) return Error::Corruption("state file has a non-zero reserved header byte");
   }
-  if (!(r.Take(h) == tree->root())) return Error::Corruption("state file belongs to another mission (root differs)");
+  if (!(Digest(r.Bytes(h)) == tree->root())) return Error::Corruption("state file belongs to another mission (root differs)");
   const uint64_t count = r.U64();
   if (count > tree->size()) return Error::Corruption("state file claims more operations than the mission has");
   MissionState state(tree);
@@ -126,9 +84,9 @@ Result<MissionState> DecodeMissionState(std::shared_ptr<const MissionTree> tree,
     if (has_l > 1) return Error::Corruption("state file record " + std::to_string(k) + " is malformed");
     if (!r.Has(h * (2 + has_l))) return Error::Corruption("state file ends inside record " + std::to_string(k));
     OperationHashes e;
-    e.h_s = r.Take(h);
-    e.h_a = r.Take(h);
-    if (has_l) e.h_l = r.Take(h);
+    e.h_s = Digest(r.Bytes(h));
+    e.h_a = Digest(r.Bytes(h));
+    if (has_l) e.h_l = Digest(r.Bytes(h));
     if (auto s = state.Complete(th, e, static_cast<Origin>(origin), from); !s.ok()) {
       return Error::Corruption("state file record " + std::to_string(k) + " does not match the mission: " + s.error());
     }

@@ -74,6 +74,7 @@ class MissionState {
 //   "SWPSTATE" | version 1 | hash algorithm | 6 zero bytes | root (|H|) |
 //   i (u64 LE) | i records: origin (1), from (u32 LE), has_l (1), h_s, h_a
 //   [, h_l] | SHA-256 of all bytes before it
+// (the magic, version and checksum frame it as crypto/framed_file.h says)
 //
 // Decoding checks the checksum, that the root is the tree's, and every
 // record's evidence against the tree, so a truncated, corrupted or tampered
