@@ -11,6 +11,7 @@
 //   24+|H|  n|H|  leaf hashes in operation order
 //   end-32  32    SHA-256 of every byte before it
 //
+// The magic, version and checksum frame it as crypto/framed_file.h says.
 // The file holds hashes only. Decoding checks everything: a truncated,
 // corrupted or inconsistent file (leaves that do not hash to the stated root)
 // is an error, never a tree.
