@@ -2,7 +2,7 @@
 # component per folder, each naming what it builds on (cmake/swarmproof.cmake
 # refuses any other include). From the bottom up:
 #   util      Result, byte fields, the seeded RNG, page-backed buffers
-#   crypto    digests, hashers, Ed25519, X25519, HKDF and ChaCha20-Poly1305, file checksums
+#   crypto    digests, hashers, Ed25519, X25519, HKDF and ChaCha20-Poly1305, framed files
 #   trust     credentials, revocations, and the seals on every DDS sample
 #   merkle    RFC 9162 trees and inclusion proofs
 #   mission   missions, their trees, tree and proof files, announcements

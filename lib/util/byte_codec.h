@@ -1,6 +1,7 @@
-// ByteWriter / ByteReader: the little-endian fields of the binary snapshot
-// formats (world/world_snapshot.h, the sim-bridge's checkpoint). Their SHA-256
-// trailer is crypto/checksum.h's: util/ depends on nothing else in lib/.
+// ByteWriter / ByteReader: the little-endian fields of the binary formats
+// (tree, state and records files, performance records, world snapshots, the
+// sim-bridge's checkpoint). Their magic, version and SHA-256 trailer are
+// crypto/framed_file.h's: util/ depends on nothing else in lib/.
 //
 // Doubles travel as their IEEE 754 bit patterns, so a value read back is the
 // value written, bit for bit (NaNs and signed zeros included): a text format
