@@ -70,7 +70,9 @@ Result<MissionState> DecodeMissionState(std::shared_ptr<const MissionTree> tree,
   for (size_t i = 0; i < kReservedBytes; ++i) {
     if (r.U8() != 0) return Error::Corruption("state file has a non-zero reserved header byte");
   }
-  if (!(Digest(r.Bytes(h)) == tree->root())) return Error::Corruption("state file belongs to another mission (root differs)");
+  if (!(Digest(r.Bytes(h)) == tree->root())) {
+    return Error::Corruption("state file belongs to another mission (root differs)");
+  }
   const uint64_t count = r.U64();
   if (count > tree->size()) return Error::Corruption("state file claims more operations than the mission has");
   MissionState state(tree);

@@ -29,7 +29,8 @@ constexpr FrameFormat kU8Frame{.magic = "T8",
                                .kind = "u8 frame",
                                .name = "u8"};
 constexpr FrameFormat kNoVersionFrame{.magic = "TNV1", .kind = "bare frame", .name = "bare"};
-constexpr FrameFormat kNoChecksumFrame{.magic = "TNC1", .checksum = false, .kind = "unsummed frame", .name = "unsummed"};
+constexpr FrameFormat kNoChecksumFrame{
+    .magic = "TNC1", .checksum = false, .kind = "unsummed frame", .name = "unsummed"};
 
 const std::vector<uint8_t> kPayload = {'p', 'a', 'y', 'l', 'o', 'a', 'd', 0, 0xff};
 
@@ -140,7 +141,8 @@ TEST(FramedFileTest, OnlyTheVersionsThisBuildReadsAreAccepted) {
   EXPECT_EQ(back->version, 2u);
   std::vector<uint8_t> high = Framed(kU32Frame);
   high[11] = 1;  // the version's top byte: 2^24 + 3
-  EXPECT_EQ(Refusal(kU32Frame, Resummed(high)), "test format version 16777219 is not supported (this build reads 2 and 3)");
+  EXPECT_EQ(Refusal(kU32Frame, Resummed(high)),
+            "test format version 16777219 is not supported (this build reads 2 and 3)");
 
   std::vector<uint8_t> u8 = Framed(kU8Frame);
   u8[2] = 2;
@@ -179,10 +181,12 @@ TEST(FramedFileTest, TheHeaderCanBeCheckedBeforeTheChecksum) {
   EXPECT_TRUE(CheckFrameChecksum(kU32Frame, bytes).ok());
   // Short for the format's own header, whatever the checksum would need.
   EXPECT_TRUE(UnframeHeader(kU32Frame, std::span(bytes).first(14), 14).ok());
-  EXPECT_EQ(UnframeHeader(kU32Frame, std::span(bytes).first(13), 14).error(), "not a test frame (bad magic or too short)");
+  EXPECT_EQ(UnframeHeader(kU32Frame, std::span(bytes).first(13), 14).error(),
+            "not a test frame (bad magic or too short)");
   // The version is refused even when the checksum would fail too.
   bytes[8] = 7;
-  EXPECT_EQ(UnframeHeader(kU32Frame, bytes, 12).error(), "test format version 7 is not supported (this build reads 2 and 3)");
+  EXPECT_EQ(UnframeHeader(kU32Frame, bytes, 12).error(),
+            "test format version 7 is not supported (this build reads 2 and 3)");
   const Status sum = CheckFrameChecksum(kU32Frame, bytes);
   EXPECT_TRUE(sum.Is(ErrorCode::kCorruption));
   EXPECT_EQ(sum.error(), "test checksum does not match: truncated or corrupt");
