@@ -85,7 +85,9 @@
 #include "platform/dds/entities.h"
 #include "platform/dds/trust_link.h"
 #include "platform/file_system.h"
+#include "sim-bridge/radio_relay.h"
 #include "sim-bridge/tracker_line.h"
+#include "sim-bridge/tracker_link.h"
 #include "sim-bridge/udp.h"
 #include "sim-bridge/world_driver.h"
 #include "trust/seal.h"
@@ -160,22 +162,6 @@ struct RobotCounters {
   uint64_t action_failures = 0;  // actions the world refused
 };
 
-// The radio's counters, for the log and the record.
-struct RadioCounters {
-  uint64_t taken = 0;       // beacons, queries and replies taken from commands and checked
-  uint64_t refused = 0;     // not the commanding robot's (see TakeRadio), or garbled
-  uint64_t delivered = 0;   // (message, robot in range) pairs passed on
-  uint64_t overflowed = 0;  // pairs left out: a Perception carries at most kMaxHeard* of each kind
-};
-
-struct TrackerCounters {
-  uint64_t lines_ok = 0;
-  uint64_t lines_bad = 0;
-  uint64_t lines_stale = 0;  // well formed, but older than the pose held (counted in lines_ok too)
-  uint64_t datagrams = 0;
-  uint64_t commands_forwarded = 0;
-  uint64_t forward_errors = 0;
-};
 
 class Bridge {
  public:
@@ -206,18 +192,10 @@ class Bridge {
   // `group` (all robots, or one in sequential mode). False if stopped.
   bool Serve(const std::vector<size_t>& group);
   std::vector<dds::MotionCommand> TakeCommands(Link& link, uint64_t now_ms);
-  // The radio: keeps what a command that opened carries, for the next round:
-  // beacons robot `link` signed (checked), queries and replies that name it
-  // as their sender and carry its credential's `serial` (their MACs are for
-  // their receivers: the bridge holds no link key of two robots).
-  void TakeRadio(Link& link, const swarmproof_wire_MotionCommand& sample, uint64_t serial, uint64_t now_ms);
-  // Starts a round of Perceptions: what was taken since the last one goes out.
-  void NextRadioRound();
   bool Screened(Link& link, const dds::MotionCommand& command, const LockstepTracker::Taken& taken, uint64_t tick,
                 uint64_t now_ms);
   void DrainLockstep();
   void DrainRealtime(Clock::time_point now);
-  void DrainTracker();
   void Publish(size_t index);
   // Believes the credentials and revocations the operator signed.
   void TakeTrust();
@@ -227,7 +205,6 @@ class Bridge {
   void StoppedAnswering(size_t index, const std::string& why);
   void AnswersAgain(size_t index, uint64_t tick);
   void ApplyAction(size_t index, const dds::MotionCommand& command);
-  void Forward(const dds::MotionCommand& command);
   Status WriteRecord(const std::string& stopped_by) const;
   // Restores the world, the driver's memory and the counters from the
   // checkpoint file, as options_.resume says.
@@ -255,47 +232,23 @@ class Bridge {
   std::optional<dds::WaitSet> waitset_;
   std::vector<std::unique_ptr<Link>> links_;
 
-  std::optional<UdpSocket> tracker_socket_;
-  std::optional<UdpSocket> command_socket_;
-  TrackerCounters tracker_;
+  std::optional<TrackerLink> tracker_;  // tracker mode only
 
   bool world_changed_ = false;     // an action changed the world since the last checkpoint
   std::vector<uint64_t> resumed_at_ticks_;
   RateLimiter checkpoint_log_;
   uint32_t answering_last_tick_ = 0;
-  RateLimiter tracker_log_;
-  // Whether the first pose line without "version" has been logged (once:
-  // an old tracker sends nothing else).
-  bool unversioned_logged_ = false;
-  RateLimiter forward_log_;
   Clock::time_point started_;
   // When the wait for the robots ended (the world's first tick): the wall
   // time before it is discovery's, after it the world's (the record's
   // robots_matched_s and world_wall_s).
   std::optional<Clock::time_point> world_started_;
-  // The radio: beacons taken since the last round, and this round's, each
-  // with its sender's index and where the sender was.
-  template <typename Message>
-  struct Relayed {
-    size_t sender = 0;
-    double x = 0;
-    double y = 0;
-    dds::Sealed<Message> message;
-  };
-  struct RadioRound {
-    std::vector<Relayed<Beacon>> beacons;
-    std::vector<Relayed<ProofQuery>> queries;
-    std::vector<Relayed<ProofReply>> replies;
-  };
-  RadioRound radio_next_;
-  RadioRound radio_now_;
-  dds::Radio heard_scratch_;
-  RadioCounters radio_;
-  RateLimiter radio_log_;
+  dds::Radio heard_scratch_;  // one robot's share of the radio's round, reused
   Sealer sealer_;
   Keyring keyring_;
   uint64_t trust_refused_ = 0;  // credentials, revocations and samples refused at the trust boundary
   RateLimiter trust_log_;
+  RadioRelay radio_;  // after the keyring, which it checks beacons with
 };
 
 }  // namespace swarmproof::bridge

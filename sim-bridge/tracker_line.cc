@@ -71,7 +71,7 @@ Result<TrackerPose> ParseTrackerLine(std::string_view line) {
   }
   for (auto [field, out] : {std::pair{"x", &pose.x}, {"y", &pose.y}, {"theta", &pose.theta}, {"t", &pose.t_ms}}) {
     Result<double> v = Number(j, field);
-    if (!v.ok()) return Error{v.error()};
+    if (!v.ok()) return v.failure();
     *out = *v;
   }
   if (pose.t_ms < 0) return Error{"\"t\" is negative"};

@@ -86,10 +86,10 @@ Result<HostPort> ParseHostPort(std::string_view text) {
 
 Result<UdpSocket> UdpSocket::Bind(const HostPort& where) {
   auto ai = Resolve(where);
-  if (!ai.ok()) return Error{ai.error()};
+  if (!ai.ok()) return ai.failure();
   const addrinfo* a = ai->get();
   auto fd = OpenNonBlocking(a);
-  if (!fd.ok()) return Error{fd.error()};
+  if (!fd.ok()) return fd.failure();
   UdpSocket s(*fd);
   // Room for a burst: 64 robots at 10 Hz is about 64 kB/s; the bridge drains
   // once per tick, and a slow tick must not cost poses.
@@ -102,10 +102,10 @@ Result<UdpSocket> UdpSocket::Bind(const HostPort& where) {
 Result<UdpSocket> UdpSocket::SendingTo(const HostPort& to) {
   if (to.port == 0) return Error{to.ToString() + ": cannot send to port 0"};
   auto ai = Resolve(to);
-  if (!ai.ok()) return Error{ai.error()};
+  if (!ai.ok()) return ai.failure();
   const addrinfo* a = ai->get();
   auto fd = OpenNonBlocking(a);
-  if (!fd.ok()) return Error{fd.error()};
+  if (!fd.ok()) return fd.failure();
   UdpSocket s(*fd);
   std::memcpy(&s.to_, a->ai_addr, a->ai_addrlen);
   s.to_len_ = static_cast<socklen_t>(a->ai_addrlen);

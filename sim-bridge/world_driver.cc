@@ -61,7 +61,7 @@ Result<std::vector<std::string>> ParseColours(std::string_view text) {
   if (Trim(text).empty()) return colours;
   for (std::string_view part : Split(text, ',')) {
     Result<std::string> c = CheckColour(part);
-    if (!c.ok()) return Error{c.error()};
+    if (!c.ok()) return c.failure();
     if (std::find(colours.begin(), colours.end(), *c) != colours.end()) return Error{"colour " + *c + " is repeated"};
     colours.push_back(std::move(c).value());
   }
@@ -76,13 +76,13 @@ Result<std::vector<world::TaskPlacement>> ParseTasks(std::string_view text) {
     const size_t at = item.find('@');
     if (at == std::string_view::npos) return Error{"task \"" + std::string(item) + "\" is not colour@x,y"};
     Result<std::string> colour = CheckColour(item.substr(0, at));
-    if (!colour.ok()) return Error{colour.error()};
+    if (!colour.ok()) return colour.failure();
     const std::vector<std::string_view> xy = Split(item.substr(at + 1), ',');
     if (xy.size() != 2) return Error{"task \"" + std::string(item) + "\" is not colour@x,y"};
     Result<int> x = CellCoordinate(xy[0]);
     Result<int> y = CellCoordinate(xy[1]);
-    if (!x.ok()) return Error{x.error()};
-    if (!y.ok()) return Error{y.error()};
+    if (!x.ok()) return x.failure();
+    if (!y.ok()) return y.failure();
     for (const auto& t : tasks) {
       if (t.colour == *colour) return Error{"colour " + *colour + " is repeated"};
     }
