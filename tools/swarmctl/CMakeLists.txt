@@ -2,7 +2,7 @@
 # watching a swarm, running one (swarmd and sim-bridge processes), the
 # in-process experiments and attacks, the audit, Table 1.
 swarmproof_component(NAME swarmctl KIND EXECUTABLE
-  SRCS main.cc mission_io.cc mission_commands.cc bench_table1.cc key_commands.cc swarm_commands.cc run_command.cc
+  SRCS main.cc mission_io.cc mission_commands.cc bench_table1.cc key_commands.cc swarm_commands.cc push_command.cc status_command.cc inject_command.cc run_command.cc
        run_picture.cc experiment_command.cc attack_command.cc update_experiment_command.cc audit_command.cc tokens_command.cc
        trust_commands.cc trust_io.cc completion_command.cc view_command.cc view_server.cc live_view.cc
        receipt_commands.cc tree_server.cc

@@ -145,59 +145,63 @@ CandidateAlphabet DefaultAlphabetFor(const Mission& m, std::string* description)
   return a;
 }
 
-int RunAudit(const AuditOptions& o) {
+// What the audit works on: the mission (plaintext, to judge against) and
+// the attacker's candidate inputs.
+struct AuditInputs {
+  Mission mission;
+  CandidateAlphabet alphabet;
+  std::string alphabet_description;
+};
+
+Result<AuditInputs> LoadAuditInputs(const AuditOptions& o) {
   if (!(o.max_seconds > 0) || !std::isfinite(o.max_seconds)) {
-    PrintError("--max-seconds must be a positive number of seconds");
-    return kExitUsage;
+    return Error::InvalidArgument("--max-seconds must be a positive number of seconds");
   }
   auto bytes = ReadFileBytes(o.mission_path, size_t{256} << 20);
-  if (!bytes.ok()) {
-    PrintError(o.mission_path + ": " + bytes.error());
-    return kExitUsage;
-  }
+  if (!bytes.ok()) return Error::InvalidArgument(o.mission_path + ": " + bytes.error());
   if (bytes->size() >= 8 && std::memcmp(bytes->data(), "SWPTREE\n", 8) == 0) {
-    PrintError(o.mission_path + ": this is a tree file; the audit needs the mission file, to check what the attack "
-                                "recovers against it");
-    return kExitUsage;
+    return Error::InvalidArgument(o.mission_path + ": this is a tree file; the audit needs the mission file, to check "
+                                  "what the attack recovers against it");
   }
   auto parsed = ParseMission(std::string(bytes->begin(), bytes->end()));
-  if (!parsed.ok()) {
-    PrintError(o.mission_path + ": " + parsed.error());
-    return kExitUsage;
+  if (!parsed.ok()) return Error::InvalidArgument(o.mission_path + ": " + parsed.error());
+  AuditInputs in{std::move(parsed).value(), {}, {}};
+  WarnIfPaperScheme(in.mission.scheme);
+  if (o.alphabet_path.empty()) {
+    in.alphabet = DefaultAlphabetFor(in.mission, &in.alphabet_description);
+    return in;
   }
-  const Mission& mission = *parsed;
-  WarnIfPaperScheme(mission.scheme);
+  auto text = ReadFileText(o.alphabet_path, size_t{64} << 20);
+  if (!text.ok()) return Error::InvalidArgument(o.alphabet_path + ": " + text.error());
+  auto a = ParseAlphabet(*text);
+  if (!a.ok()) return Error::InvalidArgument(o.alphabet_path + ": " + a.error());
+  in.alphabet = std::move(a).value();
+  in.alphabet_description = std::to_string(in.alphabet.sensors.size()) + " readings x " +
+                            std::to_string(in.alphabet.actions.size()) + " actions from " + o.alphabet_path;
+  return in;
+}
 
-  std::string alphabet_description;
-  CandidateAlphabet alphabet;
-  if (!o.alphabet_path.empty()) {
-    auto text = ReadFileText(o.alphabet_path, size_t{64} << 20);
-    if (!text.ok()) {
-      PrintError(o.alphabet_path + ": " + text.error());
-      return kExitUsage;
-    }
-    auto a = ParseAlphabet(*text);
-    if (!a.ok()) {
-      PrintError(o.alphabet_path + ": " + a.error());
-      return kExitUsage;
-    }
-    alphabet = std::move(a).value();
-    alphabet_description = std::to_string(alphabet.sensors.size()) + " readings x " +
-                           std::to_string(alphabet.actions.size()) + " actions from " + o.alphabet_path;
-  } else {
-    alphabet = DefaultAlphabetFor(mission, &alphabet_description);
-  }
-  const bool tokens = HasTokens(mission);
+// The attack, run: over the alphabet, and with tokens over every token for
+// the time allowed; which leaves it got right, judged against the plaintext.
+struct AuditRun {
+  std::optional<ExhaustiveSearch> plain;
+  Timed plain_time;
+  std::optional<ExhaustiveSearch> token_search;
+  Timed token_time;
+  std::vector<bool> recovered;
+  uint64_t recovered_count = 0;
+};
+
+void RunAttacks(const AuditOptions& o, const AuditInputs& in, const MissionTree& tree, bool tokens, AuditRun* run) {
+  const Mission& mission = in.mission;
+  const CandidateAlphabet& alphabet = in.alphabet;
   const uint64_t n = mission.operations.size();
-
-  // What a captured robot holds: the tree. The attacker gets that alone.
-  const MissionTree tree = MissionTree::Encode(mission, 0);
-
-  // The attack over the alphabet, timed; a fast one is repeated for a
-  // steadier figure (mean of the runs).
+  // A fast search is repeated for a steadier figure (mean of the runs).
   Progress plain_progress("search over the alphabet", o.max_seconds);
-  ExhaustiveSearch plain(tree, SearchSpace{alphabet, false});
-  Timed plain_time = RunTimed(plain, o.max_seconds, plain_progress);
+  run->plain.emplace(tree, SearchSpace{alphabet, false});
+  ExhaustiveSearch& plain = *run->plain;
+  run->plain_time = RunTimed(plain, o.max_seconds, plain_progress);
+  Timed& plain_time = run->plain_time;
   if (!plain_time.stopped && plain_time.seconds < 0.05) {
     const auto t0 = Clock::now();
     uint64_t runs = 0;
@@ -209,31 +213,37 @@ int RunAudit(const AuditOptions& o) {
     plain_time.seconds = SecondsSince(t0) / static_cast<double>(runs);
     plain_time.runs = runs;
   }
-
-  // Which leaves the attack got right, judged against the plaintext.
-  std::vector<bool> recovered(n, false);
+  run->recovered.assign(n, false);
   auto judge = [&](const ExhaustiveSearch& s) {
     for (uint64_t i = 0; i < n; ++i) {
       const auto& r = s.recovered()[i];
       const Operation& op = mission.operations[i];
-      if (r && !op.location && r->sensor == op.sensor && r->action == op.action) recovered[i] = true;
+      if (r && !op.location && r->sensor == op.sensor && r->action == op.action) run->recovered[i] = true;
     }
   };
   judge(plain);
-
   // With tokens, the attacker who knows the format tries every token: run
   // that for the time allowed, to measure its rate.
-  std::optional<ExhaustiveSearch> token_search;
-  Timed token_time;
   if (tokens && !plain.complete()) {
     Progress token_progress("token search", o.max_seconds);
-    token_search.emplace(tree, SearchSpace{alphabet, true});
-    token_time = RunTimed(*token_search, o.max_seconds, token_progress);
-    judge(*token_search);
+    run->token_search.emplace(tree, SearchSpace{alphabet, true});
+    run->token_time = RunTimed(*run->token_search, o.max_seconds, token_progress);
+    judge(*run->token_search);
   }
-  uint64_t recovered_count = 0;
-  for (bool r : recovered) recovered_count += r;
+  for (bool r : run->recovered) run->recovered_count += r;
+}
 
+// The report, as --json prints it (the text report is drawn from it).
+json AuditReport(const AuditOptions& o, const AuditInputs& in, bool tokens, const AuditRun& run) {
+  const Mission& mission = in.mission;
+  const CandidateAlphabet& alphabet = in.alphabet;
+  const uint64_t n = mission.operations.size();
+  const ExhaustiveSearch& plain = *run.plain;
+  const Timed& plain_time = run.plain_time;
+  const std::optional<ExhaustiveSearch>& token_search = run.token_search;
+  const Timed& token_time = run.token_time;
+  const std::vector<bool>& recovered = run.recovered;
+  const uint64_t recovered_count = run.recovered_count;
   // The whole mission: measured when the search finished, else the rest of
   // the space at the measured rate.
   const ExhaustiveSearch& whole = token_search ? *token_search : plain;
@@ -305,11 +315,27 @@ int RunAudit(const AuditOptions& o) {
                               {"recovered", token_search->recovered_count()},
                               {"log2_space_hashes", token_search->log2_space_hashes()}};
   }
-  if (o.json) {
-    std::cout << report.dump(2) << "\n";
-    return 0;
-  }
+  return report;
+}
 
+// The text report.
+void PrintAuditReport(const AuditOptions& o, const AuditInputs& in, bool tokens, const AuditRun& run,
+                      const json& report) {
+  const Mission& mission = in.mission;
+  const uint64_t n = mission.operations.size();
+  const json& ops = report["operations"];
+  const ExhaustiveSearch& plain = *run.plain;
+  const Timed& plain_time = run.plain_time;
+  const std::optional<ExhaustiveSearch>& token_search = run.token_search;
+  const Timed& token_time = run.token_time;
+  const std::vector<bool>& recovered = run.recovered;
+  const uint64_t recovered_count = run.recovered_count;
+  const std::string& alphabet_description = in.alphabet_description;
+  const json& w = report["whole_mission"];
+  const bool extrapolated = w["extrapolated"].get<bool>();
+  const double whole_seconds = w["seconds"].get<double>();
+  const double rate = w["hashes_per_second"].get<double>();
+  const double whole_log2 = w["log2_hashes"].get<double>();
   std::cout << "audit of " << o.mission_path << ": " << n << " operations, " << TreeSchemeName(mission.scheme) << ", "
             << HashAlgorithmName(mission.hash) << (tokens ? ", readings carry 128-bit tokens" : "") << "\n"
             << "attacker: holds a captured robot's tree and nothing else; tries " << alphabet_description << "\n\n";
@@ -341,7 +367,7 @@ int RunAudit(const AuditOptions& o) {
   }
   out << "whole mission, " << (extrapolated ? "extrapolated" : "measured") << ": ";
   if (extrapolated) {
-    out << "2^" << std::lround(whole.log2_space_hashes() * 10) / 10.0 << " hashes, " << Duration(whole_seconds) << " at "
+    out << "2^" << std::lround(whole_log2 * 10) / 10.0 << " hashes, " << Duration(whole_seconds) << " at "
         << Rate(rate) << " on one core\n";
   } else {
     out << recovered_count << " of " << n << " operations recovered in " << Duration(whole_seconds) << "\n";
@@ -357,6 +383,25 @@ int RunAudit(const AuditOptions& o) {
     out << "verdict: nothing recovered with this alphabet; the audit cannot tell how large the real input space is\n";
   }
   std::cout << out.str();
+}
+
+int RunAudit(const AuditOptions& o) {
+  auto in = LoadAuditInputs(o);
+  if (!in.ok()) {
+    PrintError(in.error());
+    return kExitUsage;
+  }
+  const bool tokens = HasTokens(in->mission);
+  // What a captured robot holds: the tree. The attacker gets that alone.
+  const MissionTree tree = MissionTree::Encode(in->mission, 0);
+  AuditRun run;
+  RunAttacks(o, *in, tree, tokens, &run);
+  const json report = AuditReport(o, *in, tokens, run);
+  if (o.json) {
+    std::cout << report.dump(2) << "\n";
+    return 0;
+  }
+  PrintAuditReport(o, *in, tokens, run, report);
   return 0;
 }
 

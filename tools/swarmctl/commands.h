@@ -22,7 +22,11 @@ void RegisterTrustCommands(CLI::App& app);
 void RegisterReceiptCommands(CLI::App& app);
 // Last: it describes every command registered before it.
 void RegisterCompletionCommand(CLI::App& app);
+// push, status and inject: the commands that talk to a live swarm.
 void RegisterSwarmCommands(CLI::App& app);
+void RegisterPushCommand(CLI::App& app);
+void RegisterStatusCommand(CLI::App& app);
+void RegisterInjectCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterExperimentCommands(CLI::App& app);
 // `experiment attack`, under the `experiment` subcommand.

@@ -71,6 +71,215 @@ struct CollectOptions {
   bool json = false;
 };
 
+// What `receipt collect` hears: the newest announcement the operator signed,
+// of either form (of the customer's tree, with --tree; a head names a tree it
+// does not carry, so only --tree's can be its tree), and every performance
+// record, checked when assembled, by the credential it carries or the one
+// its signer published (whose robot may be gone).
+class Collector {
+ public:
+  Collector(const CollectOptions& o, const Ed25519PublicKey& operator_key, SwarmTrust* trust,
+            std::optional<Digest> want_root, std::shared_ptr<const MissionTree> given_tree)
+      : o_(o), operator_key_(operator_key), trust_(trust), want_root_(want_root), given_tree_(std::move(given_tree)) {}
+
+  Status Open(const dds::Participant& p) {
+    using dds::Emplace;
+    for (Status st :
+         {Emplace(mission_topic_, dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(p), "announcement topic"),
+          Emplace(head_topic_, dds::Topic<swarmproof_wire_MissionHead>::Create(p), "head topic"),
+          Emplace(record_topic_, dds::Topic<swarmproof_wire_PerformanceRecord>::Create(p), "record topic"),
+          Emplace(mission_reader_, dds::ContractReader(*mission_topic_), "announcement reader"),
+          Emplace(head_reader_, dds::ContractReader(*head_topic_), "head reader"),
+          Emplace(record_reader_, dds::ContractReader(*record_topic_), "record reader")}) {
+      if (!st.ok()) return st;
+    }
+    return OkStatus();
+  }
+
+  void Poll() {
+    trust_->Poll();
+    TakeAnnouncements();
+    TakeHeads();
+    TakeRecords();
+  }
+
+  AssembledReceipt Assemble() const {
+    std::vector<Credential> credentials;
+    std::set<uint64_t> serials;
+    for (const PerformanceRecord& r : records_) {
+      if (!serials.insert(r.serial).second) continue;
+      // AssembleReceipt believes only what the operator signed; the keyring
+      // knows what the operator revoked.
+      if (const Credential* c = trust_->keyring().BySerial(r.serial)) {
+        credentials.push_back(*c);
+      } else if (auto it = carried_.find(r.serial); it != carried_.end() && !trust_->keyring().IsRevoked(r.serial)) {
+        credentials.push_back(it->second);
+      }
+    }
+    return head_ ? AssembleReceipt(*tree_, *head_, records_, credentials, operator_key_)
+                 : AssembleReceipt(*tree_, *announcement_, records_, credentials, operator_key_);
+  }
+
+  const std::shared_ptr<const MissionTree>& tree() const { return tree_; }
+  const std::optional<HeadAnnouncement>& head_without_tree() const { return head_without_tree_; }
+  size_t announcements_refused() const { return announcements_refused_; }
+  const std::string& last_announcement_refusal() const { return last_announcement_refusal_; }
+
+ private:
+  void TakeAnnouncements() {
+    auto batch = dds::TakeDecoded(*mission_reader_, 8);
+    if (!batch.ok()) return;
+    for (const auto& w : batch->messages) {
+      const MissionAnnouncement& a = w;
+      if (want_root_ && !(a.root == *want_root_)) continue;
+      if (tree_ && a.version <= version_) continue;
+      auto verdict = CheckAnnouncement(a, operator_key_, std::nullopt);
+      if (!verdict.ok()) {
+        Refuse(verdict.error());
+        continue;
+      }
+      announcement_ = a;
+      head_.reset();
+      version_ = a.version;
+      tree_ = verdict->tree;
+    }
+  }
+
+  void TakeHeads() {
+    auto batch = dds::TakeDecoded(*head_reader_, 8);
+    if (!batch.ok()) return;
+    for (const auto& w : batch->messages) {
+      const HeadAnnouncement& a = w;
+      if (want_root_ && !(a.head.root == *want_root_)) continue;
+      if (tree_ && a.version <= version_) continue;
+      if (auto checked = CheckHeadAnnouncement(a, operator_key_, std::nullopt); !checked.ok()) {
+        Refuse(checked.error());
+        continue;
+      }
+      if (!given_tree_) {
+        if (!head_without_tree_ || a.version > head_without_tree_->version) head_without_tree_ = a;
+        continue;
+      }
+      if (!(HeadOf(*given_tree_) == a.head)) {
+        Refuse("its head is not that of the tree of " + o_.tree_path +
+               " (another scheme, hash or size under the same root)");
+        continue;
+      }
+      head_ = a;
+      announcement_.reset();
+      version_ = a.version;
+      tree_ = given_tree_;
+    }
+  }
+
+  void TakeRecords() {
+    (void)record_reader_->TakeEach(256, [&](const swarmproof_wire_PerformanceRecord& s) {
+      auto r = dds::Decode(s);
+      if (!r.ok()) return;
+      if (!heard_.insert(EncodePerformanceRecord(r->record)).second) return;
+      // Only an operator-signed one may take a serial's place: a forged
+      // credential sent first must not shut out the real one.
+      if (Ed25519Verify(operator_key_, CredentialSignedBytes(r->signer), r->signer.signature)) {
+        carried_.emplace(r->signer.serial, r->signer);
+      }
+      records_.push_back(std::move(r->record));
+    });
+  }
+
+  void Refuse(std::string why) {
+    ++announcements_refused_;
+    last_announcement_refusal_ = std::move(why);
+  }
+
+  const CollectOptions& o_;
+  Ed25519PublicKey operator_key_;
+  SwarmTrust* trust_;
+  std::optional<Digest> want_root_;
+  std::shared_ptr<const MissionTree> given_tree_;  // --tree's
+  std::optional<MissionAnnouncement> announcement_;
+  std::optional<HeadAnnouncement> head_;
+  std::optional<HeadAnnouncement> head_without_tree_;  // the newest, when no --tree was given
+  uint64_t version_ = 0;
+  std::shared_ptr<const MissionTree> tree_;
+  size_t announcements_refused_ = 0;
+  std::string last_announcement_refusal_;
+  std::vector<PerformanceRecord> records_;
+  std::map<uint64_t, Credential> carried_;
+  std::set<std::vector<uint8_t>> heard_;
+  std::optional<dds::Topic<swarmproof_wire_MissionAnnouncement>> mission_topic_;
+  std::optional<dds::Topic<swarmproof_wire_MissionHead>> head_topic_;
+  std::optional<dds::Topic<swarmproof_wire_PerformanceRecord>> record_topic_;
+  std::optional<dds::Reader<swarmproof_wire_MissionAnnouncement>> mission_reader_;
+  std::optional<dds::Reader<swarmproof_wire_MissionHead>> head_reader_;
+  std::optional<dds::Reader<swarmproof_wire_PerformanceRecord>> record_reader_;
+};
+
+// Polls until every operation's record is there, the mission turns out to
+// be announced by its head with no --tree to collect it for, or --timeout-s;
+// the progress line on a terminal only.
+std::optional<AssembledReceipt> CollectUntilWhole(const CollectOptions& o, Collector& c) {
+  const bool progress = isatty(STDERR_FILENO) == 1 && !o.json;
+  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
+  std::optional<AssembledReceipt> assembled;
+  uint64_t shown = UINT64_MAX;
+  for (;;) {
+    c.Poll();
+    // A mission handed over in chunks, and no tree to collect it for: say
+    // so at once rather than at --timeout-s.
+    if (!c.tree() && c.head_without_tree()) break;
+    if (c.tree()) {
+      assembled = c.Assemble();
+      const uint64_t have = c.tree()->size() - assembled->missing.size();
+      if (progress && have != shown) {
+        std::fprintf(stderr, "\rcollecting mission %s: %llu/%llu operations",
+                     c.tree()->root().hex().substr(0, 12).c_str(), static_cast<unsigned long long>(have),
+                     static_cast<unsigned long long>(c.tree()->size()));
+        std::fflush(stderr);
+        shown = have;
+      }
+      if (assembled->missing.empty()) break;
+    }
+    if (Clock::now() >= deadline) break;
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  if (progress && shown != UINT64_MAX) std::fprintf(stderr, "\n");
+  return assembled;
+}
+
+// Why nothing was written (no mission, or records missing); the exit code.
+int ReportIncomplete(const CollectOptions& o, const Collector& c, const std::optional<AssembledReceipt>& assembled,
+                     bool want_root) {
+  if (!c.tree() && c.head_without_tree()) {
+    PrintError("mission " + c.head_without_tree()->head.root.hex() + " (version " +
+               std::to_string(c.head_without_tree()->version) +
+               ") was handed over in chunks, announced by its signed head alone: give its tree file (or mission) "
+               "with --tree to collect its receipt");
+    return kExitUsage;
+  }
+  if (!c.tree()) {
+    std::string why = c.announcements_refused() > 0 ? " (refused " + std::to_string(c.announcements_refused()) +
+                                                          ": " + c.last_announcement_refusal() + ")"
+                                                    : "";
+    PrintError("no mission announcement signed by the operator's key" +
+               std::string(want_root ? " for the tree of " + o.tree_path : "") + " was heard on domain " +
+               std::to_string(o.net.domain) + " within --timeout-s " + std::to_string(o.timeout_s) + why);
+    return kExitNegative;
+  }
+  const MissionTree& tree = *c.tree();
+  std::string why = "not every operation's record was heard within --timeout-s " + std::to_string(o.timeout_s) +
+                    ": " + std::to_string(assembled->missing.size()) + " of " + std::to_string(tree.size()) +
+                    " missing, operation(s) " + Ops(assembled->missing) + " (nothing written)";
+  if (assembled->refused > 0) why += "; refused " + std::to_string(assembled->refused) + ": " + assembled->last_refusal;
+  PrintError(why);
+  if (o.json) {
+    std::cout << json{{"written", false}, {"root", tree.root().hex()}, {"operations", tree.size()},
+                      {"missing", assembled->missing}}
+                     .dump(2)
+              << "\n";
+  }
+  return kExitNegative;
+}
+
 int RunCollect(const CollectOptions& o) {
   auto operator_key = ObserverOperatorKey(o.operator_key, o.credential_dir);
   if (!operator_key.ok()) {
@@ -102,173 +311,18 @@ int RunCollect(const CollectOptions& o) {
     return kExitUsage;
   }
   auto trust = SwarmTrust::Open(domain->participant(), *operator_key, o.net.domain);
-  auto mission_topic = dds::Topic<swarmproof_wire_MissionAnnouncement>::Create(domain->participant());
-  auto head_topic = dds::Topic<swarmproof_wire_MissionHead>::Create(domain->participant());
-  auto record_topic = dds::Topic<swarmproof_wire_PerformanceRecord>::Create(domain->participant());
-  if (!trust.ok() || !mission_topic.ok() || !head_topic.ok() || !record_topic.ok()) {
-    PrintError(!trust.ok()           ? trust.error()
-               : !mission_topic.ok() ? mission_topic.error()
-               : !head_topic.ok()    ? head_topic.error()
-                                     : record_topic.error());
+  if (!trust.ok()) {
+    PrintError(trust.error());
     return kExitUsage;
   }
-  auto mission_reader = dds::ContractReader(*mission_topic);
-  auto head_reader = dds::ContractReader(*head_topic);
-  auto record_reader = dds::ContractReader(*record_topic);
-  if (!mission_reader.ok() || !head_reader.ok() || !record_reader.ok()) {
-    PrintError(!mission_reader.ok() ? mission_reader.error()
-               : !head_reader.ok()  ? head_reader.error()
-                                    : record_reader.error());
+  Collector collector(o, *operator_key, &*trust, want_root, given_tree);
+  if (Status s = collector.Open(domain->participant()); !s.ok()) {
+    PrintError(s.error());
     return kExitUsage;
   }
-
-  // The mission: the newest announcement the operator signed, of either
-  // form (of the customer's tree, with --tree). A head names a tree it does
-  // not carry: only --tree's can be its tree.
-  std::optional<MissionAnnouncement> announcement;
-  std::optional<HeadAnnouncement> head;
-  std::optional<HeadAnnouncement> head_without_tree;  // the newest, when no --tree was given
-  uint64_t version = 0;
-  std::shared_ptr<const MissionTree> tree;
-  size_t announcements_refused = 0;
-  std::string last_announcement_refusal;
-  // Every record heard, checked when assembled, by the credential it
-  // carries or the one its signer published (whose robot may be gone).
-  std::vector<PerformanceRecord> records;
-  std::map<uint64_t, Credential> carried;
-  std::set<std::vector<uint8_t>> heard;
-  size_t garbled = 0;
-  auto poll = [&] {
-    trust->Poll();
-    if (auto batch = dds::TakeDecoded(*mission_reader, 8); batch.ok()) {
-      for (const auto& w : batch->messages) {
-        const MissionAnnouncement& a = w;
-        if (want_root && !(a.root == *want_root)) continue;
-        if (tree && a.version <= version) continue;
-        auto verdict = CheckAnnouncement(a, *operator_key, std::nullopt);
-        if (!verdict.ok()) {
-          ++announcements_refused;
-          last_announcement_refusal = verdict.error();
-          continue;
-        }
-        announcement = a;
-        head.reset();
-        version = a.version;
-        tree = verdict->tree;
-      }
-    }
-    if (auto batch = dds::TakeDecoded(*head_reader, 8); batch.ok()) {
-      for (const auto& w : batch->messages) {
-        const HeadAnnouncement& a = w;
-        if (want_root && !(a.head.root == *want_root)) continue;
-        if (tree && a.version <= version) continue;
-        if (auto checked = CheckHeadAnnouncement(a, *operator_key, std::nullopt); !checked.ok()) {
-          ++announcements_refused;
-          last_announcement_refusal = checked.error();
-          continue;
-        }
-        if (!given_tree) {
-          if (!head_without_tree || a.version > head_without_tree->version) head_without_tree = a;
-          continue;
-        }
-        if (!(HeadOf(*given_tree) == a.head)) {
-          ++announcements_refused;
-          last_announcement_refusal = "its head is not that of the tree of " + o.tree_path +
-                                      " (another scheme, hash or size under the same root)";
-          continue;
-        }
-        head = a;
-        announcement.reset();
-        version = a.version;
-        tree = given_tree;
-      }
-    }
-    (void)record_reader->TakeEach(256, [&](const swarmproof_wire_PerformanceRecord& s) {
-      auto r = dds::Decode(s);
-      if (!r.ok()) {
-        ++garbled;
-        return;
-      }
-      if (heard.insert(EncodePerformanceRecord(r->record)).second) {
-        // Only an operator-signed one may take a serial's place: a forged
-        // credential sent first must not shut out the real one.
-        if (Ed25519Verify(*operator_key, CredentialSignedBytes(r->signer), r->signer.signature)) {
-          carried.emplace(r->signer.serial, r->signer);
-        }
-        records.push_back(std::move(r->record));
-      }
-    });
-  };
-  auto assemble = [&] {
-    std::vector<Credential> credentials;
-    std::set<uint64_t> serials;
-    for (const PerformanceRecord& r : records) {
-      if (!serials.insert(r.serial).second) continue;
-      // AssembleReceipt believes only what the operator signed; the keyring
-      // knows what the operator revoked.
-      if (const Credential* c = trust->keyring().BySerial(r.serial)) {
-        credentials.push_back(*c);
-      } else if (auto it = carried.find(r.serial); it != carried.end() && !trust->keyring().IsRevoked(r.serial)) {
-        credentials.push_back(it->second);
-      }
-    }
-    return head ? AssembleReceipt(*tree, *head, records, credentials, *operator_key)
-                : AssembleReceipt(*tree, *announcement, records, credentials, *operator_key);
-  };
-
-  const bool progress = isatty(STDERR_FILENO) == 1 && !o.json;
-  const auto deadline = Clock::now() + std::chrono::seconds(o.timeout_s);
-  std::optional<AssembledReceipt> assembled;
-  uint64_t shown = UINT64_MAX;
-  for (;;) {
-    poll();
-    // A mission handed over in chunks, and no tree to collect it for: say
-    // so at once rather than at --timeout-s.
-    if (!tree && head_without_tree) break;
-    if (tree) {
-      assembled = assemble();
-      const uint64_t have = tree->size() - assembled->missing.size();
-      if (progress && have != shown) {
-        std::fprintf(stderr, "\rcollecting mission %s: %llu/%llu operations", tree->root().hex().substr(0, 12).c_str(),
-                     static_cast<unsigned long long>(have), static_cast<unsigned long long>(tree->size()));
-        std::fflush(stderr);
-        shown = have;
-      }
-      if (assembled->missing.empty()) break;
-    }
-    if (Clock::now() >= deadline) break;
-    std::this_thread::sleep_for(milliseconds(50));
-  }
-  if (progress && shown != UINT64_MAX) std::fprintf(stderr, "\n");
-  if (!tree && head_without_tree) {
-    PrintError("mission " + head_without_tree->head.root.hex() + " (version " +
-               std::to_string(head_without_tree->version) +
-               ") was handed over in chunks, announced by its signed head alone: give its tree file (or mission) "
-               "with --tree to collect its receipt");
-    return kExitUsage;
-  }
-  if (!tree) {
-    std::string why = announcements_refused > 0 ? " (refused " + std::to_string(announcements_refused) +
-                                                      ": " + last_announcement_refusal + ")"
-                                                : "";
-    PrintError("no mission announcement signed by the operator's key" +
-               std::string(want_root ? " for the tree of " + o.tree_path : "") + " was heard on domain " +
-               std::to_string(o.net.domain) + " within --timeout-s " + std::to_string(o.timeout_s) + why);
-    return kExitNegative;
-  }
-  if (!assembled->missing.empty()) {
-    std::string why = "not every operation's record was heard within --timeout-s " + std::to_string(o.timeout_s) +
-                      ": " + std::to_string(assembled->missing.size()) + " of " + std::to_string(tree->size()) +
-                      " missing, operation(s) " + Ops(assembled->missing) + " (nothing written)";
-    if (assembled->refused > 0) why += "; refused " + std::to_string(assembled->refused) + ": " + assembled->last_refusal;
-    PrintError(why);
-    if (o.json) {
-      std::cout << json{{"written", false}, {"root", tree->root().hex()}, {"operations", tree->size()},
-                        {"missing", assembled->missing}}
-                       .dump(2)
-                << "\n";
-    }
-    return kExitNegative;
+  const std::optional<AssembledReceipt> assembled = CollectUntilWhole(o, collector);
+  if (!collector.tree() || !assembled || !assembled->missing.empty()) {
+    return ReportIncomplete(o, collector, assembled, want_root.has_value());
   }
   const Receipt& receipt = assembled->receipt;
   if (auto s = WriteOutputFile(*target, ReceiptToJson(receipt) + "\n"); !s.ok()) {
