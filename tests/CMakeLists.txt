@@ -96,6 +96,7 @@ swarmproof_test(mission_mission_update_test SRCS mission/mission_update_test.cc 
 swarmproof_test(world_fixed_vector_test SRCS world/fixed_vector_test.cc DEPS world UNIT)
 swarmproof_test(world_neighbour_grid_test SRCS world/neighbour_grid_test.cc DEPS world UNIT)
 swarmproof_test(world_arena_test SRCS world/arena_test.cc DEPS world UNIT)
+swarmproof_test(world_radio_test SRCS world/radio_test.cc DEPS world util UNIT)
 swarmproof_test(world_kinematics_test SRCS world/kinematics_test.cc DEPS world UNIT)
 swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS world UNIT)
 swarmproof_test(world_world_test SRCS world/world_test.cc support/limit_malloc.cc DEPS world UNIT)

@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "platform/dds/contract.h"
+#include "world/radio.h"
 
 namespace swarmproof {
 
@@ -50,7 +51,7 @@ Status PeerLink::AttachTo(dds::WaitSet& waitset) {
 }
 
 bool PeerLink::Lost(bool beacon) {
-  if (!(config_.receive_loss > 0) || (config_.receive_loss_beacons_only && !beacon)) return false;
+  if (!(config_.receive_loss > 0) || !world::Lossy(beacon, config_.receive_loss_beacons_only)) return false;
   if (loss_rng_.UniformDouble() >= config_.receive_loss) return false;
   ++lost_;
   return true;

@@ -9,22 +9,10 @@
 #include "metrics/equitability.h"
 #include "robot/world_actions.h"
 #include "world/neighbour_grid.h"
+#include "world/radio.h"
 
 namespace swarmproof {
 namespace {
-
-// std::hypot(dx, dy) > range, without hypot where the squared distance is
-// clearly on one side: hypot is slow, and the bus asks this of every
-// candidate of every message. Within a relative 1e-9 of the bound (where the
-// squared form might round the other way) hypot decides, so the answer is
-// hypot's, exactly.
-bool OutOfRange(double dx, double dy, double range) {
-  const double d2 = dx * dx + dy * dy;
-  const double lo = range * (1 - 1e-9), hi = range * (1 + 1e-9);
-  if (d2 < lo * lo) return false;
-  if (d2 > hi * hi) return true;
-  return std::hypot(dx, dy) > range;
-}
 
 struct InFlight {
   PeerMessage message;
@@ -185,8 +173,8 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       for (const uint32_t r : near) {
         if (r == f.sender) continue;
         const world::Pose p = w.pose(r);
-        if (OutOfRange(p.x - f.from.x, p.y - f.from.y, range)) continue;
-        const bool lossy = !config.drop_beacons_only || std::holds_alternative<Beacon>(f.message);
+        if (world::OutOfRange(p.x - f.from.x, p.y - f.from.y, range)) continue;
+        const bool lossy = world::Lossy(std::holds_alternative<Beacon>(f.message), config.drop_beacons_only);
         ++result.deliveries_in_range;
         result.lossy_deliveries += lossy ? 1 : 0;
         if (lossy && config.drop_probability > 0 && bus_rng.UniformDouble() < config.drop_probability) {
