@@ -2,6 +2,11 @@
 """Checks the project's layering: the components CMake declared (cmake/swarmproof.cmake
 writes them to components.json) against the includes in their folders.
 
+Within a component, a part's private header (one named STEM_internal.h)
+may be included only by that part's own files: those in the same folder
+whose names begin with STEM (sim-bridge/bridge_internal.h by bridge.cc,
+bridge_lockstep.cc, ...), never by another part.
+
 Usage: check-layering.py COMPONENTS_JSON SOURCE_ROOT
 Prints one line per violation and exits 1 if there is any, 0 otherwise.
 """
@@ -147,6 +152,13 @@ def main(argv):
                     if target is None:
                         problems.append('%s includes "%s", which is not a file of this project' % (rel, inc))
                         continue
+                    base = os.path.basename(target)
+                    if base.endswith("_internal.h"):
+                        stem = base[:-len("_internal.h")]
+                        if os.path.dirname(target) != os.path.dirname(rel) or \
+                                not os.path.basename(rel).startswith(stem):
+                            problems.append('%s includes "%s", the private header of part %s: only %s/%s*.cc and '
+                                            '.h may' % (rel, inc, stem, os.path.dirname(target), stem))
                     theirs = owners(target)
                     if not theirs:
                         problems.append('%s includes "%s", which no component owns' % (rel, inc))

@@ -111,6 +111,19 @@ class LayeringTest(unittest.TestCase):
             self.assertEqual(rc, 1, out)
             self.assertIn("lib/world/world.cc includes <%s>: lib/ has no I/O, no clock and no DDS" % header, out)
 
+    def test_another_part_including_a_private_header_is_refused(self):
+        # The bridge's loops share its insides; its record writer may not.
+        self.plant("sim-bridge/record.cc", '#include "sim-bridge/bridge_internal.h"')
+        rc, out = self.check()
+        self.assertEqual(rc, 1, out)
+        self.assertIn('sim-bridge/record.cc includes "sim-bridge/bridge_internal.h", the private header of part bridge',
+                      out)
+        # A part of another folder neither.
+        self.plant("daemon/swarmd/record_book.cc", '#include "sim-bridge/bridge_internal.h"')
+        rc, out = self.check()
+        self.assertIn('daemon/swarmd/record_book.cc includes "sim-bridge/bridge_internal.h", the private header of '
+                      'part bridge', out)
+
     def test_an_include_of_a_missing_file_is_refused(self):
         self.plant("platform/file_io.cc", '#include "platform/no_such_header.h"')
         rc, out = self.check()
