@@ -100,6 +100,7 @@ swarmproof_test(world_world_config_test SRCS world/world_config_test.cc DEPS wor
 swarmproof_test(world_world_test SRCS world/world_test.cc support/limit_malloc.cc DEPS world UNIT)
 swarmproof_test(world_world_snapshot_test SRCS world/world_snapshot_test.cc DEPS world UNIT)
 swarmproof_test(metrics_accepted_by_finish_test SRCS metrics/accepted_by_finish_test.cc DEPS metrics UNIT)
+swarmproof_test(metrics_run_figures_test SRCS metrics/run_figures_test.cc DEPS metrics UNIT)
 swarmproof_test(sync_mission_state_test SRCS sync/mission_state_test.cc DEPS sync UNIT)
 swarmproof_test(sync_sync_engine_test SRCS sync/sync_engine_test.cc support/limit_malloc.cc DEPS sync adversary UNIT)
 swarmproof_test(sync_link_faults_test SRCS sync/link_faults_test.cc DEPS sync UNIT)

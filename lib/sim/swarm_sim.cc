@@ -5,8 +5,7 @@
 #include <numeric>
 #include <variant>
 
-#include "metrics/communication.h"
-#include "metrics/equitability.h"
+#include "metrics/run_figures.h"
 #include "robot/world_actions.h"
 #include "world/neighbour_grid.h"
 
@@ -49,6 +48,29 @@ std::vector<OperationHashes> TrueEvidence(const Mission& mission) {
     OperationHashes e{h.Hash(op.sensor), h.Hash(op.action), std::nullopt};
     if (op.location) e.h_l = h.Hash(*op.location);
     out.push_back(e);
+  }
+  return out;
+}
+
+// Each robot's figures from its counters; tampered and idle robots are not
+// counted.
+std::vector<RobotFigures> FiguresOf(const std::vector<Robot>& robots, const std::vector<bool>& excluded) {
+  std::vector<RobotFigures> out;
+  out.reserve(robots.size());
+  for (size_t r = 0; r < robots.size(); ++r) {
+    const SyncCounters& c = robots[r].counters();
+    RobotFigures& f = out.emplace_back();
+    f.counted = !excluded[r];
+    f.operations_performed = robots[r].state().performed();
+    f.proofs_sent = c.proofs_sent;
+    f.proofs_accepted = c.proofs_accepted;
+    f.proofs_rejected = c.proofs_rejected;
+    f.paper_bytes_sent = c.paper_bytes_sent;
+    f.proof_bytes_sent = c.proof_bytes_sent;
+    f.wire_bytes_sent = c.wire_bytes_sent;
+    f.overheard_accepted = c.overheard_accepted;
+    f.notices_sent = c.notices_sent;
+    f.suspensions = c.suspensions;
   }
   return out;
 }
@@ -117,7 +139,10 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   }
 
   const uint64_t n = config.update ? config.update->tree->size() : tree->size();
-  const uint64_t proof_bytes = PaperProofBytes(n, DigestSize(tree->algorithm()));
+  RunFacts facts;
+  facts.n = n;
+  facts.hash_bytes = DigestSize(tree->algorithm());
+  facts.robots = config.robots;
   // Leaves performed before the update, to count those performed again.
   std::vector<std::string> performed_before;
   bool before_update = config.update.has_value();
@@ -224,14 +249,13 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         if (k + 1 == n && !result.finished && !excluded[r]) {
           result.finished = true;
           result.finish_ms = now;
-          uint64_t accepted = 0, sent_bytes = 0;
-          for (size_t h = 0; h < robots.size(); ++h) {
-            if (excluded[h]) continue;
-            accepted += robots[h].counters().proofs_accepted;
-            sent_bytes += robots[h].counters().proof_bytes_sent;
-          }
-          result.ac_at_finish = accepted * proof_bytes;
-          result.proof_bytes_at_finish = sent_bytes;
+          // The counters as they stand in this step: robots stepped after
+          // this one accept this tick's proofs after F_t, in the runner's
+          // order (metrics/accepted_by_finish.h).
+          const RobotFigures by_finish = RunTotals(FiguresOf(robots, excluded));
+          facts.finish_ms = now;
+          facts.accepted_by_finish = by_finish.proofs_accepted;
+          facts.proof_bytes_by_finish = by_finish.proof_bytes_sent;
         }
       }
       if (!excluded[r]) {
@@ -266,11 +290,8 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   }
   result.end_ms = w.time_ms();
   const std::vector<OperationHashes> truth = TrueEvidence(final_mission);
-  std::vector<uint64_t> honest_performed;
   for (size_t r = 0; r < robots.size(); ++r) {
     const Robot& robot = robots[r];
-    const SyncCounters& c = robot.counters();
-    result.wire_bytes += c.wire_bytes_sent;
     result.performed.push_back(robot.state().performed());
     result.final_index.push_back(robot.state().index());
     if (excluded[r]) {
@@ -281,26 +302,24 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       }
       continue;
     }
-    result.proofs_sent += c.proofs_sent;
-    result.sent_paper_bytes += c.paper_bytes_sent;
-    result.proofs_accepted += c.proofs_accepted;
-    result.proofs_rejected += c.proofs_rejected;
-    result.proof_bytes_sent += c.proof_bytes_sent;
-    result.overheard_accepted += c.overheard_accepted;
-    result.notices_sent += c.notices_sent;
-    for (size_t k = 0; k < kRejectionKinds; ++k) result.rejected[k] += c.rejected[k];
+    for (size_t k = 0; k < kRejectionKinds; ++k) result.rejected[k] += robot.counters().rejected[k];
     result.false_accepted += FalseRecords(truth, robot.state());
-    honest_performed.push_back(robot.state().performed());
   }
-  result.wire_bytes += result.adversary_wire_bytes;
+  const RunFigures figures = ComputeRunFigures(FiguresOf(robots, excluded), facts);
+  result.proofs_sent = figures.totals.proofs_sent;
+  result.sent_paper_bytes = figures.totals.paper_bytes_sent;
+  result.proofs_accepted = figures.totals.proofs_accepted;
+  result.proofs_rejected = figures.totals.proofs_rejected;
+  result.proof_bytes_sent = figures.totals.proof_bytes_sent;
+  result.overheard_accepted = figures.totals.overheard_accepted;
+  result.notices_sent = figures.totals.notices_sent;
+  result.wire_bytes = figures.totals.wire_bytes_sent + result.adversary_wire_bytes;
   result.tampered = excluded;
-  result.paper_bytes = result.proofs_accepted * proof_bytes;
-  result.equitability = ShannonEquitability(honest_performed);
-  std::vector<uint64_t> performers;
-  for (uint64_t k : honest_performed) {
-    if (k > 0) performers.push_back(k);
-  }
-  result.equitability_performers = ShannonEquitability(performers);
+  result.paper_bytes = figures.ac_end_bytes;
+  result.ac_at_finish = figures.accepted_at_finish ? figures.ac_bytes : 0;
+  result.proof_bytes_at_finish = figures.proof_bytes_at_finish.value_or(0);
+  result.equitability = figures.equitability;
+  result.equitability_performers = figures.equitability_performers;
   return result;
 }
 

@@ -28,8 +28,7 @@
 #include "platform/dds/contract.h"
 #include "platform/dds/entities.h"
 #include "metrics/accepted_by_finish.h"
-#include "metrics/communication.h"
-#include "metrics/equitability.h"
+#include "metrics/run_figures.h"
 #include "mission/announcement.h"
 #include "tools/swarmctl/tree_server.h"
 #include "mission/tree_file.h"
@@ -609,15 +608,15 @@ int RunSwarm(const RunOptions& given) {
     }
   }
 
-  // The report.
-  const size_t h = DigestSize(tree.algorithm());
-  const uint64_t proof_bytes = PaperProofBytes(n, h);
-  uint64_t finish_ms = 0, accepted = 0, sent = 0, sent_paper = 0, wire = 0, rejected = 0, refused_by_robots = 0;
-  size_t performer = 0;  // in `acceptances`
-  std::vector<uint64_t> performed;
+  // The report. AC at F_t is counted on the bridge's clock from the times
+  // each robot reports (metrics/accepted_by_finish.h), when they are all
+  // there: not when a robot accepted more proofs than the status has room
+  // for, or went unheard. Otherwise over the whole run, and said so. AC_sent,
+  // the proof bytes really sent, by F_t on the same terms.
+  std::vector<RobotFigures> figures_of;
+  std::vector<uint64_t> finished_ms;
   std::vector<AcceptedProofs> acceptances;
   std::vector<SentProofs> sends;
-  uint64_t proof_bytes_end = 0, overheard = 0, notices = 0, suspensions = 0;
   json per_robot = json::array();
   bool every_robot_all = seen.robots.size() == o.robots;
   json cpu = json::array();
@@ -629,23 +628,21 @@ int RunSwarm(const RunOptions& given) {
     cpu_max = std::max(cpu_max, used);
   }
   for (const auto& [id, r] : seen.robots) {
-    if (r.finished_ms > 0 && (finish_ms == 0 || r.finished_ms < finish_ms)) {
-      finish_ms = r.finished_ms;
-      performer = acceptances.size();
-    }
+    RobotFigures& f = figures_of.emplace_back();
+    f.operations_performed = r.operations_performed;
+    f.proofs_sent = r.proofs_sent;
+    f.proofs_accepted = r.proofs_received;
+    f.proofs_rejected = r.proofs_rejected;
+    f.paper_bytes_sent = r.paper_bytes_sent;
+    f.proof_bytes_sent = r.proof_bytes_sent;
+    f.wire_bytes_sent = r.bytes_sent;
+    f.overheard_accepted = r.overheard_accepted;
+    f.notices_sent = r.notices_sent;
+    f.suspensions = r.suspensions;
+    f.samples_refused = r.samples_refused;
+    finished_ms.push_back(r.finished_ms);
     acceptances.push_back({r.proofs_received, r.accepted_at_ms});
     sends.push_back({r.proofs_sent, r.sent_at_ms, r.sent_bytes});
-    proof_bytes_end += r.proof_bytes_sent;
-    overheard += r.overheard_accepted;
-    notices += r.notices_sent;
-    suspensions += r.suspensions;
-    accepted += r.proofs_received;
-    sent += r.proofs_sent;
-    sent_paper += r.paper_bytes_sent;
-    wire += r.bytes_sent;
-    rejected += r.proofs_rejected;
-    refused_by_robots += r.samples_refused;
-    performed.push_back(r.operations_performed);
     every_robot_all = every_robot_all && r.index == n;
     per_robot.push_back({{"robot", id}, {"index", r.index}, {"operations_performed", r.operations_performed},
                          {"proofs_sent", r.proofs_sent}, {"proofs_received", r.proofs_received},
@@ -655,31 +652,34 @@ int RunSwarm(const RunOptions& given) {
                          {"overheard_accepted", r.overheard_accepted}, {"notices_sent", r.notices_sent},
                          {"suspensions", r.suspensions}});
   }
-  const double ie = ShannonEquitability(performed);
-  std::vector<uint64_t> performers;
-  for (uint64_t k : performed) {
-    if (k > 0) performers.push_back(k);
+  RunFacts facts;
+  facts.n = n;
+  facts.hash_bytes = DigestSize(tree.algorithm());
+  facts.robots = o.robots;
+  if (const auto finish = FinishFromReports(finished_ms, static_cast<uint64_t>(o.time_cap_s * 1000))) {
+    facts.finish_ms = finish->ms;
+    if (seen.robots.size() == o.robots) {
+      facts.accepted_by_finish = ProofsAcceptedByFinish(acceptances, finish->performer, finish->ms);
+      facts.proof_bytes_by_finish = ProofBytesSentByFinish(sends, finish->ms);
+    }
   }
-  const double ie_performers = ShannonEquitability(performers);
-  const uint64_t ac_end = accepted * proof_bytes;
-  const uint64_t ac_ul = PaperAcUpperLimit(o.robots, n, h);
-  const bool finished = finish_ms > 0 && finish_ms < static_cast<uint64_t>(o.time_cap_s * 1000);
+  const RunFigures figures = ComputeRunFigures(figures_of, facts);
+  const RobotFigures& totals = figures.totals;
+  const bool finished = figures.finished;
+  const uint64_t finish_ms = figures.finish_ms;
+  const uint64_t accepted = totals.proofs_accepted, sent = totals.proofs_sent, sent_paper = totals.paper_bytes_sent;
+  const uint64_t wire = totals.wire_bytes_sent, rejected = totals.proofs_rejected;
+  const uint64_t refused_by_robots = totals.samples_refused, proof_bytes_end = totals.proof_bytes_sent;
+  const uint64_t overheard = totals.overheard_accepted, notices = totals.notices_sent;
+  const uint64_t suspensions = totals.suspensions;
+  const double ie = figures.equitability, ie_performers = figures.equitability_performers;
+  const uint64_t ac_end = figures.ac_end_bytes, ac_ul = figures.ac_ul_bytes, ac = figures.ac_bytes;
   const bool timed_out = !all_done && Clock::now() - wall_start > std::chrono::seconds(o.wall_timeout_s);
-  // AC at F_t, counted on the bridge's clock from the times each robot
-  // reports (metrics/accepted_by_finish.h), when they are all there: not
-  // when a robot accepted more proofs than the status has room for, or went
-  // unheard. Otherwise over the whole run, and said so.
-  const std::optional<uint64_t> by_finish =
-      finished && seen.robots.size() == o.robots ? ProofsAcceptedByFinish(acceptances, performer, finish_ms)
-                                                 : std::nullopt;
-  const bool at_finish = by_finish.has_value();
-  const uint64_t accepted_at_finish = by_finish.value_or(0);
-  const uint64_t ac = at_finish ? accepted_at_finish * proof_bytes : ac_end;
+  const bool at_finish = figures.accepted_at_finish.has_value();
+  const uint64_t accepted_at_finish = figures.accepted_at_finish.value_or(0);
   const char* ac_counted_at = at_finish ? "F_t" : "end";
-  // AC_sent: the proof bytes really sent, by F_t on the same terms.
-  const std::optional<uint64_t> sent_by_finish =
-      finished && seen.robots.size() == o.robots ? ProofBytesSentByFinish(sends, finish_ms) : std::nullopt;
-  const uint64_t ac_sent = sent_by_finish.value_or(proof_bytes_end);
+  const bool sent_by_finish = figures.proof_bytes_at_finish.has_value();
+  const uint64_t ac_sent = figures.ac_sent_bytes;
   const char* mode = o.speed > 0 ? "realtime" : "lockstep";
   json record{{"mission", o.mission_path},
               {"kind", kind},
