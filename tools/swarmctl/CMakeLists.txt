@@ -3,9 +3,9 @@
 # in-process experiments and attacks, the audit, Table 1.
 swarmproof_component(NAME swarmctl KIND EXECUTABLE
   SRCS main.cc mission_io.cc mission_commands.cc bench_table1.cc key_commands.cc swarm_commands.cc run_command.cc
-       run_picture.cc experiment_command.cc attack_command.cc update_experiment_command.cc audit_command.cc tokens_command.cc
-       trust_commands.cc trust_io.cc completion_command.cc view_command.cc view_server.cc live_view.cc
-       receipt_commands.cc tree_server.cc
+       run_launch.cc run_loop.cc run_report.cc run_picture.cc experiment_command.cc attack_command.cc
+       update_experiment_command.cc audit_command.cc tokens_command.cc trust_commands.cc trust_io.cc
+       completion_command.cc view_command.cc view_server.cc live_view.cc receipt_commands.cc tree_server.cc
   DEPS platform dds receipt trust sim audit adversary robot sync mission metrics world merkle crypto util view
   EXTERNAL CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::HTTPLIB)
 # The view's page (view_page/), built in as bytes: served from memory, with
