@@ -57,7 +57,7 @@ Status WritePrivatePem(const std::string& path, const std::array<uint8_t, 32>& k
   Pkey pkey(EVP_PKEY_new_raw_private_key(type, nullptr, key.data(), key.size()));
   if (!pkey) return Error{"cannot load the key"};
   auto pem = ToPem(pkey.get(), true);
-  if (!pem.ok()) return Error{pem.error()};
+  if (!pem.ok()) return pem.failure();
   const mode_t old = ::umask(077);  // the temporary file is created 0600
   Status s = WriteFileAtomic(path, *pem);
   ::umask(old);
@@ -67,7 +67,7 @@ Status WritePrivatePem(const std::string& path, const std::array<uint8_t, 32>& k
 
 Result<std::array<uint8_t, 32>> ReadPrivatePem(const std::string& path, int type) {
   auto key = FromPem(path, true, type);
-  if (!key.ok()) return Error{key.error()};
+  if (!key.ok()) return key.failure();
   std::array<uint8_t, 32> out{};
   size_t len = out.size();
   if (EVP_PKEY_get_raw_private_key(key->get(), out.data(), &len) != 1) return Error{path + ": cannot read the key"};
@@ -94,13 +94,13 @@ Status WritePublicKeyPem(const std::string& path, const Ed25519PublicKey& key) {
   Pkey pkey(EVP_PKEY_new_raw_public_key(EVP_PKEY_ED25519, nullptr, key.data(), key.size()));
   if (!pkey) return Error{"cannot load the key"};
   auto pem = ToPem(pkey.get(), false);
-  if (!pem.ok()) return Error{pem.error()};
+  if (!pem.ok()) return pem.failure();
   return WriteFileAtomic(path, *pem);
 }
 
 Result<Ed25519PublicKey> ReadPublicKeyPem(const std::string& path) {
   auto key = FromPem(path, false);
-  if (!key.ok()) return Error{key.error()};
+  if (!key.ok()) return key.failure();
   Ed25519PublicKey out{};
   size_t len = out.size();
   if (EVP_PKEY_get_raw_public_key(key->get(), out.data(), &len) != 1) return Error{path + ": cannot read the key"};

@@ -153,7 +153,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   o.operator_key = loaded->operator_key;
   if (!cl.key_path.empty()) {
     auto key = ReadPublicKeyPem(cl.key_path);
-    if (!key.ok()) return Error{key.error()};
+    if (!key.ok()) return key.failure();
     if (*key != o.operator_key) {
       return Error{"--operator-key " + cl.key_path + " is not the operator who enrolled " + cl.credential_dir};
     }
@@ -172,7 +172,7 @@ Result<DaemonOptions> FinishDaemonOptions(DaemonCommandLine& cl) {
   }
   if (!cl.profile_path.empty()) {
     auto profile = LoadWorldProfile(cl.profile_path);
-    if (!profile.ok()) return Error{profile.error()};
+    if (!profile.ok()) return profile.failure();
     o.robot.sync.comm_range_m = profile->sync.comm_range_m;
     o.robot.sync.beacon_period_ms = profile->sync.beacon_period_ms;
     o.robot.sync.query_timeout_ms = profile->sync.query_timeout_ms;

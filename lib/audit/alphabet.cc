@@ -76,7 +76,7 @@ Result<CandidateAlphabet> ParseAlphabet(std::string_view json_text) {
   CandidateAlphabet a;
   if (j.contains("sensors")) {
     auto s = StringList(j["sensors"], "sensors");
-    if (!s.ok()) return Error{s.error()};
+    if (!s.ok()) return s.failure();
     a.sensors = std::move(s).value();
   }
   if (j.contains("grid")) {
@@ -103,7 +103,7 @@ Result<CandidateAlphabet> ParseAlphabet(std::string_view json_text) {
   }
   if (!j.contains("actions")) return Error{"the alphabet lacks \"actions\""};
   auto actions = StringList(j["actions"], "actions");
-  if (!actions.ok()) return Error{actions.error()};
+  if (!actions.ok()) return actions.failure();
   a.actions = std::move(actions).value();
   Dedupe(&a.actions);
   Dedupe(&a.sensors);

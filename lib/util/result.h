@@ -8,6 +8,12 @@
 // read is left alone) without parsing the message. Error{"..."} without a
 // code is kUnspecified: a failure no caller needs to tell from others.
 //
+// Composition, as Abseil's status macros: the first failure goes up as it
+// is, code and all (Error{r.error()} would keep only the message):
+//   SWARMPROOF_RETURN_IF_ERROR(store.Save(state));
+//   SWARMPROOF_ASSIGN_OR_RETURN(auto tree, LoadTree(path));
+//   return loaded.failure().Wrapped(path + ": ");  // with context, same code
+//
 // Invariant: exactly one of value() and error() is meaningful; ok() tells which.
 #ifndef SWARMPROOF_UTIL_RESULT_H_
 #define SWARMPROOF_UTIL_RESULT_H_
@@ -94,5 +100,25 @@ inline std::string_view ErrorCodeName(ErrorCode code) {
 }
 
 }  // namespace swarmproof
+
+// Returns the failure of `expr` (a Status or any Result) from the enclosing
+// function, whose Result type takes an Error.
+#define SWARMPROOF_RETURN_IF_ERROR(expr)                             \
+  do {                                                               \
+    if (auto swarmproof_result_ = (expr); !swarmproof_result_.ok()) { \
+      return swarmproof_result_.failure();                           \
+    }                                                                \
+  } while (false)
+
+// `lhs = value of expr`, or returns its failure. `lhs` may declare
+// (`auto x`, `const Tree& t` is not allowed: it would bind to a temporary).
+#define SWARMPROOF_ASSIGN_OR_RETURN(lhs, expr) \
+  SWARMPROOF_ASSIGN_OR_RETURN_IMPL_(SWARMPROOF_RESULT_CONCAT_(swarmproof_result_, __LINE__), lhs, expr)
+#define SWARMPROOF_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
+  auto tmp = (expr);                                      \
+  if (!tmp.ok()) return tmp.failure();                    \
+  lhs = std::move(tmp).value()
+#define SWARMPROOF_RESULT_CONCAT_(a, b) SWARMPROOF_RESULT_CONCAT_INNER_(a, b)
+#define SWARMPROOF_RESULT_CONCAT_INNER_(a, b) a##b
 
 #endif  // SWARMPROOF_UTIL_RESULT_H_

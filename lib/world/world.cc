@@ -87,7 +87,7 @@ void World::ForEachLaterNeighbour(size_t i, double reach, Visit visit) {
 
 Result<World> World::Create(const WorldConfig& config, size_t robots, std::vector<std::string> task_colours,
                             uint64_t seed) {
-  if (auto s = ValidateWorldConfig(config); !s.ok()) return Error{s.error()};
+  if (auto s = ValidateWorldConfig(config); !s.ok()) return s.failure();
   const Arena arena(config.arena);
   const size_t free_cells = static_cast<size_t>(arena.cell_count() - 1);
   if (task_colours.size() > free_cells) {
@@ -108,18 +108,18 @@ Result<World> World::Create(const WorldConfig& config, size_t robots, std::vecto
     placements.push_back({std::move(task_colours[k]), cells[k]});
   }
   World w(config, robots);
-  if (auto s = w.PlaceTasks(std::move(placements)); !s.ok()) return Error{s.error()};
-  if (auto s = w.PlaceRobots(rng); !s.ok()) return Error{s.error()};
+  if (auto s = w.PlaceTasks(std::move(placements)); !s.ok()) return s.failure();
+  if (auto s = w.PlaceRobots(rng); !s.ok()) return s.failure();
   return w;
 }
 
 Result<World> World::CreateWithTasks(const WorldConfig& config, size_t robots, std::vector<TaskPlacement> tasks,
                                      uint64_t seed) {
-  if (auto s = ValidateWorldConfig(config); !s.ok()) return Error{s.error()};
+  if (auto s = ValidateWorldConfig(config); !s.ok()) return s.failure();
   World w(config, robots);
-  if (auto s = w.PlaceTasks(std::move(tasks)); !s.ok()) return Error{s.error()};
+  if (auto s = w.PlaceTasks(std::move(tasks)); !s.ok()) return s.failure();
   Rng rng(seed);
-  if (auto s = w.PlaceRobots(rng); !s.ok()) return Error{s.error()};
+  if (auto s = w.PlaceRobots(rng); !s.ok()) return s.failure();
   return w;
 }
 

@@ -58,5 +58,39 @@ TEST(ResultTest, EveryCodeHasAName) {
   EXPECT_EQ(ErrorCodeName(ErrorCode::kUnspecified), "error");
 }
 
+// The macros pass the first failure up as it is, code and message, and go
+// on when each step succeeds.
+Status TwoLoads(ErrorCode first, ErrorCode second, int* steps) {
+  SWARMPROOF_RETURN_IF_ERROR(first == ErrorCode::kUnspecified ? OkStatus() : Load(first));
+  ++*steps;
+  SWARMPROOF_RETURN_IF_ERROR(second == ErrorCode::kUnspecified ? OkStatus() : Load(second));
+  ++*steps;
+  return OkStatus();
+}
+
+Result<int> Doubled(bool good) {
+  SWARMPROOF_ASSIGN_OR_RETURN(const int n, Parse(good));
+  SWARMPROOF_ASSIGN_OR_RETURN(int again, Parse(true));
+  return n + again;
+}
+
+TEST(ResultTest, TheMacrosPassTheFirstFailureUpWithItsCode) {
+  int steps = 0;
+  EXPECT_TRUE(TwoLoads(ErrorCode::kUnspecified, ErrorCode::kUnspecified, &steps).ok());
+  EXPECT_EQ(steps, 2);
+  steps = 0;
+  const Status s = TwoLoads(ErrorCode::kCorruption, ErrorCode::kIoError, &steps);
+  EXPECT_TRUE(s.Is(ErrorCode::kCorruption));
+  EXPECT_EQ(s.error(), "load failed");
+  EXPECT_EQ(steps, 0) << "nothing after the first failure runs";
+  steps = 0;
+  EXPECT_TRUE(TwoLoads(ErrorCode::kUnspecified, ErrorCode::kNotFound, &steps).Is(ErrorCode::kNotFound));
+  EXPECT_EQ(steps, 1);
+  ASSERT_TRUE(Doubled(true).ok());
+  EXPECT_EQ(*Doubled(true), 14);
+  EXPECT_TRUE(Doubled(false).Is(ErrorCode::kInvalidArgument));
+  EXPECT_EQ(Doubled(false).error(), "not a number");
+}
+
 }  // namespace
 }  // namespace swarmproof
