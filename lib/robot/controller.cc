@@ -141,7 +141,7 @@ void Controller::Abandon(Control* c, const Sense& s) {
   state_ = State::kWander;
 }
 
-Control Controller::Step(uint64_t now_ms, const Sense& sense, Robot& robot) {
+Control Controller::Step(uint64_t now_ms, const Sense& sense, const Robot& robot) {
   if (!robot.has_mission()) return Wander(now_ms, sense.perception);
   const uint64_t index = robot.state().index();
   const Digest root = robot.state().tree().root();
@@ -151,24 +151,25 @@ Control Controller::Step(uint64_t now_ms, const Sense& sense, Robot& robot) {
     checked_.clear();
   }
   if (kind_ == MissionKind::kMaze) return MazeStep(now_ms, sense, robot);
-  if (sense.delivered) RecordDelivery(*sense.delivered, robot);
   Control c = ForagingStep(now_ms, sense, robot);
   c.acknowledge = sense.delivered.has_value();
   return c;
 }
 
-void Controller::RecordDelivery(const std::string& colour, Robot& robot) {
-  // In Releasing, ForagingStep performs with the evidence it kept, on the
-  // tick it sees empty hands, exactly as without the world's word.
-  if (state_ == State::kReleasing) return;
+std::optional<OperationHashes> Controller::Delivered(const Sense& sense, const Robot& robot) const {
+  // In Releasing, ForagingStep completes it with the evidence it kept, on
+  // the tick it sees empty hands, exactly as without the world's word.
+  if (kind_ == MissionKind::kMaze || !sense.delivered || !robot.has_mission() || state_ == State::kReleasing) {
+    return std::nullopt;
+  }
   // Otherwise this controller did not see the release (a restarted
   // process). The delivered colour is evidence like any reading: if it is
   // the working operation's, the robot performed it; if not (already in the
   // state, or never this robot's to do), there is nothing to record.
-  if (auto e = robot.Check(colour)) (void)robot.Perform(*e);
+  return robot.Check(*sense.delivered);
 }
 
-Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot) {
+Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, const Robot& robot) {
   const world::Perception& p = s.perception;
   const uint64_t index = robot.state().index();
   Control c;
@@ -230,10 +231,12 @@ Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot) 
     case State::kReleasing: {
       if (!s.carrying) {
         // Delivered: the operation is done by this robot.
-        if (evidence_) (void)robot.Perform(*evidence_);
+        const std::optional<OperationHashes> done = std::move(evidence_);
         evidence_.reset();
         state_ = State::kWander;
-        return Wander(now_ms, p);
+        c = Wander(now_ms, p);
+        c.completed = done;
+        return c;
       }
       // Release refused (the task was consumed by another robot): try again
       // while in the target, else carry on toward it.
@@ -247,7 +250,7 @@ Control Controller::ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot) 
   }
 }
 
-Control Controller::MazeStep(uint64_t now_ms, const Sense& s, Robot& robot) {
+Control Controller::MazeStep(uint64_t now_ms, const Sense& s, const Robot& robot) {
   const world::Perception& p = s.perception;
   Control c;
   if (state_ == State::kStopped) return c;  // for good
@@ -259,7 +262,7 @@ Control Controller::MazeStep(uint64_t now_ms, const Sense& s, Robot& robot) {
       return c;
     }
     if (s.stopped) {
-      if (evidence_) (void)robot.Perform(*evidence_);
+      c.completed = std::move(evidence_);
       evidence_.reset();
       state_ = State::kStopped;
       return c;

@@ -2,10 +2,11 @@
 // as finite state machines stepped once per tick. A controller reads what the
 // robot senses, asks the Robot's Check whether a reading is its working
 // operation, and answers with a wheel command and at most one action on the
-// world (take a colour, release it, drop it, stop for good). It completes an
-// operation (Robot::Perform) only once the world has shown the action done:
-// the colour left the robot's hands at the target, or the robot stands
-// stopped at the cell centre.
+// world (take a colour, release it, drop it, stop for good). It names an
+// operation completed (Control::completed, which Robot::Step performs) only
+// once the world has shown the action done: the colour left the robot's
+// hands at the target, or the robot stands stopped at the cell centre. It
+// reads the robot, never changes it.
 //
 //   foraging  Wander -> (a visible task passes Check) -> GoToTask -> Take ->
 //             Carry to the target cell -> Release -> completed, i + 1 -> Wander
@@ -13,10 +14,11 @@
 //             -> completed -> Stopped, for good
 // A foraging robot acknowledges every delivery the world tells it of
 // (Sense::delivered) once the operation is in its state: in Releasing it
-// performs it with the evidence it kept, as above; a controller that never
+// completes it with the evidence it kept, as above; a controller that never
 // saw the release (its process died after sending it and came back with a
-// fresh controller) checks the delivered colour and performs it if it is the
-// working operation; if the state already holds it, it only acknowledges.
+// fresh controller) checks the delivered colour (Delivered) and the robot
+// performs it, before the step, if it is the working operation; if the
+// state already holds it, the controller only acknowledges.
 // In any state but Stopped, a proof received meanwhile that the working
 // operation is done (Robot's index moves on) abandons the attempt (the
 // paper's Handle and Stop rules): the robot drops what it carries and wanders.
@@ -75,6 +77,9 @@ struct Control {
   // The Sense's delivery is recorded in the robot's state: the world may
   // forget it. The host must persist the state before this leaves the robot.
   bool acknowledge = false;
+  // The working operation the world showed done this step, with its
+  // evidence: Robot::Step performs it.
+  std::optional<OperationHashes> completed;
 };
 
 // How Wander moves. kRunAndTurn: ours, straight runs and turns on the spot
@@ -124,7 +129,12 @@ class Controller {
 
   Controller(MissionKind kind, ControllerConfig config, uint64_t seed);
 
-  Control Step(uint64_t now_ms, const Sense& sense, Robot& robot);
+  // A delivery the world tells of (Sense::delivered) that this controller
+  // did not see released: the working operation's evidence when it is the
+  // one delivered, for the robot to perform before the step. None in the
+  // maze, while releasing (the step completes it), and otherwise.
+  std::optional<OperationHashes> Delivered(const Sense& sense, const Robot& robot) const;
+  Control Step(uint64_t now_ms, const Sense& sense, const Robot& robot);
   State state() const { return state_; }
 
  private:
@@ -138,9 +148,8 @@ class Controller {
   bool Blocked(const world::Perception& p, double* turn_sign);
   void Abandon(Control* c, const Sense& s);
   std::string CellReading(const world::Cell& c) const;
-  Control ForagingStep(uint64_t now_ms, const Sense& s, Robot& robot);
-  void RecordDelivery(const std::string& colour, Robot& robot);
-  Control MazeStep(uint64_t now_ms, const Sense& s, Robot& robot);
+  Control ForagingStep(uint64_t now_ms, const Sense& s, const Robot& robot);
+  Control MazeStep(uint64_t now_ms, const Sense& s, const Robot& robot);
 
   MissionKind kind_;
   ControllerConfig config_;

@@ -26,7 +26,7 @@ Status Robot::UpdateMission(std::shared_ptr<const MissionTree> tree, uint64_t ca
   return OkStatus();
 }
 
-std::optional<OperationHashes> Robot::Check(const std::string& reading) {
+std::optional<OperationHashes> Robot::Check(const std::string& reading) const {
   if (!state_ || state_->done()) return std::nullopt;
   OperationHashes e;
   e.h_s = hasher_->hasher().Hash(reading);
@@ -59,7 +59,11 @@ void Robot::Step(const RobotInput& in, RobotOutput* out) {
   if (controller_ && in.sense != nullptr) {
     const uint64_t k = state_->index();
     const uint64_t performed = state_->performed();
+    // A delivery the controller did not see released is recorded first: the
+    // step then sees the operation done.
+    if (auto delivered = controller_->Delivered(*in.sense, *this)) (void)Perform(*delivered);
     out->control = controller_->Step(in.now_ms, *in.sense, *this);
+    if (out->control.completed) (void)Perform(*out->control.completed);
     if (state_->performed() != performed) out->performed.push_back(k);
   }
   sync_.Tick(in.now_ms, in.position, *state_, &out->sync);

@@ -85,7 +85,7 @@ class Robot {
 
   // The paper's Check: does sensing `reading` let this robot perform its
   // working operation, and with which evidence? Does not change the state.
-  std::optional<OperationHashes> Check(const std::string& reading);
+  std::optional<OperationHashes> Check(const std::string& reading) const;
 
   // Completes the working operation with evidence from Check.
   Status Perform(const OperationHashes& evidence);
@@ -97,7 +97,8 @@ class Robot {
   RobotConfig config_;
   SyncEngine sync_;
   std::optional<MissionState> state_;
-  std::optional<TreeHasher> hasher_;
+  // Scratch, not state: a reusable digest context, which Check (const) uses.
+  mutable std::optional<TreeHasher> hasher_;
   std::vector<Digest> action_hashes_;  // H(a) for each action, for the mission's hash
   std::optional<Controller> controller_;
 };

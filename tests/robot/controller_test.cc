@@ -44,7 +44,18 @@ struct Fixture {
     t.centre = {(cx + 0.5) * 0.5, (cy + 0.5) * 0.5};
     s->perception.tasks.push_back(t);
   }
-  Control Step(const Sense& s) { return controller->Step(now += 100, s, *robot); }
+  // As Robot::Step drives its controller: a delivery it did not see
+  // performed first, then the step, then what the step completed.
+  Control Step(const Sense& s) {
+    if (auto delivered = controller->Delivered(s, *robot)) {
+      EXPECT_TRUE(robot->Perform(*delivered).ok());
+    }
+    Control c = controller->Step(now += 100, s, *robot);
+    if (c.completed) {
+      EXPECT_TRUE(robot->Perform(*c.completed).ok());
+    }
+    return c;
+  }
   // A peer's proof of operation k, applied as SyncEngine would after
   // verifying it (the protocol itself is tested in tests/sync/).
   void LearnFromPeer(uint64_t k) {
