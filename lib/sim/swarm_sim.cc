@@ -7,18 +7,10 @@
 
 #include "metrics/run_figures.h"
 #include "robot/world_actions.h"
-#include "world/neighbour_grid.h"
-#include "world/radio.h"
+#include "sim/message_bus.h"
 
 namespace swarmproof {
 namespace {
-
-struct InFlight {
-  PeerMessage message;
-  Position from;
-  size_t sender;
-  uint64_t deliver_tick;
-};
 
 // Operations of `state` whose evidence is not the mission's: the evidence is
 // hashed here from the plaintext, not taken from the tree or the robots.
@@ -99,7 +91,8 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
                                       config.seed);
   if (!created.ok()) return Error{"world: " + created.error()};
   world::World w = std::move(created).value();
-  world::Rng bus_rng(config.seed ^ 0x6275735f726e67ULL);  // the bus's own stream
+  MessageBus bus({config.robots, config.sync.comm_range_m, config.world.arena.side_m, config.drop_probability,
+                  config.drop_beacons_only, config.delay_probability, config.seed});
 
   std::vector<Robot> robots;
   robots.reserve(config.robots);
@@ -134,22 +127,9 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
   // Leaves performed before the update, to count those performed again.
   std::vector<std::string> performed_before;
   bool before_update = config.update.has_value();
-  const double range = config.sync.comm_range_m;
   SwarmSimResult result;
-  std::vector<InFlight> in_flight;
-  // The messages delivered this tick. Every receiver's inbox points into it,
-  // so it stays untouched until the robots have stepped.
-  std::vector<InFlight> delivering;
-  std::vector<std::vector<const PeerMessage*>> inbox(config.robots);
   std::vector<world::MotionCommand> commands(config.robots);
   std::vector<Sense> senses(config.robots);
-  std::vector<uint32_t> near;
-  const bool range_is_finite = range >= 0 && std::isfinite(range);  // else every robot is a candidate
-  // Receivers by cell of C_range: a query touches 3 x 3 cells. Cells of the
-  // world's own grid (sensing reach) would be ~40 times as many to visit.
-  world::NeighbourGrid bus_grid;
-  if (range_is_finite) bus_grid.Reset(config.world.arena.side_m, std::max(range, 0.05), config.robots);
-
   while (!w.reached_time_cap()) {
     const uint64_t now = w.time_ms();
     if (before_update && now >= config.update->at_ms) {
@@ -162,61 +142,14 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
         }
       }
     }
-    // Deliver what is due: to every robot in range of where the sender was.
-    for (auto& box : inbox) box.clear();
-    if (range_is_finite && !in_flight.empty()) {
-      for (size_t r = 0; r < config.robots; ++r) bus_grid.Move(r, w.pose(r).x, w.pose(r).y);
-    }
-    // What is due, in the order it was sent; the rest stays in flight.
-    delivering.clear();
-    if (std::all_of(in_flight.begin(), in_flight.end(), [&](const InFlight& f) { return f.deliver_tick <= w.tick(); })) {
-      delivering.swap(in_flight);
-    } else {
-      size_t keep = 0;
-      for (InFlight& f : in_flight) {
-        if (f.deliver_tick > w.tick()) {
-          // Never onto itself: a moved-onto-itself std::vector comes out
-          // empty, and a reply would lose its path.
-          if (&in_flight[keep] != &f) in_flight[keep] = std::move(f);
-          ++keep;
-        } else {
-          delivering.push_back(std::move(f));
-        }
-      }
-      in_flight.resize(keep);
-    }
-    for (const InFlight& f : delivering) {
-      // Only robots the grid puts near the sender's position, in index order:
-      // the same robots, and the same draws of the bus's stream, as a loop
-      // over every robot.
-      if (range_is_finite) {
-        bus_grid.Near(f.from.x, f.from.y, range, &near);
-      } else {
-        near.resize(config.robots);
-        std::iota(near.begin(), near.end(), 0u);
-      }
-      for (const uint32_t r : near) {
-        if (r == f.sender) continue;
-        const world::Pose p = w.pose(r);
-        if (world::OutOfRange(p.x - f.from.x, p.y - f.from.y, range)) continue;
-        const bool lossy = world::Lossy(std::holds_alternative<Beacon>(f.message), config.drop_beacons_only);
-        ++result.deliveries_in_range;
-        result.lossy_deliveries += lossy ? 1 : 0;
-        if (lossy && config.drop_probability > 0 && bus_rng.UniformDouble() < config.drop_probability) {
-          ++result.messages_dropped;
-          continue;
-        }
-        inbox[r].push_back(&f.message);
-      }
-    }
-
+    bus.Deliver(w);
     for (size_t r = 0; r < config.robots; ++r) {
       Sense& s = senses[r];
       SenseOf(w, r, &s);
       RobotInput in;
       in.now_ms = now;
       in.position = {s.perception.pose.x, s.perception.pose.y};
-      in.received = std::move(inbox[r]);
+      in.received = std::move(bus.inbox(r));
       in.sense = &s;
       RobotOutput out;
       if (adversaries[r]) {
@@ -224,7 +157,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       } else {
         robots[r].Step(in, &out);
       }
-      inbox[r] = std::move(in.received);  // its buffer back: cleared, not freed, next tick
+      bus.inbox(r) = std::move(in.received);  // its buffer back: cleared, not freed, next tick
       for (uint64_t k : out.performed) {
         const std::string leaf = robots[r].state().tree().tree().leaf(k).hex();
         if (before_update) {
@@ -257,11 +190,7 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
       (void)ApplyWorldAction(w, r, out.control.acknowledge, out.control.action, out.control.colour, out.control.point.x(),
                              out.control.point.y());
       commands[r] = out.control.motion;
-      for (PeerMessage& m : out.sync.messages) {
-        uint64_t due = w.tick() + 1;
-        while (config.delay_probability > 0 && bus_rng.UniformDouble() < config.delay_probability) ++due;
-        in_flight.push_back({std::move(m), in.position, r, due});
-      }
+      for (PeerMessage& m : out.sync.messages) bus.Send(std::move(m), in.position, r, w.tick());
     }
     w.Step(commands);
     result.robot_ticks += config.robots;
@@ -277,6 +206,9 @@ Result<SwarmSimResult> RunSwarm(const Mission& mission, std::shared_ptr<const Mi
     if (config.stop_at_finish && result.finished) break;
   }
   result.end_ms = w.time_ms();
+  result.messages_dropped = bus.counters().messages_dropped;
+  result.deliveries_in_range = bus.counters().deliveries_in_range;
+  result.lossy_deliveries = bus.counters().lossy_deliveries;
   const std::vector<OperationHashes> truth = TrueEvidence(final_mission);
   for (size_t r = 0; r < robots.size(); ++r) {
     const Robot& robot = robots[r];
