@@ -128,26 +128,25 @@ constexpr std::array<Rejection, 8> kAttackKinds = {Rejection::kInvalidProof,   R
                                                    Rejection::kOversized,      Rejection::kRateLimited,
                                                    Rejection::kForeignMission, Rejection::kOutOfRange};
 
-int RunAttack(const AttackOptions& o) {
+// The rows of the experiment: for each k, the control (k idle robots) and
+// each mode of tampering.
+Result<std::vector<AttackConfig>> AttackConfigs(const AttackOptions& o) {
   auto ks = ParseList(o.tampered, "tampered", 0, kMaxSimRobots);
   if (!ks.ok()) {
-    PrintError(ks.error());
-    return kExitUsage;
+    return ks.failure();
   }
   auto modes = ParseModes(o.modes);
   if (!modes.ok()) {
-    PrintError(modes.error());
-    return kExitUsage;
+    return modes.failure();
   }
   if (o.n < 1 || o.n > PaperColours().size()) {
-    PrintError("--n must be 1..8 (the paper's colours)");
-    return kExitUsage;
+    return Error::InvalidArgument("--n must be 1..8 (the paper's colours)");
   }
   std::vector<AttackConfig> configs;
   for (uint64_t k : *ks) {
     if (k >= o.robots) {
-      PrintError("--tampered " + std::to_string(k) + " leaves no honest robot among --robots " + std::to_string(o.robots));
-      return kExitUsage;
+      return Error::InvalidArgument("--tampered " + std::to_string(k) + " leaves no honest robot among --robots " +
+                                    std::to_string(o.robots));
     }
     if (k == 0) {
       configs.push_back({std::nullopt, 0});
@@ -156,38 +155,13 @@ int RunAttack(const AttackOptions& o) {
     configs.push_back({std::nullopt, k, true});
     for (AdversaryMode m : *modes) configs.push_back({m, k});
   }
-  const Mission mission = PaperForagingMission(o.n);
-  auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(mission));
-  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment attack", o.force); !dir.ok()) {
-    PrintError(dir.error());
-    return kExitUsage;
-  }
+  return configs;
+}
 
-  const size_t total = configs.size() * static_cast<size_t>(o.runs);
-  std::vector<SwarmSimResult> results(total);
-  const unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
-  const auto start = Clock::now();
-  const Status ran = RunInParallel(total, threads, o.quiet, "attack", [&](size_t i) -> Status {
-    const AttackConfig& c = configs[i / static_cast<size_t>(o.runs)];
-    SwarmSimConfig sc;
-    sc.robots = o.robots;
-    // Run r of every configuration uses the same seed: the same world and
-    // walks, with and without tampered robots.
-    sc.seed = o.seed + i % static_cast<size_t>(o.runs);
-    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
-    if (c.mode) sc.tampered = LastRobotsTampered(o.robots, c.k, *c.mode);
-    for (uint64_t j = 0; c.idle && j < c.k; ++j) sc.idle.push_back(o.robots - 1 - j);
-    auto r = RunSwarm(mission, tree, sc);
-    if (!r.ok()) return Error{r.error()};
-    results[i] = std::move(r).value();
-    return OkStatus();
-  });
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (!ran.ok()) {
-    PrintError(ran.error());
-    return kExitUsage;
-  }
-
+// runs.csv (a row per run) and summary.csv (a row per configuration) into
+// --out; the summaries.
+Result<std::vector<Summary>> WriteAttackCsvs(const AttackOptions& o, const std::vector<AttackConfig>& configs,
+                                             const std::vector<SwarmSimResult>& results) {
   std::ostringstream runs_csv, summary_csv;
   runs_csv << "mode,k,robots,n,run,seed,finished,F_t_s,synced,synced_s,AC_bytes,AC_end_bytes,false_accepted,"
               "proofs_rejected,adversary_messages,bytes_sent";
@@ -226,13 +200,17 @@ int RunAttack(const AttackOptions& o) {
   for (const auto& [name, text] :
        {std::pair<std::string, std::string>{"runs.csv", runs_csv.str()}, {"summary.csv", summary_csv.str()}}) {
     if (auto st = WriteFileAtomic(o.out + "/" + name, text); !st.ok()) {
-      PrintError(st.error());
-      return kExitUsage;
+      return st.failure();
     }
   }
 
-  uint64_t false_total = 0;
-  for (const Summary& s : summaries) false_total += s.false_accepted;
+  return summaries;
+}
+
+// The report (--json or a table).
+void PrintAttackReport(const AttackOptions& o, const Mission& mission, const std::vector<AttackConfig>& configs,
+                       const std::vector<Summary>& summaries, uint64_t false_total, size_t total, double seconds,
+                       unsigned threads) {
   if (o.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (size_t ci = 0; ci < configs.size(); ++ci) {
@@ -272,6 +250,55 @@ int RunAttack(const AttackOptions& o) {
     std::printf("%zu runs in %.1f s on %u threads; wrote %s/runs.csv, %s/summary.csv\n", total, seconds, threads,
                 o.out.c_str(), o.out.c_str());
   }
+}
+
+int RunAttack(const AttackOptions& o) {
+  auto made = AttackConfigs(o);
+  if (!made.ok()) {
+    PrintError(made.error());
+    return kExitUsage;
+  }
+  const std::vector<AttackConfig>& configs = *made;
+  const Mission mission = PaperForagingMission(o.n);
+  auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(mission));
+  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment attack", o.force); !dir.ok()) {
+    PrintError(dir.error());
+    return kExitUsage;
+  }
+
+  const size_t total = configs.size() * static_cast<size_t>(o.runs);
+  std::vector<SwarmSimResult> results(total);
+  const unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  const auto start = Clock::now();
+  const Status ran = RunInParallel(total, threads, o.quiet, "attack", [&](size_t i) -> Status {
+    const AttackConfig& c = configs[i / static_cast<size_t>(o.runs)];
+    SwarmSimConfig sc;
+    sc.robots = o.robots;
+    // Run r of every configuration uses the same seed: the same world and
+    // walks, with and without tampered robots.
+    sc.seed = o.seed + i % static_cast<size_t>(o.runs);
+    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
+    if (c.mode) sc.tampered = LastRobotsTampered(o.robots, c.k, *c.mode);
+    for (uint64_t j = 0; c.idle && j < c.k; ++j) sc.idle.push_back(o.robots - 1 - j);
+    auto r = RunSwarm(mission, tree, sc);
+    if (!r.ok()) return r.failure();
+    results[i] = std::move(r).value();
+    return OkStatus();
+  });
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!ran.ok()) {
+    PrintError(ran.error());
+    return kExitUsage;
+  }
+
+  auto summaries = WriteAttackCsvs(o, configs, results);
+  if (!summaries.ok()) {
+    PrintError(summaries.error());
+    return kExitUsage;
+  }
+  uint64_t false_total = 0;
+  for (const Summary& s : *summaries) false_total += s.false_accepted;
+  PrintAttackReport(o, mission, configs, *summaries, false_total, total, seconds, threads);
   if (false_total > 0) {
     PrintError("honest robots accepted " + std::to_string(false_total) + " false operation(s)");
     return kExitNegative;

@@ -68,28 +68,18 @@ struct Row {
   SwarmSimResult result;
 };
 
-int RunExperiment(const ExperimentOptions& o) {
-  auto profile = LoadWorldProfile(o.profile_path);
-  if (!profile.ok()) {
-    PrintError(profile.error());
-    return kExitUsage;
-  }
-  if (o.drop > 0 && profile->loss > 0) {
-    PrintError(o.profile_path + ": the profile sets a loss (communication.loss); give it there or with --drop, not both");
-    return kExitUsage;
-  }
-  if (o.arena_side_m > 0) profile->world.arena.side_m = o.arena_side_m;  // same grid of cells, each bigger
+// The configurations: each mission (foraging n, or the maze) with each
+// number of robots.
+Result<std::vector<Config>> ExperimentConfigs(const ExperimentOptions& o) {
   auto robot_counts = ParseList(o.robots, "robots", 1, kMaxSimRobots);
   if (!robot_counts.ok()) {
-    PrintError(robot_counts.error());
-    return kExitUsage;
+    return robot_counts.failure();
   }
   std::vector<Config> configs;
   if (o.kind == "foraging") {
     auto ns = ParseList(o.n_list, "n", 1, PaperColours().size());
     if (!ns.ok()) {
-      PrintError(ns.error());
-      return kExitUsage;
+      return ns.failure();
     }
     for (uint64_t n : *ns) {
       const Mission m = PaperForagingMission(n);
@@ -101,65 +91,31 @@ int RunExperiment(const ExperimentOptions& o) {
     if (maze_path.empty()) {
       auto shipped = ShippedMission("maze.json");
       if (!shipped.ok()) {
-        PrintError(shipped.error());
-        return kExitUsage;
+        return shipped.failure();
       }
       maze_path = *shipped;
     }
     auto m = LoadMission(maze_path);
     if (!m.ok()) {
-      PrintError(m.error());
-      return kExitUsage;
+      return m.failure();
     }
     if (m->kind != MissionKind::kMaze) {
-      PrintError(maze_path + ": is not a maze mission; `experiment maze` runs the maze formation");
-      return kExitUsage;
+      return Error::InvalidArgument(maze_path + ": is not a maze mission; `experiment maze` runs the maze formation");
     }
     auto tree = std::make_shared<const MissionTree>(MissionTree::Encode(*m));
     for (uint64_t r : *robot_counts) {
       if (auto s = CheckSwarmCanComplete(*m, r); !s.ok()) {
-        PrintError(maze_path + ": " + s.error());
-        return kExitUsage;
+        return s.failure().Wrapped(maze_path + ": ");
       }
       configs.push_back({*m, tree, tree->size(), r});
     }
   }
-  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment " + o.kind, o.force); !dir.ok()) {
-    PrintError(dir.error());
-    return kExitUsage;
-  }
+  return configs;
+}
 
-  const size_t total = configs.size() * static_cast<size_t>(o.runs);
-  std::vector<Row> rows(total);
-  std::atomic<uint64_t> robot_ticks{0};
-  const unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
-  const auto start = Clock::now();
-  const Status ran = RunInParallel(total, threads, o.quiet, o.kind, [&](size_t k) -> Status {
-    const size_t ci = k / static_cast<size_t>(o.runs);
-    const int run = static_cast<int>(k % static_cast<size_t>(o.runs));
-    SwarmSimConfig sc;
-    sc.robots = configs[ci].robots;
-    sc.seed = o.seed + static_cast<uint64_t>(run);
-    sc.world = profile->world;
-    sc.sync = profile->sync;
-    sc.control = profile->control;
-    sc.drop_probability = o.drop > 0 ? o.drop : profile->loss;
-    sc.drop_beacons_only = o.drop > 0 ? false : profile->loss_beacons_only;
-    sc.delay_probability = o.delay;
-    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
-    sc.stop_at_finish = o.stop_at_finish;
-    auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
-    if (!r.ok()) return Error{r.error()};
-    robot_ticks += r->robot_ticks;
-    rows[k] = Row{ci, run, sc.seed, std::move(r).value()};
-    return OkStatus();
-  });
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (!ran.ok()) {
-    PrintError(ran.error());
-    return kExitUsage;
-  }
-
+// runs.csv, summary.csv and ps.csv into --out.
+Status WriteExperimentCsvs(const ExperimentOptions& o, const WorldProfile& profile, const std::vector<Config>& configs,
+                           const std::vector<Row>& rows) {
   // runs.csv: one row per run.
   std::ostringstream runs_csv;
   runs_csv << "kind,n,robots,run,seed,finished,F_t_s,synced,synced_s,AC_bytes,AC_end_bytes,AC_ul_bytes,proofs_sent,"
@@ -185,7 +141,7 @@ int RunExperiment(const ExperimentOptions& o) {
              "AC_ul_bytes,bytes_sent_mean,I_e_mean,I_e_sd,AC_sent_mean_bytes,AC_sent_sd_bytes,applied_per_reply_mean,"
              "honest_suspended,I_e_performers_mean,I_e_performers_sd\n";
   ps << "kind,n,robots,t_s,P_s\n";
-  const double cap_s = profile->world.time_cap_ms() / 1000.0;
+  const double cap_s = profile.world.time_cap_ms() / 1000.0;
   for (size_t ci = 0; ci < configs.size(); ++ci) {
     std::vector<double> ft, ac, ac_end, bytes, ie, finish_times, ac_sent, per_reply, ie_performers;
     uint64_t honest_suspended = 0;
@@ -224,9 +180,68 @@ int RunExperiment(const ExperimentOptions& o) {
   for (const auto& [name, text] : {std::pair<std::string, std::string>{"runs.csv", runs_csv.str()},
                                    {"summary.csv", summary.str()}, {"ps.csv", ps.str()}}) {
     if (auto s = WriteFileAtomic(o.out + "/" + name, text); !s.ok()) {
-      PrintError(s.error());
-      return kExitUsage;
+      return s;
     }
+  }
+  return OkStatus();
+}
+
+int RunExperiment(const ExperimentOptions& o) {
+  auto profile = LoadWorldProfile(o.profile_path);
+  if (!profile.ok()) {
+    PrintError(profile.error());
+    return kExitUsage;
+  }
+  if (o.drop > 0 && profile->loss > 0) {
+    PrintError(o.profile_path + ": the profile sets a loss (communication.loss); give it there or with --drop, not both");
+    return kExitUsage;
+  }
+  if (o.arena_side_m > 0) profile->world.arena.side_m = o.arena_side_m;  // same grid of cells, each bigger
+  auto made = ExperimentConfigs(o);
+  if (!made.ok()) {
+    PrintError(made.error());
+    return kExitUsage;
+  }
+  const std::vector<Config>& configs = *made;
+  if (auto dir = PrepareOutputDir(o.out, "swarmctl experiment " + o.kind, o.force); !dir.ok()) {
+    PrintError(dir.error());
+    return kExitUsage;
+  }
+
+  const size_t total = configs.size() * static_cast<size_t>(o.runs);
+  std::vector<Row> rows(total);
+  std::atomic<uint64_t> robot_ticks{0};
+  const unsigned threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  const auto start = Clock::now();
+  const Status ran = RunInParallel(total, threads, o.quiet, o.kind, [&](size_t k) -> Status {
+    const size_t ci = k / static_cast<size_t>(o.runs);
+    const int run = static_cast<int>(k % static_cast<size_t>(o.runs));
+    SwarmSimConfig sc;
+    sc.robots = configs[ci].robots;
+    sc.seed = o.seed + static_cast<uint64_t>(run);
+    sc.world = profile->world;
+    sc.sync = profile->sync;
+    sc.control = profile->control;
+    sc.drop_probability = o.drop > 0 ? o.drop : profile->loss;
+    sc.drop_beacons_only = o.drop > 0 ? false : profile->loss_beacons_only;
+    sc.delay_probability = o.delay;
+    if (o.protocol == "baseline") UseBaselineProtocol(&sc.sync);
+    sc.stop_at_finish = o.stop_at_finish;
+    auto r = RunSwarm(configs[ci].mission, configs[ci].tree, sc);
+    if (!r.ok()) return r.failure();
+    robot_ticks += r->robot_ticks;
+    rows[k] = Row{ci, run, sc.seed, std::move(r).value()};
+    return OkStatus();
+  });
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!ran.ok()) {
+    PrintError(ran.error());
+    return kExitUsage;
+  }
+
+  if (Status s = WriteExperimentCsvs(o, *profile, configs, rows); !s.ok()) {
+    PrintError(s.error());
+    return kExitUsage;
   }
   const double rate = static_cast<double>(robot_ticks.load()) / seconds;
   if (o.json) {
