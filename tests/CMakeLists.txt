@@ -141,6 +141,12 @@ add_test(NAME layering_check_test
                  ${SWARMPROOF_SOURCE_ROOT}/tools/check-layering.py ${PROJECT_BINARY_DIR}/components.json
                  ${SWARMPROOF_SOURCE_ROOT})
 
+# The shells' size (tools/check-sizes.py): no file of daemon/, sim-bridge/ or
+# tools/swarmctl/ over 500 lines, no function there over 120.
+add_test(NAME shell_sizes_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sizes_test.py
+                 ${SWARMPROOF_SOURCE_ROOT}/tools/check-sizes.py ${SWARMPROOF_SOURCE_ROOT})
+
 # docs/architecture.md's drawing of the components is the build's own.
 add_test(NAME architecture_doc_test
          COMMAND ${Python3_EXECUTABLE} ${SWARMPROOF_SOURCE_ROOT}/tools/architecture-graph.py

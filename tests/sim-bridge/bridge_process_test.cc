@@ -203,7 +203,10 @@ TEST(SimBridgeProcessTest, TheRadioRelaysSignedBeaconsToTheRobotsInRangeOnly) {
   RobotPlayers players(kDomain, kRobots);
   BridgeProcess bridge({"--domain", std::to_string(kDomain), "--robots", std::to_string(kRobots), "--seed", "4",
                         "--max-ticks", std::to_string(kTicks), "--radio-range", "1.2", "--wait-robots-ms", "20000",
-                        "--record", dir / "record.json"},
+                        // Every tick must be answered for the sets below: on
+                        // a loaded machine the default 2 s marked a robot
+                        // silent (and its beacons of that tick unrelayed).
+                        "--answer-timeout-ms", "60000", "--record", dir / "record.json"},
                        dir / "bridge.log");
   ASSERT_TRUE(players.WaitMatched(kMatchTimeout)) << bridge.Log();
   const std::set<uint64_t> forged = {5, 6, 7, 8};  // robot 1's ticks without an honest beacon
