@@ -334,7 +334,7 @@ void RegisterAttackExperiment(CLI::App& experiment) {
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "No progress bar");
   cmd->add_flag("--json", o->json, "Print the summary as JSON instead of the table");
-  cmd->callback([o] { ExitCode() = RunAttack(*o); });
+  OnRun(cmd, [o] { return RunAttack(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -419,7 +419,7 @@ void RegisterAuditCommand(CLI::App& app) {
   audit->add_option("--max-seconds", o->max_seconds, "Stop a search after this long and extrapolate")
       ->capture_default_str();
   audit->add_flag("--json", o->json, "Print JSON");
-  audit->callback([o] { ExitCode() = RunAudit(*o); });
+  OnRun(audit, [o] { return RunAudit(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

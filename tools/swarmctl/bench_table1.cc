@@ -159,7 +159,7 @@ void RegisterBenchCommands(CLI::App& app) {
       ->check(UnsignedRange(0, 256));
   t1->add_option("--hash", o->hash, "sha256, sha3-256 or sha512")->check(CLI::IsMember({"sha256", "sha3-256", "sha512"}));
   t1->add_flag("--json", o->json, "Print JSON");
-  t1->callback([o] { ExitCode() = RunTable1(*o); });
+  OnRun(t1, [o] { return RunTable1(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

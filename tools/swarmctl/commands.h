@@ -5,14 +5,19 @@
 #define SWARMPROOF_TOOLS_SWARMCTL_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <functional>
 
 #include "platform/command_line.h"
 
 namespace swarmproof::swarmctl {
 
-// Commands set their exit code here (platform/command_line.h's scheme);
-// main returns it.
-int& ExitCode();
+// A command: it runs once the whole command line is parsed, and returns the
+// process's exit code (platform/command_line.h's scheme) to main.
+using Handler = std::function<int()>;
+// Makes `handler` what runs when `sub` is the command given.
+void OnRun(CLI::App* sub, Handler handler);
+// The handler of the command given, or empty (main returns 0).
+Handler& Chosen();
 
 void RegisterMissionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);

@@ -69,7 +69,7 @@ void RegisterCompletionCommand(CLI::App& app) {
   completion->require_subcommand(1);
   CLI::App* bash = completion->add_subcommand("bash", "The bash script: source <(swarmctl completion bash)");
   const CLI::App* root = &app;
-  bash->callback([root] { ExitCode() = PrintBash(root); });
+  OnRun(bash, [root] { return PrintBash(root); });
 }
 
 }  // namespace swarmproof::swarmctl

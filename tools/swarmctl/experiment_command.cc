@@ -308,7 +308,7 @@ void RegisterExperimentCommands(CLI::App& app) {
                   "synced is then empty and AC_end is AC at F_t)");
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->add_flag("--json", o->json, "Print what was run and written as JSON");
-    cmd->callback([o] { ExitCode() = RunExperiment(*o); });
+    OnRun(cmd, [o] { return RunExperiment(*o); });
   }
   RegisterAttackExperiment(*exp);
   RegisterUpdateExperiment(*exp);

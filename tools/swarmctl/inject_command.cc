@@ -117,10 +117,10 @@ void RegisterInjectCommand(CLI::App& app) {
   sensor->add_option("--credential", io->credential_dir, "The bridge's credential directory (robots believe only it)")
       ->required();
   io->net.Add(sensor);
-  sensor->callback([io] {
+  OnRun(sensor, [io] {
     std::vector<dds::SensorEvent> events;
     for (const auto& r : io->readings) events.push_back({io->robot, 0, r});
-    ExitCode() = InjectAll<swarmproof_wire_SensorEvent>(*io, events);
+    return InjectAll<swarmproof_wire_SensorEvent>(*io, events);
   });
   auto ipo = std::make_shared<InjectOptions>();
   CLI::App* pose = inject->add_subcommand("pose", "Send a robot its pose");
@@ -134,9 +134,9 @@ void RegisterInjectCommand(CLI::App& app) {
   pose->add_option("--credential", ipo->credential_dir, "The bridge's credential directory (robots believe only it)")
       ->required();
   ipo->net.Add(pose);
-  pose->callback([ipo] {
+  OnRun(pose, [ipo] {
     const dds::Pose p{ipo->robot, 0, {ipo->x, ipo->y}, ipo->theta};
-    ExitCode() = InjectAll<swarmproof_wire_Pose>(*ipo, std::vector<dds::Pose>(3, p));
+    return InjectAll<swarmproof_wire_Pose>(*ipo, std::vector<dds::Pose>(3, p));
   });
 }
 

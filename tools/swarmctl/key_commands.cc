@@ -64,7 +64,7 @@ void RegisterKeyCommands(CLI::App& app) {
   keygen->add_option("-o,--output", o->out, "Path prefix of the two files (default: operator)");
   keygen->add_flag("--force", o->force, "Replace existing files");
   keygen->add_flag("--json", o->json, "Print the two paths as JSON");
-  keygen->callback([o] { ExitCode() = RunKeygen(*o); });
+  OnRun(keygen, [o] { return RunKeygen(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -6,9 +6,13 @@
 
 namespace swarmproof::swarmctl {
 
-int& ExitCode() {
-  static int code = 0;
-  return code;
+Handler& Chosen() {
+  static Handler chosen;
+  return chosen;
+}
+
+void OnRun(CLI::App* sub, Handler handler) {
+  sub->callback([handler = std::move(handler)] { Chosen() = handler; });
 }
 
 }  // namespace swarmproof::swarmctl
@@ -32,5 +36,8 @@ int main(int argc, char** argv) {
   swarmproof::swarmctl::RegisterReceiptCommands(app);
   swarmproof::swarmctl::RegisterCompletionCommand(app);
   if (auto rc = swarmproof::ParseCommandLine(app, "swarmctl", argc, argv)) return *rc;
-  return swarmproof::swarmctl::ExitCode();
+  // The command runs once the whole line is parsed, and its exit code is
+  // the process's.
+  const swarmproof::swarmctl::Handler& chosen = swarmproof::swarmctl::Chosen();
+  return chosen ? chosen() : swarmproof::kExitOk;
 }

@@ -378,20 +378,20 @@ void RegisterMissionCommands(CLI::App& app) {
                      "Tree file to write (default: FILE with extension .tree; - for standard output, with --json)");
   encode->add_flag("--force", enc->force, "Replace an existing tree file");
   encode->add_flag("--json", enc->json, "Print a JSON object instead of the bare root");
-  encode->callback([enc] { ExitCode() = RunEncode(*enc); });
+  OnRun(encode, [enc] { return RunEncode(*enc); });
 
   auto sh = std::make_shared<ShowOptions>();
   CLI::App* show = mission->add_subcommand("show", "Print n, scheme, hash, root, depth and memory of a tree or mission");
   show->add_option("FILE", sh->path, "Tree file or mission file")->required();
   show->add_flag("--json", sh->json, "Print JSON");
-  show->callback([sh] { ExitCode() = RunShow(*sh); });
+  OnRun(show, [sh] { return RunShow(*sh); });
 
   auto pr = std::make_shared<ProveOptions>();
   CLI::App* prove = mission->add_subcommand("prove", "Print the inclusion proof of one operation (needs the mission file)");
   prove->add_option("FILE", pr->mission_path, "Mission file (JSON)")->required();
   prove->add_option("--op", pr->op, "Operation index, from 0")->required()->check(UnsignedRange(0, UINT64_MAX));
   prove->add_flag("--json", pr->json, "Print the proof as JSON, the form `mission verify` reads");
-  prove->callback([pr] { ExitCode() = RunProve(*pr); });
+  OnRun(prove, [pr] { return RunProve(*pr); });
 
   auto di = std::make_shared<DiffOptions>();
   CLI::App* diff = mission->add_subcommand(
@@ -400,7 +400,7 @@ void RegisterMissionCommands(CLI::App& app) {
   diff->add_option("OLD", di->old_path, "The version robots hold (tree or mission file)")->required();
   diff->add_option("NEW", di->new_path, "The next version (tree or mission file)")->required();
   diff->add_flag("--json", di->json, "Print {kind, old, new, common_prefix, changes: [{index, change, ...}]} as JSON");
-  diff->callback([di] { ExitCode() = RunDiff(*di); });
+  OnRun(diff, [di] { return RunDiff(*di); });
 
   auto up = std::make_shared<UpdateOptions>();
   CLI::App* update = mission->add_subcommand(
@@ -417,7 +417,7 @@ void RegisterMissionCommands(CLI::App& app) {
       ->check(UnsignedRange(0, UINT64_MAX));
   update->add_flag("--force", up->force, "Replace an existing tree file");
   update->add_flag("--json", up->json, "Print {kind, old, new, carried, consistency_proof, tree_file} as JSON");
-  update->callback([up] { ExitCode() = RunUpdate(*up); });
+  OnRun(update, [up] { return RunUpdate(*up); });
 
   auto ve = std::make_shared<VerifyOptions>();
   CLI::App* verify = mission->add_subcommand(
@@ -427,7 +427,7 @@ void RegisterMissionCommands(CLI::App& app) {
   verify->add_option("--tree", ve->tree_path, "A tree or mission file whose root and size to verify against")
       ->excludes(root);
   verify->add_flag("--json", ve->json, "Print {\"valid\", \"reason\"} as JSON, or {\"error\"} when there is no answer");
-  verify->callback([ve] { ExitCode() = RunVerify(*ve); });
+  OnRun(verify, [ve] { return RunVerify(*ve); });
 }
 
 }  // namespace swarmproof::swarmctl

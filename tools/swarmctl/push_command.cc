@@ -408,7 +408,7 @@ void RegisterPushCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 3600000));
   po->net.Add(push);
-  push->callback([po] { ExitCode() = RunPush(*po); });
+  OnRun(push, [po] { return RunPush(*po); });
 }
 
 }  // namespace swarmproof::swarmctl

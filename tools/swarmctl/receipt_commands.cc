@@ -449,7 +449,7 @@ void RegisterReceiptCommands(CLI::App& app) {
                       "handed over in chunks (push's default), whose announcement carries only its signed head");
   collect->add_flag("--json", co->json, "Print {written, receipt, root, operations, by_robot, missing} as JSON");
   co->net.Add(collect);
-  collect->callback([co] { ExitCode() = RunCollect(*co); });
+  OnRun(collect, [co] { return RunCollect(*co); });
 
   auto vo = std::make_shared<VerifyOptions>();
   CLI::App* verify = receipt->add_subcommand(
@@ -465,7 +465,7 @@ void RegisterReceiptCommands(CLI::App& app) {
   verify->add_option("--operator-key", vo->operator_key,
                      "The operator's public key (PEM); default: the key the receipt names, which proves less");
   verify->add_flag("--json", vo->json, "Print {valid, proven, missing, doubled, problems, ...} as JSON");
-  verify->callback([vo] { ExitCode() = RunVerifyReceipt(*vo); });
+  OnRun(verify, [vo] { return RunVerifyReceipt(*vo); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -117,7 +117,7 @@ void RegisterRunCommand(CLI::App& app) {
                   "With --view: keep serving the final state this long after the run (Ctrl-C ends it sooner)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 86400.0));
-  run->callback([o] { ExitCode() = RunSwarm(*o); });
+  OnRun(run, [o] { return RunSwarm(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -213,7 +213,7 @@ void RegisterStatusCommand(CLI::App& app) {
                      "The operator's public key (PEM): only robots it enrolled are shown");
   status->add_option("--credential", so->credential_dir, "Or a credential directory, whose operator.pub is used");
   so->net.Add(status);
-  status->callback([so] { ExitCode() = RunStatus(*so); });
+  OnRun(status, [so] { return RunStatus(*so); });
 }
 
 }  // namespace swarmproof::swarmctl

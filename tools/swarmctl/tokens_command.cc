@@ -108,7 +108,7 @@ void RegisterMissionTokensCommand(CLI::App& mission) {
   tokens->add_flag("--force", o->force, "Replace an existing file");
   tokens->add_flag("--json", o->json, "Print the output path and the task labels as JSON");
   tokens->add_option("--name", o->name, "Name of the new mission (default: the input's)");
-  tokens->callback([o] { ExitCode() = RunTokens(*o); });
+  OnRun(tokens, [o] { return RunTokens(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -187,14 +187,14 @@ void RegisterTrustCommands(CLI::App& app) {
   enroll->add_option("--out", eo->out, "Directory to write (created; refused if it holds a credential already)")
       ->required();
   enroll->add_flag("--json", eo->json, "Print the credential as JSON");
-  enroll->callback([eo] { ExitCode() = RunEnroll(*eo); });
+  OnRun(enroll, [eo] { return RunEnroll(*eo); });
 
   CLI::App* credential = app.add_subcommand("credential", "Inspect credentials");
   credential->require_subcommand(1);
   auto so = std::make_shared<ShowOptions>();
   CLI::App* show = credential->add_subcommand("show", "Print a credential directory's credential and whether it is valid now");
   show->add_option("DIR", so->dir, "Credential directory")->required();
-  show->callback([so] { ExitCode() = RunShow(*so); });
+  OnRun(show, [so] { return RunShow(*so); });
 
   auto ro = std::make_shared<RevokeOptions>();
   CLI::App* revoke = app.add_subcommand(
@@ -205,7 +205,7 @@ void RegisterTrustCommands(CLI::App& app) {
   revoke->add_option("--version", ro->version, "List version; robots keep the highest")->capture_default_str();
   ro->network.Add(revoke);
   revoke->add_option("--linger-ms", ro->linger_ms, "How long to stay for robots to get it")->capture_default_str();
-  revoke->callback([ro] { ExitCode() = RunRevoke(*ro); });
+  OnRun(revoke, [ro] { return RunRevoke(*ro); });
 }
 
 }  // namespace swarmproof::swarmctl

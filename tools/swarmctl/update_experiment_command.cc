@@ -122,7 +122,7 @@ void RegisterUpdateExperiment(CLI::App& experiment) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5000.0));
   cmd->add_flag("--json", o->json, "Print the rows as JSON");
-  cmd->callback([o] { ExitCode() = RunUpdateExperiment(*o); });
+  OnRun(cmd, [o] { return RunUpdateExperiment(*o); });
 }
 
 }  // namespace swarmproof::swarmctl

@@ -301,7 +301,7 @@ void RegisterViewCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 7 * 86400.0));
   view->add_flag("--json", o->json, "Print the URL as one JSON line");
-  view->callback([o] { ExitCode() = RunView(*o); });
+  OnRun(view, [o] { return RunView(*o); });
 }
 
 }  // namespace swarmproof::swarmctl
