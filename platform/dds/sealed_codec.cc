@@ -742,6 +742,15 @@ Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyri
   return Opened<MotionCommand>{std::move(m).value(), opened->sender};
 }
 
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s) { return Canonical(s); }
+
 // ---- Contents: the *Content types' fields, in IDL order.
 
 std::vector<uint8_t> ContentBytes(const SensorEvent& m) {

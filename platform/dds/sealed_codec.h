@@ -235,6 +235,17 @@ Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k,
 Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r);
 Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver& r);
 
+// The signed or MACed bytes of a checked sample of each signed and MACed
+// type (see the top of this file), exposed for the tests and fuzzers.
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s);
+
 // The plaintexts of the boxes, exposed for the tests and fuzzers.
 std::vector<uint8_t> ContentBytes(const SensorEvent& m);
 std::vector<uint8_t> ContentBytes(const PerceptionReport& m);
