@@ -4,155 +4,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "platform/dds/wire_fields.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::dds {
 namespace {
-
-// ---- Canonical bytes, from samples the codec has checked.
-
-void PutHash(ByteWriter& w, const swarmproof_wire_Hash& h) {
-  w.U8(static_cast<uint8_t>(h._length));
-  if (h._length > 0) w.Bytes(std::span<const uint8_t>(h._buffer, h._length));
-}
-
-void PutText(ByteWriter& w, const char* text) { w.String(std::string_view(text)); }
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_Beacon& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  PutHash(w, s.root);
-  w.U64(s.index);
-  w.F64(s.x);
-  w.F64(s.y);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ProofQuery& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  w.U32(s.to);
-  PutHash(w, s.root);
-  w.U32(s.query_id);
-  w.U64(s.start);
-  w.U32(s.count);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.U8(s.want_paths ? 1 : 0);
-  return std::move(w).Finish();
-}
-
-// Who to whom, and which chunk of which tree: what a request and a reply
-// both start with.
-template <typename Wire>
-ByteWriter ChunkPlace(const Wire& s) {
-  ByteWriter w;
-  w.U64(s.from);
-  w.U64(s.to);
-  PutHash(w, s.root);
-  w.U8(s.chunk_log2);
-  w.U64(s.index);
-  return w;
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkRequest& s) { return ChunkPlace(s).Finish(); }
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkReply& s) {
-  ByteWriter w = ChunkPlace(s);
-  w.U64(s.tree_size);
-  w.U32(s.leaves._length);
-  if (s.leaves._length > 0) w.Bytes(std::span<const uint8_t>(s.leaves._buffer, s.leaves._length));
-  w.U8(static_cast<uint8_t>(s.path._length));
-  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ProofReply& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  w.U32(s.to);
-  PutHash(w, s.root);
-  w.U32(s.query_id);
-  w.U64(s.index);
-  w.U64(s.size);
-  PutHash(w, s.h_s);
-  PutHash(w, s.h_a);
-  PutHash(w, s.h_l);
-  w.U8(static_cast<uint8_t>(s.path._length));
-  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.U8(s.kind);
-  w.U32(s.retry_after_ms);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_Pose& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.tick);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.F64(s.theta);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.mission_version);
-  PutHash(w, s.root);
-  for (uint64_t v : {s.index, s.size}) w.U64(v);
-  w.F64(s.x);
-  w.F64(s.y);
-  for (uint64_t v : {s.proofs_sent, s.proofs_received, s.proofs_rejected, s.paper_bytes_sent, s.bytes_sent,
-                     s.operations_performed, s.messages_received, s.samples_refused, s.finished_ms}) {
-    w.U64(v);
-  }
-  w.U32(s.accepted_at_ms._length);
-  for (uint32_t i = 0; i < s.accepted_at_ms._length; ++i) w.U64(s.accepted_at_ms._buffer[i]);
-  w.U64(s.refused_version);
-  PutHash(w, s.refused_root);
-  PutText(w, s.refused_reason);
-  w.F64(s.theta);
-  w.U32(s.controller_state);
-  for (uint64_t v : {s.time_ms, s.suspensions, s.exchanges_total}) w.U64(v);
-  w.U32(s.exchanges._length);
-  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
-    const auto& e = s.exchanges._buffer[i];
-    w.U32(e.prover);
-    w.U64(e.index);
-    w.U64(e.at_ms);
-    w.U8(e.accepted ? 1 : 0);
-  }
-  for (uint64_t v : {s.proof_bytes_sent, s.overheard_accepted, s.notices_sent}) w.U64(v);
-  // Each sequence by its own length: this runs before the sample is checked.
-  w.U32(s.sent_at_ms._length);
-  for (uint32_t i = 0; i < s.sent_at_ms._length; ++i) w.U64(s.sent_at_ms._buffer[i]);
-  w.U32(s.sent_bytes._length);
-  for (uint32_t i = 0; i < s.sent_bytes._length; ++i) w.U32(s.sent_bytes._buffer[i]);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_WorldStatus& s) {
-  ByteWriter w;
-  w.U64(s.tick);
-  w.U64(s.time_ms);
-  for (uint32_t v : {s.robots, s.robots_answering, s.deliveries, s.stopped}) w.U32(v);
-  w.U8(s.time_cap_reached ? 1 : 0);
-  return std::move(w).Finish();
-}
-
-// A checked PerceptionContent's fields, in IDL order (defined with the other
-// contents, below).
-std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s);
-
-// The clear header of a box: which robot it concerns.
-std::vector<uint8_t> BoxHeader(uint32_t robot) {
-  ByteWriter w;
-  w.U32(robot);
-  return std::move(w).Finish();
-}
 
 // ---- Seals on the wire.
 
@@ -201,7 +57,7 @@ Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, Channel c
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();  // shallow: still borrows from `encoded`
-  auto seal = sealer.Sign(c, Canonical(sample));
+  auto seal = sealer.Sign(c, FieldBytes(sample));
   if (!seal.ok()) return seal.failure();
   sample.seal = BorrowSeal(*seal);
   return w.Write(sample);
@@ -212,7 +68,7 @@ Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Cred
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();
-  auto boxed = sealer.Box(c, to, Canonical(sample), {});
+  auto boxed = sealer.Box(c, to, FieldBytes(sample), {});
   if (!boxed.ok()) return boxed.failure();
   sample.seal = BorrowSeal(boxed->seal);
   return w.Write(sample);
@@ -286,10 +142,10 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
     return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
                                   " bytes does not fit its box");
   }
-  auto boxed = sealer.Box(c, to, BoxHeader(robot), plaintext);
-  if (!boxed.ok()) return boxed.failure();
   Wire sample{};
   sample.robot = robot;
+  auto boxed = sealer.Box(c, to, FieldBytes(sample), plaintext);
+  if (!boxed.ok()) return boxed.failure();
   sample.seal = BorrowSeal(boxed->seal);
   sample.box = BorrowBytes(boxed->ciphertext);
   if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> || std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
@@ -318,7 +174,7 @@ Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r,
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
-  auto sender = k.CheckSigned(c, *seal, Canonical(s), r.now_unix_ms);
+  auto sender = k.CheckSigned(c, *seal, FieldBytes(s), r.now_unix_ms);
   if (!sender.ok()) return Refused(type, sender.failure());
   return Opened<Message>{std::move(decoded).value(), *sender};
 }
@@ -329,7 +185,7 @@ Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, Ch
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
-  auto opened = k.OpenBox(c, *seal, r.serial, Canonical(s), {}, r.now_unix_ms);
+  auto opened = k.OpenBox(c, *seal, r.serial, FieldBytes(s), {}, r.now_unix_ms);
   if (!opened.ok()) return Refused(type, opened.failure());
   return Opened<Message>{std::move(decoded).value(), opened->sender};
 }
@@ -341,7 +197,7 @@ Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r
   if (!seal.ok()) return seal.failure();
   auto box = BoxOf(s.box, bound, type);
   if (!box.ok()) return box.failure();
-  auto opened = k.OpenBox(c, *seal, r.serial, BoxHeader(s.robot), *box, r.now_unix_ms);
+  auto opened = k.OpenBox(c, *seal, r.serial, FieldBytes(s), *box, r.now_unix_ms);
   if (!opened.ok()) return Refused(type, opened.failure());
   return opened;
 }
@@ -373,57 +229,29 @@ Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k,
 
 namespace {
 
-// ---- Box plaintexts.
-
-// A string field of a *Content type: refused when it would not fit the IDL
-// bound with its NUL, or holds a NUL (a C string would end there, and the
-// content would not be the encoding of what it decodes to).
-bool TakeText(ByteReader& r, char* out, size_t size) {
-  const uint32_t n = r.U32();
-  if (!r.ok() || n >= size || !r.Has(n)) return false;
-  auto b = r.Bytes(n);
-  if (std::find(b.begin(), b.end(), uint8_t{0}) != b.end()) return false;
-  if (n > 0) std::memcpy(out, b.data(), n);
-  out[n] = '\0';
-  return true;
-}
-
-// A boolean: 0 or 1, nothing else, so that one content has one encoding.
-bool TakeBool(ByteReader& r, bool* out) {
-  const uint8_t v = r.U8();
-  *out = v == 1;
-  return r.ok() && v <= 1;
-}
+// ---- Box plaintexts (platform/dds/wire_fields.h).
 
 Error BadContent(std::string_view type) { return Error::Corruption(std::string(type) + ": box content is garbled"); }
 
-// Padding: a box is as long as its content would be with every text field
-// at its IDL bound, so that its length tells a listener nothing of which
-// colour, label or sensor reading it holds. What is left to see is what
-// the padded size depends on: the number of walls and tasks in a
-// Perception (the arena shows them to anyone).
-constexpr size_t kTextField = 4;  // a text field's length prefix
-constexpr size_t kPaddedSensorEvent = 4 + 8 + kTextField + kMaxSensorLength;
-constexpr size_t kPaddedMotionCommand = 4 + 8 + 8 + 8 + 4 + kTextField + kMaxColourLength + 8 + 8 + 1;
-constexpr size_t kPaddedObstacle = 16;
-constexpr size_t kPaddedTask = kTextField + kMaxColourLength + 4 + 4 + 4 * 8;
-constexpr size_t kPaddedPerceptionFixed = 4 + 8 + 8 + 3 * 8 + 4 + 4 + 1 + 4 + 4 + 2 * (kTextField + kMaxColourLength) +
-                                          1 + 3 * 8;
-size_t PaddedPerception(size_t obstacles, size_t tasks) {
-  return kPaddedPerceptionFixed + obstacles * kPaddedObstacle + tasks * kPaddedTask;
+// The plaintext of a message's box, or empty when the codec refuses the
+// message (WriteSealed refuses it first).
+template <typename Message>
+std::vector<uint8_t> ContentOf(const Message& m) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return {};
+  return BoxedBytes(encoded->sample());
 }
 
-std::vector<uint8_t> PaddedTo(ByteWriter w, size_t size) {
-  std::vector<uint8_t> out = std::move(w).Finish();
-  if (out.size() < size) out.resize(size, 0);
-  return out;
-}
-
-// The rest of a content: zeros up to `size` in all, and nothing more.
-bool TakePadding(ByteReader& r, size_t total, size_t size) {
-  if (!r.ok() || total != size) return false;
-  auto rest = r.Bytes(r.remaining());
-  return std::all_of(rest.begin(), rest.end(), [](uint8_t b) { return b == 0; });
+// A box's plaintext, parsed and then decoded with the codec's checks.
+template <typename Content>
+auto ParseContent(std::span<const uint8_t> bytes, std::string_view type)
+    -> Result<std::decay_t<decltype(Decode(std::declval<const Content&>()).value())>> {
+  FieldReader reader(bytes);
+  Content s{};
+  if (!ParseBoxed(bytes, reader, &s)) return BadContent(type);
+  auto m = Decode(s);
+  if (!m.ok()) return Garbled(m.failure());
+  return m;
 }
 
 }  // namespace
@@ -456,8 +284,9 @@ Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& seale
   return MacAndWrite(w, m, sealer, to, Channel::kPose);
 }
 Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m, Sealer& sealer, const Credential& to) {
-  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxSensorBoxBytes, sealer, to, Channel::kSensorEvent);
+  auto checked = Encode(m);
+  if (!checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxSensorBoxBytes, sealer, to, Channel::kSensorEvent);
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
@@ -470,7 +299,7 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
   }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytesOf(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
                      Channel::kPerception, &heard);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
@@ -483,14 +312,16 @@ Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand
       !fits.ok()) {
     return fits;
   }
-  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand, &radio);
+  auto checked = Encode(m);
+  if (!checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxCommandBoxBytes, sealer, to,
+                     Channel::kMotionCommand, &radio);
 }
 
 Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
-  auto seal = sealer.Sign(Channel::kBeacon, Canonical(encoded->sample()));
+  auto seal = sealer.Sign(Channel::kBeacon, FieldBytes(encoded->sample()));
   if (!seal.ok()) return seal.failure();
   return SealedBeacon{m, std::move(seal).value()};
 }
@@ -501,7 +332,7 @@ template <typename Message>
 Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to, Channel c) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
-  auto boxed = sealer.Box(c, to, Canonical(encoded->sample()), {});
+  auto boxed = sealer.Box(c, to, FieldBytes(encoded->sample()), {});
   if (!boxed.ok()) return boxed.failure();
   return Sealed<Message>{m, std::move(boxed->seal)};
 }
@@ -742,155 +573,29 @@ Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyri
   return Opened<MotionCommand>{std::move(m).value(), opened->sender};
 }
 
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s) { return Canonical(s); }
-std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s) { return Canonical(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s) { return FieldBytes(s); }
 
-// ---- Contents: the *Content types' fields, in IDL order.
+// ---- Contents: the *Content types' fields, as wire_fields.h describes them.
 
-std::vector<uint8_t> ContentBytes(const SensorEvent& m) {
-  ByteWriter w;
-  w.U32(m.robot);
-  w.U64(m.tick);
-  w.String(m.sensor);
-  return PaddedTo(std::move(w), kPaddedSensorEvent);
-}
-
-std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
-  ByteWriter w;
-  w.U32(m.robot);
-  w.U64(m.tick);
-  w.F64(m.v);
-  w.F64(m.omega);
-  w.U32(static_cast<uint32_t>(m.action));
-  w.String(m.colour);
-  w.F64(m.point.x);
-  w.F64(m.point.y);
-  w.U8(m.acknowledge ? 1 : 0);
-  return PaddedTo(std::move(w), kPaddedMotionCommand);
-}
-
-std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
-  // Through the typed content, so that the box holds exactly what the
-  // PerceptionContent type can (e.g. no obstacle kinds).
-  auto encoded = Encode(m);
-  if (!encoded.ok()) return {};  // WriteSealed refuses it first
-  return ContentBytesOf(encoded->sample());
-}
-
-namespace {
-
-std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.tick);
-  w.U64(s.time_ms);
-  for (double v : {s.x, s.y, s.theta}) w.F64(v);
-  w.I32(s.cell_x);
-  w.I32(s.cell_y);
-  w.U8(s.in_target ? 1 : 0);
-  w.U32(s.obstacles._length);
-  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
-    w.F64(s.obstacles._buffer[i].distance);
-    w.F64(s.obstacles._buffer[i].bearing);
-  }
-  w.U32(s.tasks._length);
-  for (uint32_t i = 0; i < s.tasks._length; ++i) {
-    const swarmproof_wire_SensedTask& t = s.tasks._buffer[i];
-    PutText(w, t.colour);
-    w.I32(t.cell_x);
-    w.I32(t.cell_y);
-    for (double v : {t.x, t.y, t.distance, t.bearing}) w.F64(v);
-  }
-  PutText(w, s.carrying);
-  w.U8(s.stopped ? 1 : 0);
-  PutText(w, s.delivered);
-  for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
-  return PaddedTo(std::move(w), PaddedPerception(s.obstacles._length, s.tasks._length));
-}
-
-}  // namespace
+std::vector<uint8_t> ContentBytes(const SensorEvent& m) { return ContentOf(m); }
+std::vector<uint8_t> ContentBytes(const MotionCommand& m) { return ContentOf(m); }
+std::vector<uint8_t> ContentBytes(const PerceptionReport& m) { return ContentOf(m); }
 
 Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_SensorEventContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  if (!TakeText(r, s.sensor, sizeof s.sensor) || !TakePadding(r, bytes.size(), kPaddedSensorEvent)) {
-    return BadContent("SensorEvent");
-  }
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_SensorEventContent>(bytes, "SensorEvent");
 }
-
 Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_MotionCommandContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  s.v = r.F64();
-  s.omega = r.F64();
-  s.action = r.U32();
-  if (!TakeText(r, s.colour, sizeof s.colour)) return BadContent("MotionCommand");
-  s.x = r.F64();
-  s.y = r.F64();
-  if (!TakeBool(r, &s.ack) || !TakePadding(r, bytes.size(), kPaddedMotionCommand)) return BadContent("MotionCommand");
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_MotionCommandContent>(bytes, "MotionCommand");
 }
-
 Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_PerceptionContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  s.time_ms = r.U64();
-  s.x = r.F64();
-  s.y = r.F64();
-  s.theta = r.F64();
-  s.cell_x = r.I32();
-  s.cell_y = r.I32();
-  if (!TakeBool(r, &s.in_target)) return BadContent("Perception");
-  // Counts are bounded before anything is allocated for them; the decoder
-  // below then checks them against the IDL bounds.
-  const uint32_t obstacles = r.U32();
-  if (!r.ok() || obstacles > 64 || !r.Has(size_t{obstacles} * 16)) return BadContent("Perception");
-  std::vector<swarmproof_wire_SensedObstacle> obstacle_store(obstacles);
-  for (auto& o : obstacle_store) {
-    o.distance = r.F64();
-    o.bearing = r.F64();
-  }
-  const uint32_t tasks = r.U32();
-  if (!r.ok() || tasks > 64) return BadContent("Perception");
-  std::vector<swarmproof_wire_SensedTask> task_store(tasks);
-  for (auto& t : task_store) {
-    if (!TakeText(r, t.colour, sizeof t.colour)) return BadContent("Perception");
-    t.cell_x = r.I32();
-    t.cell_y = r.I32();
-    t.x = r.F64();
-    t.y = r.F64();
-    t.distance = r.F64();
-    t.bearing = r.F64();
-  }
-  if (!TakeText(r, s.carrying, sizeof s.carrying)) return BadContent("Perception");
-  if (!TakeBool(r, &s.stopped)) return BadContent("Perception");
-  if (!TakeText(r, s.delivered, sizeof s.delivered)) return BadContent("Perception");
-  s.target_x = r.F64();
-  s.target_y = r.F64();
-  s.cell_size = r.F64();
-  if (!TakePadding(r, bytes.size(), PaddedPerception(obstacles, tasks))) return BadContent("Perception");
-  s.obstacles = {obstacles, obstacles, obstacle_store.data(), false};
-  s.tasks = {tasks, tasks, task_store.data(), false};
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_PerceptionContent>(bytes, "Perception");
 }
 
 Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,
