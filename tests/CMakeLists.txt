@@ -156,6 +156,7 @@ target_compile_definitions(dds_contract_test PRIVATE SWARMPROOF_SOURCE_DIR="${SW
 swarmproof_test(dds_wire_size_test SRCS platform/dds/wire_size_test.cc DEPS dds DOMAINS 1)
 swarmproof_test(dds_wire_bytes_test SRCS platform/dds/wire_bytes_test.cc DEPS dds)
 target_compile_definitions(dds_wire_bytes_test PRIVATE SWARMPROOF_SOURCE_DIR="${SWARMPROOF_SOURCE_ROOT}")
+swarmproof_test(dds_sealed_fields_test SRCS platform/dds/sealed_fields_test.cc DEPS dds)
 swarmproof_test(dds_sealed_codec_test SRCS platform/dds/sealed_codec_test.cc DEPS dds platform trust DOMAINS 1)
 swarmproof_test(dds_chunk_reply_writers_test SRCS platform/dds/chunk_reply_writers_test.cc DEPS dds platform trust DOMAINS 1)
 add_executable(dds_loopback_peer platform/dds/loopback_peer.cc)
