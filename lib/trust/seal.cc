@@ -64,43 +64,6 @@ Result<AeadKey> LinkKey(const X25519PrivateKey& mine, const X25519PublicKey& the
 
 }  // namespace
 
-std::string_view ChannelName(Channel c) {
-  switch (c) {
-    case Channel::kBeacon: return "Beacon";
-    case Channel::kProofQuery: return "ProofQuery";
-    case Channel::kProofReply: return "ProofReply";
-    case Channel::kPose: return "Pose";
-    case Channel::kSensorEvent: return "SensorEvent";
-    case Channel::kPerception: return "Perception";
-    case Channel::kMotionCommand: return "MotionCommand";
-    case Channel::kRobotStatus: return "RobotStatus";
-    case Channel::kWorldStatus: return "WorldStatus";
-    case Channel::kChunkRequest: return "ChunkRequest";
-    case Channel::kChunkReply: return "ChunkReply";
-  }
-  return "unknown";
-}
-
-Role SenderRoleOf(Channel c) {
-  switch (c) {
-    case Channel::kPose:
-    case Channel::kSensorEvent:
-    case Channel::kPerception:
-    case Channel::kWorldStatus:
-      return Role::kBridge;
-    default:
-      return Role::kRobot;
-  }
-}
-
-bool MaySend(Role role, Channel c) {
-  return role == SenderRoleOf(c) || (c == Channel::kChunkReply && role == Role::kOperator);
-}
-
-bool IsSigned(Channel c) {
-  return c == Channel::kBeacon || c == Channel::kRobotStatus || c == Channel::kWorldStatus;
-}
-
 std::string_view SealRefusalName(SealRefusal r) {
   switch (r) {
     case SealRefusal::kUnknownSigner: return "unknown signer";

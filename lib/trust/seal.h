@@ -79,16 +79,51 @@ enum class Channel : uint8_t {
 };
 inline constexpr size_t kChannelCount = 11;
 
-std::string_view ChannelName(Channel c);
+// The facts of each channel are constexpr so that the DDS contract, which
+// states each topic's seal and sender beside its QoS (platform/dds/topics.h),
+// can be checked against them at compile time.
+constexpr std::string_view ChannelName(Channel c) {
+  switch (c) {
+    case Channel::kBeacon: return "Beacon";
+    case Channel::kProofQuery: return "ProofQuery";
+    case Channel::kProofReply: return "ProofReply";
+    case Channel::kPose: return "Pose";
+    case Channel::kSensorEvent: return "SensorEvent";
+    case Channel::kPerception: return "Perception";
+    case Channel::kMotionCommand: return "MotionCommand";
+    case Channel::kRobotStatus: return "RobotStatus";
+    case Channel::kWorldStatus: return "WorldStatus";
+    case Channel::kChunkRequest: return "ChunkRequest";
+    case Channel::kChunkReply: return "ChunkReply";
+  }
+  return "unknown";
+}
+
 // The role that may send on `c` (for kChunkReply, also kOperator: see
 // MaySend).
-Role SenderRoleOf(Channel c);
+constexpr Role SenderRoleOf(Channel c) {
+  switch (c) {
+    case Channel::kPose:
+    case Channel::kSensorEvent:
+    case Channel::kPerception:
+    case Channel::kWorldStatus:
+      return Role::kBridge;
+    default:
+      return Role::kRobot;
+  }
+}
+
 // Whether `role` may send on `c`: SenderRoleOf(c), and the operator's push
 // process on kChunkReply (it serves the tree it announced; a chunk is
 // checked against the signed root whoever sends it, the seal says who did).
-bool MaySend(Role role, Channel c);
+constexpr bool MaySend(Role role, Channel c) {
+  return role == SenderRoleOf(c) || (c == Channel::kChunkReply && role == Role::kOperator);
+}
+
 // Whether `c` is signed (else boxed).
-bool IsSigned(Channel c);
+constexpr bool IsSigned(Channel c) {
+  return c == Channel::kBeacon || c == Channel::kRobotStatus || c == Channel::kWorldStatus;
+}
 
 struct Seal {
   uint64_t signer = 0;   // the sender's credential serial

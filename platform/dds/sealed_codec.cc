@@ -53,7 +53,8 @@ Status ClaimedBy(std::string_view type, const Sender& sender, uint32_t claimed) 
 }
 
 template <typename Wire, typename Message>
-Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, Channel c) {
+Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kSigned>();
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();  // shallow: still borrows from `encoded`
@@ -64,7 +65,8 @@ Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, Channel c
 }
 
 template <typename Wire, typename Message>
-Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Credential& to) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kMac>();
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();
@@ -137,7 +139,8 @@ Status RadioFits(const Radio& radio, size_t beacons, size_t queries, size_t repl
 
 template <typename Wire>
 Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plaintext, size_t bound, Sealer& sealer,
-                   const Credential& to, Channel c, const Radio* radio = nullptr) {
+                   const Credential& to, const Radio* radio = nullptr) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kBox>();
   if (plaintext.size() > bound) {
     return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
                                   " bytes does not fit its box");
@@ -148,7 +151,8 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
   if (!boxed.ok()) return boxed.failure();
   sample.seal = BorrowSeal(boxed->seal);
   sample.box = BorrowBytes(boxed->ciphertext);
-  if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> || std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
+  if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> ||
+                std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
     if (radio == nullptr || radio->size() == 0) return w.Write(sample);
     auto borrowed = BorrowRadio(*radio);
     if (!borrowed.ok()) return borrowed.failure();
@@ -169,7 +173,8 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
 }
 
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kSigned>();
   auto decoded = Decode(s);
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
@@ -180,7 +185,8 @@ Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r,
 }
 
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kMac>();
   auto decoded = Decode(s);
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
@@ -191,8 +197,8 @@ Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, Ch
 }
 
 template <typename Wire>
-Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r, size_t bound, Channel c,
-                                    std::string_view type) {
+Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r, size_t bound, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kBox>();
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
   auto box = BoxOf(s.box, bound, type);
@@ -205,10 +211,9 @@ Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r
 // Chunk traffic is addressed by credential serial (the operator's push
 // process has no robot id), and must be sealed by the serial it names.
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiver& r, Channel c,
-                                         std::string_view type) {
+Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
   if (s.to != r.serial) return Error::NotFound(std::string(type) + ": for serial " + std::to_string(s.to));
-  auto o = OpenMac<Message>(s, k, r, c, type);
+  auto o = OpenMac<Message>(s, k, r, type);
   if (!o.ok()) return o;
   if (o->sender.serial != o->message.from) {
     return Error::Mismatch(std::string(type) + ": claims serial " + std::to_string(o->message.from) +
@@ -220,11 +225,11 @@ Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiv
 }  // namespace
 
 Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r) {
-  return OpenChunkTraffic<ChunkRequest>(s, k, r, Channel::kChunkRequest, "ChunkRequest");
+  return OpenChunkTraffic<ChunkRequest>(s, k, r, "ChunkRequest");
 }
 
 Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r) {
-  return OpenChunkTraffic<ChunkReply>(s, k, r, Channel::kChunkReply, "ChunkReply");
+  return OpenChunkTraffic<ChunkReply>(s, k, r, "ChunkReply");
 }
 
 namespace {
@@ -259,34 +264,34 @@ auto ParseContent(std::span<const uint8_t> bytes, std::string_view type)
 // ---- Writing.
 
 Status WriteSealed(Writer<swarmproof_wire_Beacon>& w, const Beacon& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kBeacon);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_RobotStatus>& w, const StatusReport& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kRobotStatus);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_WorldStatus>& w, const WorldStatusReport& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kWorldStatus);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_ProofQuery>& w, const ProofQuery& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kProofQuery);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ProofReply>& w, const ProofReply& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kProofReply);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
                    const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kChunkRequest);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kChunkReply);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kPose);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m, Sealer& sealer, const Credential& to) {
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxSensorBoxBytes, sealer, to, Channel::kSensorEvent);
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxSensorBoxBytes, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
@@ -299,8 +304,7 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
   }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
-                     Channel::kPerception, &heard);
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxPerceptionBoxBytes, sealer, to, &heard);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to) {
@@ -314,14 +318,13 @@ Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand
   }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxCommandBoxBytes, sealer, to,
-                     Channel::kMotionCommand, &radio);
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxCommandBoxBytes, sealer, to, &radio);
 }
 
 Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
-  auto seal = sealer.Sign(Channel::kBeacon, FieldBytes(encoded->sample()));
+  auto seal = sealer.Sign(ChannelOf<swarmproof_wire_Beacon, SealKind::kSigned>(), FieldBytes(encoded->sample()));
   if (!seal.ok()) return seal.failure();
   return SealedBeacon{m, std::move(seal).value()};
 }
@@ -329,9 +332,10 @@ Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
 namespace {
 
 template <typename Message>
-Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
+  constexpr Channel c = ChannelOf<std::decay_t<decltype(encoded->sample())>, SealKind::kMac>();
   auto boxed = sealer.Box(c, to, FieldBytes(encoded->sample()), {});
   if (!boxed.ok()) return boxed.failure();
   return Sealed<Message>{m, std::move(boxed->seal)};
@@ -362,10 +366,10 @@ void DecodeRadio(const Sequence& seq, size_t bound, std::string_view type, std::
 }  // namespace
 
 Result<SealedQuery> SealQuery(const ProofQuery& m, Sealer& sealer, const Credential& to) {
-  return MacSealed(m, sealer, to, Channel::kProofQuery);
+  return MacSealed(m, sealer, to);
 }
 Result<SealedReply> SealReply(const ProofReply& m, Sealer& sealer, const Credential& to) {
-  return MacSealed(m, sealer, to, Channel::kProofReply);
+  return MacSealed(m, sealer, to);
 }
 
 RadioBatch RadioOf(const swarmproof_wire_Perception& s) {
@@ -489,7 +493,7 @@ bool Receiver::BeyondHearing(double x, double y) const {
 
 Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const Receiver& r) {
   if (r.BeyondHearing(s.x, s.y)) return Error::NotFound("Beacon: from beyond hearing range");
-  auto o = OpenSigned<Beacon>(s, k, r, Channel::kBeacon, "Beacon");
+  auto o = OpenSigned<Beacon>(s, k, r, "Beacon");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("Beacon", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -512,19 +516,19 @@ Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver
 }
 
 Result<Opened<StatusReport>> Open(const swarmproof_wire_RobotStatus& s, Keyring& k, const Receiver& r) {
-  auto o = OpenSigned<StatusReport>(s, k, r, Channel::kRobotStatus, "RobotStatus");
+  auto o = OpenSigned<StatusReport>(s, k, r, "RobotStatus");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("RobotStatus", o->sender, o->message.robot); !c.ok()) return c.failure();
   return o;
 }
 
 Result<Opened<WorldStatusReport>> Open(const swarmproof_wire_WorldStatus& s, Keyring& k, const Receiver& r) {
-  return OpenSigned<WorldStatusReport>(s, k, r, Channel::kWorldStatus, "WorldStatus");
+  return OpenSigned<WorldStatusReport>(s, k, r, "WorldStatus");
 }
 
 Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k, const Receiver& r) {
   if (s.to != r.id) return Error::NotFound("ProofQuery: for robot " + std::to_string(s.to));
-  auto o = OpenMac<ProofQuery>(s, k, r, Channel::kProofQuery, "ProofQuery");
+  auto o = OpenMac<ProofQuery>(s, k, r, "ProofQuery");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("ProofQuery", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -532,7 +536,7 @@ Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k,
 
 Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k, const Receiver& r) {
   if (s.to != r.id) return Error::NotFound("ProofReply: for robot " + std::to_string(s.to));
-  auto o = OpenMac<ProofReply>(s, k, r, Channel::kProofReply, "ProofReply");
+  auto o = OpenMac<ProofReply>(s, k, r, "ProofReply");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("ProofReply", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -540,12 +544,12 @@ Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k,
 
 Result<Opened<Pose>> Open(const swarmproof_wire_Pose& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("Pose: for robot " + std::to_string(s.robot));
-  return OpenMac<Pose>(s, k, r, Channel::kPose, "Pose");
+  return OpenMac<Pose>(s, k, r, "Pose");
 }
 
 Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("SensorEvent: for robot " + std::to_string(s.robot));
-  auto opened = OpenContent(s, k, r, kMaxSensorBoxBytes, Channel::kSensorEvent, "SensorEvent");
+  auto opened = OpenContent(s, k, r, kMaxSensorBoxBytes, "SensorEvent");
   if (!opened.ok()) return opened.failure();
   auto m = ParseSensorEventContent(opened->plaintext);
   if (!m.ok()) return m.failure();
@@ -555,7 +559,7 @@ Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& 
 
 Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("Perception: for robot " + std::to_string(s.robot));
-  auto opened = OpenContent(s, k, r, kMaxPerceptionBoxBytes, Channel::kPerception, "Perception");
+  auto opened = OpenContent(s, k, r, kMaxPerceptionBoxBytes, "Perception");
   if (!opened.ok()) return opened.failure();
   auto m = ParsePerceptionContent(opened->plaintext);
   if (!m.ok()) return m.failure();
@@ -564,7 +568,7 @@ Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyri
 }
 
 Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r) {
-  auto opened = OpenContent(s, k, r, kMaxCommandBoxBytes, Channel::kMotionCommand, "MotionCommand");
+  auto opened = OpenContent(s, k, r, kMaxCommandBoxBytes, "MotionCommand");
   if (!opened.ok()) return opened.failure();
   auto m = ParseMotionCommandContent(opened->plaintext);
   if (!m.ok()) return m.failure();

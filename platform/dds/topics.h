@@ -4,23 +4,27 @@
 // match a best-effort writer, a transient-local reader does not match a
 // volatile writer, a reader in other partitions hears nothing).
 //
-//   type                 who writes -> who reads       partitions            QoS
-//   Beacon               robot -> robots in range      kCell                 BestEffortLatest
-//   ProofQuery           verifier -> prover            kPeers                Reliable(64)
-//   ProofReply           prover -> verifier            kPeers                Reliable(256)
-//   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal
-//   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal
-//   ChunkRequest         robot -> a holder             kMission              Reliable(1024)
-//   ChunkReply           holder -> the asker           kAsker                Reliable(16)
-//   Credential           every participant -> all      kMission              ReliableTransientLocal
-//   Revocation           operator, robots -> all       kMission              ReliableTransientLocal
-//   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest
-//   SensorEvent          bridge (swarmctl inject) -> robot N  kRobot         Reliable(256)
-//   Perception           bridge -> robot N             kRobot                Reliable(8)
-//   MotionCommand        robot N -> bridge             kRobot                Reliable(8)
-//   RobotStatus          robot -> swarmctl             kStatus               BestEffortLatest
-//   WorldStatus          bridge -> swarmctl            kStatus               BestEffortLatest
-//   PerformanceRecord    robots -> robots, swarmctl    kMission              ReliableTransientLocal
+//   type                 who writes -> who reads       partitions            QoS                    seal
+//   Beacon               robot -> robots in range      kCell                 BestEffortLatest       signed
+//   ProofQuery           verifier -> prover            kPeers                Reliable(64)           MAC
+//   ProofReply           prover -> verifier            kPeers                Reliable(256)          MAC
+//   MissionAnnouncement  operator, robots -> robots    kMission              ReliableTransientLocal statement
+//   MissionHead          operator, robots -> robots    kMission              ReliableTransientLocal statement
+//   ChunkRequest         robot -> a holder             kMission              Reliable(1024)         MAC
+//   ChunkReply           holder -> the asker           kAsker                Reliable(16)           MAC
+//   Credential           every participant -> all      kMission              ReliableTransientLocal statement
+//   Revocation           operator, robots -> all       kMission              ReliableTransientLocal statement
+//   Pose                 bridge (swarmctl inject) -> robot N  kRobot         BestEffortLatest       MAC
+//   SensorEvent          bridge (swarmctl inject) -> robot N  kRobot         Reliable(256)          box
+//   Perception           bridge -> robot N             kRobot                Reliable(8)            box
+//   MotionCommand        robot N -> bridge             kRobot                Reliable(8)            box
+//   RobotStatus          robot -> swarmctl             kStatus               BestEffortLatest       signed
+//   WorldStatus          bridge -> swarmctl            kStatus               BestEffortLatest       signed
+//   PerformanceRecord    robots -> robots, swarmctl    kMission              ReliableTransientLocal statement
+//
+// Each row also says how the type is sealed (SealKind, platform/dds/
+// sealed_codec.h) and which role seals it; SealAgrees holds every row to
+// lib/trust/seal.h's channels at compile time.
 //
 // Partition rules (WriterPartitions / ReaderPartitions, from the endpoint
 // owner's Place):
@@ -57,6 +61,7 @@
 #define SWARMPROOF_PLATFORM_DDS_TOPICS_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -68,6 +73,7 @@
 #pragma GCC diagnostic pop
 
 #include "sync/messages.h"
+#include "trust/seal.h"
 
 namespace swarmproof::dds {
 
@@ -93,12 +99,38 @@ struct QosSpec {
 // file).
 enum class PartitionRule : uint8_t { kCell, kPeers, kRobot, kMission, kStatus, kAsker };
 
-// One row of the contract.
+// How a type's samples are bound to their sender (lib/trust/seal.h,
+// platform/dds/sealed_codec.h).
+enum class SealKind : uint8_t {
+  kSigned,     // Ed25519 by the sender over the sample's sealed fields (platform/dds/wire_fields.h)
+  kMac,        // a box with no plaintext whose header is the sealed fields: only the receiver can check it
+  kBox,        // the *Content type's fields encrypted to the receiver, the clear fields as the box's header
+  kStatement,  // no seal: a signed statement already (operator-signed, or a robot's performance record)
+};
+
+// One row of the contract. For a sealed type, `sender` is the one role that
+// may seal it (the operator's push process may also send a ChunkReply, see
+// MaySend) and `channel` the seal's; a statement has no channel, and
+// `sender` is the role whose signature it carries.
 struct WireContract {
   const char* topic_name;
   QosSpec qos;
   PartitionRule partitions;
+  SealKind seal;
+  Role sender;
+  std::optional<Channel> channel;
 };
+
+// Whether a row's seal and sender are those lib/trust/seal.h gives its
+// channel, and the channel is the topic's own.
+constexpr bool SealAgrees(const WireContract& c) {
+  if (c.seal == SealKind::kStatement) return !c.channel.has_value();
+  if (!c.channel) return false;
+  constexpr std::string_view kPrefix = "swarmproof_";
+  const std::string_view topic(c.topic_name);
+  return IsSigned(*c.channel) == (c.seal == SealKind::kSigned) && SenderRoleOf(*c.channel) == c.sender &&
+         topic.starts_with(kPrefix) && topic.substr(kPrefix.size()) == ChannelName(*c.channel);
+}
 
 // WireTraits<T>: for each generated type T, its type descriptor, the name of
 // the topic it travels on, and its contract (kContract: the same QoS and
@@ -106,17 +138,19 @@ struct WireContract {
 template <typename T>
 struct WireTraits;
 
-#define SWARMPROOF_WIRE_TRAITS(Type, topic_name, qos, partitions)                                \
-  template <>                                                                                    \
-  struct WireTraits<swarmproof_wire_##Type> {                                                    \
-    static const dds_topic_descriptor_t* Descriptor() { return &swarmproof_wire_##Type##_desc; } \
-    static constexpr const char* kTopicName = topic_name;                                        \
-    static constexpr WireContract kContract = {topic_name, qos, partitions};                     \
+#define SWARMPROOF_WIRE_TRAITS(Type, topic_name, qos, partitions, seal, sender, channel)                            \
+  template <>                                                                                                    \
+  struct WireTraits<swarmproof_wire_##Type> {                                                                    \
+    static const dds_topic_descriptor_t* Descriptor() { return &swarmproof_wire_##Type##_desc; }                 \
+    static constexpr const char* kTopicName = topic_name;                                                        \
+    static constexpr WireContract kContract = {topic_name, qos, partitions, seal, sender, channel};               \
+    static_assert(SealAgrees(kContract), #Type ": the row's seal or sender is not its channel's (trust/seal.h)"); \
   }
 
 // Beacons: a late beacon is worthless, a newer one is due (keep last per
 // sender, as the type is keyed by sender).
-SWARMPROOF_WIRE_TRAITS(Beacon, "swarmproof_Beacon", QosSpec::BestEffortLatest(), PartitionRule::kCell);
+SWARMPROOF_WIRE_TRAITS(Beacon, "swarmproof_Beacon", QosSpec::BestEffortLatest(), PartitionRule::kCell,
+                       SealKind::kSigned, Role::kRobot, Channel::kBeacon);
 // Queries and replies are not in cells. A robot that changes cells must
 // make its cell endpoints anew (Cyclone 0.10 cannot repartition), and every
 // participant of the swarm then discovers the new ones: each such move cost
@@ -126,15 +160,18 @@ SWARMPROOF_WIRE_TRAITS(Beacon, "swarmproof_Beacon", QosSpec::BestEffortLatest(),
 // and replies happen only on news, so hearing all of them and dropping the
 // out-of-range ones costs less than moving their four reliable endpoints.
 // Queries: one outstanding per verifier, but a prover may hear many verifiers.
-SWARMPROOF_WIRE_TRAITS(ProofQuery, "swarmproof_ProofQuery", QosSpec::Reliable(64), PartitionRule::kPeers);
+SWARMPROOF_WIRE_TRAITS(ProofQuery, "swarmproof_ProofQuery", QosSpec::Reliable(64), PartitionRule::kPeers,
+                       SealKind::kMac, Role::kRobot, Channel::kProofQuery);
 // Replies: up to max_proofs_per_query per query, from every prover in range.
-SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(256), PartitionRule::kPeers);
+SWARMPROOF_WIRE_TRAITS(ProofReply, "swarmproof_ProofReply", QosSpec::Reliable(256), PartitionRule::kPeers,
+                       SealKind::kMac, Role::kRobot, Channel::kProofReply);
 // The mission: a robot that joins late still gets the last announcement
 // while its writer (the operator, or any robot holding it) lives.
 SWARMPROOF_WIRE_TRAITS(MissionAnnouncement, "swarmproof_MissionAnnouncement", QosSpec::ReliableTransientLocal(),
-                       PartitionRule::kMission);
+                       PartitionRule::kMission, SealKind::kStatement, Role::kOperator, std::nullopt);
 // The signed head (the mission without its tree), as the announcement.
-SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableTransientLocal(),
+                       PartitionRule::kMission, SealKind::kStatement, Role::kOperator, std::nullopt);
 // Chunk requests and replies: not range-limited (a robot that joins late
 // fetches from whoever holds the tree, wherever it is) and volatile (an
 // old request is worthless; an asker asks again, lib/sync/tree_fetch.h). A
@@ -143,34 +180,53 @@ SWARMPROOF_WIRE_TRAITS(MissionHead, "swarmproof_MissionHead", QosSpec::ReliableT
 // Requests are small, and a whole swarm asks the operator's push process at
 // once: a history of 64 dropped the requests of 36 of 100 robots before the
 // server took them.
-SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(1024), PartitionRule::kMission);
-SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kAsker);
+SWARMPROOF_WIRE_TRAITS(ChunkRequest, "swarmproof_ChunkRequest", QosSpec::Reliable(1024), PartitionRule::kMission,
+                       SealKind::kMac, Role::kRobot, Channel::kChunkRequest);
+SWARMPROOF_WIRE_TRAITS(ChunkReply, "swarmproof_ChunkReply", QosSpec::Reliable(16), PartitionRule::kAsker,
+                       SealKind::kMac, Role::kRobot, Channel::kChunkReply);
 // Credentials: each participant's own, for every participant that joins
 // later (keyed by serial: one per credential).
-SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(Credential, "swarmproof_Credential", QosSpec::ReliableTransientLocal(), PartitionRule::kMission,
+                       SealKind::kStatement, Role::kOperator, std::nullopt);
 // Revocations: the newest list, republished by every robot that holds it.
-SWARMPROOF_WIRE_TRAITS(Revocation, "swarmproof_Revocation", QosSpec::ReliableTransientLocal(), PartitionRule::kMission);
+SWARMPROOF_WIRE_TRAITS(Revocation, "swarmproof_Revocation", QosSpec::ReliableTransientLocal(), PartitionRule::kMission,
+                       SealKind::kStatement, Role::kOperator, std::nullopt);
 // Poses: only the newest matters.
-SWARMPROOF_WIRE_TRAITS(Pose, "swarmproof_Pose", QosSpec::BestEffortLatest(), PartitionRule::kRobot);
+SWARMPROOF_WIRE_TRAITS(Pose, "swarmproof_Pose", QosSpec::BestEffortLatest(), PartitionRule::kRobot,
+                       SealKind::kMac, Role::kBridge, Channel::kPose);
 // Sensor events: each reading counts, in order.
-SWARMPROOF_WIRE_TRAITS(SensorEvent, "swarmproof_SensorEvent", QosSpec::Reliable(256), PartitionRule::kRobot);
+SWARMPROOF_WIRE_TRAITS(SensorEvent, "swarmproof_SensorEvent", QosSpec::Reliable(256), PartitionRule::kRobot,
+                       SealKind::kBox, Role::kBridge, Channel::kSensorEvent);
 // Perception and MotionCommand, keep last 8 per instance (keyed by robot): in
 // lockstep at most one is outstanding per robot, so 8 is ample; in real time
 // a robot that falls behind only needs the newest anyway.
-SWARMPROOF_WIRE_TRAITS(MotionCommand, "swarmproof_MotionCommand", QosSpec::Reliable(8), PartitionRule::kRobot);
-SWARMPROOF_WIRE_TRAITS(Perception, "swarmproof_Perception", QosSpec::Reliable(8), PartitionRule::kRobot);
+SWARMPROOF_WIRE_TRAITS(MotionCommand, "swarmproof_MotionCommand", QosSpec::Reliable(8), PartitionRule::kRobot,
+                       SealKind::kBox, Role::kRobot, Channel::kMotionCommand);
+SWARMPROOF_WIRE_TRAITS(Perception, "swarmproof_Perception", QosSpec::Reliable(8), PartitionRule::kRobot,
+                       SealKind::kBox, Role::kBridge, Channel::kPerception);
 // Status for observers (swarmctl status, swarmctl run): only the latest
 // matters.
-SWARMPROOF_WIRE_TRAITS(RobotStatus, "swarmproof_RobotStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus);
-SWARMPROOF_WIRE_TRAITS(WorldStatus, "swarmproof_WorldStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus);
+SWARMPROOF_WIRE_TRAITS(RobotStatus, "swarmproof_RobotStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus,
+                       SealKind::kSigned, Role::kRobot, Channel::kRobotStatus);
+SWARMPROOF_WIRE_TRAITS(WorldStatus, "swarmproof_WorldStatus", QosSpec::BestEffortLatest(), PartitionRule::kStatus,
+                       SealKind::kSigned, Role::kBridge, Channel::kWorldStatus);
 
 // Performance records: each robot's own and every one it checked, for
 // robots and `swarmctl receipt collect` that join later (keyed by robot and
 // operation: one instance per performance, so a writer keeps them all).
 SWARMPROOF_WIRE_TRAITS(PerformanceRecord, "swarmproof_PerformanceRecord", QosSpec::ReliableTransientLocal(),
-                       PartitionRule::kMission);
+                       PartitionRule::kMission, SealKind::kStatement, Role::kRobot, std::nullopt);
 
 #undef SWARMPROOF_WIRE_TRAITS
+
+// The seal channel of wire type T, which its row says is sealed as `kind`:
+// the sealed codec seals and opens each type by its row.
+template <typename T, SealKind kind>
+constexpr Channel ChannelOf() {
+  constexpr WireContract c = WireTraits<T>::kContract;
+  static_assert(c.seal == kind && c.channel.has_value(), "the type's contract row seals it otherwise");
+  return *c.channel;
+}
 
 // Every wire type that travels as a topic, with its contract, in the order
 // of the table above. (SensedObstacle and SensedTask are parts of a

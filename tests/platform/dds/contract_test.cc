@@ -98,6 +98,32 @@ TEST(ContractTest, EachTypesTraitsCarryTheRowOfItsTopic) {
       AllWireTypes{});
 }
 
+// Every seal channel is one row's, and a row whose seal or sender differs
+// from its channel's would not compile (SealAgrees, in the traits).
+TEST(ContractTest, EverySealChannelHasExactlyOneRowThatAgreesWithIt) {
+  std::multiset<Channel> channels;
+  for (const WireContract& c : kWireContracts) {
+    SCOPED_TRACE(c.topic_name);
+    EXPECT_TRUE(SealAgrees(c));
+    if (c.channel) channels.insert(*c.channel);
+  }
+  for (size_t i = 1; i <= kChannelCount; ++i) EXPECT_EQ(channels.count(static_cast<Channel>(i)), 1u) << i;
+  EXPECT_EQ(channels.size(), kChannelCount);
+  const WireContract beacon = WireTraits<swarmproof_wire_Beacon>::kContract;
+  WireContract wrong = beacon;
+  wrong.seal = SealKind::kMac;
+  EXPECT_FALSE(SealAgrees(wrong)) << "a MAC for a signed channel";
+  wrong = beacon;
+  wrong.sender = Role::kBridge;
+  EXPECT_FALSE(SealAgrees(wrong)) << "a sender the channel refuses";
+  wrong = beacon;
+  wrong.channel = Channel::kPose;
+  EXPECT_FALSE(SealAgrees(wrong)) << "another topic's channel";
+  wrong = beacon;
+  wrong.seal = SealKind::kStatement;
+  EXPECT_FALSE(SealAgrees(wrong)) << "a statement with a channel";
+}
+
 TEST(ContractTest, TheQosMadeFromARowIsWhatTheRowSaysAndTransientLocalOnlyForTheMissionAndTrust) {
   for (const WireContract& c : kWireContracts) {
     SCOPED_TRACE(c.topic_name);
