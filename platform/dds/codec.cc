@@ -8,6 +8,8 @@
 #include <limits>
 #include <span>
 
+#include "platform/dds/wire_fields.h"
+
 namespace swarmproof::dds {
 
 // Builds Encoded<Wire> objects, which nobody else may (their invariants are
@@ -108,14 +110,19 @@ dds_sequence_octet BorrowBytes(const std::vector<uint8_t>& bytes) {
 }
 
 // ---- Checks, shared by Decode (before reading) and Encode (on its output).
+// Each described type's check begins with its shape (wire_fields.h): every
+// sequence within its bound with a buffer, every text terminated; the rules
+// below are on the values.
 
 Status Check(const swarmproof_wire_Beacon& s) {
+  if (Status st = CheckShape("Beacon", s); !st.ok()) return st;
   if (Status st = CheckDigest("Beacon", "root", s.root); !st.ok()) return st;
   return CheckPosition("Beacon", s.x, s.y);
 }
 
 Status Check(const swarmproof_wire_ProofQuery& s) {
   constexpr std::string_view kType = "ProofQuery";
+  if (Status st = CheckShape(kType, s); !st.ok()) return st;
   if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
   if (s.count == 0) return Error{"ProofQuery: count is 0"};
   if (s.count > kMaxProofsPerQuery) {
@@ -127,6 +134,7 @@ Status Check(const swarmproof_wire_ProofQuery& s) {
 
 Status Check(const swarmproof_wire_ProofReply& s) {
   constexpr std::string_view kType = "ProofReply";
+  if (Status st = CheckShape(kType, s); !st.ok()) return st;
   if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
   const uint32_t n = s.root._length;
   if (s.kind > kMaxReplyKind) return Error{"ProofReply: kind " + std::to_string(s.kind) + " is unknown"};
@@ -143,7 +151,6 @@ Status Check(const swarmproof_wire_ProofReply& s) {
   }
   if (Status st = CheckSameLength(kType, "h_s", s.h_s, n); !st.ok()) return st;
   if (Status st = CheckSameLength(kType, "h_a", s.h_a, n); !st.ok()) return st;
-  if (Status st = CheckSequence(kType, "h_l", s.h_l._length, s.h_l._buffer, kMaxHashLength); !st.ok()) return st;
   if (s.h_l._length != 0 && s.h_l._length != n) {
     return Error{"ProofReply: h_l is " + Bytes(s.h_l._length) + ", neither empty nor the root's " + Bytes(n)};
   }
@@ -151,7 +158,6 @@ Status Check(const swarmproof_wire_ProofReply& s) {
   if (s.index >= s.size) {
     return Error{"ProofReply: index " + std::to_string(s.index) + " is not below size " + std::to_string(s.size)};
   }
-  if (Status st = CheckSequence(kType, "path", s.path._length, s.path._buffer, kMaxPathLength); !st.ok()) return st;
   for (uint32_t i = 0; i < s.path._length; ++i) {
     const std::string field = "path[" + std::to_string(i) + "]";
     if (Status st = CheckSameLength(kType, field, s.path._buffer[i], n); !st.ok()) return st;
@@ -206,25 +212,21 @@ Status CheckChunkLog2(std::string_view type, uint8_t chunk_log2) {
 }
 
 Status Check(const swarmproof_wire_ChunkRequest& s) {
+  if (Status st = CheckShape("ChunkRequest", s); !st.ok()) return st;
   if (Status st = CheckDigest("ChunkRequest", "root", s.root); !st.ok()) return st;
   return CheckChunkLog2("ChunkRequest", s.chunk_log2);
 }
 
 Status Check(const swarmproof_wire_ChunkReply& s) {
   constexpr std::string_view kType = "ChunkReply";
+  if (Status st = CheckShape(kType, s); !st.ok()) return st;
   if (Status st = CheckDigest(kType, "root", s.root); !st.ok()) return st;
   if (Status st = CheckChunkLog2(kType, s.chunk_log2); !st.ok()) return st;
   if (s.tree_size == 0) return Error{"ChunkReply: tree_size is 0"};
-  if (Status st = CheckSequence(kType, "leaves", s.leaves._length, s.leaves._buffer, kMaxChunkLeafBytes); !st.ok()) {
-    return st;
-  }
   const uint32_t n = s.root._length;
   if (s.leaves._length == 0 || s.leaves._length % n != 0) {
     return Error{"ChunkReply: leaves are " + Bytes(s.leaves._length) + ", not a whole number of " + Bytes(n) +
                  " digests"};
-  }
-  if (Status st = CheckSequence(kType, "path", s.path._length, s.path._buffer, kMaxChunkPathLength); !st.ok()) {
-    return st;
   }
   for (uint32_t i = 0; i < s.path._length; ++i) {
     const std::string field = "path[" + std::to_string(i) + "]";
@@ -235,27 +237,16 @@ Status Check(const swarmproof_wire_ChunkReply& s) {
 
 Status Check(const swarmproof_wire_RobotStatus& s) {
   constexpr std::string_view kType = "RobotStatus";
+  if (Status st = CheckShape(kType, s); !st.ok()) return st;
   if (Status st = CheckDigest(kType, "root", s.root, /*allow_empty=*/true); !st.ok()) return st;
   if (Status st = CheckDigest(kType, "refused_root", s.refused_root, /*allow_empty=*/true); !st.ok()) return st;
-  if (std::memchr(s.refused_reason, '\0', sizeof s.refused_reason) == nullptr) {
-    return Error{"RobotStatus: refused_reason is not terminated within its bound"};
-  }
   if (s.index > s.size) {
     return Error{"RobotStatus: index " + std::to_string(s.index) + " is above size " + std::to_string(s.size)};
-  }
-  if (Status st = CheckSequence(kType, "accepted_at_ms", s.accepted_at_ms._length, s.accepted_at_ms._buffer,
-                                kMaxAcceptedTimes);
-      !st.ok()) {
-    return st;
   }
   // A time per accepted proof: more times than proofs is a lie.
   if (s.accepted_at_ms._length > s.proofs_received) {
     return Error{"RobotStatus: " + std::to_string(s.accepted_at_ms._length) + " acceptance times for " +
                  std::to_string(s.proofs_received) + " proofs received"};
-  }
-  if (Status st = CheckSequence(kType, "exchanges", s.exchanges._length, s.exchanges._buffer, kMaxStatusExchanges);
-      !st.ok()) {
-    return st;
   }
   if (s.exchanges._length > s.exchanges_total) {
     return Error{"RobotStatus: " + std::to_string(s.exchanges._length) + " exchanges listed of " +
@@ -265,14 +256,6 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
     return Error{"RobotStatus: controller_state " + std::to_string(s.controller_state) + " is unknown"};
   }
   if (Status st = CheckFinite(kType, "theta", {s.theta}); !st.ok()) return st;
-  if (Status st = CheckSequence(kType, "sent_at_ms", s.sent_at_ms._length, s.sent_at_ms._buffer, kMaxAcceptedTimes);
-      !st.ok()) {
-    return st;
-  }
-  if (Status st = CheckSequence(kType, "sent_bytes", s.sent_bytes._length, s.sent_bytes._buffer, kMaxAcceptedTimes);
-      !st.ok()) {
-    return st;
-  }
   if (s.sent_at_ms._length != s.sent_bytes._length) {
     return Error{"RobotStatus: " + std::to_string(s.sent_at_ms._length) + " send times but " +
                  std::to_string(s.sent_bytes._length) + " sizes"};
@@ -284,47 +267,37 @@ Status Check(const swarmproof_wire_RobotStatus& s) {
   return CheckPosition(kType, s.x, s.y);
 }
 
-Status Check(const swarmproof_wire_Pose& s) { return CheckFinite("Pose", "pose", {s.x, s.y, s.theta}); }
-
-Status Check(const swarmproof_wire_SensorEventContent& s) {
-  // A bounded string arrives as a char array: its end is the first NUL,
-  // which must be inside the array.
-  const void* end = std::memchr(s.sensor, '\0', sizeof s.sensor);
-  if (end == nullptr) return Error{"SensorEvent: sensor is not NUL-terminated within its bound"};
-  const size_t length = static_cast<size_t>(static_cast<const char*>(end) - s.sensor);
-  if (!IsValidUtf8(std::string_view(s.sensor, length))) return Error{"SensorEvent: sensor is not valid UTF-8"};
-  return OkStatus();
+Status Check(const swarmproof_wire_Pose& s) {
+  if (Status st = CheckShape("Pose", s); !st.ok()) return st;
+  return CheckFinite("Pose", "pose", {s.x, s.y, s.theta});
 }
 
-// A string<32> arrives as char[33]: NUL-terminated inside, valid UTF-8.
-Status CheckBoundedString(std::string_view type, std::string_view field, const char* text, size_t size) {
-  const void* end = std::memchr(text, '\0', size);
-  if (end == nullptr) return Error{std::string(type) + ": " + std::string(field) + " is not NUL-terminated within its bound"};
-  if (!IsValidUtf8(std::string_view(text, static_cast<size_t>(static_cast<const char*>(end) - text)))) {
-    return Error{std::string(type) + ": " + std::string(field) + " is not valid UTF-8"};
-  }
-  return OkStatus();
+// A bounded string arrives as a char array, NUL-terminated inside (checked
+// by its shape): valid UTF-8 up to the NUL.
+Status CheckUtf8(std::string_view type, std::string_view field, const char* text) {
+  if (IsValidUtf8(std::string_view(text))) return OkStatus();
+  return Error{std::string(type) + ": " + std::string(field) + " is not valid UTF-8"};
+}
+
+Status Check(const swarmproof_wire_SensorEventContent& s) {
+  if (Status st = CheckShape("SensorEvent", s); !st.ok()) return st;
+  return CheckUtf8("SensorEvent", "sensor", s.sensor);
 }
 
 Status Check(const swarmproof_wire_MotionCommandContent& s) {
+  if (Status st = CheckShape("MotionCommand", s); !st.ok()) return st;
   if (Status st = CheckFinite("MotionCommand", "command", {s.v, s.omega, s.x, s.y}); !st.ok()) return st;
   if (s.action > static_cast<uint32_t>(WorldAction::kStop)) {
     return Error{"MotionCommand: action " + std::to_string(s.action) + " is unknown"};
   }
-  return CheckBoundedString("MotionCommand", "colour", s.colour, sizeof s.colour);
+  return CheckUtf8("MotionCommand", "colour", s.colour);
 }
 
 Status Check(const swarmproof_wire_PerceptionContent& s) {
   constexpr std::string_view kType = "Perception";
+  if (Status st = CheckShape(kType, s); !st.ok()) return st;
   if (Status st = CheckFinite(kType, "pose", {s.x, s.y, s.theta, s.target_x, s.target_y, s.cell_size}); !st.ok()) return st;
   if (!(s.cell_size > 0)) return Error{"Perception: cell size is not positive"};
-  if (Status st = CheckSequence(kType, "obstacles", s.obstacles._length, s.obstacles._buffer, world::kObstacleCapacity);
-      !st.ok()) {
-    return st;
-  }
-  if (Status st = CheckSequence(kType, "tasks", s.tasks._length, s.tasks._buffer, world::kVisibleTaskCapacity); !st.ok()) {
-    return st;
-  }
   for (uint32_t i = 0; i < s.obstacles._length; ++i) {
     const auto& o = s.obstacles._buffer[i];
     if (Status st = CheckFinite(kType, "obstacle", {o.distance, o.bearing}); !st.ok()) return st;
@@ -332,13 +305,13 @@ Status Check(const swarmproof_wire_PerceptionContent& s) {
   for (uint32_t i = 0; i < s.tasks._length; ++i) {
     const auto& t = s.tasks._buffer[i];
     if (Status st = CheckFinite(kType, "task", {t.x, t.y, t.distance, t.bearing}); !st.ok()) return st;
-    if (Status st = CheckBoundedString(kType, "task colour", t.colour, sizeof t.colour); !st.ok()) return st;
+    if (Status st = CheckUtf8(kType, "task colour", t.colour); !st.ok()) return st;
   }
-  if (Status st = CheckBoundedString(kType, "carrying", s.carrying, sizeof s.carrying); !st.ok()) return st;
-  return CheckBoundedString(kType, "delivered", s.delivered, sizeof s.delivered);
+  if (Status st = CheckUtf8(kType, "carrying", s.carrying); !st.ok()) return st;
+  return CheckUtf8(kType, "delivered", s.delivered);
 }
 
-Status Check(const swarmproof_wire_WorldStatus&) { return OkStatus(); }
+Status Check(const swarmproof_wire_WorldStatus& s) { return CheckShape("WorldStatus", s); }
 
 template <typename Wire>
 Result<Encoded<Wire>> Checked(Encoded<Wire> encoded) {

@@ -13,7 +13,11 @@
 //                      then zeros up to PaddedSize(s), the length with every
 //                      text field at its bound (sealed_codec.h says why);
 //   ParseBoxed(...)    the inverse, refusing any byte string BoxedBytes
-//                      would not have written.
+//                      would not have written;
+//   CheckShape(type, s) that every sequence of a sample is within its bound
+//                      and has a buffer, and every text ends within its
+//                      array: what the codec checks first, before anything
+//                      reads the sample (codec.h).
 //
 // A description is a function template, `Fields(v, s)`, that calls one
 // method of the visitor `v` per field:
@@ -38,8 +42,8 @@
 // description breaks every seal between builds
 // (tests/platform/dds/wire_bytes_test.cc).
 //
-// The visitors read only what the lengths say: CanonicalBytes and
-// BoxedBytes REQUIRE a sample the codec has checked (platform/dds/codec.h).
+// The visitors read only what the lengths say: FieldBytes and BoxedBytes
+// REQUIRE a sample that passed CheckShape (the codec's checks begin with it).
 #ifndef SWARMPROOF_PLATFORM_DDS_WIRE_FIELDS_H_
 #define SWARMPROOF_PLATFORM_DDS_WIRE_FIELDS_H_
 
@@ -48,6 +52,7 @@
 #include <cstring>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
@@ -466,6 +471,71 @@ class FieldReader {
   bool ok_ = true;
   std::vector<std::shared_ptr<void>> kept_;
 };
+
+// Checks what every reader of a sample relies on before it reads one: each
+// sequence within its bound and, when not empty, with a buffer; each text
+// NUL-terminated within its array. The first failure is kept, named by
+// field. What a field's value must be beyond that is the codec's Check.
+class ShapeChecker {
+ public:
+  explicit ShapeChecker(std::string_view type) : type_(type) {}
+
+  template <typename T>
+  void Field(const char*, const T&) {}
+  void Hash(std::string_view name, const swarmproof_wire_Hash& h) {
+    Bounded(name, h._length, h._buffer, kMaxHashLength);
+  }
+  void Hashes(const char* name, const dds_sequence_swarmproof_wire_Hash& seq, size_t bound) {
+    if (!Bounded(name, seq._length, seq._buffer, bound)) return;
+    for (uint32_t i = 0; i < seq._length; ++i) Hash(std::string(name) + "[" + std::to_string(i) + "]", seq._buffer[i]);
+  }
+  void Octets(const char* name, const dds_sequence_octet& seq, size_t bound) {
+    Bounded(name, seq._length, seq._buffer, bound);
+  }
+  template <typename Sequence>
+  void Seq(const char* name, const Sequence& seq, size_t bound) {
+    using E = std::remove_cvref_t<decltype(*seq._buffer)>;
+    if (!Bounded(name, seq._length, seq._buffer, bound)) return;
+    if constexpr (!std::is_arithmetic_v<E>) {
+      for (uint32_t i = 0; i < seq._length && ok(); ++i) Fields(*this, seq._buffer[i]);
+    }
+  }
+  template <size_t N>
+  void Text(const char* name, const char (&text)[N]) {
+    if (ok() && std::memchr(text, '\0', N) == nullptr) Fail(name, "is not NUL-terminated within its bound");
+  }
+  template <typename T>
+  void Unsealed(const char*, const T&) {}
+
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+
+ private:
+  bool Bounded(std::string_view name, uint32_t length, const void* buffer, size_t bound) {
+    if (!ok()) return false;
+    if (length > bound) {
+      Fail(name, "has length " + std::to_string(length) + ", above its bound of " + std::to_string(bound));
+    } else if (length > 0 && buffer == nullptr) {
+      Fail(name, "has length " + std::to_string(length) + " but no buffer");
+    }
+    return ok();
+  }
+  void Fail(std::string_view name, const std::string& why) {
+    error_ = std::string(type_) + ": " + std::string(name) + " " + why;
+  }
+
+  std::string_view type_;
+  std::string error_;
+};
+
+// Whether a sample's shape is sound (ShapeChecker), else why not.
+template <typename Wire>
+Status CheckShape(std::string_view type, const Wire& s) {
+  ShapeChecker c(type);
+  Fields(c, s);
+  if (!c.ok()) return Error{c.error()};
+  return OkStatus();
+}
 
 // The sealed fields of a checked sample, as the seal covers them.
 template <typename Wire>

@@ -2,7 +2,7 @@
 // driven by the descriptions in platform/dds/wire_fields.h and the IDL:
 //
 //  - each description lists every field of its IDL struct, in IDL order,
-//    held against the type's descriptor (the ops idlc generates from
+//    with the IDL's bounds, held against the type's descriptor (the ops idlc generates from
 //    idl/swarmproof.idl), so that no field is left out of a description;
 //  - changing each sealed field of a sample in turn changes the signed,
 //    MACed or boxed bytes, and only the seal, the box and the radio are
@@ -13,7 +13,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,24 +26,35 @@ namespace {
 
 using namespace wire_samples;  // NOLINT: the samples only
 
-// A struct's members, by offset, with the members of the element type of a
+// A struct's members, by offset, with their bounds (a sequence's length, a
+// string's array; 0 for a scalar) and the members of the element type of a
 // sequence of structs.
 struct Member {
+  static constexpr size_t kUnstated = SIZE_MAX;  // an unsealed field's: the description does not say
   size_t offset = 0;
+  size_t bound = 0;
   std::vector<Member> elements;
-  friend bool operator==(const Member&, const Member&) = default;
 };
+
+bool Agree(const std::vector<Member>& described, const std::vector<Member>& idl) {
+  if (described.size() != idl.size()) return false;
+  for (size_t i = 0; i < idl.size(); ++i) {
+    const Member& d = described[i];
+    if (d.offset != idl[i].offset || !Agree(d.elements, idl[i].elements)) return false;
+    if (d.bound != Member::kUnstated && d.bound != idl[i].bound) return false;
+  }
+  return true;
+}
 
 std::string Show(const std::vector<Member>& members) {
   std::string out = "{";
   for (const Member& m : members) {
     out += " " + std::to_string(m.offset);
+    if (m.bound != 0) out += "<" + (m.bound == Member::kUnstated ? std::string("?") : std::to_string(m.bound)) + ">";
     if (!m.elements.empty()) out += Show(m.elements);
   }
   return out + " }";
 }
-
-void PrintTo(const Member& m, std::ostream* os) { *os << Show({m}); }
 
 // The members as the IDL has them: the top-level instructions of a type's
 // ops, each an address instruction naming a member's offset, up to the
@@ -56,7 +66,7 @@ std::vector<Member> IdlMembers(const uint32_t* ops) {
       ADD_FAILURE() << "an instruction the test does not know: " << *op;
       return members;
     }
-    Member m{op[1], {}};
+    Member m{op[1], 0, {}};
     switch (DDS_OP_TYPE(*op)) {
       case DDS_OP_VAL_1BY:
       case DDS_OP_VAL_2BY:
@@ -64,9 +74,13 @@ std::vector<Member> IdlMembers(const uint32_t* ops) {
       case DDS_OP_VAL_8BY:
       case DDS_OP_VAL_BLN:
       case DDS_OP_VAL_STR: op += 2; break;
-      case DDS_OP_VAL_BST: op += 3; break;
+      case DDS_OP_VAL_BST:
+        m.bound = op[2];
+        op += 3;
+        break;
       case DDS_OP_VAL_EXT: op += op[2] >> 16; break;  // a struct member: the Seal
       case DDS_OP_VAL_BSQ:
+        m.bound = op[2];
         switch (DDS_OP_SUBTYPE(*op)) {
           case DDS_OP_VAL_STU: m.elements = IdlMembers(op + (op[4] & 0xffff)); [[fallthrough]];
           case DDS_OP_VAL_BSQ: op += op[4] >> 16; break;
@@ -86,24 +100,24 @@ class MemberRecorder {
   explicit MemberRecorder(const void* base) : base_(static_cast<const char*>(base)) {}
 
   template <typename T>
-  void Field(const char*, const T& f) { Add(&f); }
-  void Hash(const char*, const swarmproof_wire_Hash& h) { Add(&h); }
+  void Field(const char*, const T& f) { Add(&f, 0); }
+  void Hash(const char*, const swarmproof_wire_Hash& h) { Add(&h, kMaxHashLength); }
   template <typename Sequence>
-  void Hashes(const char*, const Sequence& seq, size_t) { Add(&seq); }
+  void Hashes(const char*, const Sequence& seq, size_t bound) { Add(&seq, bound); }
   template <typename Sequence>
-  void Octets(const char*, const Sequence& seq, size_t) { Add(&seq); }
+  void Octets(const char*, const Sequence& seq, size_t bound) { Add(&seq, bound); }
   template <typename Sequence>
-  void Seq(const char*, const Sequence& seq, size_t) {
+  void Seq(const char*, const Sequence& seq, size_t bound) {
     using E = std::remove_cvref_t<decltype(*seq._buffer)>;
-    Add(&seq);
+    Add(&seq, bound);
     if constexpr (!std::is_arithmetic_v<E>) members_.back().elements = Described<E>();
   }
   template <size_t N>
-  void Text(const char*, const char (&text)[N]) { Add(&text); }
+  void Text(const char*, const char (&text)[N]) { Add(&text, N); }
   // A radio sequence's elements are messages with descriptions of their own.
   template <typename T>
   void Unsealed(const char*, const T& f) {
-    Add(&f);
+    Add(&f, Member::kUnstated);
     if constexpr (requires { *f._buffer; }) {
       using E = std::remove_cvref_t<decltype(*f._buffer)>;
       if constexpr (!std::is_arithmetic_v<E>) members_.back().elements = Described<E>();
@@ -119,7 +133,9 @@ class MemberRecorder {
   }
 
  private:
-  void Add(const void* field) { members_.push_back({static_cast<size_t>(static_cast<const char*>(field) - base_), {}}); }
+  void Add(const void* field, size_t bound) {
+    members_.push_back({static_cast<size_t>(static_cast<const char*>(field) - base_), bound, {}});
+  }
   const char* base_;
   std::vector<Member> members_;
 };
@@ -130,10 +146,10 @@ void ExpectDescribesIdl(const dds_topic_descriptor_t& type) {
   const std::vector<Member> idl = IdlMembers(type.m_ops);
   const std::vector<Member> described = MemberRecorder::Described<Wire>();
   EXPECT_FALSE(idl.empty());
-  EXPECT_EQ(described, idl) << "described " << Show(described) << ", the IDL has " << Show(idl);
+  EXPECT_TRUE(Agree(described, idl)) << "described " << Show(described) << ", the IDL has " << Show(idl);
 }
 
-TEST(SealedFieldsTest, EachDescriptionListsEveryIdlFieldInOrder) {
+TEST(SealedFieldsTest, EachDescriptionListsEveryIdlFieldInOrderWithItsBound) {
   ExpectDescribesIdl<swarmproof_wire_Beacon>(swarmproof_wire_Beacon_desc);
   ExpectDescribesIdl<swarmproof_wire_ProofQuery>(swarmproof_wire_ProofQuery_desc);
   ExpectDescribesIdl<swarmproof_wire_ProofReply>(swarmproof_wire_ProofReply_desc);
