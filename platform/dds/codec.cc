@@ -6,7 +6,12 @@
 #include <cstring>
 #include <initializer_list>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 #include "platform/dds/wire_fields.h"
 
@@ -24,16 +29,8 @@ struct EncodeAccess {
     return encoded.sample_;
   }
   template <typename Wire>
-  static std::vector<swarmproof_wire_Hash>& path_hashes(Encoded<Wire>& encoded) {
-    return encoded.path_hashes_;
-  }
-  template <typename Wire>
-  static PerceptionStorage& perception_storage(Encoded<Wire>& encoded) {
-    return encoded.perception_;
-  }
-  template <typename Wire>
-  static std::vector<swarmproof_wire_ProofExchange>& exchanges(Encoded<Wire>& encoded) {
-    return encoded.exchanges_;
+  static std::vector<std::shared_ptr<void>>& kept(Encoded<Wire>& encoded) {
+    return encoded.kept_;
   }
   template <typename Wire>
   static std::vector<uint8_t>& bytes(Encoded<Wire>& encoded) {
@@ -319,6 +316,203 @@ Result<Encoded<Wire>> Checked(Encoded<Wire> encoded) {
   return encoded;
 }
 
+// ---- Encode and Decode of the described types: each field between the
+// wire sample and the core message, by the accessor its description names
+// (wire_fields.h).
+
+using Kept = std::vector<std::shared_ptr<void>>;
+
+// Fills a wire sample from a core message. The sample borrows the message's
+// digests, bytes and vectors of numbers; what the wire lays out otherwise (a
+// path's Hash array, a Perception's tasks) is made in storage kept with the
+// Encoded sample, whose heap blocks stay put when it moves. A value that
+// does not fit its wire field (a count above its bound, an integer beyond
+// its wire type, a text too long or holding a NUL) is the error: the wire
+// lengths are 32 bits, so nothing may wrap.
+template <typename Message>
+class ToWire {
+ public:
+  ToWire(const Message& m, std::string_view type, Kept& kept) : m_(m), type_(type), kept_(kept) {}
+
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  template <typename W, typename Core>
+  void Field(const char* name, W& f, Core core) {
+    const auto& v = core(m_);
+    using V = std::remove_cvref_t<decltype(v)>;
+    if constexpr (std::is_integral_v<V> && !std::is_same_v<V, bool>) {
+      if (!std::in_range<W>(v)) return Fail(name, "is " + std::to_string(v) + ", beyond its wire type");
+    }
+    f = static_cast<W>(v);
+  }
+  template <typename Core>
+  void Hash(const char*, swarmproof_wire_Hash& h, Core core) {
+    const auto& d = core(m_);
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(d)>, std::optional<Digest>>) {
+      if (d) h = BorrowHash(*d);
+    } else {
+      h = BorrowHash(d);
+    }
+  }
+  template <typename Core>
+  void Hashes(const char* name, dds_sequence_swarmproof_wire_Hash& seq, size_t bound, Core core) {
+    const std::vector<Digest>& digests = core(m_);
+    if (!Fits(name, digests.size(), bound)) return;
+    std::vector<swarmproof_wire_Hash>& hashes = Keep<swarmproof_wire_Hash>(digests.size());
+    for (size_t i = 0; i < digests.size(); ++i) hashes[i] = BorrowHash(digests[i]);
+    const auto n = static_cast<uint32_t>(hashes.size());
+    seq = {n, n, hashes.data(), false};
+  }
+  template <typename Core>
+  void Octets(const char* name, dds_sequence_octet& seq, size_t bound, Core core) {
+    const std::vector<uint8_t>& bytes = core(m_);
+    if (Fits(name, bytes.size(), bound)) seq = BorrowBytes(bytes);
+  }
+  template <typename Sequence, typename Core>
+  void Seq(const char* name, Sequence& seq, size_t bound, Core core) {
+    using E = std::remove_cvref_t<decltype(*seq._buffer)>;
+    const auto& items = core(m_);
+    if (!Fits(name, items.size(), bound)) return;
+    const auto n = static_cast<uint32_t>(items.size());
+    if constexpr (std::is_arithmetic_v<E>) {
+      seq = {n, n, const_cast<E*>(items.data()), false};
+    } else {
+      std::vector<E>& elements = Keep<E>(n);
+      for (uint32_t i = 0; i < n && ok(); ++i) {
+        ToWire<std::remove_cvref_t<decltype(items[i])>> element(items[i], type_, kept_);
+        Fields(element, elements[i]);
+        if (!element.ok()) error_ = element.error();
+      }
+      seq = {n, n, elements.data(), false};
+    }
+  }
+  // An empty optional text is the empty string.
+  template <size_t N, typename Core>
+  void Text(const char* name, char (&text)[N], Core core, TextFit fit = TextFit::kWhole) {
+    const auto& v = core(m_);
+    std::string_view t;
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v)>, std::optional<std::string>>) {
+      if (!v) return;
+      t = *v;
+    } else {
+      t = v;
+    }
+    if (fit == TextFit::kCut) {
+      t = t.substr(0, N - 1);  // a NUL in it ends it early
+    } else if (t.size() > N - 1) {
+      return Fail(name, "is " + Bytes(t.size()) + ", above its bound of " + Bytes(N - 1));
+    } else if (t.find('\0') != std::string_view::npos) {
+      return Fail(name, "holds a NUL");
+    }
+    std::memcpy(text, t.data(), t.size());  // the rest is zero
+  }
+  template <typename T>
+  void Unsealed(const char*, T&) {}
+
+ private:
+  bool Fits(const char* name, size_t size, size_t bound) {
+    if (size <= bound) return ok();
+    Fail(name, "has " + std::to_string(size) + " elements, above its bound of " + std::to_string(bound));
+    return false;
+  }
+  void Fail(const char* name, const std::string& why) {
+    if (ok()) error_ = std::string(type_) + ": " + name + " " + why;
+  }
+  template <typename E>
+  std::vector<E>& Keep(size_t n) {
+    auto store = std::make_shared<std::vector<E>>(n);
+    kept_.push_back(store);
+    return *store;
+  }
+
+  const Message& m_;
+  std::string_view type_;
+  Kept& kept_;
+  std::string error_;
+};
+
+// Fills a core message from a wire sample that passed its Check.
+template <typename Message>
+class FromWire {
+ public:
+  explicit FromWire(Message& m) : m_(m) {}
+
+  template <typename W, typename Core>
+  void Field(const char*, const W& f, Core core) {
+    auto& v = core(m_);
+    v = static_cast<std::remove_cvref_t<decltype(v)>>(f);
+  }
+  template <typename Core>
+  void Hash(const char*, const swarmproof_wire_Hash& h, Core core) {
+    auto& d = core(m_);
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(d)>, std::optional<Digest>>) {
+      if (h._length != 0) d = ToDigest(h);
+    } else {
+      d = ToDigest(h);
+    }
+  }
+  template <typename Core>
+  void Hashes(const char*, const dds_sequence_swarmproof_wire_Hash& seq, size_t, Core core) {
+    std::vector<Digest>& digests = core(m_);
+    digests.reserve(seq._length);
+    for (uint32_t i = 0; i < seq._length; ++i) digests.push_back(ToDigest(seq._buffer[i]));
+  }
+  template <typename Core>
+  void Octets(const char*, const dds_sequence_octet& seq, size_t, Core core) {
+    std::vector<uint8_t>& bytes = core(m_);
+    if (seq._length > 0) bytes.assign(seq._buffer, seq._buffer + seq._length);
+  }
+  template <typename Sequence, typename Core>
+  void Seq(const char*, const Sequence& seq, size_t, Core core) {
+    using E = std::remove_cvref_t<decltype(*seq._buffer)>;
+    auto& items = core(m_);
+    if constexpr (std::is_arithmetic_v<E>) {
+      // Cyclone delivers an empty sequence with no buffer.
+      if (seq._length > 0) items.assign(seq._buffer, seq._buffer + seq._length);
+    } else {
+      for (uint32_t i = 0; i < seq._length; ++i) {
+        std::remove_cvref_t<decltype(items[0])> item{};
+        FromWire<decltype(item)> element(item);
+        Fields(element, seq._buffer[i]);
+        items.push_back(std::move(item));
+      }
+    }
+  }
+  template <size_t N, typename Core>
+  void Text(const char*, const char (&text)[N], Core core, TextFit = TextFit::kWhole) {
+    auto& v = core(m_);
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v)>, std::optional<std::string>>) {
+      if (text[0] != '\0') v = std::string(text);
+    } else {
+      v = text;  // NUL-terminated: checked
+    }
+  }
+  template <typename T>
+  void Unsealed(const char*, const T&) {}
+
+ private:
+  Message& m_;
+};
+
+template <typename Message, typename Wire>
+Result<Message> DecodeDescribed(const Wire& s) {
+  if (Status st = Check(s); !st.ok()) return Error{st.error()};
+  Message m;
+  FromWire<Message> v(m);
+  Fields(v, s);
+  return m;
+}
+
+template <typename Wire, typename Message>
+Result<Encoded<Wire>> EncodeDescribed(const Message& m, std::string_view type) {
+  auto encoded = EncodeAccess::Make<Wire>();
+  ToWire<Message> v(m, type, EncodeAccess::kept(encoded));
+  Fields(v, EncodeAccess::sample(encoded));
+  if (!v.ok()) return Error{v.error()};
+  return Checked(std::move(encoded));
+}
+
 }  // namespace
 
 bool IsValidUtf8(std::string_view text) {
@@ -363,49 +557,11 @@ bool IsValidUtf8(std::string_view text) {
 
 // ---- Decode
 
-Result<Beacon> Decode(const swarmproof_wire_Beacon& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  Beacon m;
-  m.from = s.from;
-  m.root = ToDigest(s.root);
-  m.index = s.index;
-  m.position = {s.x, s.y};
-  return m;
-}
+Result<Beacon> Decode(const swarmproof_wire_Beacon& s) { return DecodeDescribed<Beacon>(s); }
 
-Result<ProofQuery> Decode(const swarmproof_wire_ProofQuery& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  ProofQuery m;
-  m.from = s.from;
-  m.to = s.to;
-  m.root = ToDigest(s.root);
-  m.query_id = s.query_id;
-  m.start = s.start;
-  m.count = s.count;
-  m.position = {s.x, s.y};
-  m.want_paths = s.want_paths;
-  return m;
-}
+Result<ProofQuery> Decode(const swarmproof_wire_ProofQuery& s) { return DecodeDescribed<ProofQuery>(s); }
 
-Result<ProofReply> Decode(const swarmproof_wire_ProofReply& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  ProofReply m;
-  m.from = s.from;
-  m.to = s.to;
-  m.root = ToDigest(s.root);
-  m.query_id = s.query_id;
-  m.proof.evidence.h_s = ToDigest(s.h_s);
-  m.proof.evidence.h_a = ToDigest(s.h_a);
-  if (s.h_l._length != 0) m.proof.evidence.h_l = ToDigest(s.h_l);
-  m.proof.inclusion.index = s.index;
-  m.proof.inclusion.size = s.size;
-  m.proof.inclusion.path.reserve(s.path._length);
-  for (uint32_t i = 0; i < s.path._length; ++i) m.proof.inclusion.path.push_back(ToDigest(s.path._buffer[i]));
-  m.position = {s.x, s.y};
-  m.kind = static_cast<ReplyKind>(s.kind);
-  m.retry_after_ms = s.retry_after_ms;
-  return m;
-}
+Result<ProofReply> Decode(const swarmproof_wire_ProofReply& s) { return DecodeDescribed<ProofReply>(s); }
 
 Result<MissionAnnouncement> Decode(const swarmproof_wire_MissionAnnouncement& s) {
   if (Status st = Check(s); !st.ok()) return Error{st.error()};
@@ -439,181 +595,38 @@ Result<HeadAnnouncement> Decode(const swarmproof_wire_MissionHead& s) {
   return m;
 }
 
-Result<ChunkRequest> Decode(const swarmproof_wire_ChunkRequest& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  return ChunkRequest{s.from, s.to, ToDigest(s.root), s.chunk_log2, s.index};
-}
+Result<ChunkRequest> Decode(const swarmproof_wire_ChunkRequest& s) { return DecodeDescribed<ChunkRequest>(s); }
 
-Result<ChunkReply> Decode(const swarmproof_wire_ChunkReply& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  ChunkReply m;
-  m.from = s.from;
-  m.to = s.to;
-  m.root = ToDigest(s.root);
-  m.chunk.chunk_log2 = s.chunk_log2;
-  m.chunk.index = s.index;
-  m.chunk.tree_size = s.tree_size;
-  m.chunk.leaves.assign(s.leaves._buffer, s.leaves._buffer + s.leaves._length);
-  m.chunk.path.reserve(s.path._length);
-  for (uint32_t i = 0; i < s.path._length; ++i) m.chunk.path.push_back(ToDigest(s.path._buffer[i]));
-  return m;
-}
+Result<ChunkReply> Decode(const swarmproof_wire_ChunkReply& s) { return DecodeDescribed<ChunkReply>(s); }
 
-Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  StatusReport m;
-  m.robot = s.robot;
-  m.mission_version = s.mission_version;
-  m.root = ToDigest(s.root);
-  m.index = s.index;
-  m.size = s.size;
-  m.position = {s.x, s.y};
-  m.proofs_sent = s.proofs_sent;
-  m.proofs_received = s.proofs_received;
-  m.proofs_rejected = s.proofs_rejected;
-  m.paper_bytes_sent = s.paper_bytes_sent;
-  m.bytes_sent = s.bytes_sent;
-  m.operations_performed = s.operations_performed;
-  m.messages_received = s.messages_received;
-  m.samples_refused = s.samples_refused;
-  m.finished_ms = s.finished_ms;
-  // Cyclone delivers an empty sequence with no buffer.
-  if (s.accepted_at_ms._length > 0) {
-    m.accepted_at_ms.assign(s.accepted_at_ms._buffer, s.accepted_at_ms._buffer + s.accepted_at_ms._length);
-  }
-  m.refused_version = s.refused_version;
-  m.refused_root = ToDigest(s.refused_root);
-  m.refused_reason = s.refused_reason;
-  m.theta = s.theta;
-  m.controller_state = s.controller_state;
-  m.time_ms = s.time_ms;
-  m.suspensions = s.suspensions;
-  m.exchanges_total = s.exchanges_total;
-  m.exchanges.reserve(s.exchanges._length);
-  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
-    const auto& e = s.exchanges._buffer[i];
-    m.exchanges.push_back({e.prover, e.index, e.at_ms, e.accepted});
-  }
-  m.proof_bytes_sent = s.proof_bytes_sent;
-  m.overheard_accepted = s.overheard_accepted;
-  m.notices_sent = s.notices_sent;
-  if (s.sent_at_ms._length > 0) {
-    m.sent_at_ms.assign(s.sent_at_ms._buffer, s.sent_at_ms._buffer + s.sent_at_ms._length);
-    m.sent_bytes.assign(s.sent_bytes._buffer, s.sent_bytes._buffer + s.sent_bytes._length);
-  }
-  return m;
-}
+Result<StatusReport> Decode(const swarmproof_wire_RobotStatus& s) { return DecodeDescribed<StatusReport>(s); }
 
-Result<Pose> Decode(const swarmproof_wire_Pose& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  return Pose{s.robot, s.tick, {s.x, s.y}, s.theta};
-}
+Result<Pose> Decode(const swarmproof_wire_Pose& s) { return DecodeDescribed<Pose>(s); }
 
-Result<SensorEvent> Decode(const swarmproof_wire_SensorEventContent& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  return SensorEvent{s.robot, s.tick, std::string(s.sensor)};  // NUL-terminated: checked
-}
+Result<SensorEvent> Decode(const swarmproof_wire_SensorEventContent& s) { return DecodeDescribed<SensorEvent>(s); }
 
 Result<PerceptionReport> Decode(const swarmproof_wire_PerceptionContent& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  PerceptionReport m;
-  m.robot = s.robot;
-  m.tick = s.tick;
-  m.time_ms = s.time_ms;
-  world::Perception& p = m.sense.perception;
-  p.pose = {s.x, s.y, s.theta};
-  p.cell = {static_cast<int>(s.cell_x), static_cast<int>(s.cell_y)};
-  p.in_target = s.in_target;
-  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
-    world::Obstacle o;
-    o.distance_m = s.obstacles._buffer[i].distance;
-    o.bearing_rad = s.obstacles._buffer[i].bearing;
-    p.obstacles.push_back(o);
-  }
-  for (uint32_t i = 0; i < s.tasks._length; ++i) {
-    const auto& t = s.tasks._buffer[i];
-    world::VisibleTask v;
-    v.colour = t.colour;
-    v.cell = {static_cast<int>(t.cell_x), static_cast<int>(t.cell_y)};
-    v.centre = {t.x, t.y};
-    v.distance_m = t.distance;
-    v.bearing_rad = t.bearing;
-    p.tasks.push_back(v);
-  }
-  if (s.carrying[0] != '\0') m.sense.carrying = std::string(s.carrying);
-  m.sense.stopped = s.stopped;
-  if (s.delivered[0] != '\0') m.sense.delivered = std::string(s.delivered);
-  m.sense.target_centre = {s.target_x, s.target_y};
-  m.sense.cell_size_m = s.cell_size;
-  return m;
+  return DecodeDescribed<PerceptionReport>(s);
 }
 
-Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& s) {
-  return WorldStatusReport{s.tick, s.time_ms, s.robots, s.robots_answering, s.deliveries, s.stopped, s.time_cap_reached};
-}
+Result<WorldStatusReport> Decode(const swarmproof_wire_WorldStatus& s) { return DecodeDescribed<WorldStatusReport>(s); }
 
 Result<MotionCommand> Decode(const swarmproof_wire_MotionCommandContent& s) {
-  if (Status st = Check(s); !st.ok()) return Error{st.error()};
-  return MotionCommand{s.robot, s.tick, s.v, s.omega, static_cast<WorldAction>(s.action), std::string(s.colour),
-                       {s.x, s.y}, s.ack};
+  return DecodeDescribed<MotionCommand>(s);
 }
 
 // ---- Encode
 
 Result<Encoded<swarmproof_wire_Beacon>> Encode(const Beacon& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_Beacon>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.from = m.from;
-  s.root = BorrowHash(m.root);
-  s.index = m.index;
-  s.x = m.position.x;
-  s.y = m.position.y;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_Beacon>(m, "Beacon");
 }
 
 Result<Encoded<swarmproof_wire_ProofQuery>> Encode(const ProofQuery& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_ProofQuery>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.from = m.from;
-  s.to = m.to;
-  s.root = BorrowHash(m.root);
-  s.query_id = m.query_id;
-  s.start = m.start;
-  s.count = m.count;
-  s.x = m.position.x;
-  s.y = m.position.y;
-  s.want_paths = m.want_paths;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_ProofQuery>(m, "ProofQuery");
 }
 
 Result<Encoded<swarmproof_wire_ProofReply>> Encode(const ProofReply& m) {
-  const std::vector<Digest>& path = m.proof.inclusion.path;
-  if (path.size() > kMaxPathLength) {
-    return Error{"ProofReply: path has " + std::to_string(path.size()) + " hashes, above " +
-                 std::to_string(kMaxPathLength)};
-  }
-  auto encoded = EncodeAccess::Make<swarmproof_wire_ProofReply>();
-  auto& s = EncodeAccess::sample(encoded);
-  std::vector<swarmproof_wire_Hash>& hashes = EncodeAccess::path_hashes(encoded);
-  hashes.reserve(path.size());
-  for (const Digest& d : path) hashes.push_back(BorrowHash(d));
-  s.from = m.from;
-  s.to = m.to;
-  s.root = BorrowHash(m.root);
-  s.query_id = m.query_id;
-  s.index = m.proof.inclusion.index;
-  s.size = m.proof.inclusion.size;
-  s.h_s = BorrowHash(m.proof.evidence.h_s);
-  s.h_a = BorrowHash(m.proof.evidence.h_a);
-  if (m.proof.evidence.h_l) s.h_l = BorrowHash(*m.proof.evidence.h_l);
-  const auto length = static_cast<uint32_t>(hashes.size());
-  // The vector's heap buffer, which stays put when `encoded` is moved.
-  s.path = dds_sequence_swarmproof_wire_Hash{length, length, hashes.data(), false};
-  s.x = m.position.x;
-  s.y = m.position.y;
-  s.kind = static_cast<uint8_t>(m.kind);
-  s.retry_after_ms = m.retry_after_ms;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_ProofReply>(m, "ProofReply");
 }
 
 Result<Encoded<swarmproof_wire_MissionAnnouncement>> Encode(const MissionAnnouncement& m) {
@@ -659,206 +672,33 @@ Result<Encoded<swarmproof_wire_MissionHead>> Encode(const HeadAnnouncement& m) {
 }
 
 Result<Encoded<swarmproof_wire_ChunkRequest>> Encode(const ChunkRequest& m) {
-  if (m.chunk_log2 > kMaxChunkLog2) return Error{"ChunkRequest: chunk width above 2^" + std::to_string(kMaxChunkLog2)};
-  auto encoded = EncodeAccess::Make<swarmproof_wire_ChunkRequest>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.from = m.from;
-  s.to = m.to;
-  s.root = BorrowHash(m.root);
-  s.chunk_log2 = static_cast<uint8_t>(m.chunk_log2);
-  s.index = m.index;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_ChunkRequest>(m, "ChunkRequest");
 }
 
 Result<Encoded<swarmproof_wire_ChunkReply>> Encode(const ChunkReply& m) {
-  // Checked here too: the wire lengths are 32 bits and the width 8.
-  if (m.chunk.leaves.size() > kMaxChunkLeafBytes || m.chunk.path.size() > kMaxChunkPathLength ||
-      m.chunk.chunk_log2 > kMaxChunkLog2) {
-    return Error{"ChunkReply: " + Bytes(m.chunk.leaves.size()) + " of leaves and " +
-                 std::to_string(m.chunk.path.size()) + " path hashes do not fit the wire's bounds"};
-  }
-  auto encoded = EncodeAccess::Make<swarmproof_wire_ChunkReply>();
-  auto& s = EncodeAccess::sample(encoded);
-  std::vector<swarmproof_wire_Hash>& hashes = EncodeAccess::path_hashes(encoded);
-  hashes.reserve(m.chunk.path.size());
-  for (const Digest& d : m.chunk.path) hashes.push_back(BorrowHash(d));
-  const auto length = static_cast<uint32_t>(hashes.size());
-  s.from = m.from;
-  s.to = m.to;
-  s.root = BorrowHash(m.root);
-  s.chunk_log2 = static_cast<uint8_t>(m.chunk.chunk_log2);
-  s.index = m.chunk.index;
-  s.tree_size = m.chunk.tree_size;
-  s.leaves = BorrowBytes(m.chunk.leaves);
-  s.path = dds_sequence_swarmproof_wire_Hash{length, length, hashes.data(), false};
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_ChunkReply>(m, "ChunkReply");
 }
 
 Result<Encoded<swarmproof_wire_RobotStatus>> Encode(const StatusReport& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_RobotStatus>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.robot = m.robot;
-  s.mission_version = m.mission_version;
-  s.root = BorrowHash(m.root);
-  s.index = m.index;
-  s.size = m.size;
-  s.x = m.position.x;
-  s.y = m.position.y;
-  s.proofs_sent = m.proofs_sent;
-  s.proofs_received = m.proofs_received;
-  s.proofs_rejected = m.proofs_rejected;
-  s.paper_bytes_sent = m.paper_bytes_sent;
-  s.bytes_sent = m.bytes_sent;
-  s.operations_performed = m.operations_performed;
-  s.messages_received = m.messages_received;
-  s.samples_refused = m.samples_refused;
-  s.finished_ms = m.finished_ms;
-  // Checked here too: the wire length is 32 bits.
-  if (m.accepted_at_ms.size() > kMaxAcceptedTimes) {
-    return Error{"RobotStatus: " + std::to_string(m.accepted_at_ms.size()) + " acceptance times, above " +
-                 std::to_string(kMaxAcceptedTimes)};
-  }
-  const auto times = static_cast<uint32_t>(m.accepted_at_ms.size());
-  s.accepted_at_ms = dds_sequence_unsigned_long_long{times, times, const_cast<uint64_t*>(m.accepted_at_ms.data()), false};
-  s.refused_version = m.refused_version;
-  s.refused_root = BorrowHash(m.refused_root);
-  // A reason is a log line: cut, not refused, and a NUL ends it early.
-  const std::string_view reason(m.refused_reason.data(), std::min(m.refused_reason.size(), kMaxRefusalLength));
-  std::memcpy(s.refused_reason, reason.data(), reason.size());  // the rest is zero
-  s.theta = m.theta;
-  s.controller_state = m.controller_state;
-  s.time_ms = m.time_ms;
-  s.suspensions = m.suspensions;
-  s.exchanges_total = m.exchanges_total;
-  if (m.exchanges.size() > kMaxStatusExchanges) {
-    return Error{"RobotStatus: " + std::to_string(m.exchanges.size()) + " exchanges, above " +
-                 std::to_string(kMaxStatusExchanges)};
-  }
-  // The wire's layout, not the core's: the sample owns a copy, kept with it.
-  auto& wire = EncodeAccess::exchanges(encoded);
-  for (const auto& e : m.exchanges) wire.push_back({e.prover, e.index, e.at_ms, e.accepted});
-  const auto count = static_cast<uint32_t>(wire.size());
-  s.exchanges = dds_sequence_swarmproof_wire_ProofExchange{count, count, wire.data(), false};
-  s.proof_bytes_sent = m.proof_bytes_sent;
-  s.overheard_accepted = m.overheard_accepted;
-  s.notices_sent = m.notices_sent;
-  if (m.sent_at_ms.size() > kMaxAcceptedTimes || m.sent_bytes.size() != m.sent_at_ms.size()) {
-    return Error{"RobotStatus: " + std::to_string(m.sent_at_ms.size()) + " send times and " +
-                 std::to_string(m.sent_bytes.size()) + " sizes (at most " + std::to_string(kMaxAcceptedTimes) +
-                 ", the same number)"};
-  }
-  const auto sends = static_cast<uint32_t>(m.sent_at_ms.size());
-  s.sent_at_ms = dds_sequence_unsigned_long_long{sends, sends, const_cast<uint64_t*>(m.sent_at_ms.data()), false};
-  s.sent_bytes = dds_sequence_unsigned_long{sends, sends, const_cast<uint32_t*>(m.sent_bytes.data()), false};
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_RobotStatus>(m, "RobotStatus");
 }
 
-Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_Pose>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.robot = m.robot;
-  s.tick = m.tick;
-  s.x = m.position.x;
-  s.y = m.position.y;
-  s.theta = m.theta;
-  return Checked(std::move(encoded));
-}
+Result<Encoded<swarmproof_wire_Pose>> Encode(const Pose& m) { return EncodeDescribed<swarmproof_wire_Pose>(m, "Pose"); }
 
 Result<Encoded<swarmproof_wire_SensorEventContent>> Encode(const SensorEvent& m) {
-  // The wire's char array cannot tell these apart from a shorter string, so
-  // they are refused here rather than silently truncated.
-  if (m.sensor.size() > kMaxSensorLength) {
-    return Error{"SensorEvent: sensor is " + Bytes(m.sensor.size()) + ", above " + Bytes(kMaxSensorLength)};
-  }
-  if (m.sensor.find('\0') != std::string::npos) return Error{"SensorEvent: sensor contains a NUL"};
-  auto encoded = EncodeAccess::Make<swarmproof_wire_SensorEventContent>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.robot = m.robot;
-  s.tick = m.tick;
-  std::memcpy(s.sensor, m.sensor.data(), m.sensor.size());  // the rest is zero
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_SensorEventContent>(m, "SensorEvent");
 }
 
 Result<Encoded<swarmproof_wire_MotionCommandContent>> Encode(const MotionCommand& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_MotionCommandContent>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.robot = m.robot;
-  s.tick = m.tick;
-  s.v = m.v;
-  s.omega = m.omega;
-  s.action = static_cast<uint32_t>(m.action);
-  if (m.colour.size() > kMaxColourLength || m.colour.find('\0') != std::string::npos) {
-    return Error{"MotionCommand: colour is longer than " + Bytes(kMaxColourLength) + " or holds a NUL"};
-  }
-  std::memcpy(s.colour, m.colour.data(), m.colour.size());
-  s.x = m.point.x;
-  s.y = m.point.y;
-  s.ack = m.acknowledge;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_MotionCommandContent>(m, "MotionCommand");
 }
 
 Result<Encoded<swarmproof_wire_PerceptionContent>> Encode(const PerceptionReport& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_PerceptionContent>();
-  auto& s = EncodeAccess::sample(encoded);
-  const world::Perception& p = m.sense.perception;
-  s.robot = m.robot;
-  s.tick = m.tick;
-  s.time_ms = m.time_ms;
-  s.x = p.pose.x;
-  s.y = p.pose.y;
-  s.theta = p.pose.theta;
-  s.cell_x = p.cell.x;
-  s.cell_y = p.cell.y;
-  s.in_target = p.in_target;
-  auto copy_string = [](char* dst, size_t size, const std::string& src) -> bool {
-    if (src.size() >= size || src.find('\0') != std::string::npos) return false;
-    std::memcpy(dst, src.data(), src.size());
-    return true;
-  };
-  // The sequences point into storage the Encoded object owns.
-  auto& store = EncodeAccess::perception_storage(encoded);
-  store.obstacles.resize(p.obstacles.size());
-  for (size_t i = 0; i < p.obstacles.size(); ++i) store.obstacles[i] = {p.obstacles[i].distance_m, p.obstacles[i].bearing_rad};
-  store.tasks.assign(p.tasks.size(), swarmproof_wire_SensedTask{});
-  for (size_t i = 0; i < p.tasks.size(); ++i) {
-    const world::VisibleTask& t = p.tasks[i];
-    auto& w = store.tasks[i];
-    if (!copy_string(w.colour, sizeof w.colour, t.colour)) return Error{"Perception: task colour too long"};
-    w.cell_x = t.cell.x;
-    w.cell_y = t.cell.y;
-    w.x = t.centre.x();
-    w.y = t.centre.y();
-    w.distance = t.distance_m;
-    w.bearing = t.bearing_rad;
-  }
-  s.obstacles = {static_cast<uint32_t>(store.obstacles.size()), static_cast<uint32_t>(store.obstacles.size()),
-                 store.obstacles.data(), false};
-  s.tasks = {static_cast<uint32_t>(store.tasks.size()), static_cast<uint32_t>(store.tasks.size()), store.tasks.data(),
-             false};
-  if (m.sense.carrying && !copy_string(s.carrying, sizeof s.carrying, *m.sense.carrying)) {
-    return Error{"Perception: carried colour too long"};
-  }
-  s.stopped = m.sense.stopped;
-  if (m.sense.delivered && !copy_string(s.delivered, sizeof s.delivered, *m.sense.delivered)) {
-    return Error{"Perception: delivered colour too long"};
-  }
-  s.target_x = m.sense.target_centre.x();
-  s.target_y = m.sense.target_centre.y();
-  s.cell_size = m.sense.cell_size_m;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_PerceptionContent>(m, "Perception");
 }
 
 Result<Encoded<swarmproof_wire_WorldStatus>> Encode(const WorldStatusReport& m) {
-  auto encoded = EncodeAccess::Make<swarmproof_wire_WorldStatus>();
-  auto& s = EncodeAccess::sample(encoded);
-  s.tick = m.tick;
-  s.time_ms = m.time_ms;
-  s.robots = m.robots;
-  s.robots_answering = m.robots_answering;
-  s.deliveries = m.deliveries;
-  s.stopped = m.stopped;
-  s.time_cap_reached = m.time_cap_reached;
-  return Checked(std::move(encoded));
+  return EncodeDescribed<swarmproof_wire_WorldStatus>(m, "WorldStatus");
 }
 
 }  // namespace swarmproof::dds

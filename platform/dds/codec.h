@@ -13,6 +13,10 @@
 // non-zero length with no buffer) is refused before any buffer is read. It
 // does not verify proofs: that is the core's job, with the tree.
 //
+// The sealed wire types map field by field, as their descriptions in
+// platform/dds/wire_fields.h say; the operator's signed types
+// (MissionAnnouncement, MissionHead) by hand here.
+//
 // Encoding produces samples that borrow the message's bytes (no copy of
 // digests, paths or tree files): an Encoded<Wire> is valid only while the
 // message it came from is alive and unchanged. Encoding checks its output
@@ -22,6 +26,7 @@
 #define SWARMPROOF_PLATFORM_DDS_CODEC_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -189,14 +194,10 @@ struct ChunkReply {
 };
 
 // A wire sample ready for Writer<Wire>::Write, borrowing the bytes of the
-// message it was encoded from. Move-only: a ProofReply's path hashes live in
-// `path_hashes_`, whose heap buffer the sample points to and which a move
-// keeps in place.
-// Storage a Perception sample's sequences point into.
-struct PerceptionStorage {
-  std::vector<swarmproof_wire_SensedObstacle> obstacles;
-  std::vector<swarmproof_wire_SensedTask> tasks;
-};
+// message it was encoded from. Move-only: what the sample points to that the
+// message does not hold (a ProofReply's array of path Hashes, a
+// Perception's obstacles and tasks) lives in heap blocks kept here, which a
+// move keeps in place.
 
 template <typename Wire>
 class Encoded {
@@ -212,9 +213,7 @@ class Encoded {
   Encoded() = default;
   friend struct EncodeAccess;
   Wire sample_{};
-  std::vector<swarmproof_wire_Hash> path_hashes_;
-  PerceptionStorage perception_;
-  std::vector<swarmproof_wire_ProofExchange> exchanges_;  // a RobotStatus's
+  std::vector<std::shared_ptr<void>> kept_;
   std::vector<uint8_t> bytes_;  // a MissionAnnouncement's or MissionHead's encoded update
 };
 

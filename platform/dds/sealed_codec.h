@@ -33,8 +33,9 @@
 //     performed it when, which beacons and statuses already show.
 //
 // What is signed or MACed is the message's canonical bytes (its fields in
-// IDL order, little-endian, digests and strings length-prefixed), not the
-// CDR of the sample: DDS may re-encode a sample, the meaning must not move.
+// IDL order, little-endian, digests and strings length-prefixed, as
+// platform/dds/wire_fields.h describes each type), not the CDR of the
+// sample: DDS may re-encode a sample, the meaning must not move.
 // A box's plaintext is the *Content type's fields in the same encoding,
 // then zeros up to the length the content would have with every text field
 // at its IDL bound: a box's length shows no colour, label or sensor

@@ -100,20 +100,20 @@ class MemberRecorder {
   explicit MemberRecorder(const void* base) : base_(static_cast<const char*>(base)) {}
 
   template <typename T>
-  void Field(const char*, const T& f) { Add(&f, 0); }
-  void Hash(const char*, const swarmproof_wire_Hash& h) { Add(&h, kMaxHashLength); }
+  void Field(const char*, const T& f, const auto&...) { Add(&f, 0); }
+  void Hash(const char*, const swarmproof_wire_Hash& h, const auto&...) { Add(&h, kMaxHashLength); }
   template <typename Sequence>
-  void Hashes(const char*, const Sequence& seq, size_t bound) { Add(&seq, bound); }
+  void Hashes(const char*, const Sequence& seq, size_t bound, const auto&...) { Add(&seq, bound); }
   template <typename Sequence>
-  void Octets(const char*, const Sequence& seq, size_t bound) { Add(&seq, bound); }
+  void Octets(const char*, const Sequence& seq, size_t bound, const auto&...) { Add(&seq, bound); }
   template <typename Sequence>
-  void Seq(const char*, const Sequence& seq, size_t bound) {
+  void Seq(const char*, const Sequence& seq, size_t bound, const auto&...) {
     using E = std::remove_cvref_t<decltype(*seq._buffer)>;
     Add(&seq, bound);
     if constexpr (!std::is_arithmetic_v<E>) members_.back().elements = Described<E>();
   }
   template <size_t N>
-  void Text(const char*, const char (&text)[N]) { Add(&text, N); }
+  void Text(const char*, const char (&text)[N], const auto&...) { Add(&text, N); }
   // A radio sequence's elements are messages with descriptions of their own.
   template <typename T>
   void Unsealed(const char*, const T& f) {
@@ -180,23 +180,23 @@ class FieldChanger {
  public:
   explicit FieldChanger(int target) : target_(target) {}
 
-  void Field(const char* name, uint8_t& f) { Change(name, [&] { f ^= 1; }); }
-  void Field(const char* name, bool& f) { Change(name, [&] { f = !f; }); }
-  void Field(const char* name, uint32_t& f) { Change(name, [&] { f ^= 1; }); }
-  void Field(const char* name, int32_t& f) { Change(name, [&] { f ^= 1; }); }
-  void Field(const char* name, uint64_t& f) { Change(name, [&] { f ^= 1; }); }
-  void Field(const char* name, double& f) { Change(name, [&] { f += 1; }); }
-  void Hash(const char* name, swarmproof_wire_Hash& h) {
+  void Field(const char* name, uint8_t& f, const auto&...) { Change(name, [&] { f ^= 1; }); }
+  void Field(const char* name, bool& f, const auto&...) { Change(name, [&] { f = !f; }); }
+  void Field(const char* name, uint32_t& f, const auto&...) { Change(name, [&] { f ^= 1; }); }
+  void Field(const char* name, int32_t& f, const auto&...) { Change(name, [&] { f ^= 1; }); }
+  void Field(const char* name, uint64_t& f, const auto&...) { Change(name, [&] { f ^= 1; }); }
+  void Field(const char* name, double& f, const auto&...) { Change(name, [&] { f += 1; }); }
+  void Hash(const char* name, swarmproof_wire_Hash& h, const auto&...) {
     Change(name, [&] { h._buffer[h._length - 1] ^= 1; }, h._length > 0);
   }
-  void Hashes(const char* name, dds_sequence_swarmproof_wire_Hash& seq, size_t) {
+  void Hashes(const char* name, dds_sequence_swarmproof_wire_Hash& seq, size_t, const auto&...) {
     Change(name, [&] { Last(seq)._buffer[0] ^= 1; }, seq._length > 0);
   }
-  void Octets(const char* name, dds_sequence_octet& seq, size_t) {
+  void Octets(const char* name, dds_sequence_octet& seq, size_t, const auto&...) {
     Change(name, [&] { Last(seq) ^= 1; }, seq._length > 0);
   }
   template <typename Sequence>
-  void Seq(const char* name, Sequence& seq, size_t) {
+  void Seq(const char* name, Sequence& seq, size_t, const auto&...) {
     using E = std::remove_cvref_t<decltype(*seq._buffer)>;
     if constexpr (std::is_arithmetic_v<E>) {
       Change(name, [&] { Last(seq) ^= 1; }, seq._length > 0);
@@ -206,7 +206,7 @@ class FieldChanger {
     }
   }
   template <size_t N>
-  void Text(const char* name, char (&text)[N]) {
+  void Text(const char* name, char (&text)[N], const auto&...) {
     Change(name, [&] { text[0] ^= 1; }, text[0] != '\0');
   }
   template <typename T>
