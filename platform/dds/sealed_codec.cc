@@ -4,155 +4,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "platform/dds/wire_fields.h"
 #include "util/byte_codec.h"
 
 namespace swarmproof::dds {
 namespace {
-
-// ---- Canonical bytes, from samples the codec has checked.
-
-void PutHash(ByteWriter& w, const swarmproof_wire_Hash& h) {
-  w.U8(static_cast<uint8_t>(h._length));
-  if (h._length > 0) w.Bytes(std::span<const uint8_t>(h._buffer, h._length));
-}
-
-void PutText(ByteWriter& w, const char* text) { w.String(std::string_view(text)); }
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_Beacon& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  PutHash(w, s.root);
-  w.U64(s.index);
-  w.F64(s.x);
-  w.F64(s.y);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ProofQuery& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  w.U32(s.to);
-  PutHash(w, s.root);
-  w.U32(s.query_id);
-  w.U64(s.start);
-  w.U32(s.count);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.U8(s.want_paths ? 1 : 0);
-  return std::move(w).Finish();
-}
-
-// Who to whom, and which chunk of which tree: what a request and a reply
-// both start with.
-template <typename Wire>
-ByteWriter ChunkPlace(const Wire& s) {
-  ByteWriter w;
-  w.U64(s.from);
-  w.U64(s.to);
-  PutHash(w, s.root);
-  w.U8(s.chunk_log2);
-  w.U64(s.index);
-  return w;
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkRequest& s) { return ChunkPlace(s).Finish(); }
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ChunkReply& s) {
-  ByteWriter w = ChunkPlace(s);
-  w.U64(s.tree_size);
-  w.U32(s.leaves._length);
-  if (s.leaves._length > 0) w.Bytes(std::span<const uint8_t>(s.leaves._buffer, s.leaves._length));
-  w.U8(static_cast<uint8_t>(s.path._length));
-  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_ProofReply& s) {
-  ByteWriter w;
-  w.U32(s.from);
-  w.U32(s.to);
-  PutHash(w, s.root);
-  w.U32(s.query_id);
-  w.U64(s.index);
-  w.U64(s.size);
-  PutHash(w, s.h_s);
-  PutHash(w, s.h_a);
-  PutHash(w, s.h_l);
-  w.U8(static_cast<uint8_t>(s.path._length));
-  for (uint32_t i = 0; i < s.path._length; ++i) PutHash(w, s.path._buffer[i]);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.U8(s.kind);
-  w.U32(s.retry_after_ms);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_Pose& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.tick);
-  w.F64(s.x);
-  w.F64(s.y);
-  w.F64(s.theta);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_RobotStatus& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.mission_version);
-  PutHash(w, s.root);
-  for (uint64_t v : {s.index, s.size}) w.U64(v);
-  w.F64(s.x);
-  w.F64(s.y);
-  for (uint64_t v : {s.proofs_sent, s.proofs_received, s.proofs_rejected, s.paper_bytes_sent, s.bytes_sent,
-                     s.operations_performed, s.messages_received, s.samples_refused, s.finished_ms}) {
-    w.U64(v);
-  }
-  w.U32(s.accepted_at_ms._length);
-  for (uint32_t i = 0; i < s.accepted_at_ms._length; ++i) w.U64(s.accepted_at_ms._buffer[i]);
-  w.U64(s.refused_version);
-  PutHash(w, s.refused_root);
-  PutText(w, s.refused_reason);
-  w.F64(s.theta);
-  w.U32(s.controller_state);
-  for (uint64_t v : {s.time_ms, s.suspensions, s.exchanges_total}) w.U64(v);
-  w.U32(s.exchanges._length);
-  for (uint32_t i = 0; i < s.exchanges._length; ++i) {
-    const auto& e = s.exchanges._buffer[i];
-    w.U32(e.prover);
-    w.U64(e.index);
-    w.U64(e.at_ms);
-    w.U8(e.accepted ? 1 : 0);
-  }
-  for (uint64_t v : {s.proof_bytes_sent, s.overheard_accepted, s.notices_sent}) w.U64(v);
-  // Each sequence by its own length: this runs before the sample is checked.
-  w.U32(s.sent_at_ms._length);
-  for (uint32_t i = 0; i < s.sent_at_ms._length; ++i) w.U64(s.sent_at_ms._buffer[i]);
-  w.U32(s.sent_bytes._length);
-  for (uint32_t i = 0; i < s.sent_bytes._length; ++i) w.U32(s.sent_bytes._buffer[i]);
-  return std::move(w).Finish();
-}
-
-std::vector<uint8_t> Canonical(const swarmproof_wire_WorldStatus& s) {
-  ByteWriter w;
-  w.U64(s.tick);
-  w.U64(s.time_ms);
-  for (uint32_t v : {s.robots, s.robots_answering, s.deliveries, s.stopped}) w.U32(v);
-  w.U8(s.time_cap_reached ? 1 : 0);
-  return std::move(w).Finish();
-}
-
-// A checked PerceptionContent's fields, in IDL order (defined with the other
-// contents, below).
-std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s);
-
-// The clear header of a box: which robot it concerns.
-std::vector<uint8_t> BoxHeader(uint32_t robot) {
-  ByteWriter w;
-  w.U32(robot);
-  return std::move(w).Finish();
-}
 
 // ---- Seals on the wire.
 
@@ -197,22 +53,24 @@ Status ClaimedBy(std::string_view type, const Sender& sender, uint32_t claimed) 
 }
 
 template <typename Wire, typename Message>
-Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, Channel c) {
+Status SignAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kSigned>();
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();  // shallow: still borrows from `encoded`
-  auto seal = sealer.Sign(c, Canonical(sample));
+  auto seal = sealer.Sign(c, FieldBytes(sample));
   if (!seal.ok()) return seal.failure();
   sample.seal = BorrowSeal(*seal);
   return w.Write(sample);
 }
 
 template <typename Wire, typename Message>
-Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+Status MacAndWrite(Writer<Wire>& w, const Message& m, Sealer& sealer, const Credential& to) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kMac>();
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
   Wire sample = encoded->sample();
-  auto boxed = sealer.Box(c, to, Canonical(sample), {});
+  auto boxed = sealer.Box(c, to, FieldBytes(sample), {});
   if (!boxed.ok()) return boxed.failure();
   sample.seal = BorrowSeal(boxed->seal);
   return w.Write(sample);
@@ -281,18 +139,20 @@ Status RadioFits(const Radio& radio, size_t beacons, size_t queries, size_t repl
 
 template <typename Wire>
 Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plaintext, size_t bound, Sealer& sealer,
-                   const Credential& to, Channel c, const Radio* radio = nullptr) {
+                   const Credential& to, const Radio* radio = nullptr) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kBox>();
   if (plaintext.size() > bound) {
     return Error::InvalidArgument(std::string(ChannelName(c)) + ": content of " + std::to_string(plaintext.size()) +
                                   " bytes does not fit its box");
   }
-  auto boxed = sealer.Box(c, to, BoxHeader(robot), plaintext);
-  if (!boxed.ok()) return boxed.failure();
   Wire sample{};
   sample.robot = robot;
+  auto boxed = sealer.Box(c, to, FieldBytes(sample), plaintext);
+  if (!boxed.ok()) return boxed.failure();
   sample.seal = BorrowSeal(boxed->seal);
   sample.box = BorrowBytes(boxed->ciphertext);
-  if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> || std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
+  if constexpr (std::is_same_v<Wire, swarmproof_wire_Perception> ||
+                std::is_same_v<Wire, swarmproof_wire_MotionCommand>) {
     if (radio == nullptr || radio->size() == 0) return w.Write(sample);
     auto borrowed = BorrowRadio(*radio);
     if (!borrowed.ok()) return borrowed.failure();
@@ -313,35 +173,37 @@ Status BoxAndWrite(Writer<Wire>& w, uint32_t robot, std::vector<uint8_t> plainte
 }
 
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+Result<Opened<Message>> OpenSigned(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kSigned>();
   auto decoded = Decode(s);
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
-  auto sender = k.CheckSigned(c, *seal, Canonical(s), r.now_unix_ms);
+  auto sender = k.CheckSigned(c, *seal, FieldBytes(s), r.now_unix_ms);
   if (!sender.ok()) return Refused(type, sender.failure());
   return Opened<Message>{std::move(decoded).value(), *sender};
 }
 
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, Channel c, std::string_view type) {
+Result<Opened<Message>> OpenMac(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kMac>();
   auto decoded = Decode(s);
   if (!decoded.ok()) return Garbled(decoded.failure());
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
-  auto opened = k.OpenBox(c, *seal, r.serial, Canonical(s), {}, r.now_unix_ms);
+  auto opened = k.OpenBox(c, *seal, r.serial, FieldBytes(s), {}, r.now_unix_ms);
   if (!opened.ok()) return Refused(type, opened.failure());
   return Opened<Message>{std::move(decoded).value(), opened->sender};
 }
 
 template <typename Wire>
-Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r, size_t bound, Channel c,
-                                    std::string_view type) {
+Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r, size_t bound, std::string_view type) {
+  constexpr Channel c = ChannelOf<Wire, SealKind::kBox>();
   auto seal = SealOf(s.seal, type);
   if (!seal.ok()) return seal.failure();
   auto box = BoxOf(s.box, bound, type);
   if (!box.ok()) return box.failure();
-  auto opened = k.OpenBox(c, *seal, r.serial, BoxHeader(s.robot), *box, r.now_unix_ms);
+  auto opened = k.OpenBox(c, *seal, r.serial, FieldBytes(s), *box, r.now_unix_ms);
   if (!opened.ok()) return Refused(type, opened.failure());
   return opened;
 }
@@ -349,10 +211,9 @@ Result<Keyring::Opened> OpenContent(const Wire& s, Keyring& k, const Receiver& r
 // Chunk traffic is addressed by credential serial (the operator's push
 // process has no robot id), and must be sealed by the serial it names.
 template <typename Message, typename Wire>
-Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiver& r, Channel c,
-                                         std::string_view type) {
+Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiver& r, std::string_view type) {
   if (s.to != r.serial) return Error::NotFound(std::string(type) + ": for serial " + std::to_string(s.to));
-  auto o = OpenMac<Message>(s, k, r, c, type);
+  auto o = OpenMac<Message>(s, k, r, type);
   if (!o.ok()) return o;
   if (o->sender.serial != o->message.from) {
     return Error::Mismatch(std::string(type) + ": claims serial " + std::to_string(o->message.from) +
@@ -364,66 +225,38 @@ Result<Opened<Message>> OpenChunkTraffic(const Wire& s, Keyring& k, const Receiv
 }  // namespace
 
 Result<Opened<ChunkRequest>> Open(const swarmproof_wire_ChunkRequest& s, Keyring& k, const Receiver& r) {
-  return OpenChunkTraffic<ChunkRequest>(s, k, r, Channel::kChunkRequest, "ChunkRequest");
+  return OpenChunkTraffic<ChunkRequest>(s, k, r, "ChunkRequest");
 }
 
 Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k, const Receiver& r) {
-  return OpenChunkTraffic<ChunkReply>(s, k, r, Channel::kChunkReply, "ChunkReply");
+  return OpenChunkTraffic<ChunkReply>(s, k, r, "ChunkReply");
 }
 
 namespace {
 
-// ---- Box plaintexts.
-
-// A string field of a *Content type: refused when it would not fit the IDL
-// bound with its NUL, or holds a NUL (a C string would end there, and the
-// content would not be the encoding of what it decodes to).
-bool TakeText(ByteReader& r, char* out, size_t size) {
-  const uint32_t n = r.U32();
-  if (!r.ok() || n >= size || !r.Has(n)) return false;
-  auto b = r.Bytes(n);
-  if (std::find(b.begin(), b.end(), uint8_t{0}) != b.end()) return false;
-  if (n > 0) std::memcpy(out, b.data(), n);
-  out[n] = '\0';
-  return true;
-}
-
-// A boolean: 0 or 1, nothing else, so that one content has one encoding.
-bool TakeBool(ByteReader& r, bool* out) {
-  const uint8_t v = r.U8();
-  *out = v == 1;
-  return r.ok() && v <= 1;
-}
+// ---- Box plaintexts (platform/dds/wire_fields.h).
 
 Error BadContent(std::string_view type) { return Error::Corruption(std::string(type) + ": box content is garbled"); }
 
-// Padding: a box is as long as its content would be with every text field
-// at its IDL bound, so that its length tells a listener nothing of which
-// colour, label or sensor reading it holds. What is left to see is what
-// the padded size depends on: the number of walls and tasks in a
-// Perception (the arena shows them to anyone).
-constexpr size_t kTextField = 4;  // a text field's length prefix
-constexpr size_t kPaddedSensorEvent = 4 + 8 + kTextField + kMaxSensorLength;
-constexpr size_t kPaddedMotionCommand = 4 + 8 + 8 + 8 + 4 + kTextField + kMaxColourLength + 8 + 8 + 1;
-constexpr size_t kPaddedObstacle = 16;
-constexpr size_t kPaddedTask = kTextField + kMaxColourLength + 4 + 4 + 4 * 8;
-constexpr size_t kPaddedPerceptionFixed = 4 + 8 + 8 + 3 * 8 + 4 + 4 + 1 + 4 + 4 + 2 * (kTextField + kMaxColourLength) +
-                                          1 + 3 * 8;
-size_t PaddedPerception(size_t obstacles, size_t tasks) {
-  return kPaddedPerceptionFixed + obstacles * kPaddedObstacle + tasks * kPaddedTask;
+// The plaintext of a message's box, or empty when the codec refuses the
+// message (WriteSealed refuses it first).
+template <typename Message>
+std::vector<uint8_t> ContentOf(const Message& m) {
+  auto encoded = Encode(m);
+  if (!encoded.ok()) return {};
+  return BoxedBytes(encoded->sample());
 }
 
-std::vector<uint8_t> PaddedTo(ByteWriter w, size_t size) {
-  std::vector<uint8_t> out = std::move(w).Finish();
-  if (out.size() < size) out.resize(size, 0);
-  return out;
-}
-
-// The rest of a content: zeros up to `size` in all, and nothing more.
-bool TakePadding(ByteReader& r, size_t total, size_t size) {
-  if (!r.ok() || total != size) return false;
-  auto rest = r.Bytes(r.remaining());
-  return std::all_of(rest.begin(), rest.end(), [](uint8_t b) { return b == 0; });
+// A box's plaintext, parsed and then decoded with the codec's checks.
+template <typename Content>
+auto ParseContent(std::span<const uint8_t> bytes, std::string_view type)
+    -> Result<std::decay_t<decltype(Decode(std::declval<const Content&>()).value())>> {
+  FieldReader reader(bytes);
+  Content s{};
+  if (!ParseBoxed(bytes, reader, &s)) return BadContent(type);
+  auto m = Decode(s);
+  if (!m.ok()) return Garbled(m.failure());
+  return m;
 }
 
 }  // namespace
@@ -431,33 +264,34 @@ bool TakePadding(ByteReader& r, size_t total, size_t size) {
 // ---- Writing.
 
 Status WriteSealed(Writer<swarmproof_wire_Beacon>& w, const Beacon& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kBeacon);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_RobotStatus>& w, const StatusReport& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kRobotStatus);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_WorldStatus>& w, const WorldStatusReport& m, Sealer& sealer) {
-  return SignAndWrite(w, m, sealer, Channel::kWorldStatus);
+  return SignAndWrite(w, m, sealer);
 }
 Status WriteSealed(Writer<swarmproof_wire_ProofQuery>& w, const ProofQuery& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kProofQuery);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ProofReply>& w, const ProofReply& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kProofReply);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ChunkRequest>& w, const ChunkRequest& m, Sealer& sealer,
                    const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kChunkRequest);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_ChunkReply>& w, const ChunkReply& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kChunkReply);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_Pose>& w, const Pose& m, Sealer& sealer, const Credential& to) {
-  return MacAndWrite(w, m, sealer, to, Channel::kPose);
+  return MacAndWrite(w, m, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_SensorEvent>& w, const SensorEvent& m, Sealer& sealer, const Credential& to) {
-  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxSensorBoxBytes, sealer, to, Channel::kSensorEvent);
+  auto checked = Encode(m);
+  if (!checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxSensorBoxBytes, sealer, to);
 }
 Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport& m, Sealer& sealer,
                    const Credential& to) {
@@ -470,8 +304,7 @@ Status WriteSealed(Writer<swarmproof_wire_Perception>& w, const PerceptionReport
   }
   auto checked = Encode(m);
   if (!checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytesOf(checked->sample()), kMaxPerceptionBoxBytes, sealer, to,
-                     Channel::kPerception, &heard);
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxPerceptionBoxBytes, sealer, to, &heard);
 }
 Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand& m, Sealer& sealer,
                    const Credential& to) {
@@ -483,14 +316,15 @@ Status WriteSealed(Writer<swarmproof_wire_MotionCommand>& w, const MotionCommand
       !fits.ok()) {
     return fits;
   }
-  if (auto checked = Encode(m); !checked.ok()) return checked.failure();
-  return BoxAndWrite(w, m.robot, ContentBytes(m), kMaxCommandBoxBytes, sealer, to, Channel::kMotionCommand, &radio);
+  auto checked = Encode(m);
+  if (!checked.ok()) return checked.failure();
+  return BoxAndWrite(w, m.robot, BoxedBytes(checked->sample()), kMaxCommandBoxBytes, sealer, to, &radio);
 }
 
 Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
-  auto seal = sealer.Sign(Channel::kBeacon, Canonical(encoded->sample()));
+  auto seal = sealer.Sign(ChannelOf<swarmproof_wire_Beacon, SealKind::kSigned>(), FieldBytes(encoded->sample()));
   if (!seal.ok()) return seal.failure();
   return SealedBeacon{m, std::move(seal).value()};
 }
@@ -498,10 +332,11 @@ Result<SealedBeacon> SealBeacon(const Beacon& m, Sealer& sealer) {
 namespace {
 
 template <typename Message>
-Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to, Channel c) {
+Result<Sealed<Message>> MacSealed(const Message& m, Sealer& sealer, const Credential& to) {
   auto encoded = Encode(m);
   if (!encoded.ok()) return encoded.failure();
-  auto boxed = sealer.Box(c, to, Canonical(encoded->sample()), {});
+  constexpr Channel c = ChannelOf<std::decay_t<decltype(encoded->sample())>, SealKind::kMac>();
+  auto boxed = sealer.Box(c, to, FieldBytes(encoded->sample()), {});
   if (!boxed.ok()) return boxed.failure();
   return Sealed<Message>{m, std::move(boxed->seal)};
 }
@@ -531,10 +366,10 @@ void DecodeRadio(const Sequence& seq, size_t bound, std::string_view type, std::
 }  // namespace
 
 Result<SealedQuery> SealQuery(const ProofQuery& m, Sealer& sealer, const Credential& to) {
-  return MacSealed(m, sealer, to, Channel::kProofQuery);
+  return MacSealed(m, sealer, to);
 }
 Result<SealedReply> SealReply(const ProofReply& m, Sealer& sealer, const Credential& to) {
-  return MacSealed(m, sealer, to, Channel::kProofReply);
+  return MacSealed(m, sealer, to);
 }
 
 RadioBatch RadioOf(const swarmproof_wire_Perception& s) {
@@ -658,7 +493,7 @@ bool Receiver::BeyondHearing(double x, double y) const {
 
 Result<Opened<Beacon>> Open(const swarmproof_wire_Beacon& s, Keyring& k, const Receiver& r) {
   if (r.BeyondHearing(s.x, s.y)) return Error::NotFound("Beacon: from beyond hearing range");
-  auto o = OpenSigned<Beacon>(s, k, r, Channel::kBeacon, "Beacon");
+  auto o = OpenSigned<Beacon>(s, k, r, "Beacon");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("Beacon", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -681,19 +516,19 @@ Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver
 }
 
 Result<Opened<StatusReport>> Open(const swarmproof_wire_RobotStatus& s, Keyring& k, const Receiver& r) {
-  auto o = OpenSigned<StatusReport>(s, k, r, Channel::kRobotStatus, "RobotStatus");
+  auto o = OpenSigned<StatusReport>(s, k, r, "RobotStatus");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("RobotStatus", o->sender, o->message.robot); !c.ok()) return c.failure();
   return o;
 }
 
 Result<Opened<WorldStatusReport>> Open(const swarmproof_wire_WorldStatus& s, Keyring& k, const Receiver& r) {
-  return OpenSigned<WorldStatusReport>(s, k, r, Channel::kWorldStatus, "WorldStatus");
+  return OpenSigned<WorldStatusReport>(s, k, r, "WorldStatus");
 }
 
 Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k, const Receiver& r) {
   if (s.to != r.id) return Error::NotFound("ProofQuery: for robot " + std::to_string(s.to));
-  auto o = OpenMac<ProofQuery>(s, k, r, Channel::kProofQuery, "ProofQuery");
+  auto o = OpenMac<ProofQuery>(s, k, r, "ProofQuery");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("ProofQuery", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -701,7 +536,7 @@ Result<Opened<ProofQuery>> Open(const swarmproof_wire_ProofQuery& s, Keyring& k,
 
 Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k, const Receiver& r) {
   if (s.to != r.id) return Error::NotFound("ProofReply: for robot " + std::to_string(s.to));
-  auto o = OpenMac<ProofReply>(s, k, r, Channel::kProofReply, "ProofReply");
+  auto o = OpenMac<ProofReply>(s, k, r, "ProofReply");
   if (!o.ok()) return o;
   if (auto c = ClaimedBy("ProofReply", o->sender, o->message.from); !c.ok()) return c.failure();
   return o;
@@ -709,12 +544,12 @@ Result<Opened<ProofReply>> Open(const swarmproof_wire_ProofReply& s, Keyring& k,
 
 Result<Opened<Pose>> Open(const swarmproof_wire_Pose& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("Pose: for robot " + std::to_string(s.robot));
-  return OpenMac<Pose>(s, k, r, Channel::kPose, "Pose");
+  return OpenMac<Pose>(s, k, r, "Pose");
 }
 
 Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("SensorEvent: for robot " + std::to_string(s.robot));
-  auto opened = OpenContent(s, k, r, kMaxSensorBoxBytes, Channel::kSensorEvent, "SensorEvent");
+  auto opened = OpenContent(s, k, r, kMaxSensorBoxBytes, "SensorEvent");
   if (!opened.ok()) return opened.failure();
   auto m = ParseSensorEventContent(opened->plaintext);
   if (!m.ok()) return m.failure();
@@ -724,7 +559,7 @@ Result<Opened<SensorEvent>> Open(const swarmproof_wire_SensorEvent& s, Keyring& 
 
 Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyring& k, const Receiver& r) {
   if (s.robot != r.id) return Error::NotFound("Perception: for robot " + std::to_string(s.robot));
-  auto opened = OpenContent(s, k, r, kMaxPerceptionBoxBytes, Channel::kPerception, "Perception");
+  auto opened = OpenContent(s, k, r, kMaxPerceptionBoxBytes, "Perception");
   if (!opened.ok()) return opened.failure();
   auto m = ParsePerceptionContent(opened->plaintext);
   if (!m.ok()) return m.failure();
@@ -733,7 +568,7 @@ Result<Opened<PerceptionReport>> Open(const swarmproof_wire_Perception& s, Keyri
 }
 
 Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyring& k, const Receiver& r) {
-  auto opened = OpenContent(s, k, r, kMaxCommandBoxBytes, Channel::kMotionCommand, "MotionCommand");
+  auto opened = OpenContent(s, k, r, kMaxCommandBoxBytes, "MotionCommand");
   if (!opened.ok()) return opened.failure();
   auto m = ParseMotionCommandContent(opened->plaintext);
   if (!m.ok()) return m.failure();
@@ -742,146 +577,29 @@ Result<Opened<MotionCommand>> Open(const swarmproof_wire_MotionCommand& s, Keyri
   return Opened<MotionCommand>{std::move(m).value(), opened->sender};
 }
 
-// ---- Contents: the *Content types' fields, in IDL order.
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s) { return FieldBytes(s); }
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s) { return FieldBytes(s); }
 
-std::vector<uint8_t> ContentBytes(const SensorEvent& m) {
-  ByteWriter w;
-  w.U32(m.robot);
-  w.U64(m.tick);
-  w.String(m.sensor);
-  return PaddedTo(std::move(w), kPaddedSensorEvent);
-}
+// ---- Contents: the *Content types' fields, as wire_fields.h describes them.
 
-std::vector<uint8_t> ContentBytes(const MotionCommand& m) {
-  ByteWriter w;
-  w.U32(m.robot);
-  w.U64(m.tick);
-  w.F64(m.v);
-  w.F64(m.omega);
-  w.U32(static_cast<uint32_t>(m.action));
-  w.String(m.colour);
-  w.F64(m.point.x);
-  w.F64(m.point.y);
-  w.U8(m.acknowledge ? 1 : 0);
-  return PaddedTo(std::move(w), kPaddedMotionCommand);
-}
-
-std::vector<uint8_t> ContentBytes(const PerceptionReport& m) {
-  // Through the typed content, so that the box holds exactly what the
-  // PerceptionContent type can (e.g. no obstacle kinds).
-  auto encoded = Encode(m);
-  if (!encoded.ok()) return {};  // WriteSealed refuses it first
-  return ContentBytesOf(encoded->sample());
-}
-
-namespace {
-
-std::vector<uint8_t> ContentBytesOf(const swarmproof_wire_PerceptionContent& s) {
-  ByteWriter w;
-  w.U32(s.robot);
-  w.U64(s.tick);
-  w.U64(s.time_ms);
-  for (double v : {s.x, s.y, s.theta}) w.F64(v);
-  w.I32(s.cell_x);
-  w.I32(s.cell_y);
-  w.U8(s.in_target ? 1 : 0);
-  w.U32(s.obstacles._length);
-  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
-    w.F64(s.obstacles._buffer[i].distance);
-    w.F64(s.obstacles._buffer[i].bearing);
-  }
-  w.U32(s.tasks._length);
-  for (uint32_t i = 0; i < s.tasks._length; ++i) {
-    const swarmproof_wire_SensedTask& t = s.tasks._buffer[i];
-    PutText(w, t.colour);
-    w.I32(t.cell_x);
-    w.I32(t.cell_y);
-    for (double v : {t.x, t.y, t.distance, t.bearing}) w.F64(v);
-  }
-  PutText(w, s.carrying);
-  w.U8(s.stopped ? 1 : 0);
-  PutText(w, s.delivered);
-  for (double v : {s.target_x, s.target_y, s.cell_size}) w.F64(v);
-  return PaddedTo(std::move(w), PaddedPerception(s.obstacles._length, s.tasks._length));
-}
-
-}  // namespace
+std::vector<uint8_t> ContentBytes(const SensorEvent& m) { return ContentOf(m); }
+std::vector<uint8_t> ContentBytes(const MotionCommand& m) { return ContentOf(m); }
+std::vector<uint8_t> ContentBytes(const PerceptionReport& m) { return ContentOf(m); }
 
 Result<SensorEvent> ParseSensorEventContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_SensorEventContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  if (!TakeText(r, s.sensor, sizeof s.sensor) || !TakePadding(r, bytes.size(), kPaddedSensorEvent)) {
-    return BadContent("SensorEvent");
-  }
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_SensorEventContent>(bytes, "SensorEvent");
 }
-
 Result<MotionCommand> ParseMotionCommandContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_MotionCommandContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  s.v = r.F64();
-  s.omega = r.F64();
-  s.action = r.U32();
-  if (!TakeText(r, s.colour, sizeof s.colour)) return BadContent("MotionCommand");
-  s.x = r.F64();
-  s.y = r.F64();
-  if (!TakeBool(r, &s.ack) || !TakePadding(r, bytes.size(), kPaddedMotionCommand)) return BadContent("MotionCommand");
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_MotionCommandContent>(bytes, "MotionCommand");
 }
-
 Result<PerceptionReport> ParsePerceptionContent(std::span<const uint8_t> bytes) {
-  ByteReader r(bytes);
-  swarmproof_wire_PerceptionContent s{};
-  s.robot = r.U32();
-  s.tick = r.U64();
-  s.time_ms = r.U64();
-  s.x = r.F64();
-  s.y = r.F64();
-  s.theta = r.F64();
-  s.cell_x = r.I32();
-  s.cell_y = r.I32();
-  if (!TakeBool(r, &s.in_target)) return BadContent("Perception");
-  // Counts are bounded before anything is allocated for them; the decoder
-  // below then checks them against the IDL bounds.
-  const uint32_t obstacles = r.U32();
-  if (!r.ok() || obstacles > 64 || !r.Has(size_t{obstacles} * 16)) return BadContent("Perception");
-  std::vector<swarmproof_wire_SensedObstacle> obstacle_store(obstacles);
-  for (auto& o : obstacle_store) {
-    o.distance = r.F64();
-    o.bearing = r.F64();
-  }
-  const uint32_t tasks = r.U32();
-  if (!r.ok() || tasks > 64) return BadContent("Perception");
-  std::vector<swarmproof_wire_SensedTask> task_store(tasks);
-  for (auto& t : task_store) {
-    if (!TakeText(r, t.colour, sizeof t.colour)) return BadContent("Perception");
-    t.cell_x = r.I32();
-    t.cell_y = r.I32();
-    t.x = r.F64();
-    t.y = r.F64();
-    t.distance = r.F64();
-    t.bearing = r.F64();
-  }
-  if (!TakeText(r, s.carrying, sizeof s.carrying)) return BadContent("Perception");
-  if (!TakeBool(r, &s.stopped)) return BadContent("Perception");
-  if (!TakeText(r, s.delivered, sizeof s.delivered)) return BadContent("Perception");
-  s.target_x = r.F64();
-  s.target_y = r.F64();
-  s.cell_size = r.F64();
-  if (!TakePadding(r, bytes.size(), PaddedPerception(obstacles, tasks))) return BadContent("Perception");
-  s.obstacles = {obstacles, obstacles, obstacle_store.data(), false};
-  s.tasks = {tasks, tasks, task_store.data(), false};
-  auto m = Decode(s);
-  if (!m.ok()) return Garbled(m.failure());
-  return m;
+  return ParseContent<swarmproof_wire_PerceptionContent>(bytes, "Perception");
 }
 
 Result<ReplyBatch> TakeReplies(Reader<swarmproof_wire_ProofReply>& reader, size_t max, Keyring& keyring,

@@ -33,8 +33,9 @@
 //     performed it when, which beacons and statuses already show.
 //
 // What is signed or MACed is the message's canonical bytes (its fields in
-// IDL order, little-endian, digests and strings length-prefixed), not the
-// CDR of the sample: DDS may re-encode a sample, the meaning must not move.
+// IDL order, little-endian, digests and strings length-prefixed, as
+// platform/dds/wire_fields.h describes each type), not the CDR of the
+// sample: DDS may re-encode a sample, the meaning must not move.
 // A box's plaintext is the *Content type's fields in the same encoding,
 // then zeros up to the length the content would have with every text field
 // at its IDL bound: a box's length shows no colour, label or sensor
@@ -234,6 +235,17 @@ Result<Opened<ChunkReply>> Open(const swarmproof_wire_ChunkReply& s, Keyring& k,
 // Messages that came by the radio, opened as their topics' are.
 Result<Opened<Beacon>> Open(const SealedBeacon& b, Keyring& k, const Receiver& r);
 Result<Opened<ProofQuery>> Open(const SealedQuery& q, Keyring& k, const Receiver& r);
+
+// The signed or MACed bytes of a checked sample of each signed and MACed
+// type (see the top of this file), exposed for the tests and fuzzers.
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Beacon& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofQuery& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ProofReply& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_Pose& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkRequest& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_ChunkReply& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_RobotStatus& s);
+std::vector<uint8_t> CanonicalBytes(const swarmproof_wire_WorldStatus& s);
 
 // The plaintexts of the boxes, exposed for the tests and fuzzers.
 std::vector<uint8_t> ContentBytes(const SensorEvent& m);
